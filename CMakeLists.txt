@@ -1,0 +1,150 @@
+cmake_minimum_required(VERSION 3.22)
+project(coray VERSION 0.1.0 LANGUAGES C CXX)
+
+# ---------------------------------------------------------------------------
+# Options
+option(CORAY_BUILD_STATIC "Also build a static libcoray.a" OFF)
+option(CORAY_BUILD_TESTS "Build the CMocka test suites" ON)
+option(CORAY_BUILD_BENCH "Build the benchmark programs" ON)
+option(CORAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CORAY_UNITY "Unity build of the library sources" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_C_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(CORAY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The CPU-independent code must not use instructions newer than the x86-64
+# baseline: the device dispatches to ISA kernels at run time.
+set(CORAY_ISA_FLAGS_scalar "")
+set(CORAY_ISA_FLAGS_sse4 -msse4.2 -mpopcnt)
+set(CORAY_ISA_FLAGS_avx2 -mavx2 -mfma -mbmi -mbmi2 -mlzcnt -mf16c -mpopcnt)
+set(CORAY_ISA_FLAGS_avx512 -mavx512f -mavx512dq -mavx512bw -mavx512vl -mavx512cd
+    -mavx2 -mfma -mbmi -mbmi2 -mlzcnt -mf16c -mpopcnt)
+
+# coray_isa_sources(<files>): a file named *_<isa>.cpp is compiled for that ISA,
+# inside the inline namespace coray::isa_<isa> (see src/simd/isa_namespace.h) so that
+# inline code compiled for different ISAs never merges at link time.
+function(coray_apply_isa_flags)
+  foreach(f IN LISTS ARGN)
+    foreach(isa scalar sse4 avx2 avx512)
+      if(f MATCHES "_${isa}\\.(cpp|cc)$")
+        set_source_files_properties(${f} PROPERTIES
+          COMPILE_OPTIONS "${CORAY_ISA_FLAGS_${isa}}"
+          COMPILE_DEFINITIONS "CORAY_ISA_NS=isa_${isa};CORAY_ISA_${isa}=1"
+          SKIP_UNITY_BUILD_INCLUSION ON)
+      endif()
+    endforeach()
+  endforeach()
+endfunction()
+
+find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
+find_package(tinyobjloader CONFIG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
+
+# ---------------------------------------------------------------------------
+# The library
+file(GLOB_RECURSE CORAY_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/src/simd/*.cpp
+  ${PROJECT_SOURCE_DIR}/src/math/*.cpp
+  ${PROJECT_SOURCE_DIR}/src/accel/*.cpp
+  ${PROJECT_SOURCE_DIR}/src/image/*.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/*.cpp
+  ${PROJECT_SOURCE_DIR}/src/capi/*.cpp)
+coray_apply_isa_flags(${CORAY_SOURCES})
+
+configure_file(src/capi/version_config.h.in ${PROJECT_BINARY_DIR}/generated/coray_version_config.h @ONLY)
+
+add_library(coray_objects OBJECT ${CORAY_SOURCES})
+target_include_directories(coray_objects PUBLIC
+  ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/generated)
+target_compile_definitions(coray_objects PRIVATE CORAY_BUILDING_LIBRARY=1)
+target_link_libraries(coray_objects PUBLIC TBB::tbb Threads::Threads)
+target_link_libraries(coray_objects PRIVATE tinyobjloader::tinyobjloader OpenEXR::OpenEXR)
+if(CORAY_UNITY)
+  set_target_properties(coray_objects PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
+endif()
+
+# Internal static archive: every symbol, for the white-box test suites and benches.
+add_library(coray_internal STATIC $<TARGET_OBJECTS:coray_objects>)
+target_link_libraries(coray_internal PUBLIC coray_objects tinyobjloader::tinyobjloader OpenEXR::OpenEXR)
+
+# The shared library exports only coray_* symbols, versioned (see src/capi/coray.map).
+set(CORAY_SOVERSION 0)
+set(CORAY_MAP ${PROJECT_SOURCE_DIR}/src/capi/coray.map)
+add_library(coray SHARED $<TARGET_OBJECTS:coray_objects>)
+target_include_directories(coray PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include/c_api> $<INSTALL_INTERFACE:include>)
+target_link_libraries(coray PRIVATE TBB::tbb Threads::Threads tinyobjloader::tinyobjloader OpenEXR::OpenEXR)
+target_link_options(coray PRIVATE "LINKER:--version-script=${CORAY_MAP}" "LINKER:--no-undefined")
+set_target_properties(coray PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${CORAY_SOVERSION} LINK_DEPENDS ${CORAY_MAP})
+
+if(CORAY_BUILD_STATIC)
+  add_library(coray_static STATIC $<TARGET_OBJECTS:coray_objects>)
+  set_target_properties(coray_static PROPERTIES OUTPUT_NAME coray)
+  target_include_directories(coray_static PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include/c_api> $<INSTALL_INTERFACE:include>)
+  target_link_libraries(coray_static PUBLIC TBB::tbb Threads::Threads)
+endif()
+
+# ---------------------------------------------------------------------------
+# Install: header, library, CMake package, pkg-config file
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(CORAY_INSTALL_TARGETS coray)
+if(CORAY_BUILD_STATIC)
+  list(APPEND CORAY_INSTALL_TARGETS coray_static)
+endif()
+install(TARGETS ${CORAY_INSTALL_TARGETS} EXPORT corayTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES include/c_api/coray.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT corayTargets NAMESPACE coray:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coray)
+configure_package_config_file(cmake/corayConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/corayConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coray)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/corayConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/corayConfig.cmake ${PROJECT_BINARY_DIR}/corayConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coray)
+configure_file(cmake/coray.pc.in ${PROJECT_BINARY_DIR}/coray.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/coray.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# ---------------------------------------------------------------------------
+# Programs, tests, benches
+file(GLOB CORAY_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+if(CORAY_CLI_SOURCES)
+  add_executable(coray_cli ${CORAY_CLI_SOURCES})
+  set_target_properties(coray_cli PROPERTIES OUTPUT_NAME coray)
+  target_link_libraries(coray_cli PRIVATE coray_internal)
+  install(TARGETS coray_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+if(CORAY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CORAY_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,42 @@
+# coray — the two set-up commands are `make demo` and `make test`; both bootstrap
+# (install what is missing), build, and then render or test.
+.PHONY: all bootstrap build demo test test-native sanitize bench install clean
+
+JOBS ?= $(shell nproc)
+PREFIX ?= $(CURDIR)/build/install
+
+all: build
+
+bootstrap:
+	@bash tools/bootstrap.sh
+
+build: bootstrap
+	@cmake --preset release >/dev/null
+	@cmake --build --preset release -j $(JOBS)
+
+demo: build
+	@mkdir -p build/demo
+	./build/release/coray demo -o build/demo/demo.exr --png build/demo/demo.png
+
+# Everything: native CMocka suites (C API, internals, install tree, symbols).
+test: build
+	@ctest --preset release
+
+test-native: build
+	@ctest --preset release -L native
+
+# ASan + UBSan build of the native test suites.
+sanitize: bootstrap
+	@cmake --preset sanitize >/dev/null
+	@cmake --build --preset sanitize -j $(JOBS)
+	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --preset sanitize
+
+bench: build
+	@bash bench/run_all.sh build/release build/bench
+
+install: build
+	@cmake --install build/release --prefix $(PREFIX)
+
+clean:
+	rm -rf build

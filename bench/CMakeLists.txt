@@ -1,0 +1,13 @@
+# Benchmark programs; `make bench` runs them and writes CSV + PNG under build/bench/.
+file(GLOB CORAY_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+find_package(embree 3 QUIET)
+foreach(src IN LISTS CORAY_BENCH_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE coray_internal)
+  target_compile_definitions(${name} PRIVATE CORAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(embree_FOUND)
+    target_link_libraries(${name} PRIVATE embree)
+    target_compile_definitions(${name} PRIVATE CORAY_HAVE_EMBREE=1)
+  endif()
+endforeach()

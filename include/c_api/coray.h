@@ -1,0 +1,558 @@
+/*
+ * coray.h — the C API of coray, a coherent packet ray tracing library.
+ *
+ * This is the only public header. It is strict C99 (also valid C++), exports only
+ * symbols named coray_*, and is versioned: fields are only ever appended to
+ * descriptors, enum values are never renumbered.
+ *
+ * CONVENTIONS (they hold for every declaration below unless it says otherwise)
+ *
+ * Handles.  CorayDevice, CorayGeometry, CorayInstance and CorayScene are opaque
+ *   handles. Every CONSTRUCTOR returns one reference that the caller owns and gives
+ *   back with coray_release(). coray_retain() adds a reference. A device owns what is
+ *   made from it: objects keep their device alive, so the device may be released
+ *   before them. Objects that use other objects (an instance its geometry, a scene
+ *   its instances) hold their own internal references, so releasing a handle the
+ *   caller no longer needs is always safe. A released handle is dead: passing it
+ *   again (use after free, double release) returns CORAY_ERROR_INVALID_ARGUMENT with
+ *   a message, in every build; it never crashes or corrupts memory.
+ *
+ * Errors.  Every fallible call returns CorayStatus; CORAY_OK is 0. On failure the
+ *   call changed nothing, and coray_last_error() returns a message for the calling
+ *   thread naming the argument and the value ("index buffer entry 4711 = 90000 >=
+ *   vertex count 34835"). The device's error callback, if set, receives the same.
+ *   No call aborts the process or lets a C++ exception escape.
+ *
+ * Build then commit.  Setters change the pending state of an object and mark it
+ *   dirty; coray_*_commit() validates it and builds what queries need. A failed
+ *   commit leaves the previously committed state intact and usable.
+ *
+ * Threading.  Queries (coray_intersect*, coray_occluded*) on a committed scene may run
+ *   from any number of threads at once. Changes (setters, attach/detach, commits) to
+ *   one object must be serialized by the caller; changes to different objects may
+ *   run concurrently. A scene commit builds its new state while queries go on with
+ *   the old one, then waits for the running queries to finish and swaps; a query
+ *   that starts during that swap returns CORAY_ERROR_INVALID_OPERATION, and two
+ *   threads committing one scene at once get the same for one of them. Neither is
+ *   ever undefined behaviour. coray_last_error() is per thread.
+ *
+ * Units and coordinates.  Right-handed world space, any unit of length; t is the
+ *   ray parameter: hit point = org + t * dir (dir need not be normalized).
+ */
+#ifndef CORAY_H
+#define CORAY_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------------------ */
+/* Version                                                                          */
+
+#define CORAY_VERSION_MAJOR 0
+#define CORAY_VERSION_MINOR 1
+#define CORAY_VERSION_PATCH 0
+/** Header version as one number: major * 10000 + minor * 100 + patch. */
+#define CORAY_VERSION_NUMBER \
+  (CORAY_VERSION_MAJOR * 10000 + CORAY_VERSION_MINOR * 100 + CORAY_VERSION_PATCH)
+#define CORAY_VERSION_STRING "0.1.0"
+
+#if defined(_WIN32) && !defined(CORAY_STATIC)
+#  if defined(CORAY_BUILDING_LIBRARY)
+#    define CORAY_API __declspec(dllexport)
+#  else
+#    define CORAY_API __declspec(dllimport)
+#  endif
+#elif defined(__GNUC__) || defined(__clang__)
+#  define CORAY_API __attribute__((visibility("default")))
+#else
+#  define CORAY_API
+#endif
+
+#if defined(_MSC_VER)
+#  define CORAY_ALIGN(n) __declspec(align(n))
+#else
+#  define CORAY_ALIGN(n) __attribute__((aligned(n)))
+#endif
+
+/**
+ * coray_version — the library's version string, e.g. "0.1.0".
+ * Returns a static string; never NULL. Thread-safe.
+ */
+CORAY_API const char* coray_version(void);
+
+/**
+ * coray_version_number — the library's version as CORAY_VERSION_NUMBER computes it.
+ * A program (or binding) compares it with CORAY_VERSION_NUMBER of the header it was
+ * compiled with: the major versions must match, and the library's minor version must
+ * be at least the header's. Thread-safe.
+ */
+CORAY_API uint32_t coray_version_number(void);
+
+/* ------------------------------------------------------------------------------ */
+/* Status                                                                           */
+
+/** Result of every fallible call. New codes may be added; existing ones never change. */
+typedef enum CorayStatus {
+  CORAY_OK = 0,
+  CORAY_ERROR_INVALID_ARGUMENT = 1,  /* a NULL, dead or wrong-type handle, a bad value */
+  CORAY_ERROR_INVALID_OPERATION = 2, /* right arguments, wrong state (query before commit) */
+  CORAY_ERROR_OUT_OF_MEMORY = 3,
+  CORAY_ERROR_UNSUPPORTED = 4,       /* e.g. an ISA this CPU or build lacks */
+  CORAY_ERROR_IO = 5,
+  CORAY_ERROR_PARSE = 6,
+  CORAY_ERROR_CANCELLED = 7,         /* a progress callback asked to stop */
+  CORAY_ERROR_INTERNAL = 8,          /* a bug in coray; please report it */
+  CORAY_STATUS_FORCE32 = 0x7FFFFFFF
+} CorayStatus;
+
+/**
+ * coray_last_error — the message of the calling thread's last failing call.
+ * Returns "" when no call of this thread has failed yet. The string stays valid
+ * until the next failing coray call on the same thread; copy it to keep it.
+ * A successful call does not clear it. Thread-safe (the message is per thread).
+ */
+CORAY_API const char* coray_last_error(void);
+
+/**
+ * coray_status_name — the enumerator's name ("CORAY_ERROR_PARSE"), or
+ * "CORAY_STATUS_UNKNOWN" for a value this library does not know. Static string.
+ */
+CORAY_API const char* coray_status_name(CorayStatus status);
+
+/* ------------------------------------------------------------------------------ */
+/* Handles and reference counting                                                   */
+
+typedef struct CorayDeviceImpl* CorayDevice;
+typedef struct CorayGeometryImpl* CorayGeometry;
+typedef struct CorayInstanceImpl* CorayInstance;
+typedef struct CoraySceneImpl* CorayScene;
+
+/** Id reported in hits where there is none (a miss). */
+#define CORAY_INVALID_ID 0xFFFFFFFFu
+
+/**
+ * coray_retain — METHOD (any handle): add one reference to a live handle.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT if the handle is NULL or dead.
+ * Thread-safe.
+ */
+CORAY_API CorayStatus coray_retain(void* handle);
+
+/**
+ * coray_release — DESTRUCTOR (any handle): give back one reference; the last one
+ * kills the handle. The object itself lives on while other coray objects use it
+ * (a scene keeps its instances, an instance its geometry).
+ * A NULL handle is a no-op returning CORAY_OK.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle (double release), with a
+ * message naming the handle's type. Thread-safe.
+ */
+CORAY_API CorayStatus coray_release(void* handle);
+
+/* ------------------------------------------------------------------------------ */
+/* Device                                                                           */
+
+/** Instruction sets of the query kernels. Values are the native SIMD width. */
+typedef enum CorayIsa {
+  CORAY_ISA_SCALAR = 1, /* no SIMD: the reference and the baseline */
+  CORAY_ISA_SSE4 = 4,   /* SSE4.2, 4 lanes */
+  CORAY_ISA_AVX2 = 8,   /* AVX2 + FMA, 8 lanes */
+  CORAY_ISA_AVX512 = 16, /* AVX-512 F/DQ/BW/VL, 16 lanes */
+  CORAY_ISA_FORCE32 = 0x7FFFFFFF
+} CorayIsa;
+
+/** Read-only device properties for coray_device_get_property(). */
+typedef enum CorayDeviceProperty {
+  CORAY_DEVICE_PROPERTY_VERSION_NUMBER = 0, /* coray_version_number() */
+  CORAY_DEVICE_PROPERTY_ISA = 1,            /* the CorayIsa the device chose */
+  CORAY_DEVICE_PROPERTY_NATIVE_WIDTH = 2,   /* lanes of its native packets: 1/4/8/16 */
+  CORAY_DEVICE_PROPERTY_THREADS = 3,        /* worker threads it uses */
+  CORAY_DEVICE_PROPERTY_CPU_ISAS = 4,       /* bit set of what the CPU supports:
+                                               1 scalar, 2 sse4, 4 avx2, 8 avx512 */
+  CORAY_DEVICE_PROPERTY_FORCE32 = 0x7FFFFFFF
+} CorayDeviceProperty;
+
+/**
+ * Error callback: receives every failing call's status and message, on the thread
+ * that made the call. The message is valid only during the callback. It must not
+ * call back into coray with the same device's objects being changed.
+ */
+typedef void (*CorayErrorCallback)(void* user_data, CorayStatus status, const char* message);
+
+/**
+ * coray_device_create — CONSTRUCTOR.
+ * config: NULL or "" for defaults, else comma-separated key=value pairs:
+ *   isa=auto|scalar|sse4|avx2|avx512   kernels to use (default auto: the widest the
+ *                                      CPU has and this build compiled)
+ *   threads=N                          worker threads (default: all cores; 0 = all)
+ *   verbose=0|1|2                      print what was chosen to stderr
+ * On success *out_device receives one reference the caller owns.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT for a NULL out_device, an unknown key or a bad
+ *   value (the message names it); CORAY_ERROR_UNSUPPORTED for an ISA this CPU lacks
+ *   ("isa=avx512: this CPU lacks AVX-512 (it has scalar, sse4, avx2)").
+ * Thread-safe.
+ */
+CORAY_API CorayStatus coray_device_create(const char* config, CorayDevice* out_device);
+
+/**
+ * coray_device_set_error_callback — METHOD: set (or, with NULL, clear) the callback
+ * that receives every failing call of this device's objects. user_data is passed
+ * back unchanged and must outlive the device or the next call of this function.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle. Not thread-safe with
+ * respect to other calls on the same device's objects.
+ */
+CORAY_API CorayStatus coray_device_set_error_callback(CorayDevice device,
+                                                      CorayErrorCallback callback,
+                                                      void* user_data);
+
+/**
+ * coray_device_get_property — METHOD: read a property into *out_value.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle, NULL out_value or an
+ * unknown property. Thread-safe.
+ */
+CORAY_API CorayStatus coray_device_get_property(CorayDevice device, CorayDeviceProperty property,
+                                                int64_t* out_value);
+
+/* ------------------------------------------------------------------------------ */
+/* Geometry: a triangle mesh with its own kd-tree                                   */
+
+/** How a setter treats the caller's buffer. */
+typedef enum CorayBufferMode {
+  /* The data is copied during the call; the caller may free it at once. */
+  CORAY_BUFFER_COPY = 0,
+  /* The geometry keeps the pointer and reads the buffer at every commit of the
+     geometry. The caller keeps it alive and unchanged from the call until the
+     geometry is released or the buffer is replaced by another setter call; to change
+     its contents, change them, then commit the geometry again. After a successful
+     commit the queries never read a shared buffer (they use data built from it). */
+  CORAY_BUFFER_SHARED = 1,
+  CORAY_BUFFER_MODE_FORCE32 = 0x7FFFFFFF
+} CorayBufferMode;
+
+/** Geometry flags for coray_geometry_set_flags(). */
+typedef enum CorayGeometryFlags {
+  CORAY_GEOMETRY_OPAQUE = 0,      /* default: stops rays */
+  CORAY_GEOMETRY_TRANSPARENT = 1, /* reported by coray_intersect_all1 and passed
+                                     through by it; first-hit and occlusion
+                                     queries still report it */
+  CORAY_GEOMETRY_FLAGS_FORCE32 = 0x7FFFFFFF
+} CorayGeometryFlags;
+
+/**
+ * coray_geometry_create — CONSTRUCTOR: an empty triangle mesh owned by device.
+ * Its id (reported in hits as geometry_id) is given at creation: 0, 1, 2, ... in
+ * the order geometries are created on the device; coray_geometry_get_id() reads it.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT (dead device, NULL out). Thread-safe.
+ */
+CORAY_API CorayStatus coray_geometry_create(CorayDevice device, CorayGeometry* out_geometry);
+
+/**
+ * coray_geometry_set_vertices — METHOD: vertex positions, three floats (x, y, z) per
+ * vertex; vertex i starts at byte i * stride_bytes (stride 0 means 12, tightly
+ * packed; else at least 12 and a multiple of 4). vertex_count may be 0 (an empty
+ * mesh). Values are validated at commit (NaN and Inf are rejected there).
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handle, NULL data with count > 0,
+ *   bad stride, count above 2^30, bad mode); CORAY_ERROR_OUT_OF_MEMORY.
+ */
+CORAY_API CorayStatus coray_geometry_set_vertices(CorayGeometry geometry, const float* data,
+                                                  size_t vertex_count, size_t stride_bytes,
+                                                  CorayBufferMode mode);
+
+/**
+ * coray_geometry_set_indices — METHOD: triangles as three uint32 vertex indices
+ * each; triangle i starts at byte i * stride_bytes (0 means 12). Indices are
+ * validated at commit against the vertex count.
+ * Errors: as coray_geometry_set_vertices().
+ */
+CORAY_API CorayStatus coray_geometry_set_indices(CorayGeometry geometry, const uint32_t* data,
+                                                 size_t triangle_count, size_t stride_bytes,
+                                                 CorayBufferMode mode);
+
+/**
+ * coray_geometry_set_flags — METHOD: CorayGeometryFlags. Takes effect at the next
+ * commit of every scene that uses the geometry.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle or unknown flag bits.
+ */
+CORAY_API CorayStatus coray_geometry_set_flags(CorayGeometry geometry, uint32_t flags);
+
+/**
+ * coray_geometry_commit — METHOD: validate the buffers and build the kd-tree.
+ * Validation: every index < vertex count, every coordinate finite. Degenerate
+ * triangles (zero area, repeated indices, or too thin to intersect in float) are
+ * counted (CorayGeometryInfo.degenerate_count) and skipped, never an error.
+ * A scene sees the new state at its next commit.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT with the entry named ("index buffer entry
+ *   4711 = 90000 >= vertex count 34835", "vertex 12 has y = nan"), or for a missing
+ *   vertex buffer when there are triangles; CORAY_ERROR_OUT_OF_MEMORY. On any error
+ *   the previously committed state is kept and stays usable.
+ * Not thread-safe for the same geometry; commits of different geometries may run
+ * concurrently.
+ */
+CORAY_API CorayStatus coray_geometry_commit(CorayGeometry geometry);
+
+/** Statistics of a geometry's last successful commit. */
+typedef struct CorayGeometryInfo {
+  uint32_t struct_size;        /* set by the caller to sizeof(CorayGeometryInfo) */
+  uint32_t geometry_id;
+  uint32_t triangle_count;     /* as given */
+  uint32_t degenerate_count;   /* skipped */
+  uint32_t vertex_count;
+  uint32_t node_count;         /* kd-tree nodes */
+  uint32_t leaf_count;
+  uint32_t tree_depth;
+  uint64_t byte_size;          /* bytes of the built data (tree and triangle records) */
+  double build_seconds;        /* wall time of the last build */
+  uint64_t build_count;        /* number of kd-tree builds so far (0 before commit) */
+  uint32_t committed;          /* 1 once a commit succeeded */
+  uint32_t flags;              /* CorayGeometryFlags of the committed state */
+} CorayGeometryInfo;
+#define CORAY_GEOMETRY_INFO_INIT {sizeof(CorayGeometryInfo), 0, 0, 0, 0, 0, 0, 0, 0, 0.0, 0, 0, 0}
+
+/**
+ * coray_geometry_get_info — METHOD: fill *info (its struct_size first: fields beyond
+ * it are not written, so older callers stay compatible).
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handle, NULL info, struct_size < 8).
+ * Thread-safe with queries; not with a commit of the same geometry.
+ */
+CORAY_API CorayStatus coray_geometry_get_info(CorayGeometry geometry, CorayGeometryInfo* info);
+
+/** coray_geometry_get_id — METHOD: the id reported in hits. Errors: as get_info. */
+CORAY_API CorayStatus coray_geometry_get_id(CorayGeometry geometry, uint32_t* out_id);
+
+/* ------------------------------------------------------------------------------ */
+/* Instance: a geometry placed with an affine transform                             */
+
+/**
+ * coray_instance_create — CONSTRUCTOR: an instance of geometry (which it retains)
+ * with the identity transform. The geometry need not be committed yet; it must be
+ * by the time a scene using the instance commits.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handles, NULL out, handles of two
+ * different devices). Thread-safe.
+ */
+CORAY_API CorayStatus coray_instance_create(CorayDevice device, CorayGeometry geometry,
+                                            CorayInstance* out_instance);
+
+/**
+ * coray_instance_set_transform — METHOD: world_from_object as a row-major 3x4
+ * matrix (12 floats: row 0 = m00 m01 m02 t0, ...): p_world = M * p_object + t.
+ * Any invertible affine map: rotation, non-uniform scale, shear, mirroring.
+ * Takes effect at the next commit of each scene holding the instance; that commit
+ * rebuilds only the scene's top-level tree, never a geometry's.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle, NULL matrix, a non-finite
+ * entry or a singular matrix (|det| below 1e-30, or its inverse not finite). On
+ * error the previous transform stays.
+ */
+CORAY_API CorayStatus coray_instance_set_transform(CorayInstance instance,
+                                                   const float world_from_object[12]);
+
+/** coray_instance_get_transform — METHOD: read the pending transform (12 floats). */
+CORAY_API CorayStatus coray_instance_get_transform(CorayInstance instance,
+                                                   float world_from_object[12]);
+
+/* ------------------------------------------------------------------------------ */
+/* Scene: instances and a top-level kd-tree over them                               */
+
+/** Scene flags for coray_scene_set_flags(). */
+typedef enum CoraySceneFlags {
+  CORAY_SCENE_DEFAULT = 0,
+  /* Watertight triangle test (Woop, Benthin, Wald 2013): no ray slips through a
+     shared edge or vertex of a closed mesh. Slightly slower than the default
+     projection test (Wald 2004). */
+  CORAY_SCENE_ROBUST = 1,
+  /* Instances move often: the top-level tree is built for build speed. */
+  CORAY_SCENE_DYNAMIC = 2,
+  CORAY_SCENE_FLAGS_FORCE32 = 0x7FFFFFFF
+} CoraySceneFlags;
+
+/**
+ * coray_scene_create — CONSTRUCTOR: an empty scene. An empty committed scene is
+ * valid: every ray misses.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT. Thread-safe.
+ */
+CORAY_API CorayStatus coray_scene_create(CorayDevice device, CorayScene* out_scene);
+
+/** coray_scene_set_flags — METHOD: CoraySceneFlags, effective at the next commit. */
+CORAY_API CorayStatus coray_scene_set_flags(CorayScene scene, uint32_t flags);
+
+/**
+ * coray_scene_attach_instance — METHOD: add an instance (retained by the scene).
+ * *out_instance_id receives its id in this scene, reported in hits: the lowest id
+ * not in use, starting at 0. One instance may be attached to several scenes, and
+ * more than once to one scene (each attachment gets its own id).
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handles, another device's instance).
+ */
+CORAY_API CorayStatus coray_scene_attach_instance(CorayScene scene, CorayInstance instance,
+                                                  uint32_t* out_instance_id);
+
+/**
+ * coray_scene_detach_instance — METHOD: remove the attachment with this id (its id
+ * may be reused later). Effective at the next commit.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT for an id not attached.
+ */
+CORAY_API CorayStatus coray_scene_detach_instance(CorayScene scene, uint32_t instance_id);
+
+/**
+ * coray_scene_commit — METHOD: take the current transforms, flags and committed
+ * geometries of all attached instances and build the top-level tree. Geometry trees
+ * are never rebuilt here.
+ * While it builds, queries keep using the previous state; to swap in the new one it
+ * waits for the queries already running to finish, and refuses (with
+ * CORAY_ERROR_INVALID_OPERATION) queries that start during the swap.
+ * Errors: CORAY_ERROR_INVALID_OPERATION if an attached instance's geometry has never
+ *   been committed (the message names the instance id and geometry id), or if
+ *   another thread is committing the same scene; CORAY_ERROR_OUT_OF_MEMORY. On any
+ *   error the previous committed state stays and queries keep working.
+ */
+CORAY_API CorayStatus coray_scene_commit(CorayScene scene);
+
+/** Statistics of a scene's committed state. */
+typedef struct CoraySceneInfo {
+  uint32_t struct_size;        /* set by the caller to sizeof(CoraySceneInfo) */
+  uint32_t instance_count;
+  uint64_t triangle_count;     /* over all instances (instanced triangles count again) */
+  float bounds_lo[3];
+  float bounds_hi[3];
+  uint32_t top_node_count;
+  uint32_t top_depth;
+  double top_build_seconds;    /* wall time of the last top-level build */
+  uint64_t commit_count;       /* successful commits so far */
+  uint32_t committed;
+  uint32_t flags;
+} CoraySceneInfo;
+#define CORAY_SCENE_INFO_INIT {sizeof(CoraySceneInfo), 0, 0, {0, 0, 0}, {0, 0, 0}, 0, 0, 0.0, 0, 0, 0}
+
+/** coray_scene_get_info — METHOD: as coray_geometry_get_info(), for a scene. */
+CORAY_API CorayStatus coray_scene_get_info(CorayScene scene, CoraySceneInfo* info);
+
+/* ------------------------------------------------------------------------------ */
+/* Rays and hits                                                                    */
+
+/**
+ * One ray: the segment org + t * dir for t in [tnear, tfar]. tnear >= 0 and
+ * tnear <= tfar; tfar may be INFINITY. A ray with a NaN in any field, or with a zero
+ * direction, misses. Directions need not be normalized; -0 and +0 components are
+ * both fine.
+ */
+typedef struct CorayRay {
+  float org_x, org_y, org_z;
+  float tnear;
+  float dir_x, dir_y, dir_z;
+  float tfar;
+} CorayRay;
+
+/**
+ * One hit. On a miss: t = INFINITY, u = v = 0, Ng = 0 and all ids CORAY_INVALID_ID.
+ * (u, v): barycentrics, hit point = (1-u-v) p0 + u p1 + v p2 of the triangle's
+ * vertices p0, p1, p2 in index order. Ng: the geometric normal in world space, not
+ * normalized: the cross product (p1 - p0) x (p2 - p0) of the transformed triangle
+ * (it therefore follows the vertex order, and flips under a mirroring transform).
+ */
+typedef struct CorayHit {
+  float t;
+  float u, v;
+  float Ng_x, Ng_y, Ng_z;
+  uint32_t geometry_id;
+  uint32_t primitive_id; /* triangle index in the geometry's index buffer */
+  uint32_t instance_id;  /* attachment id in the scene */
+} CorayHit;
+
+/* Packets of 4, 8 and 16 rays in SoA form, aligned to 16, 32 and 64 bytes; the
+   caller must provide that alignment. Lane i of a packet is ray i. */
+typedef struct CORAY_ALIGN(16) CorayRay4 {
+  float org_x[4], org_y[4], org_z[4], tnear[4];
+  float dir_x[4], dir_y[4], dir_z[4], tfar[4];
+} CorayRay4;
+typedef struct CORAY_ALIGN(16) CorayHit4 {
+  float t[4], u[4], v[4], Ng_x[4], Ng_y[4], Ng_z[4];
+  uint32_t geometry_id[4], primitive_id[4], instance_id[4];
+} CorayHit4;
+typedef struct CORAY_ALIGN(32) CorayRay8 {
+  float org_x[8], org_y[8], org_z[8], tnear[8];
+  float dir_x[8], dir_y[8], dir_z[8], tfar[8];
+} CorayRay8;
+typedef struct CORAY_ALIGN(32) CorayHit8 {
+  float t[8], u[8], v[8], Ng_x[8], Ng_y[8], Ng_z[8];
+  uint32_t geometry_id[8], primitive_id[8], instance_id[8];
+} CorayHit8;
+typedef struct CORAY_ALIGN(64) CorayRay16 {
+  float org_x[16], org_y[16], org_z[16], tnear[16];
+  float dir_x[16], dir_y[16], dir_z[16], tfar[16];
+} CorayRay16;
+typedef struct CORAY_ALIGN(64) CorayHit16 {
+  float t[16], u[16], v[16], Ng_x[16], Ng_y[16], Ng_z[16];
+  uint32_t geometry_id[16], primitive_id[16], instance_id[16];
+} CorayHit16;
+
+/* ------------------------------------------------------------------------------ */
+/* Queries                                                                          */
+/*
+ * All queries need a committed scene (else CORAY_ERROR_INVALID_OPERATION) and may
+ * run from any number of threads at once. They never fail for a bad ray: a ray
+ * with NaN, a zero direction or tnear > tfar simply misses (occluded = 0).
+ * Errors common to all: CORAY_ERROR_INVALID_ARGUMENT for a dead scene or a NULL or
+ * misaligned pointer; CORAY_ERROR_INVALID_OPERATION before the first commit or
+ * while a commit of the scene is swapping in its new state.
+ */
+
+/** coray_intersect1 — METHOD: the first hit along one ray, into *hit. */
+CORAY_API CorayStatus coray_intersect1(CorayScene scene, const CorayRay* ray, CorayHit* hit);
+
+/** coray_occluded1 — METHOD: *occluded = 1 if anything lies on the ray's segment, else 0. */
+CORAY_API CorayStatus coray_occluded1(CorayScene scene, const CorayRay* ray, int32_t* occluded);
+
+/**
+ * coray_intersect4/8/16 — METHOD: first hits of a packet. valid[i] != 0 marks lane
+ * i active; inactive lanes of *hits are not written. Lanes whose direction signs
+ * differ are traced as coherent sub-packets; the results equal those of
+ * coray_intersect1 lane by lane (same primitive; t within a few ulps).
+ */
+CORAY_API CorayStatus coray_intersect4(const int32_t* valid, CorayScene scene,
+                                       const CorayRay4* rays, CorayHit4* hits);
+CORAY_API CorayStatus coray_intersect8(const int32_t* valid, CorayScene scene,
+                                       const CorayRay8* rays, CorayHit8* hits);
+CORAY_API CorayStatus coray_intersect16(const int32_t* valid, CorayScene scene,
+                                        const CorayRay16* rays, CorayHit16* hits);
+
+/**
+ * coray_occluded4/8/16 — METHOD: occluded[i] = 1 or 0 for each active lane;
+ * inactive lanes are not written.
+ */
+CORAY_API CorayStatus coray_occluded4(const int32_t* valid, CorayScene scene,
+                                      const CorayRay4* rays, int32_t* occluded);
+CORAY_API CorayStatus coray_occluded8(const int32_t* valid, CorayScene scene,
+                                      const CorayRay8* rays, int32_t* occluded);
+CORAY_API CorayStatus coray_occluded16(const int32_t* valid, CorayScene scene,
+                                       const CorayRay16* rays, int32_t* occluded);
+
+/**
+ * coray_intersect_stream — METHOD: first hits of count arbitrary rays (AoS). The
+ * library sorts them into coherent packets of its native width internally; hits[i]
+ * belongs to rays[i]. count may be 0 (rays and hits may then be NULL).
+ */
+CORAY_API CorayStatus coray_intersect_stream(CorayScene scene, const CorayRay* rays,
+                                             CorayHit* hits, size_t count);
+
+/** coray_occluded_stream — METHOD: occluded[i] = 1 or 0 for rays[i]. */
+CORAY_API CorayStatus coray_occluded_stream(CorayScene scene, const CorayRay* rays,
+                                            uint8_t* occluded, size_t count);
+
+/**
+ * coray_intersect_all1 — METHOD: every hit along the ray up to and including the
+ * first opaque one, in increasing t: the hits on transparent geometry in front of
+ * the first opaque hit, then that opaque hit (if any). A surface is reported once
+ * even where the ray meets an edge or vertex shared by several of its triangles
+ * (hits of one instance closer than 1e-6 * max(1, t) in t count as one).
+ * Up to capacity hits are written (the nearest ones); *out_count receives the
+ * total number found, which may exceed capacity. hits may be NULL if capacity is 0.
+ */
+CORAY_API CorayStatus coray_intersect_all1(CorayScene scene, const CorayRay* ray,
+                                           CorayHit* hits, uint32_t capacity,
+                                           uint32_t* out_count);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* CORAY_H */

@@ -1,0 +1,31 @@
+// std::vector with a 64-byte aligned allocator: node arrays and triangle records
+// start on a cache line so that packed pairs and records never straddle one.
+#pragma once
+#include <cstddef>
+#include <new>
+#include <vector>
+
+namespace coray {
+
+template <class T, std::size_t Alignment = 64>
+struct AlignedAllocator {
+  using value_type = T;
+  template <class U>
+  struct rebind {
+    using other = AlignedAllocator<U, Alignment>;
+  };
+  AlignedAllocator() noexcept = default;
+  template <class U>
+  AlignedAllocator(const AlignedAllocator<U, Alignment>&) noexcept {}
+  T* allocate(std::size_t n) {
+    return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(Alignment)));
+  }
+  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, std::align_val_t(Alignment)); }
+  template <class U>
+  bool operator==(const AlignedAllocator<U, Alignment>&) const noexcept { return true; }
+};
+
+template <class T>
+using AlignedVector = std::vector<T, AlignedAllocator<T, 64>>;
+
+}  // namespace coray

@@ -1,0 +1,56 @@
+// The committed, read-only acceleration data that the query kernels traverse:
+// one MeshAccel per committed geometry (its own kd-tree over its triangles) and a
+// SceneAccel per committed scene (instances plus a top-level kd-tree over their world
+// bounds). Plain data shared between all ISA kernels.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "accel/aligned_vector.h"
+#include "accel/bsp_tree.h"
+#include "accel/triangle_records.h"
+
+namespace coray {
+
+struct MeshAccel {
+  BspTree tree;                                // leaves reference compact triangle indices
+  AlignedVector<ProjectionTriangle> projection;  // per compact triangle
+  AlignedVector<TriangleVertices> vertices;      // per compact triangle (object space)
+  std::vector<uint32_t> primitive_ids;         // compact index -> caller's triangle index
+  uint32_t triangle_count = 0;                 // as given by the caller
+  uint32_t degenerate_count = 0;               // skipped at commit
+  double build_seconds = 0.0;
+  std::size_t byte_size() const {
+    return tree.byte_size() + projection.size() * sizeof(ProjectionTriangle) +
+           vertices.size() * sizeof(TriangleVertices) + primitive_ids.size() * sizeof(uint32_t);
+  }
+};
+
+struct InstanceRecord {
+  float world_from_object[12];  // row-major 3x4 affine transform
+  float object_from_world[12];  // its inverse
+  // Cofactor matrix of the linear part of world_from_object (row-major 3x3):
+  // Ng_world = normal_to_world * Ng_object equals the cross product of the
+  // transformed triangle's edges, so Ng keeps the winding-order convention in world
+  // space (it flips with a negative determinant, like the vertex order does).
+  float normal_to_world[9];
+  Box3 world_bounds;
+  const MeshAccel* mesh = nullptr;  // owned by the geometry; kept alive by the scene
+  uint32_t instance_id = 0;         // as reported in hits
+  uint32_t geometry_id = 0;         // as reported in hits
+  uint32_t transparent = 0;         // 1: does not stop rays (all-hits query, shadows)
+  uint32_t identity = 0;            // 1: transform is the identity (no ray transform)
+};
+
+struct SceneAccel {
+  BspTree top;                           // leaves reference indices into `instances`
+  std::vector<InstanceRecord> instances;
+  // Keeps every referenced MeshAccel alive as long as this committed state exists.
+  std::vector<std::shared_ptr<const MeshAccel>> mesh_owners;
+  Box3 bounds{{0, 0, 0}, {0, 0, 0}};
+  bool robust = false;                   // watertight triangle test
+  bool any_transparent = false;
+};
+
+}  // namespace coray

@@ -1,0 +1,123 @@
+#include "capi/device.h"
+
+#include <cstdio>
+#include <thread>
+
+#include "capi/api_call.h"
+#include "capi/isa_dispatch.h"
+
+namespace coray {
+
+Device::Device(const DeviceConfig& config, CorayIsa isa, const QueryKernels* kernels, int threads)
+    : Object(kType), isa_(isa), kernels_(kernels), threads_(threads), verbose_(config.verbose),
+      arena_(threads) {}
+
+void Device::set_error_callback(CorayErrorCallback callback, void* user_data) {
+  std::lock_guard<std::mutex> lock(callback_mutex_);
+  callback_ = callback;
+  callback_user_data_ = user_data;
+}
+
+void Device::report_error(CorayStatus status, const char* message) {
+  CorayErrorCallback callback;
+  void* user_data;
+  {
+    std::lock_guard<std::mutex> lock(callback_mutex_);
+    callback = callback_;
+    user_data = callback_user_data_;
+  }
+  if (callback) callback(user_data, status, message);
+  if (verbose_ >= 1) std::fprintf(stderr, "coray: error: %s\n", message);
+}
+
+CorayStatus report_failure(CallContext& context, CorayStatus status, const std::string& message) noexcept {
+  try {
+    std::string text = std::string(context.function) + ": " + message;
+    set_last_error(text);
+    if (context.device) context.device->report_error(status, text.c_str());
+  } catch (...) {
+    // Out of memory while reporting: the status still gets through.
+  }
+  return status;
+}
+
+static std::string isa_list(uint32_t bits) {
+  std::string s;
+  const CorayIsa all[] = {CORAY_ISA_SCALAR, CORAY_ISA_SSE4, CORAY_ISA_AVX2, CORAY_ISA_AVX512};
+  for (CorayIsa isa : all)
+    if (cpu_supports(isa) && kernels_for(isa)) s += std::string(s.empty() ? "" : ", ") + isa_name(isa);
+  return s;
+}
+
+}  // namespace coray
+
+using namespace coray;
+
+extern "C" CORAY_API CorayStatus coray_device_create(const char* config, CorayDevice* out_device) {
+  return api_call("coray_device_create", [&](CallContext&) {
+    require_pointer(out_device, "out_device");
+    DeviceConfig parsed = parse_device_config(config);
+    CorayIsa isa = parsed.isa;
+    if (isa == CORAY_ISA_FORCE32) {
+      isa = widest_cpu_isa();
+    } else if (!cpu_supports(isa)) {
+      fail(CORAY_ERROR_UNSUPPORTED, "isa=%s: this CPU lacks %s (it has %s)", isa_name(isa),
+           isa == CORAY_ISA_AVX512 ? "AVX-512 F/DQ/BW/VL" : isa == CORAY_ISA_AVX2 ? "AVX2+FMA" : "SSE4.2",
+           isa_list(cpu_isa_bits()).c_str());
+    } else if (!kernels_for(isa)) {
+      fail(CORAY_ERROR_UNSUPPORTED, "isa=%s: this build of coray has no %s kernels", isa_name(isa),
+           isa_name(isa));
+    }
+    int threads = parsed.threads;
+    if (threads <= 0) threads = tbb::this_task_arena::max_concurrency();
+    auto device = std::make_shared<Device>(parsed, isa, kernels_for(isa), threads);
+    if (parsed.verbose >= 1)
+      std::fprintf(stderr, "coray %s: isa=%s (%d lanes), threads=%d, cpu has %s\n", coray_version(),
+                   isa_name(isa), device->kernels().native_width, threads,
+                   isa_list(cpu_isa_bits()).c_str());
+    *out_device = static_cast<CorayDevice>(handle_create(std::move(device)));
+  });
+}
+
+extern "C" CORAY_API CorayStatus coray_device_set_error_callback(CorayDevice device,
+                                                                 CorayErrorCallback callback,
+                                                                 void* user_data) {
+  return api_call("coray_device_set_error_callback", [&](CallContext& call) {
+    call.get<Device>(device, "device").set_error_callback(callback, user_data);
+  });
+}
+
+extern "C" CORAY_API CorayStatus coray_device_get_property(CorayDevice device,
+                                                           CorayDeviceProperty property,
+                                                           int64_t* out_value) {
+  return api_call("coray_device_get_property", [&](CallContext& call) {
+    Device& d = call.get<Device>(device, "device");
+    require_pointer(out_value, "out_value");
+    switch (property) {
+      case CORAY_DEVICE_PROPERTY_VERSION_NUMBER: *out_value = coray_version_number(); break;
+      case CORAY_DEVICE_PROPERTY_ISA: *out_value = d.isa(); break;
+      case CORAY_DEVICE_PROPERTY_NATIVE_WIDTH: *out_value = d.kernels().native_width; break;
+      case CORAY_DEVICE_PROPERTY_THREADS: *out_value = d.threads(); break;
+      case CORAY_DEVICE_PROPERTY_CPU_ISAS: *out_value = cpu_isa_bits(); break;
+      default: fail(CORAY_ERROR_INVALID_ARGUMENT, "property = %d is unknown", int(property));
+    }
+  });
+}
+
+extern "C" CORAY_API CorayStatus coray_retain(void* handle) {
+  return api_call("coray_retain", [&](CallContext& call) {
+    if (!handle) fail(CORAY_ERROR_INVALID_ARGUMENT, "handle is NULL");
+    if (!handle_retain(handle))
+      fail(CORAY_ERROR_INVALID_ARGUMENT,
+           "handle = %p is not a live handle (already released, or never created by coray)", handle);
+  });
+}
+
+extern "C" CORAY_API CorayStatus coray_release(void* handle) {
+  return api_call("coray_release", [&](CallContext&) {
+    if (!handle) return;
+    if (!handle_release(handle))
+      fail(CORAY_ERROR_INVALID_ARGUMENT,
+           "handle = %p is not a live handle (released twice, or never created by coray)", handle);
+  });
+}

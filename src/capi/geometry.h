@@ -1,0 +1,54 @@
+// CorayGeometry: pending vertex/index buffers (copied or shared), flags, and the
+// committed MeshAccel (kd-tree and triangle records) that scenes use.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "accel/scene_accel.h"
+#include "capi/device.h"
+
+namespace coray {
+
+// A caller's buffer as a setter received it: copied (packed) or shared.
+struct InputBuffer {
+  std::vector<uint8_t> copy;      // CORAY_BUFFER_COPY: packed elements
+  const uint8_t* shared = nullptr;  // CORAY_BUFFER_SHARED: the caller's memory
+  std::size_t count = 0;
+  std::size_t stride = 0;         // bytes between elements
+  bool set = false;
+
+  const uint8_t* data() const { return shared ? shared : copy.data(); }
+};
+
+class Geometry final : public DeviceChild {
+ public:
+  static constexpr ObjectType kType = ObjectType::kGeometry;
+  Geometry(std::shared_ptr<Device> device, uint32_t id);
+
+  uint32_t id() const { return id_; }
+
+  void set_vertices(const float* data, std::size_t count, std::size_t stride, CorayBufferMode mode);
+  void set_indices(const uint32_t* data, std::size_t count, std::size_t stride, CorayBufferMode mode);
+  void set_flags(uint32_t flags);
+  uint32_t flags() const;
+  void commit();  // throws ApiFailure; keeps the previous committed state on failure
+
+  std::shared_ptr<const MeshAccel> committed() const;
+  void fill_info(CorayGeometryInfo& info) const;
+
+ private:
+  void validate() const;
+
+  uint32_t id_;
+  InputBuffer vertices_;
+  InputBuffer indices_;
+  uint32_t flags_ = 0;
+  mutable std::mutex committed_mutex_;  // scenes read `committed_` during their commits
+  std::shared_ptr<const MeshAccel> committed_;
+  uint32_t committed_vertex_count_ = 0;
+  uint64_t build_count_ = 0;
+};
+
+}  // namespace coray

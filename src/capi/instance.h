@@ -1,0 +1,25 @@
+// CorayInstance: a geometry (retained) placed with a world_from_object transform.
+#pragma once
+#include <memory>
+#include <mutex>
+
+#include "capi/geometry.h"
+
+namespace coray {
+
+class Instance final : public DeviceChild {
+ public:
+  static constexpr ObjectType kType = ObjectType::kInstance;
+  Instance(std::shared_ptr<Device> device, std::shared_ptr<Geometry> geometry);
+
+  const std::shared_ptr<Geometry>& geometry() const { return geometry_; }
+  void set_transform(const float world_from_object[12]);  // throws on a singular matrix
+  void get_transform(float world_from_object[12]) const;
+
+ private:
+  std::shared_ptr<Geometry> geometry_;
+  mutable std::mutex mutex_;  // scenes read the transform during their commits
+  float world_from_object_[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+};
+
+}  // namespace coray

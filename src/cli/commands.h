@@ -1,0 +1,9 @@
+// Sub-commands of the `coray` program.
+#pragma once
+
+namespace coray::cli {
+
+int run_info(int argc, char** argv);
+int run_demo(int argc, char** argv);
+
+}  // namespace coray::cli

@@ -1,0 +1,30 @@
+// The `coray` command-line program: `coray info`, `coray demo`.
+#include <cstdio>
+#include <cstring>
+
+#include "c_api/coray.h"
+#include "cli/commands.h"
+
+static void usage(FILE* out) {
+  std::fprintf(out,
+               "usage: coray <command> [options]\n"
+               "  info [--isa ISA]                     version, ISAs, device choice\n"
+               "  demo [-o out.exr] [--png out.png] [--width W] [--height H] [--threads N] [--isa ISA]\n"
+               "                                       trace the bundled demo scene\n");
+}
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    usage(argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  if (!std::strcmp(argv[1], "--version")) {
+    std::printf("coray %s\n", coray_version());
+    return 0;
+  }
+  if (!std::strcmp(argv[1], "info")) return coray::cli::run_info(argc - 1, argv + 1);
+  if (!std::strcmp(argv[1], "demo")) return coray::cli::run_demo(argc - 1, argv + 1);
+  std::fprintf(stderr, "coray: unknown command '%s'\n", argv[1]);
+  usage(stderr);
+  return 2;
+}

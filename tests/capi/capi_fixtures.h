@@ -1,0 +1,85 @@
+// Small meshes and helpers shared by the C API suites.
+#pragma once
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "c_api/coray.h"
+#include "test_util.h"
+
+#define CHECK_OK(call)                                                                 \
+  do {                                                                                 \
+    CorayStatus status_ = (call);                                                      \
+    if (status_ != CORAY_OK) fail_msg("%s -> %s: %s", #call, coray_status_name(status_), \
+                                      coray_last_error());                             \
+  } while (0)
+
+#define CHECK_STATUS(expected, call)                                                       \
+  do {                                                                                     \
+    CorayStatus status_ = (call);                                                          \
+    if (status_ != (expected))                                                             \
+      fail_msg("%s -> %s, expected %s (message: %s)", #call, coray_status_name(status_),   \
+               coray_status_name(expected), coray_last_error());                           \
+  } while (0)
+
+// The last error message contains `part`.
+#define CHECK_MESSAGE(part)                                                           \
+  do {                                                                                \
+    if (!std::strstr(coray_last_error(), (part)))                                     \
+      fail_msg("last error '%s' does not contain '%s'", coray_last_error(), (part));  \
+  } while (0)
+
+struct Mesh {
+  std::vector<float> vertices;     // xyz
+  std::vector<uint32_t> indices;  // 3 per triangle
+  size_t vertex_count() const { return vertices.size() / 3; }
+  size_t triangle_count() const { return indices.size() / 3; }
+};
+
+// Axis-aligned box [lo, hi]^3 as 12 outward-facing triangles sharing 8 vertices.
+inline Mesh make_box(float lo, float hi) {
+  Mesh m;
+  for (int i = 0; i < 8; ++i) {
+    m.vertices.push_back(i & 1 ? hi : lo);
+    m.vertices.push_back(i & 2 ? hi : lo);
+    m.vertices.push_back(i & 4 ? hi : lo);
+  }
+  const uint32_t faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (auto& f : faces) {
+    m.indices.insert(m.indices.end(), {f[0], f[1], f[2], f[0], f[2], f[3]});
+  }
+  return m;
+}
+
+// A square [-s, s]^2 in the plane z = 0 as two triangles.
+inline Mesh make_quad(float s) {
+  Mesh m;
+  m.vertices = {-s, -s, 0, s, -s, 0, s, s, 0, -s, s, 0};
+  m.indices = {0, 1, 2, 0, 2, 3};
+  return m;
+}
+
+inline CorayGeometry make_geometry(CorayDevice device, const Mesh& mesh, uint32_t flags = 0) {
+  CorayGeometry g = nullptr;
+  CHECK_OK(coray_geometry_create(device, &g));
+  CHECK_OK(coray_geometry_set_vertices(g, mesh.vertices.data(), mesh.vertex_count(), 0, CORAY_BUFFER_COPY));
+  CHECK_OK(coray_geometry_set_indices(g, mesh.indices.data(), mesh.triangle_count(), 0, CORAY_BUFFER_COPY));
+  CHECK_OK(coray_geometry_set_flags(g, flags));
+  CHECK_OK(coray_geometry_commit(g));
+  return g;
+}
+
+inline CorayRay make_ray(float ox, float oy, float oz, float dx, float dy, float dz,
+                         float tnear = 0.0f, float tfar = INFINITY) {
+  CorayRay r;
+  r.org_x = ox; r.org_y = oy; r.org_z = oz; r.tnear = tnear;
+  r.dir_x = dx; r.dir_y = dy; r.dir_z = dz; r.tfar = tfar;
+  return r;
+}
+
+inline void translation(float m[12], float x, float y, float z) {
+  const float t[12] = {1, 0, 0, x, 0, 1, 0, y, 0, 0, 1, z};
+  std::memcpy(m, t, sizeof t);
+}

@@ -1,0 +1,320 @@
+// CorayScene and CorayInstance: commit rules, moving instances, transactional
+// commits, query/commit races, and the query entry points' argument checks.
+#include <atomic>
+#include <thread>
+
+#include "capi/capi_fixtures.h"
+
+struct Fixture {
+  CorayDevice device = nullptr;
+  CorayScene scene = nullptr;
+  CorayGeometry box = nullptr;
+};
+
+static int setup(void** state) {
+  auto* f = new Fixture;
+  if (coray_device_create(nullptr, &f->device) != CORAY_OK) return -1;
+  if (coray_scene_create(f->device, &f->scene) != CORAY_OK) return -1;
+  f->box = make_geometry(f->device, make_box(-1, 1));
+  *state = f;
+  return 0;
+}
+
+static int teardown(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  coray_release(f->box);
+  coray_release(f->scene);
+  coray_release(f->device);
+  delete f;
+  return 0;
+}
+
+static void query_before_commit_is_invalid_operation(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  CorayRay ray = make_ray(0, 0, -5, 0, 0, 1);
+  CorayHit hit;
+  CHECK_STATUS(CORAY_ERROR_INVALID_OPERATION, coray_intersect1(f->scene, &ray, &hit));
+  CHECK_MESSAGE("not been committed");
+  int32_t occluded;
+  CHECK_STATUS(CORAY_ERROR_INVALID_OPERATION, coray_occluded1(f->scene, &ray, &occluded));
+}
+
+static void empty_scene_misses_everything(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  CHECK_OK(coray_scene_commit(f->scene));
+  CorayRay ray = make_ray(0, 0, -5, 0, 0, 1);
+  CorayHit hit;
+  CHECK_OK(coray_intersect1(f->scene, &ray, &hit));
+  assert_true(std::isinf(hit.t) && hit.t > 0);
+  assert_int_equal(hit.geometry_id, CORAY_INVALID_ID);
+  assert_int_equal(hit.primitive_id, CORAY_INVALID_ID);
+  assert_int_equal(hit.instance_id, CORAY_INVALID_ID);
+  int32_t occluded = 7;
+  CHECK_OK(coray_occluded1(f->scene, &ray, &occluded));
+  assert_int_equal(occluded, 0);
+  CorayHit list[4];
+  uint32_t count = 9;
+  CHECK_OK(coray_intersect_all1(f->scene, &ray, list, 4, &count));
+  assert_int_equal(count, 0);
+  CHECK_OK(coray_intersect_stream(f->scene, nullptr, nullptr, 0));
+}
+
+static void moving_an_instance_rebuilds_only_the_top_level(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  CorayInstance a = nullptr, b = nullptr;
+  CHECK_OK(coray_instance_create(f->device, f->box, &a));
+  CHECK_OK(coray_instance_create(f->device, f->box, &b));
+  float m[12];
+  translation(m, 10, 0, 0);
+  CHECK_OK(coray_instance_set_transform(b, m));
+  uint32_t ia, ib;
+  CHECK_OK(coray_scene_attach_instance(f->scene, a, &ia));
+  CHECK_OK(coray_scene_attach_instance(f->scene, b, &ib));
+  assert_int_equal(ia, 0);
+  assert_int_equal(ib, 1);
+  CHECK_OK(coray_scene_commit(f->scene));
+  CorayGeometryInfo before = CORAY_GEOMETRY_INFO_INIT;
+  CHECK_OK(coray_geometry_get_info(f->box, &before));
+
+  CorayRay ray = make_ray(10, 0, -5, 0, 0, 1);
+  CorayHit hit;
+  CHECK_OK(coray_intersect1(f->scene, &ray, &hit));
+  assert_int_equal(hit.instance_id, ib);
+  assert_float_equal(hit.t, 4.0f, 1e-5f);
+
+  for (int step = 1; step <= 20; ++step) {
+    translation(m, 10, float(step), 0);
+    CHECK_OK(coray_instance_set_transform(b, m));
+    CHECK_OK(coray_scene_commit(f->scene));
+    CorayRay r = make_ray(10, float(step), -5, 0, 0, 1);
+    CHECK_OK(coray_intersect1(f->scene, &r, &hit));
+    assert_int_equal(hit.instance_id, ib);
+    assert_int_equal(hit.geometry_id, before.geometry_id);
+  }
+  CorayGeometryInfo after = CORAY_GEOMETRY_INFO_INIT;
+  CHECK_OK(coray_geometry_get_info(f->box, &after));
+  assert_int_equal(after.build_count, before.build_count);  // no per-geometry tree touched
+  CoraySceneInfo info = CORAY_SCENE_INFO_INIT;
+  CHECK_OK(coray_scene_get_info(f->scene, &info));
+  assert_int_equal(info.commit_count, 21);  // a fresh scene per test
+  assert_int_equal(info.instance_count, 2);
+  assert_int_equal(info.triangle_count, 24);
+  assert_float_equal(info.bounds_hi[1], 21.0f, 1e-4f);
+
+  CHECK_OK(coray_scene_detach_instance(f->scene, ia));
+  CHECK_OK(coray_scene_detach_instance(f->scene, ib));
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_detach_instance(f->scene, ib));
+  CHECK_MESSAGE("instance_id = 1");
+  CHECK_OK(coray_scene_commit(f->scene));
+  CHECK_OK(coray_release(a));
+  CHECK_OK(coray_release(b));
+}
+
+static void bad_transforms_are_rejected(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  CorayInstance inst = nullptr;
+  CHECK_OK(coray_instance_create(f->device, f->box, &inst));
+  float singular[12] = {1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0};
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_instance_set_transform(inst, singular));
+  CHECK_MESSAGE("singular");
+  float nan_entry[12] = {1, 0, 0, NAN, 0, 1, 0, 0, 0, 0, 1, 0};
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_instance_set_transform(inst, nan_entry));
+  CHECK_MESSAGE("world_from_object[3]");
+  float back[12];
+  CHECK_OK(coray_instance_get_transform(inst, back));
+  assert_float_equal(back[0], 1.0f, 0.0f);
+  assert_float_equal(back[3], 0.0f, 0.0f);
+  CHECK_OK(coray_release(inst));
+}
+
+static void commit_with_uncommitted_geometry_keeps_previous_state(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  CorayInstance good = nullptr;
+  CHECK_OK(coray_instance_create(f->device, f->box, &good));
+  uint32_t id_good, id_bad;
+  CHECK_OK(coray_scene_attach_instance(f->scene, good, &id_good));
+  CHECK_OK(coray_scene_commit(f->scene));
+  CorayGeometry raw = nullptr;
+  CHECK_OK(coray_geometry_create(f->device, &raw));
+  uint32_t raw_id;
+  CHECK_OK(coray_geometry_get_id(raw, &raw_id));
+  CorayInstance bad = nullptr;
+  CHECK_OK(coray_instance_create(f->device, raw, &bad));
+  CHECK_OK(coray_scene_attach_instance(f->scene, bad, &id_bad));
+  CHECK_STATUS(CORAY_ERROR_INVALID_OPERATION, coray_scene_commit(f->scene));
+  char expected[128];
+  std::snprintf(expected, sizeof expected, "instance %u uses geometry %u, which has not been committed",
+                id_bad, raw_id);
+  CHECK_MESSAGE(expected);
+  // The previous state answers queries.
+  CorayRay ray = make_ray(0, 0, -5, 0, 0, 1);
+  CorayHit hit;
+  CHECK_OK(coray_intersect1(f->scene, &ray, &hit));
+  assert_int_equal(hit.instance_id, id_good);
+  CoraySceneInfo info = CORAY_SCENE_INFO_INIT;
+  CHECK_OK(coray_scene_get_info(f->scene, &info));
+  assert_int_equal(info.instance_count, 1);
+  CHECK_OK(coray_scene_detach_instance(f->scene, id_bad));
+  CHECK_OK(coray_scene_detach_instance(f->scene, id_good));
+  CHECK_OK(coray_scene_commit(f->scene));
+  CHECK_OK(coray_release(bad));
+  CHECK_OK(coray_release(raw));
+  CHECK_OK(coray_release(good));
+}
+
+static void query_racing_a_commit_is_reported(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  CorayInstance inst = nullptr;
+  CHECK_OK(coray_instance_create(f->device, f->box, &inst));
+  uint32_t id;
+  CHECK_OK(coray_scene_attach_instance(f->scene, inst, &id));
+  CHECK_OK(coray_scene_commit(f->scene));
+  std::atomic<bool> stop{false};
+  std::atomic<long> ok{0}, refused{0}, other{0};
+  std::thread reader([&] {
+    CorayRay ray = make_ray(0, 0, -5, 0, 0, 1);
+    CorayHit hit;
+    while (!stop.load()) {
+      CorayStatus s = coray_intersect1(f->scene, &ray, &hit);
+      if (s == CORAY_OK && hit.t > 3.99f && hit.t < 4.01f) ok++;
+      else if (s == CORAY_ERROR_INVALID_OPERATION) refused++;
+      else other++;
+    }
+  });
+  long commits_ok = 0, commits_refused = 0, commits_other = 0;
+  for (int i = 0; i < 2000; ++i) {
+    CorayStatus s = coray_scene_commit(f->scene);
+    if (s == CORAY_OK) commits_ok++;
+    else if (s == CORAY_ERROR_INVALID_OPERATION) commits_refused++;
+    else commits_other++;
+  }
+  stop = true;
+  reader.join();
+  std::printf("race: %ld queries ok, %ld refused; %ld commits ok, %ld refused\n", ok.load(),
+              refused.load(), commits_ok, commits_refused);
+  assert_int_equal(other.load(), 0);
+  assert_int_equal(commits_other, 0);
+  assert_true(ok.load() > 0);
+  assert_true(commits_ok > 0);
+  CHECK_OK(coray_scene_detach_instance(f->scene, id));
+  CHECK_OK(coray_scene_commit(f->scene));
+  CHECK_OK(coray_release(inst));
+}
+
+static void query_arguments_are_checked(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  CHECK_OK(coray_scene_commit(f->scene));
+  CorayRay ray = make_ray(0, 0, -5, 0, 0, 1);
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_intersect1(f->scene, &ray, nullptr));
+  CHECK_MESSAGE("hit is NULL");
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_intersect1(f->scene, nullptr, nullptr));
+  alignas(64) unsigned char storage[sizeof(CorayRay8) + 64];
+  auto* misaligned = reinterpret_cast<CorayRay8*>(storage + 4);
+  alignas(32) CorayHit8 hits;
+  int32_t valid[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_intersect8(valid, f->scene, misaligned, &hits));
+  CHECK_MESSAGE("not aligned to 32 bytes");
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_intersect_stream(f->scene, nullptr, nullptr, 3));
+  uint32_t count;
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_intersect_all1(f->scene, &ray, nullptr, 2, &count));
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_set_flags(f->scene, 0x100));
+}
+
+static void packets_streams_and_all_hits_agree_with_single_rays(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  // Two boxes in a row along z; the front one transparent.
+  CorayGeometry glass = make_geometry(f->device, make_box(-1, 1), CORAY_GEOMETRY_TRANSPARENT);
+  CorayInstance front = nullptr, back = nullptr;
+  CHECK_OK(coray_instance_create(f->device, glass, &front));
+  CHECK_OK(coray_instance_create(f->device, f->box, &back));
+  float m[12];
+  translation(m, 0, 0, 5);
+  CHECK_OK(coray_instance_set_transform(back, m));
+  uint32_t id_front, id_back;
+  CHECK_OK(coray_scene_attach_instance(f->scene, front, &id_front));
+  CHECK_OK(coray_scene_attach_instance(f->scene, back, &id_back));
+  CHECK_OK(coray_scene_set_flags(f->scene, CORAY_SCENE_ROBUST));
+  CHECK_OK(coray_scene_commit(f->scene));
+
+  alignas(64) CorayRay16 rays;
+  alignas(64) CorayHit16 hits;
+  int32_t valid[16];
+  std::vector<CorayRay> singles(16);
+  for (int i = 0; i < 16; ++i) {
+    float x = -1.5f + 3.0f * float(i % 4) / 3.0f, y = -1.2f + 2.4f * float(i / 4) / 3.0f;
+    singles[i] = make_ray(0.1f, 0.2f, -5, x * 0.2f, y * 0.2f, 1);
+    rays.org_x[i] = singles[i].org_x; rays.org_y[i] = singles[i].org_y; rays.org_z[i] = singles[i].org_z;
+    rays.dir_x[i] = singles[i].dir_x; rays.dir_y[i] = singles[i].dir_y; rays.dir_z[i] = singles[i].dir_z;
+    rays.tnear[i] = 0; rays.tfar[i] = INFINITY;
+    valid[i] = (i == 5) ? 0 : -1;
+    hits.t[i] = -123.0f;
+  }
+  CHECK_OK(coray_intersect16(valid, f->scene, &rays, &hits));
+  std::vector<CorayHit> stream(16);
+  CHECK_OK(coray_intersect_stream(f->scene, singles.data(), stream.data(), 16));
+  for (int i = 0; i < 16; ++i) {
+    CorayHit h;
+    CHECK_OK(coray_intersect1(f->scene, &singles[i], &h));
+    assert_int_equal(stream[i].primitive_id, h.primitive_id);
+    if (i == 5) {
+      assert_float_equal(hits.t[i], -123.0f, 0.0f);  // inactive lane untouched
+      continue;
+    }
+    assert_int_equal(hits.primitive_id[i], h.primitive_id);
+    assert_int_equal(hits.instance_id[i], h.instance_id);
+    if (h.geometry_id != CORAY_INVALID_ID) assert_float_equal(hits.t[i], h.t, 1e-4f * h.t);
+    // All hits: front box (two faces, transparent) then the back box's front face.
+    CorayHit list[8];
+    uint32_t count = 0;
+    CHECK_OK(coray_intersect_all1(f->scene, &singles[i], list, 8, &count));
+    if (h.instance_id == id_front) {
+      // The ray leaves the front box; whether it then meets the back box is what a
+      // first-hit query from just behind the front box says.
+      assert_true(count == 2 || count == 3);
+      assert_int_equal(list[0].instance_id, id_front);
+      assert_int_equal(list[1].instance_id, id_front);
+      assert_true(list[0].t < list[1].t);
+      CorayRay behind = singles[i];
+      behind.tnear = list[1].t * 1.001f;
+      CorayHit next;
+      CHECK_OK(coray_intersect1(f->scene, &behind, &next));
+      if (count == 3) {
+        assert_int_equal(list[2].instance_id, id_back);
+        assert_true(list[1].t < list[2].t);
+        assert_float_equal(list[2].t, next.t, 1e-4f * next.t);
+      } else {
+        assert_int_equal(next.geometry_id, CORAY_INVALID_ID);
+      }
+    }
+  }
+  // Occlusion through the packet API.
+  int32_t occluded[16];
+  CHECK_OK(coray_occluded16(valid, f->scene, &rays, occluded));
+  for (int i = 0; i < 16; ++i) {
+    if (i == 5) continue;
+    CorayHit h;
+    CHECK_OK(coray_intersect1(f->scene, &singles[i], &h));
+    assert_int_equal(occluded[i], h.geometry_id != CORAY_INVALID_ID ? 1 : 0);
+  }
+  CHECK_OK(coray_scene_detach_instance(f->scene, id_front));
+  CHECK_OK(coray_scene_detach_instance(f->scene, id_back));
+  CHECK_OK(coray_scene_set_flags(f->scene, 0));
+  CHECK_OK(coray_scene_commit(f->scene));
+  CHECK_OK(coray_release(front));
+  CHECK_OK(coray_release(back));
+  CHECK_OK(coray_release(glass));
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test_setup_teardown(query_before_commit_is_invalid_operation, setup, teardown),
+      cmocka_unit_test_setup_teardown(empty_scene_misses_everything, setup, teardown),
+      cmocka_unit_test_setup_teardown(moving_an_instance_rebuilds_only_the_top_level, setup, teardown),
+      cmocka_unit_test_setup_teardown(bad_transforms_are_rejected, setup, teardown),
+      cmocka_unit_test_setup_teardown(commit_with_uncommitted_geometry_keeps_previous_state, setup, teardown),
+      cmocka_unit_test_setup_teardown(query_racing_a_commit_is_reported, setup, teardown),
+      cmocka_unit_test_setup_teardown(query_arguments_are_checked, setup, teardown),
+      cmocka_unit_test_setup_teardown(packets_streams_and_all_hits_agree_with_single_rays, setup, teardown),
+  };
+  return cmocka_run_group_tests_name("CorayScene", tests, nullptr, nullptr);
+}

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Installs, by package name, everything coray's build, tests and benches need.
+# Idempotent and quick when all is present (one dpkg query, one Python import).
+# Run by `make demo`, `make test` and `make bench`; safe to run by hand.
+set -euo pipefail
+
+# Build and test dependencies (Debian package names).
+APT_PACKAGES=(
+  cmake ninja-build pkg-config ccache g++ clang
+  libtbb-dev libopenexr-dev libstb-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev
+  libcmocka-dev libbenchmark-dev
+  libclang-dev
+  glmark2-data
+)
+# Peers measured by `make bench` only; the library never links them.
+APT_BENCH_PACKAGES=(libembree-dev)
+PYTHON_MODULES=(cffi numpy pytest matplotlib)   # import names = pip names here
+
+want_bench=1
+for arg in "$@"; do
+  case "$arg" in
+    --no-bench) want_bench=0 ;;
+  esac
+done
+
+packages=("${APT_PACKAGES[@]}")
+if [[ $want_bench == 1 ]]; then packages+=("${APT_BENCH_PACKAGES[@]}"); fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+SUDO=""
+if [[ $(id -u) != 0 ]]; then SUDO="sudo"; fi
+
+if (( ${#missing[@]} )); then
+  echo "bootstrap: installing ${missing[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# Rust toolchain for the Rust bindings: use the one on PATH, else Debian's.
+if ! command -v cargo >/dev/null 2>&1; then
+  echo "bootstrap: installing cargo and rustc"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends cargo rustc
+fi
+
+PYTHON=${PYTHON:-python3}
+if ! command -v "$PYTHON" >/dev/null 2>&1; then
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends python3 python3-pip python3-venv
+fi
+missing_py=()
+for m in "${PYTHON_MODULES[@]}"; do
+  if ! "$PYTHON" -c "import $m" >/dev/null 2>&1; then missing_py+=("$m"); fi
+done
+if (( ${#missing_py[@]} )); then
+  echo "bootstrap: pip installing ${missing_py[*]}"
+  if ! "$PYTHON" -m pip --version >/dev/null 2>&1; then
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends python3-pip
+  fi
+  "$PYTHON" -m pip install -q "${missing_py[@]}" || \
+    "$PYTHON" -m pip install -q --break-system-packages "${missing_py[@]}"
+fi
+echo "bootstrap: all dependencies present"
