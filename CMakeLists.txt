@@ -130,6 +130,8 @@ install(FILES ${PROJECT_BINARY_DIR}/corayConfig.cmake ${PROJECT_BINARY_DIR}/cora
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coray)
 configure_file(cmake/coray.pc.in ${PROJECT_BINARY_DIR}/coray.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/coray.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+# For pkg-config users of the build tree (PKG_CONFIG_PATH=build/release), e.g. coray-sys.
+configure_file(cmake/coray-uninstalled.pc.in ${PROJECT_BINARY_DIR}/coray-uninstalled.pc @ONLY)
 
 # ---------------------------------------------------------------------------
 # Programs, tests, benches

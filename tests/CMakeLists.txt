@@ -25,6 +25,9 @@ foreach(src IN LISTS CORAY_TEST_SOURCES)
   add_test(NAME ${target} COMMAND ${target})
   set_tests_properties(${target} PROPERTIES SKIP_RETURN_CODE 77 LABELS "native;${layer}"
     ENVIRONMENT "CORAY_CONFORMANCE_OUT=${PROJECT_BINARY_DIR}/conformance")
+  if(target STREQUAL "conformance_conformance_test")
+    set_tests_properties(${target} PROPERTIES FIXTURES_REQUIRED conformance_out)
+  endif()
 endforeach()
 
 # Optional per-directory additions (install checks, symbol checks, conformance).

@@ -200,8 +200,9 @@ CORAY_API CorayStatus coray_device_create(const char* config, CorayDevice* out_d
  * coray_device_set_error_callback — METHOD: set (or, with NULL, clear) the callback
  * that receives every failing call of this device's objects. user_data is passed
  * back unchanged and must outlive the device or the next call of this function.
- * Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle. Not thread-safe with
- * respect to other calls on the same device's objects.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle. Thread-safe: the callback
+ * may be changed while other threads use the device's objects; a failure racing the
+ * change reaches either the old or the new callback.
  */
 CORAY_API CorayStatus coray_device_set_error_callback(CorayDevice device,
                                                       CorayErrorCallback callback,
@@ -318,7 +319,8 @@ typedef struct CorayGeometryInfo {
  */
 CORAY_API CorayStatus coray_geometry_get_info(CorayGeometry geometry, CorayGeometryInfo* info);
 
-/** coray_geometry_get_id — METHOD: the id reported in hits. Errors: as get_info. */
+/** coray_geometry_get_id — METHOD: the id reported in hits (fixed at creation).
+ * Errors: as get_info. Thread-safe. */
 CORAY_API CorayStatus coray_geometry_get_id(CorayGeometry geometry, uint32_t* out_id);
 
 /* ------------------------------------------------------------------------------ */
@@ -347,7 +349,8 @@ CORAY_API CorayStatus coray_instance_create(CorayDevice device, CorayGeometry ge
 CORAY_API CorayStatus coray_instance_set_transform(CorayInstance instance,
                                                    const float world_from_object[12]);
 
-/** coray_instance_get_transform — METHOD: read the pending transform (12 floats). */
+/** coray_instance_get_transform — METHOD: read the pending transform (12 floats).
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handle, NULL matrix). Thread-safe. */
 CORAY_API CorayStatus coray_instance_get_transform(CorayInstance instance,
                                                    float world_from_object[12]);
 
@@ -373,7 +376,9 @@ typedef enum CoraySceneFlags {
  */
 CORAY_API CorayStatus coray_scene_create(CorayDevice device, CorayScene* out_scene);
 
-/** coray_scene_set_flags — METHOD: CoraySceneFlags, effective at the next commit. */
+/** coray_scene_set_flags — METHOD: CoraySceneFlags, effective at the next commit.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle or unknown bits. Not
+ * thread-safe for the same scene (serialize with its other changes and commits). */
 CORAY_API CorayStatus coray_scene_set_flags(CorayScene scene, uint32_t flags);
 
 /**
@@ -382,6 +387,7 @@ CORAY_API CorayStatus coray_scene_set_flags(CorayScene scene, uint32_t flags);
  * not in use, starting at 0. One instance may be attached to several scenes, and
  * more than once to one scene (each attachment gets its own id).
  * Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handles, another device's instance).
+ * Not thread-safe for the same scene (serialize with its other changes and commits).
  */
 CORAY_API CorayStatus coray_scene_attach_instance(CorayScene scene, CorayInstance instance,
                                                   uint32_t* out_instance_id);
@@ -389,7 +395,8 @@ CORAY_API CorayStatus coray_scene_attach_instance(CorayScene scene, CorayInstanc
 /**
  * coray_scene_detach_instance — METHOD: remove the attachment with this id (its id
  * may be reused later). Effective at the next commit.
- * Errors: CORAY_ERROR_INVALID_ARGUMENT for an id not attached.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT for an id not attached. Not thread-safe for
+ * the same scene.
  */
 CORAY_API CorayStatus coray_scene_detach_instance(CorayScene scene, uint32_t instance_id);
 
@@ -423,7 +430,8 @@ typedef struct CoraySceneInfo {
 } CoraySceneInfo;
 #define CORAY_SCENE_INFO_INIT {sizeof(CoraySceneInfo), 0, 0, {0, 0, 0}, {0, 0, 0}, 0, 0, 0.0, 0, 0, 0}
 
-/** coray_scene_get_info — METHOD: as coray_geometry_get_info(), for a scene. */
+/** coray_scene_get_info — METHOD: as coray_geometry_get_info(), for a scene.
+ * Thread-safe with queries; not with changes or commits of the same scene. */
 CORAY_API CorayStatus coray_scene_get_info(CorayScene scene, CoraySceneInfo* info);
 
 /* ------------------------------------------------------------------------------ */
@@ -506,7 +514,9 @@ CORAY_API CorayStatus coray_occluded1(CorayScene scene, const CorayRay* ray, int
  * coray_intersect4/8/16 — METHOD: first hits of a packet. valid[i] != 0 marks lane
  * i active; inactive lanes of *hits are not written. Lanes whose direction signs
  * differ are traced as coherent sub-packets; the results equal those of
- * coray_intersect1 lane by lane (same primitive; t within a few ulps).
+ * coray_intersect1 lane by lane (same primitive; t within a few ulps), except that
+ * where a ray passes exactly through an edge or vertex shared by several triangles
+ * at the same t, either of them may be reported.
  */
 CORAY_API CorayStatus coray_intersect4(const int32_t* valid, CorayScene scene,
                                        const CorayRay4* rays, CorayHit4* hits);

@@ -1,4 +1,34 @@
 # Conformance: the C runner (conformance_test.cpp, registered by tests/CMakeLists.txt
-# with CORAY_CONFORMANCE_OUT set) plus the Python and Rust runners, and the
-# cross-binding bit-identity check, added here as the bindings land.
+# with CORAY_CONFORMANCE_OUT set), the Python and Rust runners (each binding's test
+# suite, which includes its conformance runner), and the cross-binding check that the
+# recorded ray batches gave bit-identical hits in all three.
 set(CORAY_CONFORMANCE_OUT ${PROJECT_BINARY_DIR}/conformance)
+find_package(Python3 COMPONENTS Interpreter)
+
+# Old records must not pass for new ones: every run starts from an empty folder.
+add_test(NAME conformance_clean_records COMMAND ${CMAKE_COMMAND} -E rm -rf ${CORAY_CONFORMANCE_OUT})
+set_tests_properties(conformance_clean_records PROPERTIES FIXTURES_SETUP conformance_out LABELS "conformance")
+
+set(binding_tests "")
+if(EXISTS ${PROJECT_SOURCE_DIR}/bindings/python/run_tests.sh)
+  add_test(NAME binding_python
+    COMMAND bash ${PROJECT_SOURCE_DIR}/bindings/python/run_tests.sh ${PROJECT_BINARY_DIR}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  list(APPEND binding_tests binding_python)
+endif()
+if(EXISTS ${PROJECT_SOURCE_DIR}/bindings/rust/run_tests.sh)
+  add_test(NAME binding_rust
+    COMMAND bash ${PROJECT_SOURCE_DIR}/bindings/rust/run_tests.sh ${PROJECT_BINARY_DIR}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  list(APPEND binding_tests binding_rust)
+endif()
+foreach(t IN LISTS binding_tests)
+  set_tests_properties(${t} PROPERTIES LABELS "binding;conformance" TIMEOUT 1500
+    ENVIRONMENT "CORAY_CONFORMANCE_OUT=${CORAY_CONFORMANCE_OUT}" FIXTURES_REQUIRED conformance_out)
+endforeach()
+
+add_test(NAME conformance_bit_identical
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_records.py ${CORAY_CONFORMANCE_OUT}
+          c ${binding_tests})
+set_tests_properties(conformance_bit_identical PROPERTIES LABELS "conformance" FIXTURES_REQUIRED conformance_out
+  DEPENDS "conformance_conformance_test;${binding_tests}")

@@ -1,0 +1,289 @@
+//! `Scene`: instances and a top-level kd-tree over them (`CorayScene`), and the ray
+//! queries.
+
+use std::ops::BitOr;
+use std::ptr::{self, NonNull};
+use std::sync::{Arc, Mutex};
+
+use coray_sys as sys;
+
+use crate::device::{Device, DeviceShared};
+use crate::error::{check, Error, Result, Status};
+use crate::handle::{handle_impls, lock};
+use crate::instance::Instance;
+use crate::ray::{Hit, Hit16, Hit4, Hit8, Ray, Ray16, Ray4, Ray8};
+
+/// Scene flags (`CoraySceneFlags`), combined with `|`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct SceneFlags(u32);
+
+impl SceneFlags {
+    /// Default: Wald's projection triangle test, top-level tree built for speed of queries.
+    pub const DEFAULT: SceneFlags = SceneFlags(sys::CORAY_SCENE_DEFAULT);
+    /// Watertight triangle test (Woop, Benthin, Wald 2013).
+    pub const ROBUST: SceneFlags = SceneFlags(sys::CORAY_SCENE_ROBUST);
+    /// Instances move often: the top-level tree is built for build speed.
+    pub const DYNAMIC: SceneFlags = SceneFlags(sys::CORAY_SCENE_DYNAMIC);
+
+    /// The flags of raw bits.
+    pub const fn from_bits(bits: u32) -> SceneFlags {
+        SceneFlags(bits)
+    }
+    /// The raw bits.
+    pub const fn bits(self) -> u32 {
+        self.0
+    }
+    /// Whether all bits of `other` are set.
+    pub const fn contains(self, other: SceneFlags) -> bool {
+        self.0 & other.0 == other.0
+    }
+}
+
+impl BitOr for SceneFlags {
+    type Output = SceneFlags;
+    fn bitor(self, rhs: SceneFlags) -> SceneFlags {
+        SceneFlags(self.0 | rhs.0)
+    }
+}
+
+/// Statistics of a scene's committed state (`CoraySceneInfo`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SceneInfo {
+    pub instance_count: u32,
+    /// Over all instances (instanced triangles count again).
+    pub triangle_count: u64,
+    pub bounds_lo: [f32; 3],
+    pub bounds_hi: [f32; 3],
+    pub top_node_count: u32,
+    pub top_depth: u32,
+    /// Wall time of the last top-level build.
+    pub top_build_seconds: f64,
+    /// Successful commits so far.
+    pub commit_count: u64,
+    pub committed: bool,
+    pub flags: SceneFlags,
+}
+
+/// A scene: attached instances and a top-level kd-tree over them (`CorayScene`).
+///
+/// Changes ([`attach`](Scene::attach), [`detach`](Scene::detach),
+/// [`set_flags`](Scene::set_flags), [`commit`](Scene::commit)) take `&mut self`; the
+/// queries take `&self` and may run from any number of threads at once on a
+/// committed scene (share it as `Arc<Scene>`).
+///
+/// ```
+/// let device = coray::Device::with_defaults()?;
+/// let mut triangle = coray::Geometry::new(&device)?;
+/// triangle.set_vertices(&[[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]])?;
+/// triangle.set_indices(&[[0, 1, 2]])?;
+/// triangle.commit()?;
+/// let mut scene = coray::Scene::new(&device)?;
+/// let id = scene.attach(&coray::Instance::new(&device, &triangle)?)?;
+/// scene.commit()?;
+///
+/// let hit = scene.intersect(&coray::Ray::new([0.0, 0.0, -2.0], [0.0, 0.0, 1.0]))?;
+/// assert!(hit.is_hit());
+/// assert!((hit.t - 2.0).abs() < 1e-5);
+/// assert_eq!((hit.instance_id, hit.primitive_id), (id, 0));
+/// assert!(!scene.occluded(&coray::Ray::new([0.0, 0.0, -2.0], [0.0, 0.0, -1.0]))?);
+/// # Ok::<(), coray::Error>(())
+/// ```
+pub struct Scene {
+    raw: NonNull<sys::CoraySceneImpl>,
+    state: Arc<Mutex<()>>,
+    device: Arc<DeviceShared>,
+}
+
+handle_impls!(Scene, sys::CorayScene, "scene");
+
+// SAFETY: coray.h lets objects move between threads. Changes take `&mut self` and
+// the mutex shared by all clones, so changes to one scene are serialized.
+unsafe impl Send for Scene {}
+// SAFETY: coray.h: "Queries (coray_intersect*, coray_occluded*) on a committed scene
+// may run from any number of threads at once", and a query racing a commit (made
+// through another clone) is detected and reported as CORAY_ERROR_INVALID_OPERATION,
+// never undefined behaviour. `info` takes the changes' mutex (get_info is not
+// thread-safe with a commit).
+unsafe impl Sync for Scene {}
+
+fn length_mismatch(what: &str, a: usize, b: usize) -> Error {
+    Error::new(Status::InvalidArgument, format!("{what}: {a} rays but room for {b} results"))
+}
+
+impl Scene {
+    /// An empty scene (`coray_scene_create`). An empty committed scene is valid:
+    /// every ray misses.
+    pub fn new(device: &Device) -> Result<Scene> {
+        let mut raw: sys::CorayScene = ptr::null_mut();
+        // SAFETY: live device, valid out pointer.
+        check(unsafe { sys::coray_scene_create(device.as_raw(), &mut raw) })?;
+        let raw = NonNull::new(raw)
+            .ok_or_else(|| Error::new(Status::Internal, "coray_scene_create gave NULL"))?;
+        Ok(Scene { raw, state: Arc::default(), device: device.shared.clone() })
+    }
+
+    /// Sets the flags, effective at the next commit.
+    pub fn set_flags(&mut self, flags: SceneFlags) -> Result<()> {
+        let _state = lock(&self.state);
+        // SAFETY: live handle.
+        check(unsafe { sys::coray_scene_set_flags(self.raw.as_ptr(), flags.bits()) })
+    }
+
+    /// Attaches an instance (the scene keeps it alive) and returns its id in this
+    /// scene, reported in hits: the lowest id not in use, from 0. An instance may be
+    /// attached several times; each attachment gets its own id.
+    pub fn attach(&mut self, instance: &Instance) -> Result<u32> {
+        let _state = lock(&self.state);
+        let mut id = 0u32;
+        // SAFETY: live handles, valid out pointer.
+        check(unsafe { sys::coray_scene_attach_instance(self.raw.as_ptr(), instance.as_raw(), &mut id) })?;
+        Ok(id)
+    }
+
+    /// Removes the attachment with this id, effective at the next commit.
+    pub fn detach(&mut self, instance_id: u32) -> Result<()> {
+        let _state = lock(&self.state);
+        // SAFETY: live handle.
+        check(unsafe { sys::coray_scene_detach_instance(self.raw.as_ptr(), instance_id) })
+    }
+
+    /// Takes the current transforms, flags and committed geometries of all attached
+    /// instances and builds the top-level tree. On error the previous committed state
+    /// stays and queries keep working.
+    pub fn commit(&mut self) -> Result<()> {
+        let _state = lock(&self.state);
+        // SAFETY: live handle.
+        check(unsafe { sys::coray_scene_commit(self.raw.as_ptr()) })
+    }
+
+    /// Statistics of the committed state.
+    pub fn info(&self) -> Result<SceneInfo> {
+        let _state = lock(&self.state);
+        let mut info = sys::CoraySceneInfo {
+            struct_size: std::mem::size_of::<sys::CoraySceneInfo>() as u32,
+            ..Default::default()
+        };
+        // SAFETY: live handle, valid out pointer with struct_size set.
+        check(unsafe { sys::coray_scene_get_info(self.raw.as_ptr(), &mut info) })?;
+        Ok(SceneInfo {
+            instance_count: info.instance_count,
+            triangle_count: info.triangle_count,
+            bounds_lo: info.bounds_lo,
+            bounds_hi: info.bounds_hi,
+            top_node_count: info.top_node_count,
+            top_depth: info.top_depth,
+            top_build_seconds: info.top_build_seconds,
+            commit_count: info.commit_count,
+            committed: info.committed != 0,
+            flags: SceneFlags(info.flags),
+        })
+    }
+
+    /// The first hit along `ray` (a miss is a [`Hit`] with `is_hit() == false`).
+    pub fn intersect(&self, ray: &Ray) -> Result<Hit> {
+        let mut hit = Hit::MISS;
+        // SAFETY: live handle; Ray and Hit are layout-identical to CorayRay/CorayHit.
+        check(unsafe { sys::coray_intersect1(self.raw.as_ptr(), (ray as *const Ray).cast(), (&mut hit as *mut Hit).cast()) })?;
+        Ok(hit)
+    }
+
+    /// Whether anything lies on the ray's segment `[tnear, tfar]`.
+    pub fn occluded(&self, ray: &Ray) -> Result<bool> {
+        let mut occluded = 0i32;
+        // SAFETY: live handle; layout-identical ray; valid out pointer.
+        check(unsafe { sys::coray_occluded1(self.raw.as_ptr(), (ray as *const Ray).cast(), &mut occluded) })?;
+        Ok(occluded != 0)
+    }
+
+    /// First hits of any number of rays; `hits[i]` belongs to `rays[i]`. The library
+    /// sorts the rays into coherent packets. No copies: both slices are passed as
+    /// they are. The slices must have the same length.
+    ///
+    /// ```
+    /// # let device = coray::Device::with_defaults()?;
+    /// # let mut scene = coray::Scene::new(&device)?;
+    /// scene.commit()?; // empty: everything misses
+    /// let rays = vec![coray::Ray::new([0.0; 3], [0.0, 0.0, 1.0]); 100];
+    /// let mut hits = vec![coray::Hit::MISS; 100];
+    /// scene.intersect_stream(&rays, &mut hits)?;
+    /// assert!(hits.iter().all(|h| !h.is_hit()));
+    /// # Ok::<(), coray::Error>(())
+    /// ```
+    pub fn intersect_stream(&self, rays: &[Ray], hits: &mut [Hit]) -> Result<()> {
+        if rays.len() != hits.len() {
+            return Err(length_mismatch("intersect_stream", rays.len(), hits.len()));
+        }
+        // SAFETY: live handle; both slices hold `len` layout-identical elements.
+        check(unsafe {
+            sys::coray_intersect_stream(self.raw.as_ptr(), rays.as_ptr().cast(), hits.as_mut_ptr().cast(), rays.len())
+        })
+    }
+
+    /// Occlusion of any number of rays: `occluded[i]` for `rays[i]`.
+    pub fn occluded_stream(&self, rays: &[Ray], occluded: &mut [bool]) -> Result<()> {
+        if rays.len() != occluded.len() {
+            return Err(length_mismatch("occluded_stream", rays.len(), occluded.len()));
+        }
+        // SAFETY: live handle; `bool` is one byte and coray.h promises to write only
+        // 1 or 0 (valid bools) into the uint8_t array.
+        check(unsafe {
+            sys::coray_occluded_stream(self.raw.as_ptr(), rays.as_ptr().cast(), occluded.as_mut_ptr().cast(), rays.len())
+        })
+    }
+
+    /// Every hit along the ray up to and including the first opaque one, in
+    /// increasing `t`: the hits on transparent geometry in front of it, then the
+    /// opaque hit (if any). At most `capacity` hits (the nearest) are returned; see
+    /// [`intersect_all_into`](Scene::intersect_all_into) for the total count.
+    pub fn intersect_all(&self, ray: &Ray, capacity: u32) -> Result<Vec<Hit>> {
+        let mut hits = vec![Hit::MISS; capacity as usize];
+        let total = self.intersect_all_into(ray, &mut hits)?;
+        hits.truncate(total.min(capacity as usize));
+        Ok(hits)
+    }
+
+    /// As [`intersect_all`](Scene::intersect_all), writing up to `hits.len()` hits
+    /// and returning the total number found (which may exceed `hits.len()`).
+    pub fn intersect_all_into(&self, ray: &Ray, hits: &mut [Hit]) -> Result<usize> {
+        let capacity = u32::try_from(hits.len()).unwrap_or(u32::MAX);
+        let ptr = if capacity == 0 { ptr::null_mut() } else { hits.as_mut_ptr().cast() };
+        let mut count = 0u32;
+        // SAFETY: live handle; room for `capacity` hits; valid out pointer.
+        check(unsafe {
+            sys::coray_intersect_all1(self.raw.as_ptr(), (ray as *const Ray).cast(), ptr, capacity, &mut count)
+        })?;
+        Ok(count as usize)
+    }
+}
+
+macro_rules! packet_queries {
+    ($w:literal, $ray:ty, $hit:ty, $isect:ident, $occl:ident, $cisect:ident, $coccl:ident) => {
+        impl Scene {
+            #[doc = concat!("First hits of a packet of ", stringify!($w), " rays. `valid[i]` marks lane `i` active;")]
+            /// inactive lanes of `hits` are not written. Results equal those of
+            /// [`intersect`](Scene::intersect) lane by lane. The packet types carry the
+            /// alignment the C API requires.
+            pub fn $isect(&self, valid: &[bool; $w], rays: &$ray, hits: &mut $hit) -> Result<()> {
+                let mask: [i32; $w] = valid.map(i32::from);
+                // SAFETY: live handle; the packet structs have the C layout and alignment.
+                check(unsafe { sys::$cisect(mask.as_ptr(), self.raw.as_ptr(), rays, hits) })
+            }
+
+            #[doc = concat!("Occlusion of a packet of ", stringify!($w), " rays into `occluded` (inactive lanes untouched).")]
+            pub fn $occl(&self, valid: &[bool; $w], rays: &$ray, occluded: &mut [bool; $w]) -> Result<()> {
+                let mask: [i32; $w] = valid.map(i32::from);
+                let mut out: [i32; $w] = occluded.map(i32::from);
+                // SAFETY: live handle; the packet struct has the C layout and alignment.
+                check(unsafe { sys::$coccl(mask.as_ptr(), self.raw.as_ptr(), rays, out.as_mut_ptr()) })?;
+                for (o, v) in occluded.iter_mut().zip(out) {
+                    *o = v != 0;
+                }
+                Ok(())
+            }
+        }
+    };
+}
+
+packet_queries!(4, Ray4, Hit4, intersect4, occluded4, coray_intersect4, coray_occluded4);
+packet_queries!(8, Ray8, Hit8, intersect8, occluded8, coray_intersect8, coray_occluded8);
+packet_queries!(16, Ray16, Hit16, intersect16, occluded16, coray_intersect16, coray_occluded16);

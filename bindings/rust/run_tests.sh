@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Runs the Rust binding's tests (unit, doc, threads, conformance) against a CMake
+# build of libcoray.
+#   bindings/rust/run_tests.sh [BUILD_DIR]     BUILD_DIR default: build/release
+# BUILD_DIR is relative to the repository root unless absolute. CORAY_CONFORMANCE_OUT
+# is passed through (record steps write $CORAY_CONFORMANCE_OUT/rust/*.bin).
+# Exit status: cargo's.
+set -uo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+build="${1:-build/release}"
+[[ "$build" = /* ]] || build="$root/$build"
+if [[ ! -e "$build/libcoray.so" ]]; then
+  echo "run_tests.sh: no libcoray.so in $build (build the library first)" >&2
+  exit 2
+fi
+export CORAY_LIB_DIR="$(cd "$build" && pwd)"
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$here/target}"
+[[ -n "${CORAY_CONFORMANCE_OUT:-}" ]] && export CORAY_CONFORMANCE_OUT
+cd "$here"
+cargo test --workspace --quiet --color never -- --color never
