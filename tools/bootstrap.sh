@@ -14,7 +14,7 @@ APT_PACKAGES=(
 )
 # Peers measured by `make bench` only; the library never links them.
 APT_BENCH_PACKAGES=(libembree-dev)
-PYTHON_MODULES=(cffi numpy pytest matplotlib)   # import names = pip names here
+PYTHON_MODULES=(cffi numpy pytest matplotlib setuptools wheel)   # import names = pip names here
 
 want_bench=1
 for arg in "$@"; do

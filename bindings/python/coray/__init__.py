@@ -1,0 +1,84 @@
+"""coray: Python binding of the coray ray tracing library (cffi over its C API).
+
+Example::
+
+    import numpy as np
+    import coray
+
+    with coray.Device() as device:
+        mesh = coray.Geometry(device)
+        mesh.set_vertices(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32))
+        mesh.set_indices(np.array([[0, 1, 2]], np.uint32))
+        mesh.commit()
+        scene = coray.Scene(device)
+        scene.attach(coray.Instance(device, mesh))
+        scene.commit()
+        hit = scene.intersect(coray.Ray(org=(0.2, 0.2, 1), dir=(0, 0, -1)))
+        hits = scene.intersect_rays(coray.make_rays(origins, directions))
+
+At import the library's version is checked against the header the binding was
+built with (same major version, library minor >= header minor).
+"""
+from __future__ import annotations
+
+from coray._ffi import ffi, lib
+
+
+def _split(number: int) -> tuple[int, int, int]:
+    return number // 10000, number // 100 % 100, number % 100
+
+
+def _check_version() -> tuple[int, int]:
+    header = int(lib.CORAY_VERSION_NUMBER)
+    library = int(lib.coray_version_number())
+    header_major, header_minor, _ = _split(header)
+    library_major, library_minor, _ = _split(library)
+    if library_major != header_major or library_minor < header_minor:
+        raise ImportError(
+            f"coray: the library libcoray is version {library} "
+            f"({ffi.string(lib.coray_version()).decode()}) but the binding was built "
+            f"against coray.h version {header} "
+            f"({ffi.string(lib.CORAY_VERSION_STRING).decode()}); they need the same "
+            "major version and a library minor version >= the header's. Rebuild the "
+            "binding against this library (bindings/python/run_tests.sh)."
+        )
+    return header, library
+
+
+header_version_number, version_number = _check_version()
+
+from coray.device import ISA_NAMES, Device, Isa  # noqa: E402
+from coray.errors import (Cancelled, Error, InternalError, InvalidArgument,  # noqa: E402
+                          InvalidOperation, IoError, IOError_, OutOfMemory, ParseError,
+                          Status, Unsupported, check, status_name)
+from coray.geometry import OPAQUE, TRANSPARENT, Geometry, GeometryInfo  # noqa: E402
+from coray.instance import IDENTITY, Instance  # noqa: E402
+from coray.rays import (HIT_DTYPE, INVALID_ID, MISS_RECORD, RAY_DTYPE, Hit, Ray,  # noqa: E402
+                        make_rays, rays_from)
+from coray.scene import (DEFAULT, DYNAMIC, PACKET_WIDTHS, ROBUST, HitList, Scene,  # noqa: E402
+                         SceneInfo, iter_packets)
+
+#: The version string of the coray.h the binding was built against.
+header_version: str = ffi.string(lib.CORAY_VERSION_STRING).decode()
+
+#: CorayIsa values by config name.
+ISA_SCALAR, ISA_SSE4, ISA_AVX2, ISA_AVX512 = Isa.SCALAR, Isa.SSE4, Isa.AVX2, Isa.AVX512
+
+
+def version() -> str:
+    """coray_version(): the library's version string, e.g. "0.1.0"."""
+    return ffi.string(lib.coray_version()).decode()
+
+
+__version__ = version()
+
+__all__ = [
+    "Cancelled", "DEFAULT", "DYNAMIC", "Device", "Error", "Geometry", "GeometryInfo",
+    "HIT_DTYPE", "Hit", "HitList", "IDENTITY", "INVALID_ID", "ISA_AVX2", "ISA_AVX512",
+    "ISA_NAMES", "ISA_SCALAR", "ISA_SSE4", "IOError_", "Instance", "InternalError",
+    "InvalidArgument", "InvalidOperation", "IoError", "Isa", "MISS_RECORD", "OPAQUE",
+    "OutOfMemory", "PACKET_WIDTHS", "ParseError", "RAY_DTYPE", "ROBUST", "Ray", "Scene",
+    "SceneInfo", "Status", "TRANSPARENT", "Unsupported", "check", "header_version",
+    "header_version_number", "iter_packets", "make_rays", "rays_from", "status_name",
+    "version", "version_number",
+]

@@ -1,0 +1,411 @@
+"""Scene: attached instances, a top-level kd-tree over them, and the ray queries."""
+from __future__ import annotations
+
+import math
+import threading
+from dataclasses import dataclass
+from typing import Any, Iterable, Mapping, Optional
+
+import numpy as np
+
+from coray._ffi import ffi, lib
+from coray._handle import Handle
+from coray.device import Device
+from coray.errors import check, invalid_argument
+from coray.instance import Instance
+from coray.rays import (HIT_DTYPE, MISS_RECORD, RAY_DTYPE, Hit, RayLike, as_ray_array,
+                        hit_from_bytes, make_rays, pack_ray, rays_from)
+
+DEFAULT: int = lib.CORAY_SCENE_DEFAULT
+ROBUST: int = lib.CORAY_SCENE_ROBUST
+DYNAMIC: int = lib.CORAY_SCENE_DYNAMIC
+
+#: Packet widths of coray_intersect4/8/16, with the alignment each packet needs.
+PACKET_WIDTHS: tuple[int, ...] = (4, 8, 16)
+#: The alignment coray.h documents for CorayRayN/CorayHitN (checked at import).
+PACKET_ALIGNMENT: dict[int, int] = {4: 16, 8: 32, 16: 64}
+
+for _width, _alignment in PACKET_ALIGNMENT.items():
+    for _kind in ("Ray", "Hit"):
+        if ffi.alignof(f"Coray{_kind}{_width}") != _alignment:
+            raise ImportError(f"coray: Coray{_kind}{_width} has alignment "
+                              f"{ffi.alignof(f'Coray{_kind}{_width}')} in the cffi module, "
+                              f"coray.h documents {_alignment}")
+
+
+@dataclass(frozen=True)
+class SceneInfo:
+    """CoraySceneInfo: statistics of a scene's committed state."""
+
+    instance_count: int
+    triangle_count: int
+    bounds_lo: tuple[float, float, float]
+    bounds_hi: tuple[float, float, float]
+    top_node_count: int
+    top_depth: int
+    top_build_seconds: float
+    commit_count: int
+    committed: bool
+    flags: int
+
+
+class HitList(list):
+    """The hits of :meth:`Scene.intersect_all`, nearest first. ``total_count`` is the
+    number the library found, which exceeds ``len()`` when capacity cut the list."""
+
+    total_count: int
+
+    @property
+    def truncated(self) -> bool:
+        """Whether more hits were found than the list holds."""
+        return self.total_count > len(self)
+
+
+class _Scratch(threading.local):
+    """Per-thread CorayRay/CorayHit buffers of the single-ray queries."""
+
+    def __init__(self) -> None:
+        self.ray = ffi.new("CorayRay *")
+        self.hit = ffi.new("CorayHit *")
+        self.flag = ffi.new("int32_t *")
+        self.ray_bytes = ffi.buffer(self.ray)
+        self.hit_bytes = ffi.buffer(self.hit)
+        # One attribute read gives the single-ray query all it needs.
+        self.intersect1 = (self.ray, self.hit, self.ray_bytes, self.hit_bytes)
+
+
+_scratch = _Scratch()
+
+
+def aligned_new(c_type: str, alignment: int, *, force_fallback: bool = False) -> tuple[Any, Any]:
+    """A zeroed ``c_type *`` whose address is a multiple of alignment.
+
+    ffi.new() aligns to the type's alignment only as far as the allocator does
+    (CPython's gives 16 bytes, so CorayRay16 is often 32 bytes off 64). The address
+    is checked; when it is not aligned, a char buffer is over-allocated by alignment
+    bytes and the pointer moved up. Returns (pointer, owner): keep owner alive as
+    long as pointer is used.
+    """
+    if not force_fallback:
+        pointer = ffi.new(c_type + " *")
+        if int(ffi.cast("uintptr_t", pointer)) % alignment == 0:
+            return pointer, pointer
+    raw = ffi.new("char[]", ffi.sizeof(c_type) + alignment)
+    offset = -int(ffi.cast("uintptr_t", raw)) % alignment
+    return ffi.cast(c_type + " *", raw + offset), raw
+
+
+class Scene(Handle):
+    """A scene (``coray_scene_create``): instances attached to it and the top-level
+    tree built over them at :meth:`commit`; all ray queries run on a scene.
+
+    Args:
+        device: the owning device.
+        flags: CoraySceneFlags bits (:data:`ROBUST`, :data:`DYNAMIC`).
+        robust: set the ROBUST flag (watertight triangle test).
+        dynamic: set the DYNAMIC flag (top-level tree built for build speed).
+
+    Queries need a committed scene (else InvalidOperation, "... not committed")
+    and may run from many threads at once; a query racing a commit raises
+    InvalidOperation. A bad ray never fails: it misses.
+    """
+
+    _C_TYPE = "CorayScene"
+
+    def __init__(self, device: Device, flags: int = DEFAULT, *, robust: bool = False,
+                 dynamic: bool = False) -> None:
+        super().__init__()
+        if not isinstance(device, Device):
+            invalid_argument(f"device = {device!r} is not a coray.Device")
+        out = ffi.new("CorayScene *")
+        check(lib.coray_scene_create(device.handle, out))
+        self._adopt(out[0])
+        self.device: Device = device
+        self._instances: dict[int, Instance] = {}
+        self._flags = DEFAULT
+        flags = int(flags) | (ROBUST if robust else 0) | (DYNAMIC if dynamic else 0)
+        if flags:
+            self.flags = flags
+
+    # -- building -----------------------------------------------------------------
+
+    @property
+    def flags(self) -> int:
+        """The pending CoraySceneFlags; setting calls coray_scene_set_flags(),
+        effective at the next commit."""
+        return self._flags
+
+    @flags.setter
+    def flags(self, flags: int) -> None:
+        check(lib.coray_scene_set_flags(self._ptr, int(flags) & 0xFFFFFFFF))
+        self._flags = int(flags)
+
+    def _set_flag(self, bit: int, on: bool) -> None:
+        self.flags = (self._flags | bit) if on else (self._flags & ~bit)
+
+    @property
+    def robust(self) -> bool:
+        """The ROBUST flag: watertight triangle test (Woop, Benthin, Wald 2013)."""
+        return bool(self._flags & ROBUST)
+
+    @robust.setter
+    def robust(self, on: bool) -> None:
+        self._set_flag(ROBUST, on)
+
+    @property
+    def dynamic(self) -> bool:
+        """The DYNAMIC flag: instances move often."""
+        return bool(self._flags & DYNAMIC)
+
+    @dynamic.setter
+    def dynamic(self, on: bool) -> None:
+        self._set_flag(DYNAMIC, on)
+
+    def attach(self, instance: Instance) -> int:
+        """coray_scene_attach_instance(): add an instance (the scene keeps it) and
+        return its id in this scene, reported in hits as instance_id (the lowest id
+        not in use). One instance may be attached more than once.
+
+        Raises InvalidArgument for dead handles or another device's instance.
+        """
+        if not isinstance(instance, Instance):
+            invalid_argument(f"instance = {instance!r} is not a coray.Instance")
+        out = ffi.new("uint32_t *")
+        check(lib.coray_scene_attach_instance(self._ptr, instance.handle, out))
+        self._instances[int(out[0])] = instance
+        return int(out[0])
+
+    def detach(self, instance_id: int) -> None:
+        """coray_scene_detach_instance(): remove the attachment with this id (the id
+        may be reused); effective at the next commit.
+
+        Raises InvalidArgument for an id not attached.
+        """
+        check(lib.coray_scene_detach_instance(self._ptr, int(instance_id) & 0xFFFFFFFF))
+        self._instances.pop(int(instance_id), None)
+
+    @property
+    def instances(self) -> Mapping[int, Instance]:
+        """The attached instances by attachment id (a copy)."""
+        return dict(self._instances)
+
+    def commit(self) -> None:
+        """coray_scene_commit(): take the attached instances' transforms, flags and
+        committed geometries and build the top-level tree.
+
+        Raises:
+            InvalidOperation: an attached instance's geometry was never committed
+                (the message names the instance and geometry ids), or queries are
+                running on this scene. OutOfMemory. The previous state stays.
+        """
+        check(lib.coray_scene_commit(self._ptr))
+
+    @property
+    def info(self) -> SceneInfo:
+        """coray_scene_get_info(): statistics of the committed state."""
+        info = ffi.new("CoraySceneInfo *")
+        info.struct_size = ffi.sizeof("CoraySceneInfo")
+        check(lib.coray_scene_get_info(self._ptr, info))
+        return SceneInfo(info.instance_count, info.triangle_count, tuple(info.bounds_lo),
+                         tuple(info.bounds_hi), info.top_node_count, info.top_depth,
+                         info.top_build_seconds, info.commit_count, bool(info.committed),
+                         info.flags)
+
+    # -- single rays ----------------------------------------------------------------
+
+    def intersect(self, ray: RayLike) -> Hit:
+        """coray_intersect1(): the first hit along one ray (a :class:`coray.Ray`, a
+        RAY_DTYPE record or ``(org, dir[, tnear, tfar])``); a miss is a falsy Hit.
+
+        Raises InvalidOperation before the first commit; InvalidArgument for a
+        dead scene or a malformed ray.
+        """
+        c_ray, c_hit, ray_bytes, hit_bytes = _scratch.intersect1
+        pack_ray(ray_bytes, ray)
+        status = lib.coray_intersect1(self._ptr, c_ray, c_hit)
+        if status:
+            check(status)
+        return hit_from_bytes(hit_bytes)
+
+    def occluded(self, ray: RayLike) -> bool:
+        """coray_occluded1(): whether anything lies on the ray's segment."""
+        scratch = _scratch
+        pack_ray(scratch.ray_bytes, ray)
+        check(lib.coray_occluded1(self._ptr, scratch.ray, scratch.flag))
+        return bool(scratch.flag[0])
+
+    def intersect_all(self, ray: RayLike, capacity: Optional[int] = 16) -> HitList:
+        """coray_intersect_all1(): every hit up to and including the first opaque
+        one, nearest first (hits on transparent geometry, then the opaque hit). A
+        surface is reported once even on an edge shared by two of its triangles.
+
+        At most capacity hits are returned (the nearest); ``total_count`` of the
+        result is the number found. capacity=None returns them all (the query is
+        repeated with a larger buffer when needed).
+        """
+        scratch = _scratch
+        pack_ray(scratch.ray_bytes, ray)
+        grow = capacity is None
+        size = 16 if grow else int(capacity)
+        if size < 0 or size > 0xFFFFFFFF:
+            invalid_argument(f"capacity = {capacity} is outside 0..2^32-1")
+        count = ffi.new("uint32_t *")
+        while True:
+            hits = ffi.new("CorayHit[]", size) if size else ffi.NULL
+            check(lib.coray_intersect_all1(self._ptr, scratch.ray, hits, size, count))
+            if not grow or count[0] <= size:
+                break
+            size = int(count[0])
+        found = min(size, int(count[0]))
+        data = ffi.buffer(hits) if found else b""
+        result = HitList(hit_from_bytes(data, 36 * i) for i in range(found))
+        result.total_count = int(count[0])
+        return result
+
+    # -- streams of rays ----------------------------------------------------------
+
+    def intersect_rays(self, rays: np.ndarray, out: Optional[np.ndarray] = None) -> np.ndarray:
+        """coray_intersect_stream(): first hits of an array of rays, without copies.
+
+        rays is a C-contiguous array of dtype :data:`coray.RAY_DTYPE` (any shape);
+        its buffer is passed to C as is (ffi.from_buffer). The result, an array of
+        :data:`coray.HIT_DTYPE` of the same shape, is written by C directly; pass
+        out to reuse one. Raises InvalidArgument for a wrong dtype, shape or a
+        non-contiguous array, InvalidOperation before the first commit.
+        """
+        rays = as_ray_array(rays)
+        if out is None:
+            out = np.empty(rays.shape, dtype=HIT_DTYPE)
+        else:
+            self._check_out(out, rays.shape, HIT_DTYPE)
+        count = rays.size
+        if count == 0:
+            check(lib.coray_intersect_stream(self._ptr, ffi.NULL, ffi.NULL, 0))
+            return out
+        check(lib.coray_intersect_stream(
+            self._ptr, ffi.from_buffer("CorayRay[]", rays),
+            ffi.from_buffer("CorayHit[]", out, require_writable=True), count))
+        return out
+
+    def occluded_rays(self, rays: np.ndarray, out: Optional[np.ndarray] = None) -> np.ndarray:
+        """coray_occluded_stream(): a bool array, True where the ray's segment is
+        blocked. rays as for :meth:`intersect_rays`; out, if given, a C-contiguous
+        bool array of the same shape."""
+        rays = as_ray_array(rays)
+        if out is None:
+            out = np.empty(rays.shape, dtype=np.bool_)
+        else:
+            self._check_out(out, rays.shape, np.bool_)
+        count = rays.size
+        if count == 0:
+            check(lib.coray_occluded_stream(self._ptr, ffi.NULL, ffi.NULL, 0))
+            return out
+        check(lib.coray_occluded_stream(
+            self._ptr, ffi.from_buffer("CorayRay[]", rays),
+            ffi.from_buffer("uint8_t[]", out, require_writable=True), count))
+        return out
+
+    def intersect_arrays(self, origins: Any, directions: Any, tnear: Any = 0.0,
+                         tfar: Any = math.inf) -> np.ndarray:
+        """First hits of rays given as origins (N, 3) and directions (N, 3) arrays
+        (tnear/tfar scalars or (N,)); builds a RAY_DTYPE array (one copy) and calls
+        :meth:`intersect_rays`."""
+        return self.intersect_rays(make_rays(origins, directions, tnear, tfar))
+
+    def occluded_arrays(self, origins: Any, directions: Any, tnear: Any = 0.0,
+                        tfar: Any = math.inf) -> np.ndarray:
+        """As :meth:`intersect_arrays`, for :meth:`occluded_rays`."""
+        return self.occluded_rays(make_rays(origins, directions, tnear, tfar))
+
+    @staticmethod
+    def _check_out(out: Any, shape: tuple[int, ...], dtype: Any) -> None:
+        if not isinstance(out, np.ndarray) or out.dtype != np.dtype(dtype):
+            invalid_argument(f"out must be a NumPy array of dtype {np.dtype(dtype)}")
+        if out.shape != shape:
+            invalid_argument(f"out.shape = {out.shape} is not the rays' shape {shape}")
+        if not out.flags.c_contiguous or not out.flags.writeable:
+            invalid_argument("out must be C-contiguous and writeable")
+
+    # -- packets ------------------------------------------------------------------
+
+    @staticmethod
+    def _packet_rays(width: int, rays: Any, valid: Any) -> tuple[Any, Any, Any]:
+        if width not in PACKET_WIDTHS:
+            invalid_argument(f"packet width = {width} is not 4, 8 or 16")
+        ray_array = rays_from(rays)
+        if ray_array.shape != (width,):
+            invalid_argument(f"rays has shape {ray_array.shape}, a packet of {width} needs ({width},)")
+        if valid is None:
+            mask = np.ones(width, dtype=np.int32)
+        else:
+            mask = np.asarray(valid)
+            if mask.shape != (width,):
+                invalid_argument(f"valid has shape {mask.shape}, expected ({width},)")
+            mask = (mask != 0).astype(np.int32)
+        c_type = f"CorayRay{width}"
+        packet, owner = aligned_new(c_type, ffi.alignof(c_type))
+        soa = np.frombuffer(ffi.buffer(packet), dtype=np.float32).reshape(8, width)
+        for row, name in enumerate(RAY_DTYPE.names):
+            soa[row] = ray_array[name]
+        c_valid = ffi.new("int32_t[]", mask.tolist())
+        return (packet, owner), c_valid, mask
+
+    def intersect_packet(self, rays: Any, valid: Any = None, *,
+                         out: Optional[np.ndarray] = None) -> np.ndarray:
+        """coray_intersect4/8/16(): first hits of a packet of 4, 8 or 16 rays.
+
+        rays: a RAY_DTYPE array (or sequence of rays) of the packet's width; valid:
+        one bool per lane (default all). The rays are copied into a CorayRayN SoA
+        struct aligned to 16/32/64 bytes. Returns a HIT_DTYPE array of the width;
+        inactive lanes are not written by C: they keep out's contents (default:
+        miss records).
+        """
+        width = len(rays)
+        (packet, _owner), c_valid, _ = self._packet_rays(width, rays, valid)
+        c_type = f"CorayHit{width}"
+        hits, _hits_owner = aligned_new(c_type, ffi.alignof(c_type))
+        if out is None:
+            out = np.repeat(MISS_RECORD, width)
+        else:
+            self._check_out(out, (width,), HIT_DTYPE)
+        floats = np.frombuffer(ffi.buffer(hits), dtype=np.float32).reshape(9, width)
+        ids = floats.view(np.uint32)
+        for row, name in enumerate(HIT_DTYPE.names):
+            (floats if row < 6 else ids)[row] = out[name]
+        function = {4: lib.coray_intersect4, 8: lib.coray_intersect8, 16: lib.coray_intersect16}[width]
+        check(function(c_valid, self._ptr, packet, hits))
+        for row, name in enumerate(HIT_DTYPE.names):
+            out[name] = (floats if row < 6 else ids)[row]
+        return out
+
+    def occluded_packet(self, rays: Any, valid: Any = None, *,
+                        out: Optional[np.ndarray] = None) -> np.ndarray:
+        """coray_occluded4/8/16(): one int32 per lane, 1 if blocked, 0 if not.
+        Inactive lanes are not written: they keep out's values (default 0). out, if
+        given, is an int32 array of the packet's width, updated in place."""
+        width = len(rays)
+        (packet, _owner), c_valid, _ = self._packet_rays(width, rays, valid)
+        if out is None:
+            out = np.zeros(width, dtype=np.int32)
+        else:
+            self._check_out(out, (width,), np.int32)
+        occluded = ffi.new("int32_t[]", out.tolist())
+        function = {4: lib.coray_occluded4, 8: lib.coray_occluded8, 16: lib.coray_occluded16}[width]
+        check(function(c_valid, self._ptr, packet, occluded))
+        out[:] = list(occluded)
+        return out
+
+
+def iter_packets(rays: np.ndarray, width: int) -> Iterable[tuple[np.ndarray, np.ndarray]]:
+    """Split a RAY_DTYPE array into packets of width rays and their valid masks
+    (the last packet padded with inactive lanes)."""
+    rays = as_ray_array(rays).reshape(-1)
+    for start in range(0, rays.size, width):
+        chunk = rays[start:start + width]
+        valid = np.zeros(width, dtype=bool)
+        valid[:chunk.size] = True
+        if chunk.size < width:
+            padded = np.zeros(width, dtype=RAY_DTYPE)
+            padded[:chunk.size] = chunk
+            chunk = padded
+        yield chunk, valid

@@ -1,0 +1,75 @@
+"""The conformance runner itself: it must fail cases whose expectations are not met,
+and unknown ops, rather than pass or skip them."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import coray
+import test_conformance as runner
+
+SETUP = [
+    {"op": "device_create", "as": "d"},
+    {"op": "geometry_create", "device": "d", "as": "g"},
+    {"op": "geometry_set_vertices", "geometry": "g", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]},
+    {"op": "geometry_set_indices", "geometry": "g", "indices": [[0, 1, 2]]},
+    {"op": "geometry_commit", "geometry": "g"},
+    {"op": "instance_create", "device": "d", "geometry": "g", "as": "i"},
+    {"op": "scene_create", "device": "d", "as": "s"},
+    {"op": "scene_attach_instance", "scene": "s", "instance": "i", "expect_id": 0},
+    {"op": "scene_commit", "scene": "s"},
+]
+RAY = {"org": [0.25, 0.25, 1], "dir": [0, 0, -1]}
+
+
+def run(tmp_path, steps, name="probe"):
+    path = tmp_path / f"{name}.json"
+    path.write_text(json.dumps({"name": name, "description": "runner self-test", "steps": SETUP + steps}))
+    runner.run_case(path)
+
+
+def test_a_correct_case_passes(tmp_path, monkeypatch):
+    monkeypatch.setenv("CORAY_CONFORMANCE_OUT", str(tmp_path / "out"))
+    run(tmp_path, [
+        {"op": "intersect1", "scene": "s", "ray": RAY, "expect_hit": {"t": 1, "u": 0.25, "v": 0.25,
+                                                                      "Ng_dir": [0, 0, 1]}},
+        {"op": "intersect_stream", "scene": "s", "rays": [RAY, {"org": [5, 5, 1], "dir": [0, 0, -1]}],
+         "expect_hits": [{"primitive_id": 0}, {"miss": True}], "record": "two"},
+        {"op": "release", "handle": "g"},
+        {"op": "release", "handle": "g", "expect_status": "CORAY_ERROR_INVALID_ARGUMENT",
+         "expect_message": "not a live handle"},
+    ])
+    data = (tmp_path / "out" / "python" / "probe.two.bin").read_bytes()
+    hits = np.frombuffer(data, coray.HIT_DTYPE)
+    assert len(data) == 72 and hits[0]["t"] == 1 and hits[1]["geometry_id"] == coray.INVALID_ID
+
+
+@pytest.mark.parametrize("step, reason", [
+    ({"op": "frobnicate"}, "unknown op"),
+    ({"op": "intersect1", "scene": "s", "ray": RAY, "expect_hit": {"t": 2}}, "t differs"),
+    ({"op": "intersect1", "scene": "s", "ray": RAY, "expect_hit": {"miss": True}}, "expected a miss"),
+    ({"op": "intersect1", "scene": "s", "ray": RAY, "expect_hit": {"Ng_dir": [0, 0, -1]}}, "Ng"),
+    ({"op": "intersect1", "scene": "s", "ray": RAY, "expect_hit": {"colour": 1}}, "unknown hit"),
+    ({"op": "scene_commit", "scene": "s", "expect_status": "CORAY_ERROR_INVALID_OPERATION"},
+     "returned CORAY_OK"),
+    ({"op": "scene_detach_instance", "scene": "s", "id": 9}, "raised CORAY_ERROR_INVALID_ARGUMENT"),
+    ({"op": "scene_detach_instance", "scene": "s", "id": 9,
+      "expect_status": "CORAY_ERROR_INVALID_ARGUMENT", "expect_message": "no such words"}, "lacks"),
+    ({"op": "scene_info", "scene": "s", "expect": {"instance_count": 3}}, "instance_count"),
+    ({"op": "intersect_all1", "scene": "s", "ray": RAY, "capacity": 4, "expect_count": 2,
+      "expect_hits": []}, "1 hits, expected 2"),
+    ({"op": "occluded_packet", "scene": "s", "width": 4, "rays": [RAY] * 4,
+      "valid": [True] * 4, "expect_occluded": [True, True, True, None]}, "inactive lane"),
+])
+def test_a_wrong_expectation_fails(tmp_path, step, reason):
+    with pytest.raises(AssertionError, match=reason):
+        run(tmp_path, [step])
+
+
+def test_case_name_must_match_the_file(tmp_path):
+    path = tmp_path / "a.json"
+    path.write_text(json.dumps({"name": "b", "steps": []}))
+    with pytest.raises(AssertionError, match="file name"):
+        runner.run_case(path)
