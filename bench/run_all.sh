@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# run_all.sh BUILD_DIR OUT_DIR — run every benchmark program and plot script.
+#
+#   BUILD_DIR   the CMake build folder (the programs are in BUILD_DIR/bench/)
+#   OUT_DIR     where the CSV and PNG files go (created)
+#
+# Environment: BENCH_ARGS is appended to every program's arguments (e.g.
+# BENCH_ARGS=--quick for a smoke run); BENCH_TIMEOUT caps each program (seconds,
+# default 900).
+#
+# To add a benchmark: append its program name to BENCHES (its arguments, if any,
+# after a colon: "name:--flag value"), and its plot script, if any, to PLOTS. Every
+# program gets --out OUT_DIR and should write its own uniquely named files there.
+# A missing program or a failing one (or plot script) makes this script exit 1 after
+# the others ran.
+set -u
+
+if [ $# -ne 2 ]; then
+  echo "usage: $0 BUILD_DIR OUT_DIR" >&2
+  exit 2
+fi
+BUILD_DIR=$1
+OUT_DIR=$2
+HERE=$(cd "$(dirname "$0")" && pwd)
+
+BENCHES=(
+  "ray_bench"
+)
+PLOTS=(
+  "plot_rays.py"
+)
+
+mkdir -p "$OUT_DIR" || exit 1
+failed=()
+timeout_s=${BENCH_TIMEOUT:-900}
+start_all=$(date +%s)
+
+for entry in "${BENCHES[@]}"; do
+  name=${entry%%:*}
+  args=""
+  [ "$entry" != "$name" ] && args=${entry#*:}
+  exe="$BUILD_DIR/bench/$name"
+  if [ ! -x "$exe" ]; then
+    echo "run_all: $exe not found (build it: cmake --build --preset release --target $name)" >&2
+    failed+=("$name (missing)")
+    continue
+  fi
+  echo "=== $name $args ${BENCH_ARGS:-}"
+  start=$(date +%s)
+  # shellcheck disable=SC2086  # args are words on purpose
+  timeout "$timeout_s" "$exe" --out "$OUT_DIR" $args ${BENCH_ARGS:-} 2>&1 | tee "$OUT_DIR/$name.log"
+  rc=${PIPESTATUS[0]}
+  echo "=== $name: exit $rc after $(( $(date +%s) - start )) s"
+  [ "$rc" -ne 0 ] && failed+=("$name (exit $rc)")
+done
+
+for plot in "${PLOTS[@]}"; do
+  echo "=== $plot"
+  if ! python3 "$HERE/$plot" "$OUT_DIR"; then
+    failed+=("$plot")
+  fi
+done
+
+echo "=== run_all: $(( $(date +%s) - start_all )) s; results in $OUT_DIR"
+if [ ${#failed[@]} -ne 0 ]; then
+  echo "run_all: FAILED: ${failed[*]}" >&2
+  exit 1
+fi
