@@ -199,7 +199,10 @@ CORAY_API CorayStatus coray_device_create(const char* config, CorayDevice* out_d
 /**
  * coray_device_set_error_callback — METHOD: set (or, with NULL, clear) the callback
  * that receives every failing call of this device's objects. user_data is passed
- * back unchanged and must outlive the device or the next call of this function.
+ * back unchanged; it must stay valid until the next call of this function or until
+ * the caller's last reference to the device is released (coray_release of the
+ * device handle), which clears the callback even though the device itself lives on
+ * inside the objects made from it.
  * Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle. Thread-safe: the callback
  * may be changed while other threads use the device's objects; a failure racing the
  * change reaches either the old or the new callback.

@@ -116,8 +116,13 @@ extern "C" CORAY_API CorayStatus coray_retain(void* handle) {
 extern "C" CORAY_API CorayStatus coray_release(void* handle) {
   return api_call("coray_release", [&](CallContext&) {
     if (!handle) return;
-    if (!handle_release(handle))
+    std::shared_ptr<Object> dying;
+    if (!handle_release(handle, &dying))
       fail(CORAY_ERROR_INVALID_ARGUMENT,
            "handle = %p is not a live handle (released twice, or never created by coray)", handle);
+    // The caller's last reference to a device is gone: its callback's user_data may
+    // be freed now, although the device lives on inside the objects made from it.
+    if (dying && dying->type() == ObjectType::kDevice)
+      static_cast<Device&>(*dying).set_error_callback(nullptr, nullptr);
   });
 }

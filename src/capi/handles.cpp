@@ -126,7 +126,7 @@ bool handle_retain(const void* handle) {
   return true;
 }
 
-bool handle_release(const void* handle) {
+bool handle_release(const void* handle, std::shared_ptr<Object>* dying_out) {
   Slot* slot = live_slot(handle);
   if (!slot) return false;
   uint32_t count = slot->refcount.load(std::memory_order_relaxed);
@@ -148,6 +148,7 @@ bool handle_release(const void* handle) {
     t.live.fetch_sub(1, std::memory_order_relaxed);
   }
   // The object (and whatever only it kept alive) is destroyed outside the lock.
+  if (dying_out) *dying_out = std::move(dying);
   return true;
 }
 

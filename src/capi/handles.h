@@ -47,8 +47,9 @@ std::shared_ptr<Object> handle_lookup_shared(const void* handle);
 
 // Returns false for a dead handle.
 bool handle_retain(const void* handle);
-// Returns false for a dead handle. Destroys the slot's reference on the last release.
-bool handle_release(const void* handle);
+// Returns false for a dead handle. On the last release the slot dies; its reference
+// to the object is moved to *dying (if given) instead of being dropped inside.
+bool handle_release(const void* handle, std::shared_ptr<Object>* dying = nullptr);
 
 // Number of live handles (for tests).
 uint64_t handle_live_count();

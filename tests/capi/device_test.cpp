@@ -182,6 +182,22 @@ static void objects_keep_their_device_alive(void**) {
   CHECK_OK(coray_release(s));
 }
 
+static void releasing_the_device_handle_clears_its_callback(void**) {
+  CorayDevice d = nullptr;
+  CHECK_OK(coray_device_create(nullptr, &d));
+  CallbackLog log;
+  CHECK_OK(coray_device_set_error_callback(
+      d, [](void* user, CorayStatus, const char*) { static_cast<CallbackLog*>(user)->calls++; }, &log));
+  CorayScene s = nullptr;
+  CHECK_OK(coray_scene_create(d, &s));
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_set_flags(s, 0x100));
+  assert_int_equal(log.calls, 1);
+  CHECK_OK(coray_release(d));  // the scene keeps the device alive, without the callback
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_set_flags(s, 0x100));
+  assert_int_equal(log.calls, 1);
+  CHECK_OK(coray_release(s));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(version_matches_header),
@@ -193,6 +209,7 @@ int main(void) {
       cmocka_unit_test(release_twice_and_use_after_release_are_reported),
       cmocka_unit_test(wrong_handle_type_and_garbage_are_reported),
       cmocka_unit_test(objects_keep_their_device_alive),
+      cmocka_unit_test(releasing_the_device_handle_clears_its_callback),
   };
   return cmocka_run_group_tests_name("CorayDevice", tests, nullptr, nullptr);
 }
