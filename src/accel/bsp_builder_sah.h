@@ -1,0 +1,60 @@
+// SAH kd-tree (BSP) builder after Wald and Havran 2006, "On building fast kd-trees
+// for ray tracing, and on doing that in O(N log N)": per-axis events (end, planar,
+// start) sorted once at the root, an SAH sweep per node, classification into
+// left / right / both, perfect splits (straddling triangles are clipped to each
+// child cell, boxes intersected with it) whose new events are sorted and merged
+// with the untouched ones, so no node re-sorts its events.
+//
+// Cells are CLOSED: every primitive that touches a cell in exact arithmetic
+// (including one that only touches its boundary, or lies in a split plane) is
+// referenced by that cell's leaf. Clipped bounds are computed in double and
+// rounded outward, so float error never drops a primitive from a cell.
+//
+// Layout: see bsp_node.h. nodes[0] is the root; when the root is split, nodes[1] is
+// padding (an empty leaf that no inner node points to) and every child pair starts
+// at an even index. Subtrees above a size threshold are built in parallel with
+// oneTBB; the result is the same for any number of threads.
+#pragma once
+#include <cstdint>
+
+#include "accel/bsp_tree.h"
+#include "accel/triangle_records.h"
+
+namespace coray {
+
+struct BspBuildSettings {
+  float traversal_cost = 1.0f;      // cost of one inner-node step
+  float intersection_cost = 1.5f;   // cost of one primitive test
+  float empty_bonus = 0.8f;         // cost factor when a child is empty (Wald & Havran)
+  uint32_t max_depth = 0;           // 0: 8 + 1.3 log2(N), at most BspTree::kMaxDepth - 2
+  uint32_t max_leaf_size = 0;       // 0: no forced leaf size limit beyond the SAH
+  bool clip_triangles = true;       // perfect splits (clip the triangle to the cell)
+  bool fast_build = false;          // for dynamic top levels: allowed to trade quality for speed
+};
+
+struct BspBuildStats {
+  double seconds;            // wall time of the build
+  uint64_t node_count;       // nodes in the tree, the padding node excluded
+  uint64_t leaf_count;
+  uint64_t empty_leaf_count;
+  uint64_t ref_count;        // prim_refs.size()
+  uint32_t depth;            // deepest leaf (root = 0)
+  // Work counter (an addition to the agreed interface): events swept, classified
+  // and generated over the whole build, for checking the O(N log N) behaviour.
+  uint64_t event_work = 0;
+};
+
+// Builds a tree over count triangles (v0 v1 v2 each). prim_refs hold triangle
+// indices. Triangles with a non-finite coordinate are left out of the tree;
+// degenerate (zero-area) ones are kept (the mesh builder skips them before).
+// Throws std::bad_alloc, or std::length_error when the tree would exceed the node
+// format (BspNode::kMaxIndex nodes or references per leaf, 2^32 references).
+BspTree build_bsp_triangles(const TriangleVertices* tris, uint32_t count, const BspBuildSettings& settings,
+                            BspBuildStats* stats = nullptr);
+
+// Same over boxes; prim_refs hold box indices. A box with lo > hi on some axis (an
+// empty box) or a non-finite bound is left out of the tree (no reference at all).
+BspTree build_bsp_boxes(const Box3* boxes, uint32_t count, const BspBuildSettings& settings,
+                        BspBuildStats* stats = nullptr);
+
+}  // namespace coray
