@@ -68,6 +68,7 @@ file(GLOB_RECURSE CORAY_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/simd/*.cpp
   ${PROJECT_SOURCE_DIR}/src/math/*.cpp
   ${PROJECT_SOURCE_DIR}/src/accel/*.cpp
+  ${PROJECT_SOURCE_DIR}/src/texture/*.cpp
   ${PROJECT_SOURCE_DIR}/src/image/*.cpp
   ${PROJECT_SOURCE_DIR}/src/io/*.cpp
   ${PROJECT_SOURCE_DIR}/src/capi/*.cpp)
