@@ -1,0 +1,327 @@
+// Single-ray kd-tree (BSP) traversal, two levels: the scene's top tree over instance
+// world bounds, then per instance the ray in object space through the mesh's tree.
+//
+// Traversal (Wald's thesis, ch. 7; Havran's TA_B^rec without the recursion):
+//   * [tmin, tmax] is the ray segment [tnear, tfar] clipped to the root box;
+//   * at an inner node t_split = (split - org[axis]) * rdir[axis]; the near child is
+//     the one on the origin's side (left when dir[axis] has its sign bit clear);
+//     far only when t_split < tmin, near only when t_split > tmax, else both (far
+//     pushed with [t_split, tmax]);
+//   * a hit ends traversal once every remaining stack entry starts behind it (entries
+//     are popped front to back, so the first one with tmin > closest t ends it). Hits
+//     are never discarded for lying outside the current cell: the closest one wins.
+//
+// Robustness rules (shared with traverse_packet.h):
+//   * rdir = 1/dir exactly (IEEE): a +0 or -0 component gives +inf or -inf with that
+//     sign, which puts the origin's side first as it should. A ray lying exactly in a
+//     split plane (dir[axis] = 0 and org[axis] = split) gives 0*inf = NaN; NaN fails
+//     both the far-only and near-only tests, so both children are visited with the
+//     unchanged interval. The same holds for the root box faces.
+//   * t_split and the root-box entry/exit are widened by a relative 2^-20 (about 8 ulp,
+//     above the 1.5 ulp rounding of (split - org) * rdir) before the near/far
+//     decisions, so rounding can only make traversal visit more, never skip a cell the
+//     ray touches.
+//
+// Rays (coray.h): a ray with a NaN anywhere, a non-finite origin or direction, a zero
+// direction, tnear < 0 or tnear > tfar is invalid and misses ("invalid rays miss").
+// tfar = +inf is fine; tnear = tfar finds only hits at exactly that t.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "accel/intersect_triangle.h"
+#include "accel/scene_accel.h"
+#include "c_api/coray.h"
+
+CORAY_ISA_BEGIN
+
+namespace trav_detail {
+inline constexpr float kInf = std::numeric_limits<float>::infinity();
+inline constexpr float kWidenLo = 1.0f - 1.0f / 1048576.0f;  // 1 - 2^-20
+inline constexpr float kWidenHi = 1.0f + 1.0f / 1048576.0f;  // 1 + 2^-20
+inline constexpr uint32_t kNoInstance = 0xFFFFFFFFu;
+
+CORAY_SIMD_INLINE bool finite(float x) { return std::fabs(x) < kInf; }
+
+// coray.h: invalid rays miss.
+CORAY_SIMD_INLINE bool ray_is_valid(const float org[3], const float dir[3], float tnear, float tfar) {
+  if (!(finite(org[0]) && finite(org[1]) && finite(org[2]))) return false;
+  if (!(finite(dir[0]) && finite(dir[1]) && finite(dir[2]))) return false;
+  if (dir[0] == 0.0f && dir[1] == 0.0f && dir[2] == 0.0f) return false;
+  if (!(tnear >= 0.0f && tnear <= tfar)) return false;  // also rejects NaN
+  return true;
+}
+
+CORAY_SIMD_INLINE void write_miss(CorayHit& h) {
+  h.t = kInf;
+  h.u = h.v = 0.0f;
+  h.Ng_x = h.Ng_y = h.Ng_z = 0.0f;
+  h.geometry_id = h.primitive_id = h.instance_id = CORAY_INVALID_ID;
+}
+
+CORAY_SIMD_INLINE void transform_point(const float m[12], const float p[3], float out[3]) {
+  out[0] = m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3];
+  out[1] = m[4] * p[0] + m[5] * p[1] + m[6] * p[2] + m[7];
+  out[2] = m[8] * p[0] + m[9] * p[1] + m[10] * p[2] + m[11];
+}
+CORAY_SIMD_INLINE void transform_vector(const float m[12], const float d[3], float out[3]) {
+  out[0] = m[0] * d[0] + m[1] * d[1] + m[2] * d[2];
+  out[1] = m[4] * d[0] + m[5] * d[1] + m[6] * d[2];
+  out[2] = m[8] * d[0] + m[9] * d[1] + m[10] * d[2];
+}
+
+// World-space Ng of compact triangle `prim` of instance `inst`: the object-space
+// cross(p1 - p0, p2 - p0) mapped by the cofactor matrix.
+CORAY_SIMD_INLINE void world_normal(const InstanceRecord& inst, uint32_t prim, float out[3]) {
+  const TriangleVertices& tv = inst.mesh->vertices[prim];
+  const float e1[3] = {tv.v1[0] - tv.v0[0], tv.v1[1] - tv.v0[1], tv.v1[2] - tv.v0[2]};
+  const float e2[3] = {tv.v2[0] - tv.v0[0], tv.v2[1] - tv.v0[1], tv.v2[2] - tv.v0[2]};
+  const float n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                      e1[0] * e2[1] - e1[1] * e2[0]};
+  if (inst.identity) {
+    out[0] = n[0];
+    out[1] = n[1];
+    out[2] = n[2];
+    return;
+  }
+  const float* c = inst.normal_to_world;
+  out[0] = c[0] * n[0] + c[1] * n[1] + c[2] * n[2];
+  out[1] = c[3] * n[0] + c[4] * n[1] + c[5] * n[2];
+  out[2] = c[6] * n[0] + c[7] * n[1] + c[8] * n[2];
+}
+
+// Widened lower and upper bounds of a computed t (NaN stays NaN in both).
+CORAY_SIMD_INLINE void widen(float d, float& lo, float& hi) {
+  const float a = d * kWidenLo, b = d * kWidenHi;
+  lo = a < b ? a : b;
+  hi = a < b ? b : a;
+}
+
+// Tiny mailbox of instances already traversed by this ray: an instance referenced
+// by several top-level leaves is traversed once (its first traversal already covered
+// the whole ray segment).
+struct InstanceMailbox1 {
+  uint32_t slot[8] = {kNoInstance, kNoInstance, kNoInstance, kNoInstance,
+                      kNoInstance, kNoInstance, kNoInstance, kNoInstance};
+  uint32_t next = 0;
+  CORAY_SIMD_INLINE bool test_and_set(uint32_t id) {
+    for (uint32_t s : slot)
+      if (s == id) return true;
+    slot[next++ & 7u] = id;
+    return false;
+  }
+};
+}  // namespace trav_detail
+
+// One ray prepared for traversal (world or object space).
+struct Ray1 {
+  float org[3];
+  float dir[3];
+  float rdir[3];
+  uint32_t sign[3];  // 1 where dir's sign bit is set (-0 included)
+  float tnear;
+};
+
+CORAY_SIMD_INLINE void make_ray1(Ray1& r, const float org[3], const float dir[3], float tnear) {
+  for (int a = 0; a < 3; ++a) {
+    r.org[a] = org[a];
+    r.dir[a] = dir[a];
+    r.rdir[a] = 1.0f / dir[a];  // +-inf for +-0: see the header comment
+    r.sign[a] = std::signbit(dir[a]) ? 1u : 0u;
+  }
+  r.tnear = tnear;
+}
+
+// Traverses `tree` front to back and calls leaf(first_ref, count) for every leaf the
+// segment [ray.tnear, limit] touches; `limit` may shrink during traversal (the
+// closest hit so far). leaf returns true to stop traversal (occlusion).
+// Returns true when a leaf asked to stop.
+template <class LeafFn>
+inline bool traverse_bsp1(const BspTree& tree, const Ray1& ray, const float& limit,
+                                     LeafFn&& leaf) {
+  using namespace trav_detail;
+  if (tree.nodes.empty()) return false;
+  // Clip to the root box, widened.
+  float tmin = ray.tnear, tmax = limit;
+  for (int a = 0; a < 3; ++a) {
+    const float near_plane = ray.sign[a] ? tree.bounds.hi[a] : tree.bounds.lo[a];
+    const float far_plane = ray.sign[a] ? tree.bounds.lo[a] : tree.bounds.hi[a];
+    float lo, hi, dummy;
+    widen((near_plane - ray.org[a]) * ray.rdir[a], lo, dummy);
+    widen((far_plane - ray.org[a]) * ray.rdir[a], dummy, hi);
+    if (lo > tmin) tmin = lo;  // NaN (ray in the face plane) is ignored
+    if (hi < tmax) tmax = hi;
+  }
+  if (!(tmin <= tmax)) return false;
+
+  struct Entry {
+    uint32_t node;
+    float tmin, tmax;
+  };
+  Entry stack[BspTree::kMaxDepth + 1];
+  int sp = 0;
+  const BspNode* nodes = tree.nodes.data();
+  uint32_t node = 0;
+  for (;;) {
+    BspNode n = nodes[node];
+    while (!n.is_leaf()) {
+      const uint32_t axis = n.axis();
+      const float d = (n.split() - ray.org[axis]) * ray.rdir[axis];
+      float dlo, dhi;
+      widen(d, dlo, dhi);
+      const uint32_t first = n.left_child() + ray.sign[axis];
+      const uint32_t second = first ^ 1u;
+      if (dhi < tmin) {
+        node = second;  // the plane lies before the segment: far only
+      } else if (dlo > tmax) {
+        node = first;  // the plane lies behind the segment: near only
+      } else {
+        stack[sp].node = second;
+        stack[sp].tmin = dlo > tmin ? dlo : tmin;  // NaN -> unchanged
+        stack[sp].tmax = tmax;
+        ++sp;
+        node = first;
+        tmax = dhi < tmax ? dhi : tmax;
+      }
+      n = nodes[node];
+      if (!n.is_leaf()) __builtin_prefetch(&nodes[n.left_child()]);
+    }
+    if (n.leaf_count() != 0 && leaf(n.leaf_offset(), n.leaf_count())) return true;
+    // Pop the next entry that can still hold a closer hit.
+    for (;;) {
+      if (sp == 0) return false;
+      --sp;
+      if (stack[sp].tmin > limit) return false;  // front to back: all others lie further
+      node = stack[sp].node;
+      tmin = stack[sp].tmin;
+      tmax = stack[sp].tmax < limit ? stack[sp].tmax : limit;
+      break;
+    }
+  }
+}
+
+// Traverses one mesh (object space). on_hit(t, u, v, compact_prim) is called for
+// each triangle hit with tnear <= t <= limit; it returns true to stop (occlusion) and
+// may lower `limit`. Returns true when stopped.
+template <bool Robust, class OnHit>
+inline bool traverse_mesh1(const MeshAccel& mesh, const Ray1& ray, float& limit, OnHit&& on_hit) {
+  WatertightRay1 wray;
+  if constexpr (Robust) wray = make_watertight_ray1(ray.org, ray.dir);
+  const uint32_t* refs = mesh.tree.prim_refs.data();
+  return traverse_bsp1(mesh.tree, ray, limit, [&](uint32_t first, uint32_t count) {
+    for (uint32_t j = 0; j < count; ++j) {
+      const uint32_t prim = refs[first + j];
+      float t, u, v;
+      bool hit;
+      if constexpr (Robust) {
+        hit = intersect_watertight1(mesh.vertices[prim], wray, ray.tnear, limit, t, u, v);
+      } else {
+        hit = intersect_projection1(mesh.projection[prim], ray.org, ray.dir, ray.tnear, limit, t, u, v);
+      }
+      if (hit && on_hit(t, u, v, prim)) return true;
+    }
+    return false;
+  });
+}
+
+// Prepares the object-space ray of instance `inst` (dir not renormalized: t is
+// shared between world and object space). Identity instances reuse the world ray.
+CORAY_SIMD_INLINE const Ray1& object_ray1(const InstanceRecord& inst, const Ray1& world, Ray1& storage) {
+  if (inst.identity) return world;
+  float o[3], d[3];
+  trav_detail::transform_point(inst.object_from_world, world.org, o);
+  trav_detail::transform_vector(inst.object_from_world, world.dir, d);
+  make_ray1(storage, o, d, world.tnear);
+  return storage;
+}
+
+// Two-level traversal: on_hit(instance_index, t, u, v, compact_prim) as above.
+template <bool Robust, class OnHit>
+inline bool traverse_scene1(const SceneAccel& scene, const Ray1& world, float& limit,
+                                       OnHit&& on_hit) {
+  trav_detail::InstanceMailbox1 mailbox;
+  const uint32_t* refs = scene.top.prim_refs.data();
+  return traverse_bsp1(scene.top, world, limit, [&](uint32_t first, uint32_t count) {
+    for (uint32_t j = 0; j < count; ++j) {
+      const uint32_t index = refs[first + j];
+      if (mailbox.test_and_set(index)) continue;
+      const InstanceRecord& inst = scene.instances[index];
+      Ray1 storage;
+      const Ray1& obj = object_ray1(inst, world, storage);
+      const bool stop = traverse_mesh1<Robust>(*inst.mesh, obj, limit,
+                                               [&](float t, float u, float v, uint32_t prim) {
+                                                 return on_hit(index, t, u, v, prim);
+                                               });
+      if (stop) return true;
+    }
+    return false;
+  });
+}
+
+// ---------------------------------------------------------------------------
+// Queries
+
+template <bool Robust>
+inline void intersect1_impl(const SceneAccel& scene, const CorayRay& r, CorayHit& hit) {
+  using namespace trav_detail;
+  const float org[3] = {r.org_x, r.org_y, r.org_z};
+  const float dir[3] = {r.dir_x, r.dir_y, r.dir_z};
+  write_miss(hit);
+  if (!ray_is_valid(org, dir, r.tnear, r.tfar)) return;
+  Ray1 world;
+  make_ray1(world, org, dir, r.tnear);
+  float limit = r.tfar;
+  float best_u = 0, best_v = 0;
+  uint32_t best_inst = kNoInstance, best_prim = 0;
+  traverse_scene1<Robust>(scene, world, limit, [&](uint32_t inst, float t, float u, float v, uint32_t prim) {
+    // t <= limit holds; prefer the first found at equal t (deterministic).
+    if (t < limit || best_inst == kNoInstance) {
+      limit = t;
+      best_u = u;
+      best_v = v;
+      best_inst = inst;
+      best_prim = prim;
+    }
+    return false;
+  });
+  if (best_inst == kNoInstance) return;
+  const InstanceRecord& inst = scene.instances[best_inst];
+  hit.t = limit;
+  hit.u = best_u;
+  hit.v = best_v;
+  float ng[3];
+  world_normal(inst, best_prim, ng);
+  hit.Ng_x = ng[0];
+  hit.Ng_y = ng[1];
+  hit.Ng_z = ng[2];
+  hit.geometry_id = inst.geometry_id;
+  hit.primitive_id = inst.mesh->primitive_ids[best_prim];
+  hit.instance_id = inst.instance_id;
+}
+
+template <bool Robust>
+inline bool occluded1_impl(const SceneAccel& scene, const CorayRay& r) {
+  using namespace trav_detail;
+  const float org[3] = {r.org_x, r.org_y, r.org_z};
+  const float dir[3] = {r.dir_x, r.dir_y, r.dir_z};
+  if (!ray_is_valid(org, dir, r.tnear, r.tfar)) return false;
+  Ray1 world;
+  make_ray1(world, org, dir, r.tnear);
+  float limit = r.tfar;
+  return traverse_scene1<Robust>(scene, world, limit,
+                                 [](uint32_t, float, float, float, uint32_t) { return true; });
+}
+
+inline void intersect1(const SceneAccel& scene, const CorayRay& ray, CorayHit& hit) {
+  if (scene.robust)
+    intersect1_impl<true>(scene, ray, hit);
+  else
+    intersect1_impl<false>(scene, ray, hit);
+}
+
+inline bool occluded1(const SceneAccel& scene, const CorayRay& ray) {
+  return scene.robust ? occluded1_impl<true>(scene, ray) : occluded1_impl<false>(scene, ray);
+}
+
+CORAY_ISA_END

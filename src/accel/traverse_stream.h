@@ -1,0 +1,175 @@
+// Ray streams: N arbitrary AoS rays, regrouped into coherent packets of W lanes.
+//
+// Regrouping: the stream is cut into chunks of kStreamChunk rays (so the scratch
+// space lives on the stack, no heap allocation). In a chunk each ray gets a 32-bit
+// key: its direction octant (3 bits, the packet traversal's splitting criterion),
+// its dominant axis (2 bits) and a 26-bit 2D Morton code of its cube-map direction
+// coordinates (see ray_key); invalid rays get the key 0xFFFFFFFF and end up
+// together at the back. The
+// (key, index) pairs are radix-sorted (sort_chunk), consecutive runs of
+// W sorted rays are gathered into an SoA packet, traced with the packet kernel and the
+// results scattered back to the caller's order. Rays of one camera or of one light
+// land in packets of neighbouring directions, and every packet is (almost always) a
+// single octant, so it is traversed without being split.
+// W = 1 (scalar ISA): the rays are traced one by one, in order.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "accel/traverse_packet.h"
+#include "accel/traverse_ray1.h"
+
+CORAY_ISA_BEGIN
+
+namespace stream_detail {
+inline constexpr std::size_t kStreamChunk = 4096;
+
+CORAY_SIMD_INLINE uint32_t spread_bits13(uint32_t x) {  // 13 bits -> every second bit
+  x &= 0x1fffu;
+  x = (x | (x << 8)) & 0x00ff00ffu;
+  x = (x | (x << 4)) & 0x0f0f0f0fu;
+  x = (x | (x << 2)) & 0x33333333u;
+  x = (x | (x << 1)) & 0x55555555u;
+  return x;
+}
+
+// Octant (3 bits) | dominant axis (2 bits) | 2D Morton code (13 + 13 bits) of the
+// direction's cube-map coordinates (the two minor components over the major one).
+// A pinhole camera's rays map linearly to cube-map coordinates, so the Morton order
+// cuts the image into square-ish tiles.
+CORAY_SIMD_INLINE uint32_t ray_key(const CorayRay& r) {
+  const float org[3] = {r.org_x, r.org_y, r.org_z};
+  const float dir[3] = {r.dir_x, r.dir_y, r.dir_z};
+  if (!trav_detail::ray_is_valid(org, dir, r.tnear, r.tfar)) return 0xFFFFFFFFu;
+  const uint32_t octant = (std::signbit(dir[0]) ? 1u : 0u) | (std::signbit(dir[1]) ? 2u : 0u) |
+                          (std::signbit(dir[2]) ? 4u : 0u);
+  const float ax = std::fabs(dir[0]), ay = std::fabs(dir[1]), az = std::fabs(dir[2]);
+  uint32_t major = 0;
+  if (ay > ax) major = 1;
+  if (az > (major == 0 ? ax : ay)) major = 2;
+  const uint32_t a = major == 0 ? 1u : 0u, b = major == 2 ? 1u : 2u;
+  const float inv = 1.0f / std::fabs(dir[major]);
+  const float cu = dir[a] * inv, cv = dir[b] * inv;  // in [-1, 1]
+  const uint32_t qu = static_cast<uint32_t>((cu + 1.0f) * 4095.5f);
+  const uint32_t qv = static_cast<uint32_t>((cv + 1.0f) * 4095.5f);
+  return (octant << 29) | (major << 27) | (spread_bits13(qu) << 1) | spread_bits13(qv);
+}
+
+// Sorted (key << 32 | index) of rays [0, n) of the chunk: an LSD radix sort of the
+// 32-bit keys in three 11-bit passes (stable, so equal keys keep the caller's order);
+// a pass whose digit is the same for all rays (the octant and axis bits of a coherent
+// chunk, typically) is skipped.
+CORAY_SIMD_INLINE void sort_chunk(const CorayRay* rays, std::size_t n, uint64_t* order, uint64_t* scratch) {
+  for (std::size_t i = 0; i < n; ++i) order[i] = (static_cast<uint64_t>(ray_key(rays[i])) << 32) | i;
+  uint64_t* src = order;
+  uint64_t* dst = scratch;
+  for (int shift = 32; shift < 64; shift += 11) {
+    uint32_t count[2048] = {};
+    for (std::size_t i = 0; i < n; ++i) ++count[(src[i] >> shift) & 2047u];
+    if (count[(src[0] >> shift) & 2047u] == n) continue;
+    uint32_t sum = 0;
+    for (uint32_t& c : count) {
+      const uint32_t x = c;
+      c = sum;
+      sum += x;
+    }
+    for (std::size_t i = 0; i < n; ++i) dst[count[(src[i] >> shift) & 2047u]++] = src[i];
+    std::swap(src, dst);
+  }
+  if (src != order) std::copy(src, src + n, order);
+}
+
+template <int W>
+struct alignas(64) PacketSoA {
+  float org[3][W], dir[3][W], tnear[W], tfar[W];
+  int32_t valid[W];
+  RaySoAView view() const {
+    return RaySoAView{{org[0], org[1], org[2]}, {dir[0], dir[1], dir[2]}, tnear, tfar};
+  }
+};
+
+template <int W>
+CORAY_SIMD_INLINE void gather_packet(PacketSoA<W>& p, const CorayRay* rays, const uint64_t* order, std::size_t n) {
+  for (std::size_t i = 0; i < static_cast<std::size_t>(W); ++i) {
+    if (i < n) {
+      const CorayRay& r = rays[static_cast<uint32_t>(order[i])];
+      p.org[0][i] = r.org_x;
+      p.org[1][i] = r.org_y;
+      p.org[2][i] = r.org_z;
+      p.dir[0][i] = r.dir_x;
+      p.dir[1][i] = r.dir_y;
+      p.dir[2][i] = r.dir_z;
+      p.tnear[i] = r.tnear;
+      p.tfar[i] = r.tfar;
+      p.valid[i] = -1;
+    } else {
+      p.org[0][i] = p.org[1][i] = p.org[2][i] = 0.0f;
+      p.dir[0][i] = p.dir[1][i] = p.dir[2][i] = 1.0f;
+      p.tnear[i] = p.tfar[i] = 0.0f;
+      p.valid[i] = 0;
+    }
+  }
+}
+}  // namespace stream_detail
+
+template <int W>
+inline void intersect_stream(const SceneAccel& scene, const CorayRay* rays, CorayHit* hits, std::size_t count) {
+  if constexpr (W == 1) {
+    for (std::size_t i = 0; i < count; ++i) intersect1(scene, rays[i], hits[i]);
+  } else {
+    using namespace stream_detail;
+    uint64_t order[kStreamChunk], scratch[kStreamChunk];
+    PacketSoA<W> p;
+    alignas(64) float t[W], u[W], v[W], ng[3][W];
+    alignas(64) uint32_t geom[W], prim[W], inst[W];
+    const HitSoAView out{t, u, v, {ng[0], ng[1], ng[2]}, geom, prim, inst};
+    for (std::size_t base = 0; base < count; base += kStreamChunk) {
+      const std::size_t n = std::min(kStreamChunk, count - base);
+      const CorayRay* chunk = rays + base;
+      sort_chunk(chunk, n, order, scratch);
+      for (std::size_t i = 0; i < n; i += W) {
+        const std::size_t m = std::min<std::size_t>(W, n - i);
+        gather_packet<W>(p, chunk, order + i, m);
+        intersect_packet<W>(scene, p.valid, p.view(), out);
+        for (std::size_t j = 0; j < m; ++j) {
+          CorayHit& h = hits[base + static_cast<uint32_t>(order[i + j])];
+          h.t = t[j];
+          h.u = u[j];
+          h.v = v[j];
+          h.Ng_x = ng[0][j];
+          h.Ng_y = ng[1][j];
+          h.Ng_z = ng[2][j];
+          h.geometry_id = geom[j];
+          h.primitive_id = prim[j];
+          h.instance_id = inst[j];
+        }
+      }
+    }
+  }
+}
+
+template <int W>
+inline void occluded_stream(const SceneAccel& scene, const CorayRay* rays, uint8_t* occluded, std::size_t count) {
+  if constexpr (W == 1) {
+    for (std::size_t i = 0; i < count; ++i) occluded[i] = occluded1(scene, rays[i]) ? 1 : 0;
+  } else {
+    using namespace stream_detail;
+    uint64_t order[kStreamChunk], scratch[kStreamChunk];
+    PacketSoA<W> p;
+    for (std::size_t base = 0; base < count; base += kStreamChunk) {
+      const std::size_t n = std::min(kStreamChunk, count - base);
+      const CorayRay* chunk = rays + base;
+      sort_chunk(chunk, n, order, scratch);
+      for (std::size_t i = 0; i < n; i += W) {
+        const std::size_t m = std::min<std::size_t>(W, n - i);
+        gather_packet<W>(p, chunk, order + i, m);
+        const uint32_t bits = occluded_packet<W>(scene, p.valid, p.view());
+        for (std::size_t j = 0; j < m; ++j) occluded[base + static_cast<uint32_t>(order[i + j])] = (bits >> j) & 1u;
+      }
+    }
+  }
+}
+
+CORAY_ISA_END
