@@ -1,0 +1,122 @@
+// tonemap_bench: tone maps a 4K (3840x2160) float RGBA image (Reinhard + sRGB to
+// rgba8, statistics pass included) with the scalar kernels and the widest SIMD ones,
+// on one thread and on all threads, next to a plain memcpy of the same bytes (the
+// 16-byte/pixel input) in the same run. Prints GB/s of input bytes and the ratio to
+// memcpy; writes DIR/tonemap.csv.
+//
+//   tonemap_bench [--quick] [--out DIR] [--repeat N]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+
+#include "image/framebuffer.h"
+#include "image/tonemap.h"
+
+using namespace coray;
+using Clock = std::chrono::steady_clock;
+
+template <typename Fn>
+static double best_seconds(int repeat, const Fn& fn) {
+  fn();  // warm up (page faults, caches of the code)
+  double best = 1e30;
+  for (int r = 0; r < repeat; ++r) {
+    const auto t0 = Clock::now();
+    fn();
+    best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  return best;
+}
+
+int main(int argc, char** argv) {
+  std::string out_dir = ".";
+  int repeat = 10;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") repeat = 3;
+    else if (a == "--out" && i + 1 < argc) out_dir = argv[++i];
+    else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+    else {
+      std::fprintf(stderr, "usage: %s [--quick] [--out DIR] [--repeat N]\n", argv[0]);
+      return 2;
+    }
+  }
+  const int w = 3840, h = 2160;
+  Framebuffer fb(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float* p = fb.pixel(x, y);
+      const float l = 50.0f * std::exp2(6.0f * std::sin(0.003f * x) * std::cos(0.005f * y));
+      p[0] = l * 0.9f, p[1] = l, p[2] = l * (0.6f + 0.4f * float((x ^ y) & 255) / 255.0f), p[3] = 1.0f;
+    }
+  const RgbaImageView view{fb.rgba(), w, h, fb.rgba_stride()};
+  const double bytes = double(w) * h * 16.0;
+  std::vector<uint8_t> out8(std::size_t(w) * h * 4);
+  std::vector<float> copy_dst(fb.rgba_stride() * h);
+  const int all_threads = tbb::info::default_concurrency();
+
+  const TonemapIsa best = resolve_tonemap_isa(TonemapIsa::kAuto);
+  std::vector<TonemapIsa> isas = {TonemapIsa::kScalar};
+  if (best != TonemapIsa::kScalar) isas.push_back(best);
+
+  const std::string csv_path = out_dir + "/tonemap.csv";
+  FILE* csv = std::fopen(csv_path.c_str(), "w");
+  if (!csv) {
+    std::fprintf(stderr, "tonemap_bench: cannot write %s\n", csv_path.c_str());
+    return 1;
+  }
+  std::fprintf(csv, "what,isa,width,threads,pixels,ms,gb_per_s,ratio_to_memcpy\n");
+  std::printf("tone map %dx%d, %.0f MB of float RGBA, best of %d; GB/s of input bytes\n", w, h, bytes / 1e6, repeat);
+  std::printf("%-22s %7s %9s %8s %9s\n", "what", "threads", "ms", "GB/s", "x memcpy");
+
+  for (int threads : {1, all_threads}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    const float* src = fb.rgba();
+    float* dst = copy_dst.data();
+    const std::size_t n = fb.rgba_stride() * h;
+    const double t_copy = best_seconds(repeat, [&] {
+      if (threads == 1) {
+        std::memcpy(dst, src, n * sizeof(float));
+      } else {
+        tbb::parallel_for(0, h, [&](int y) {
+          std::memcpy(dst + std::size_t(y) * fb.rgba_stride(), src + std::size_t(y) * fb.rgba_stride(),
+                      fb.rgba_stride() * sizeof(float));
+        });
+      }
+    });
+    const double copy_gbps = bytes / t_copy / 1e9;
+    std::printf("%-22s %7d %9.2f %8.2f %9.2f\n", "memcpy", threads, t_copy * 1e3, copy_gbps, 1.0);
+    std::fprintf(csv, "memcpy,none,0,%d,%d,%.3f,%.3f,1.000\n", threads, w * h, t_copy * 1e3, copy_gbps);
+    for (TonemapIsa isa : isas) {
+      TonemapSettings s;
+      s.isa = isa;
+      s.parallel = threads > 1;
+      const double t = best_seconds(repeat, [&] { tonemap_to_rgba8(view, s, out8.data(), std::size_t(w) * 4); });
+      const double gbps = bytes / t / 1e9;
+      const std::string what = std::string("reinhard_srgb8_") + tonemap_isa_name(isa);
+      const int width = isa == TonemapIsa::kScalar ? 1 : isa == TonemapIsa::kSse4 ? 4 : isa == TonemapIsa::kAvx2 ? 8 : 16;
+      std::printf("%-22s %7d %9.2f %8.2f %9.2f\n", what.c_str(), threads, t * 1e3, gbps, gbps / copy_gbps);
+      std::fprintf(csv, "reinhard_srgb8,%s,%d,%d,%d,%.3f,%.3f,%.3f\n", tonemap_isa_name(isa), width, threads, w * h,
+                   t * 1e3, gbps, gbps / copy_gbps);
+      // The statistics pass alone (the first of the two passes).
+      if (isa == best) {
+        const double ts = best_seconds(repeat, [&] { luminance_stats(view, kDefaultDelta, isa, threads > 1); });
+        const double g = bytes / ts / 1e9;
+        std::printf("%-22s %7d %9.2f %8.2f %9.2f\n", "  stats pass only", threads, ts * 1e3, g, g / copy_gbps);
+        std::fprintf(csv, "stats_only,%s,%d,%d,%d,%.3f,%.3f,%.3f\n", tonemap_isa_name(isa), width, threads, w * h,
+                     ts * 1e3, g, g / copy_gbps);
+      }
+    }
+  }
+  std::fclose(csv);
+  std::printf("wrote %s\n", csv_path.c_str());
+  return 0;
+}

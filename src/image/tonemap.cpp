@@ -1,0 +1,198 @@
+// Tone mapping: ISA dispatch, statistics and parameter resolution (see tonemap.h).
+// Baseline x86-64 code; the kernels are in tonemap_<isa>.cpp.
+#include "image/tonemap.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "image/tonemap_kernels.h"
+
+namespace coray {
+
+namespace {
+
+bool cpu_has(TonemapIsa isa) {
+  __builtin_cpu_init();
+  switch (isa) {
+    case TonemapIsa::kScalar: return true;
+    case TonemapIsa::kSse4: return __builtin_cpu_supports("sse4.2") && __builtin_cpu_supports("popcnt");
+    case TonemapIsa::kAvx2:
+      return cpu_has(TonemapIsa::kSse4) && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+             __builtin_cpu_supports("bmi2");
+    case TonemapIsa::kAvx512:
+      return cpu_has(TonemapIsa::kAvx2) && __builtin_cpu_supports("avx512f") &&
+             __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") &&
+             __builtin_cpu_supports("avx512vl");
+    default: return false;
+  }
+}
+
+const TonemapKernels* kernels_of(TonemapIsa isa) {
+  switch (isa) {
+    case TonemapIsa::kScalar: return tonemap_kernels_scalar();
+    case TonemapIsa::kSse4: return tonemap_kernels_sse4();
+    case TonemapIsa::kAvx2: return tonemap_kernels_avx2();
+    case TonemapIsa::kAvx512: return tonemap_kernels_avx512();
+    default: return nullptr;
+  }
+}
+
+const TonemapKernels& kernels(TonemapIsa isa) { return *kernels_of(resolve_tonemap_isa(isa)); }
+
+void check_view(const RgbaImageView& image) {
+  if (!image.pixels) throw std::invalid_argument("tone mapping: image pixels are null");
+  if (image.width < 1 || image.height < 1)
+    throw std::invalid_argument("tone mapping: image size " + std::to_string(image.width) + "x" +
+                                std::to_string(image.height) + " is not at least 1x1");
+  if (image.row_stride < 4 * std::size_t(image.width))
+    throw std::invalid_argument("tone mapping: row stride " + std::to_string(image.row_stride) +
+                                " < 4 * width " + std::to_string(4 * std::size_t(image.width)));
+}
+
+// Runs fn(y0, y1) over [0, n), in parallel (grain: rows) or in this thread.
+template <typename Fn>
+void for_rows(int n, bool parallel, int grain, const Fn& fn) {
+  if (!parallel || n <= grain) {
+    fn(0, n);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, grain),
+                    [&](const tbb::blocked_range<int>& r) { fn(r.begin(), r.end()); });
+}
+
+float clampf(float v, float lo, float hi) { return std::isnan(v) ? lo : std::min(std::max(v, lo), hi); }
+
+TonemapMapParams resolve_params(const RgbaImageView& image, const TonemapSettings& s) {
+  TonemapMapParams p;
+  p.op = s.op;
+  p.encoding = s.encoding;
+  p.inv_gamma = 1.0f / clampf(s.gamma, 0.1f, 10.0f);
+  p.dither = s.dither;
+  switch (s.op) {
+    case TonemapOperator::kReinhard: {
+      const float key = clampf(s.key, 1e-6f, 1e6f);
+      float log_average = s.log_average;
+      float max_block = 0.0f;
+      const bool measure = !(log_average > 0.0f && std::isfinite(log_average));
+      const bool auto_white = !(s.white > 0.0f);
+      if (measure || auto_white) {
+        const LuminanceStats st = luminance_stats(image, s.delta, s.isa, s.parallel);
+        if (measure) log_average = st.log_average;
+        max_block = st.max_block;
+      }
+      p.scale = std::min(key / std::max(log_average, 1e-30f), 1e12f);
+      const double white = auto_white ? std::max(1.0, double(p.scale) * double(max_block)) : double(s.white);
+      const double w = std::max(white, 1e-3);
+      p.inv_white2 = std::isinf(w) ? 0.0f : float(1.0 / (w * w));
+      break;
+    }
+    case TonemapOperator::kExposure:
+      p.scale = float(std::exp2(double(clampf(s.exposure_ev, -64.0f, 64.0f))));
+      break;
+    case TonemapOperator::kClamp:
+    default:
+      p.op = TonemapOperator::kClamp;
+      p.scale = 1.0f;
+      break;
+  }
+  if (p.encoding != TonemapEncoding::kGamma && p.encoding != TonemapEncoding::kLinear)
+    p.encoding = TonemapEncoding::kSrgb;
+  return p;
+}
+
+}  // namespace
+
+bool tonemap_isa_supported(TonemapIsa isa) {
+  if (isa == TonemapIsa::kAuto) return true;
+  return cpu_has(isa) && kernels_of(isa) != nullptr;
+}
+
+TonemapIsa resolve_tonemap_isa(TonemapIsa isa) {
+  if (isa == TonemapIsa::kAuto) {
+    for (TonemapIsa i : {TonemapIsa::kAvx512, TonemapIsa::kAvx2, TonemapIsa::kSse4})
+      if (tonemap_isa_supported(i)) return i;
+    return TonemapIsa::kScalar;
+  }
+  if (!tonemap_isa_supported(isa))
+    throw std::invalid_argument(std::string("tone mapping: ISA ") + tonemap_isa_name(isa) +
+                                " is not supported by this CPU or build");
+  return isa;
+}
+
+const char* tonemap_isa_name(TonemapIsa isa) {
+  switch (isa) {
+    case TonemapIsa::kAuto: return "auto";
+    case TonemapIsa::kScalar: return "scalar";
+    case TonemapIsa::kSse4: return "sse4";
+    case TonemapIsa::kAvx2: return "avx2";
+    case TonemapIsa::kAvx512: return "avx512";
+  }
+  return "unknown";
+}
+
+LuminanceStats luminance_stats(const RgbaImageView& image, float delta, TonemapIsa isa, bool parallel) {
+  check_view(image);
+  const TonemapKernels& k = kernels(isa);
+  if (!(delta > 0.0f) || !std::isfinite(delta)) delta = kDefaultDelta;
+  LuminanceStats st;
+  st.blocks_x = (image.width + kLogAverageBlock - 1) / kLogAverageBlock;
+  st.blocks_y = (image.height + kLogAverageBlock - 1) / kLogAverageBlock;
+  std::vector<float> blocks(std::size_t(st.blocks_x) * st.blocks_y);
+  const std::size_t bx = std::size_t(st.blocks_x);
+  // Pass 1: the reduced copy (grain: 4 block rows = 16 image rows).
+  for_rows(st.blocks_y, parallel, 4, [&](int b0, int b1) { k.reduce_blocks(image, b0, b1, blocks.data() + b0 * bx); });
+  // Pass 2: log sum over the reduced copy (1/16 of the pixels; one thread is enough).
+  // Each block counts by its pixel share: the kernel sums every block with weight 1,
+  // then the partial blocks of the right column and bottom row are corrected here
+  // (weight = pixels / 16) so that the mean is over area, as at full resolution.
+  double sum = 0.0;
+  float max_block = 0.0f;
+  k.log_sum(blocks.data(), blocks.size(), delta, &sum, &max_block);
+  const int B = kLogAverageBlock;
+  const int last_w = image.width - (st.blocks_x - 1) * B, last_h = image.height - (st.blocks_y - 1) * B;
+  if (last_w != B || last_h != B) {
+    for (int by = 0; by < st.blocks_y; ++by)
+      for (int bxi = 0; bxi < st.blocks_x; ++bxi) {
+        const int bw = bxi == st.blocks_x - 1 ? last_w : B, bh = by == st.blocks_y - 1 ? last_h : B;
+        if (bw == B && bh == B) continue;
+        const double weight = double(bw * bh) / double(B * B);
+        sum += (weight - 1.0) * std::log2(double(delta) + double(blocks[by * bx + bxi]));
+      }
+  }
+  const double area_in_blocks = double(image.width) * double(image.height) / double(B * B);
+  st.log_average = float(std::exp2(sum / area_in_blocks));
+  st.max_block = max_block;
+  return st;
+}
+
+void tonemap_to_rgba8(const RgbaImageView& image, const TonemapSettings& settings, uint8_t* dst,
+                      std::size_t dst_row_stride) {
+  check_view(image);
+  if (!dst) throw std::invalid_argument("tone mapping: destination is null");
+  if (dst_row_stride < 4 * std::size_t(image.width))
+    throw std::invalid_argument("tone mapping: destination row stride " + std::to_string(dst_row_stride) +
+                                " bytes < 4 * width");
+  const TonemapKernels& k = kernels(settings.isa);
+  const TonemapMapParams p = resolve_params(image, settings);
+  for_rows(image.height, settings.parallel, 8, [&](int y0, int y1) { k.map_rgba8(image, y0, y1, p, dst, dst_row_stride); });
+}
+
+void tonemap_to_float(const RgbaImageView& image, const TonemapSettings& settings, float* dst,
+                      std::size_t dst_row_stride) {
+  check_view(image);
+  if (!dst) throw std::invalid_argument("tone mapping: destination is null");
+  if (dst_row_stride < 4 * std::size_t(image.width))
+    throw std::invalid_argument("tone mapping: destination row stride " + std::to_string(dst_row_stride) +
+                                " floats < 4 * width");
+  const TonemapKernels& k = kernels(settings.isa);
+  const TonemapMapParams p = resolve_params(image, settings);
+  for_rows(image.height, settings.parallel, 8, [&](int y0, int y1) { k.map_float(image, y0, y1, p, dst, dst_row_stride); });
+}
+
+}  // namespace coray

@@ -1,0 +1,115 @@
+// Tone mapping: from the framebuffer's linear RGB in cd/m^2 to display values.
+//
+// Pipeline (each step streams over the pixels once):
+//   1. Statistics (Reinhard only, unless TonemapSettings::log_average is given): the
+//      image is reduced by kLogAverageBlock x kLogAverageBlock box filtering of its
+//      luminance (one pass over the full image, blocks at the right/bottom edges average
+//      the pixels they have), then the log-average over the reduced copy (one pass over
+//      1/16 of the data):   L_avg = exp( mean over blocks of log(delta + L_block) ),
+//      the mean weighting each block by its pixel count (edge blocks count less),
+//      Reinhard et al. 2002, eq. 1, with delta = TonemapSettings::delta.
+//      Down-sampling error: by Jensen's inequality the reduced value is never below the
+//      full-resolution one, and equals it where each block is constant. For a block
+//      whose pixels lie within a factor r of each other the error is at most
+//      (1 + r)^2 / (4 r) (AM/GM of two values), e.g. +12.5% for r = 2 at pixel-level
+//      contrast; smooth renders are far below that. Measured (tests/image/
+//      tonemap_test.cpp): pixel checkerboard of 1 and 9 cd/m^2 +66.7% (exactly the
+//      closed form 5/3), smooth gradient and band-limited noise < 0.1%.
+//   2. Mapping, per pixel, by the operator:
+//      kReinhard  L = Y(rgb) (Rec.709 luminance), L_s = (key / L_avg) * L,
+//                 L_d = L_s (1 + L_s / L_white^2) / (1 + L_s)   (eq. 4, burn-out),
+//                 rgb_out = rgb * L_d / L (colour scaled by the luminance ratio).
+//                 L_white <= 0 selects max(1, the largest L_s of the reduced image)
+//                 (the brightest block maps to 1, Reinhard's suggestion; never below
+//                 1, so a flat image is not pushed to white); +inf gives
+//                 L_s / (1 + L_s). L_white is clamped to >= 1e-3.
+//      kExposure  rgb_out = rgb * 2^exposure_ev.
+//      kClamp     rgb_out = rgb (the values taken as display values as they are).
+//      Every operator then clamps each channel to [0, 1].
+//   3. Encoding: kSrgb (IEC 61966-2-1 piecewise curve), kGamma (v^(1/gamma)) or
+//      kLinear; the power function is fast_pow (fast_log2/fast_exp2 of
+//      src/simd/fast_math.h). Output rgba8 (v * 255 rounded to nearest, optional
+//      dithering of +-0.5 code value by a hash of (x, y); off by default) or float.
+//      Alpha is clamped to [0, 1] (NaN -> 0) and never encoded.
+//
+// Robustness (documented input handling, applied per channel before anything else):
+//   NaN -> 0, negative (and -inf) -> 0, +inf in any colour channel -> the whole pixel
+//   becomes kMaxInput in every channel (so it burns out to white under every operator
+//   and encoding), finite values above
+//   kMaxInput are clamped to kMaxInput. Black images, a single extreme pixel and any
+//   mix of these give finite outputs in [0, 1] (no NaN). The operators are monotone
+//   non-decreasing in L for a fixed chromaticity.
+//
+// SIMD: the kernels are templates on W (tonemap_impl.h) compiled per ISA
+// (tonemap_<isa>.cpp); TonemapIsa::kAuto picks the widest the CPU has. Results of
+// different ISAs agree to <= 1 code value in rgba8 and to a relative 1e-5 (plus 1e-7
+// absolute) in float output (the ISAs differ only by FMA contraction and by the lane
+// order of the log sum), as tests/image/tonemap_test.cpp checks.
+//
+// Thread-safety: the functions are reentrant; with parallel = true they run over
+// rows with oneTBB in the calling thread's arena.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace coray {
+
+// A read-only view of interleaved linear RGBA floats (e.g. Framebuffer::rgba()).
+// row_stride in floats (>= 4 * width); row 0 at the top.
+struct RgbaImageView {
+  const float* pixels = nullptr;
+  int width = 0;
+  int height = 0;
+  std::size_t row_stride = 0;
+};
+
+enum class TonemapOperator : uint32_t { kReinhard = 0, kExposure = 1, kClamp = 2 };
+enum class TonemapEncoding : uint32_t { kSrgb = 0, kGamma = 1, kLinear = 2 };
+// Which kernels run: kAuto = the widest ISA the CPU supports.
+enum class TonemapIsa : uint32_t { kAuto = 0, kScalar = 1, kSse4 = 2, kAvx2 = 3, kAvx512 = 4 };
+
+constexpr int kLogAverageBlock = 4;        // box reduction factor for the log-average
+constexpr float kMaxInput = 1.0e30f;       // larger (and +inf) inputs are clamped to it
+constexpr float kDefaultDelta = 1.0e-4f;   // cd/m^2, the delta of the log-average
+
+struct TonemapSettings {
+  TonemapOperator op = TonemapOperator::kReinhard;
+  float key = 0.18f;         // Reinhard key a, > 0 (clamped to [1e-6, 1e6])
+  float white = 0.0f;        // Reinhard L_white in scaled units; <= 0: auto (see above)
+  float log_average = 0.0f;  // > 0: use this L_avg (cd/m^2) instead of measuring it
+  float delta = kDefaultDelta;
+  float exposure_ev = 0.0f;  // kExposure: scale 2^ev (ev clamped to [-64, 64])
+  TonemapEncoding encoding = TonemapEncoding::kSrgb;
+  float gamma = 2.2f;        // kGamma: v^(1/gamma), gamma clamped to [0.1, 10]
+  bool dither = false;       // rgba8 only
+  bool parallel = false;     // rows in parallel with oneTBB
+  TonemapIsa isa = TonemapIsa::kAuto;
+};
+
+// Luminance statistics from the reduced image (step 1 above).
+struct LuminanceStats {
+  float log_average = 0.0f;     // exp(mean(log(delta + L_block))), cd/m^2
+  float max_block = 0.0f;       // largest block mean luminance, cd/m^2
+  int blocks_x = 0, blocks_y = 0;
+};
+
+// The image must be at least 1x1 with pixels != null (std::invalid_argument).
+LuminanceStats luminance_stats(const RgbaImageView& image, float delta = kDefaultDelta,
+                               TonemapIsa isa = TonemapIsa::kAuto, bool parallel = false);
+
+// Tone maps into 8-bit RGBA (dst_row_stride in bytes, >= 4 * width).
+void tonemap_to_rgba8(const RgbaImageView& image, const TonemapSettings& settings, uint8_t* dst,
+                      std::size_t dst_row_stride);
+// Tone maps into float RGBA in [0, 1] (dst_row_stride in floats, >= 4 * width). dst
+// may equal image.pixels (in place) when the strides match.
+void tonemap_to_float(const RgbaImageView& image, const TonemapSettings& settings, float* dst,
+                      std::size_t dst_row_stride);
+
+// The ISA that `isa` resolves to on this CPU (kAuto -> the widest supported; an ISA
+// the CPU or build lacks -> std::invalid_argument naming it).
+TonemapIsa resolve_tonemap_isa(TonemapIsa isa);
+const char* tonemap_isa_name(TonemapIsa isa);  // "auto", "scalar", "sse4", "avx2", "avx512"
+bool tonemap_isa_supported(TonemapIsa isa);
+
+}  // namespace coray
