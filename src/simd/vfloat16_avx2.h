@@ -1,0 +1,10 @@
+// vfloat<16> as a pair of 8-wide AVX2 halves, for AVX2 translation units without AVX-512
+// (see vfloat_pair_impl.h).
+#pragma once
+
+#include "vfloat8_avx2.h"
+#include "vint16_avx2.h"
+
+#define CORAY_PW 16
+#include "vfloat_pair_impl.h"
+#undef CORAY_PW
