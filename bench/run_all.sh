@@ -25,6 +25,8 @@ HERE=$(cd "$(dirname "$0")" && pwd)
 
 BENCHES=(
   "ray_bench"
+  "tonemap_bench"
+  "texture_bench"
 )
 PLOTS=(
   "plot_rays.py"

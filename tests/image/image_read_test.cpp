@@ -1,0 +1,222 @@
+// read_image: round trips (PNG 8/16-bit exact, EXR float exact and half within half
+// precision, HDR within RGBE precision), errors naming the file, truncated and
+// byte-flipped files rejected without crashing (run under ASan+UBSan too).
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "image/image_io.h"
+#include "image/image_read.h"
+
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#define STB_IMAGE_WRITE_STATIC
+#include <stb/stb_image_write.h>
+
+#include <unistd.h>
+
+// Last: CMocka defines macros (fail, ...) that clash with <iostream> names.
+#include "test_util.h"
+
+using namespace coray;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temp_dir() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("coray_image_read_test_" + std::to_string(getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::vector<uint8_t> file_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+void write_bytes(const fs::path& p, const uint8_t* data, std::size_t n) {
+  std::ofstream out(p, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(data), std::streamsize(n));
+}
+
+// The message of the runtime_error read_image throws, or "" when it did not throw.
+std::string error_of(const std::string& path) {
+  try {
+    read_image(path);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const int kW = 13, kH = 7;
+
+fs::path make_png(std::vector<uint8_t>& bytes8) {
+  std::mt19937 rng(3);
+  bytes8.resize(kW * kH * 4);
+  for (uint8_t& b : bytes8) b = uint8_t(rng());
+  const fs::path p = temp_dir() / "rgba8.png";
+  write_png(p.string(), bytes8.data(), kW, kH);
+  return p;
+}
+
+fs::path make_exr(std::vector<float>& rgba, ExrPixelType type, const char* name) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> dist(-2.0f, 100.0f);
+  rgba.resize(kW * kH * 4);
+  for (float& v : rgba) v = dist(rng);
+  const fs::path p = temp_dir() / name;
+  write_exr(p.string(), rgba.data(), kW, kH, type);
+  return p;
+}
+
+void ImageRead_png_8bit_round_trip_is_exact(void** state) {
+  std::vector<uint8_t> bytes8;
+  const ImageRGBA img = read_image(make_png(bytes8).string());
+  assert_int_equal(img.width, kW);
+  assert_int_equal(img.height, kH);
+  assert_true(img.integer_encoded);
+  assert_int_equal(img.bits_per_channel, 8);
+  assert_true(img.format == ImageFileFormat::kPng);
+  for (std::size_t i = 0; i < bytes8.size(); ++i) assert_true(img.rgba[i] == float(bytes8[i]) / 255.0f);
+  // A grey PNG: R = G = B, A = 1.
+  std::vector<uint8_t> grey(kW * kH);
+  for (std::size_t i = 0; i < grey.size(); ++i) grey[i] = uint8_t(i * 7);
+  const fs::path gp = temp_dir() / "grey.png";
+  assert_true(stbi_write_png(gp.string().c_str(), kW, kH, 1, grey.data(), kW) != 0);
+  const ImageRGBA g = read_image(gp.string());
+  assert_int_equal(g.source_channels, 1);
+  for (std::size_t i = 0; i < grey.size(); ++i) {
+    assert_true(g.rgba[i * 4] == float(grey[i]) / 255.0f && g.rgba[i * 4 + 2] == g.rgba[i * 4]);
+    assert_true(g.rgba[i * 4 + 3] == 1.0f);
+  }
+}
+
+void ImageRead_exr_float_round_trip_is_exact_and_half_within_half_precision(void** state) {
+  std::vector<float> rgba;
+  const ImageRGBA f = read_image(make_exr(rgba, ExrPixelType::kFloat, "float.exr").string());
+  assert_int_equal(f.width, kW);
+  assert_int_equal(f.height, kH);
+  assert_false(f.integer_encoded);
+  assert_int_equal(f.bits_per_channel, 32);
+  for (std::size_t i = 0; i < rgba.size(); ++i) assert_true(f.rgba[i] == rgba[i]);
+  const ImageRGBA h = read_image(make_exr(rgba, ExrPixelType::kHalf, "half.exr").string());
+  assert_int_equal(h.bits_per_channel, 16);
+  for (std::size_t i = 0; i < rgba.size(); ++i) assert_true(std::fabs(h.rgba[i] - rgba[i]) <= std::fabs(rgba[i]) * 4.9e-4f + 6e-8f);
+}
+
+// RGBE keeps 8 mantissa bits relative to the largest of R, G, B: each channel is
+// within 2^-8 of that maximum (stb rounds down when writing, then adds 1/2 on read).
+void ImageRead_hdr_round_trip_within_rgbe_precision(void** state) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> dist(0.001f, 50.0f);
+  std::vector<float> rgb(kW * kH * 3);
+  for (float& v : rgb) v = dist(rng);
+  const fs::path p = temp_dir() / "image.hdr";
+  assert_true(stbi_write_hdr(p.string().c_str(), kW, kH, 3, rgb.data()) != 0);
+  const ImageRGBA img = read_image(p.string());
+  assert_true(img.format == ImageFileFormat::kHdr);
+  assert_false(img.integer_encoded);
+  double worst = 0.0;
+  for (int i = 0; i < kW * kH; ++i) {
+    const float m = std::fmax(rgb[i * 3], std::fmax(rgb[i * 3 + 1], rgb[i * 3 + 2]));
+    for (int c = 0; c < 3; ++c) worst = std::fmax(worst, std::fabs(img.rgba[i * 4 + c] - rgb[i * 3 + c]) / m);
+    assert_true(img.rgba[i * 4 + 3] == 1.0f);
+  }
+  std::printf("HDR round trip: worst error %.3g of the pixel's largest channel\n", worst);
+  assert_true(worst <= 1.0 / 128.0);
+}
+
+void ImageRead_errors_name_the_file(void** state) {
+  const std::string missing = (temp_dir() / "does_not_exist.png").string();
+  std::string e = error_of(missing);
+  assert_true(e.find(missing) == 0 && e.find("cannot open") != std::string::npos);
+  const fs::path junk = temp_dir() / "junk.png";
+  const char text[] = "this is not an image at all";
+  write_bytes(junk, reinterpret_cast<const uint8_t*>(text), sizeof text);
+  e = error_of(junk.string());
+  assert_true(e.find(junk.string()) == 0 && e.find("unknown image format") != std::string::npos);
+  const fs::path empty = temp_dir() / "empty.exr";
+  write_bytes(empty, nullptr, 0);
+  assert_true(error_of(empty.string()).find("empty file") != std::string::npos);
+}
+
+// Every prefix length class of a valid file must throw (never crash, never return a
+// half-read image as if whole: stb and OpenEXR both report short data).
+void check_truncations(const std::vector<uint8_t>& bytes, const char* what) {
+  int rejected = 0, tried = 0;
+  for (std::size_t len = 1; len < bytes.size(); len += (len < 64 ? 1 : 37)) {
+    ++tried;
+    try {
+      read_image_memory(bytes.data(), len, what);
+    } catch (const std::runtime_error& e) {
+      assert_true(std::string(e.what()).find(what) == 0);
+      ++rejected;
+    }
+  }
+  std::printf("%s: %d of %d truncations rejected\n", what, rejected, tried);
+  assert_int_equal(rejected, tried);
+}
+
+void ImageRead_truncated_files_throw(void** state) {
+  std::vector<uint8_t> bytes8;
+  check_truncations(file_bytes(make_png(bytes8)), "truncated.png");
+  std::vector<float> rgba;
+  check_truncations(file_bytes(make_exr(rgba, ExrPixelType::kHalf, "t.exr")), "truncated.exr");
+}
+
+// Random byte flips: any outcome but a crash (or a sanitizer report) is fine.
+void fuzz(std::vector<uint8_t> bytes, const char* what, unsigned seed, int rounds) {
+  std::mt19937 rng(seed);
+  int rejected = 0;
+  for (int round = 0; round < rounds; ++round) {
+    std::vector<uint8_t> m = bytes;
+    const int flips = 1 + int(rng() % 8);
+    for (int f = 0; f < flips; ++f) m[rng() % m.size()] ^= uint8_t(1u << (rng() % 8));
+    try {
+      const ImageRGBA img = read_image_memory(m.data(), m.size(), what);
+      assert_true(img.rgba.size() == std::size_t(img.width) * img.height * 4);
+    } catch (const std::runtime_error&) {
+      ++rejected;
+    }
+  }
+  std::printf("%s: %d byte-flipped files, %d rejected, the rest decoded\n", what, rounds, rejected);
+}
+
+void ImageRead_byte_flips_never_crash(void** state) {
+  std::vector<uint8_t> bytes8;
+  fuzz(file_bytes(make_png(bytes8)), "fuzz.png", 1, 400);
+  std::vector<float> rgba;
+  fuzz(file_bytes(make_exr(rgba, ExrPixelType::kHalf, "f1.exr")), "fuzz_half.exr", 2, 300);
+  fuzz(file_bytes(make_exr(rgba, ExrPixelType::kFloat, "f2.exr")), "fuzz_float.exr", 3, 300);
+  std::vector<float> rgb(kW * kH * 3, 0.5f);
+  const fs::path p = temp_dir() / "fuzz.hdr";
+  assert_true(stbi_write_hdr(p.string().c_str(), kW, kH, 3, rgb.data()) != 0);
+  fuzz(file_bytes(p), "fuzz.hdr", 4, 300);
+}
+
+int remove_temp_dir(void** state) {
+  std::error_code ec;
+  fs::remove_all(temp_dir(), ec);
+  return 0;
+}
+
+}  // namespace
+
+int main() {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(ImageRead_png_8bit_round_trip_is_exact),
+      cmocka_unit_test(ImageRead_exr_float_round_trip_is_exact_and_half_within_half_precision),
+      cmocka_unit_test(ImageRead_hdr_round_trip_within_rgbe_precision),
+      cmocka_unit_test(ImageRead_errors_name_the_file),
+      cmocka_unit_test(ImageRead_truncated_files_throw),
+      cmocka_unit_test(ImageRead_byte_flips_never_crash),
+  };
+  return cmocka_run_group_tests(tests, nullptr, remove_temp_dir);
+}
