@@ -106,7 +106,7 @@ CorayScene build_scene(DemoScene& demo) {
   // Room: floor and three walls, 10 x 10 x 5.
   std::vector<float> room = {-5, 0, -5, 5, 0, -5, 5, 0, 5, -5, 0, 5,   // floor 0-3
                              -5, 5, -5, 5, 5, -5, -5, 5, 5, 5, 5, 5};  // top 4-7
-  std::vector<uint32_t> room_idx = {0, 2, 1, 0, 3, 2,  0, 1, 5, 0, 5, 4,  // floor, back wall
+  std::vector<uint32_t> room_idx = {0, 2, 1, 0, 3, 2,  3, 6, 7, 3, 7, 2,  // floor, back wall (z = 5)
                                     0, 4, 6, 0, 6, 3,  1, 2, 7, 1, 7, 5};  // left, right walls
   CorayGeometry room_geometry = make_mesh(device, room, room_idx);
   if (!room_geometry) return nullptr;
@@ -148,7 +148,7 @@ CorayScene build_scene(DemoScene& demo) {
   // Three models: a big one in the middle, two smaller turned ones beside it.
   for (int k = 0; k < 3; ++k) {
     float s = k == 0 ? 2.5f : 1.4f;
-    float angle = k == 0 ? 0.3f : (k == 1 ? 1.9f : -1.2f);
+    float angle = k == 0 ? -2.2f : (k == 1 ? 1.9f : -1.2f);
     float tx = k == 0 ? 0.0f : (k == 1 ? -2.6f : 2.6f), tz = k == 0 ? 0.0f : 1.2f;
     float c = std::cos(angle) * s, sn = std::sin(angle) * s;
     const float m[12] = {c, 0, sn, tx, 0, s, 0, 0, -sn, 0, c, tz};
@@ -202,11 +202,11 @@ int run_demo(int argc, char** argv) {
   auto t1 = std::chrono::steady_clock::now();
 
   const int W = opt.width, H = opt.height;
-  const Vec eye{0.0f, 2.2f, -9.5f}, target{0.0f, 1.1f, 0.0f}, light{-2.5f, 4.6f, -3.0f};
+  const Vec eye{0.0f, 2.0f, -4.6f}, target{0.0f, 1.0f, 0.5f}, light{-2.0f, 4.5f, -2.5f};
   const Vec forward = normalize(sub(target, eye));
   const Vec right = normalize(cross(Vec{0, 1, 0}, forward));
   const Vec up = cross(forward, right);
-  const float tan_half = std::tan(0.5f * 50.0f * float(M_PI) / 180.0f);
+  const float tan_half = std::tan(0.5f * 62.0f * float(M_PI) / 180.0f);
   const float aspect = float(W) / float(H);
   std::vector<float> rgba(std::size_t(W) * H * 4, 0.0f);
   std::atomic<uint64_t> rays{0};
