@@ -1,6 +1,6 @@
 # coray — the two set-up commands are `make demo` and `make test`; both bootstrap
 # (install what is missing), build, and then render or test.
-.PHONY: all bootstrap build demo test test-native sanitize bench install clean
+.PHONY: all bootstrap build demo test test-native sanitize bench python install clean
 
 JOBS ?= $(shell nproc)
 PREFIX ?= $(CURDIR)/build/install
@@ -32,7 +32,14 @@ sanitize: bootstrap
 	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --preset sanitize
 
-bench: build
+# The Python binding, installed into python3 against build/release.
+python: build
+	@rm -rf bindings/python/build
+	@CORAY_LIBRARY_DIR=$(CURDIR)/build/release CORAY_INCLUDE_DIR=$(CURDIR)/include/c_api \
+	  python3 -m pip install --no-build-isolation --no-deps --force-reinstall -q \
+	  --disable-pip-version-check bindings/python
+
+bench: build python
 	@bash bench/run_all.sh build/release build/bench
 
 install: build

@@ -31,6 +31,10 @@ BENCHES=(
 PLOTS=(
   "plot_rays.py"
 )
+# Python scripts, run as: python3 SCRIPT --out OUT_DIR (paths from the repository root).
+SCRIPTS=(
+  "bindings/python/bench_overhead.py"
+)
 
 mkdir -p "$OUT_DIR" || exit 1
 failed=()
@@ -54,6 +58,13 @@ for entry in "${BENCHES[@]}"; do
   rc=${PIPESTATUS[0]}
   echo "=== $name: exit $rc after $(( $(date +%s) - start )) s"
   [ "$rc" -ne 0 ] && failed+=("$name (exit $rc)")
+done
+
+for script in "${SCRIPTS[@]}"; do
+  echo "=== $script"
+  if ! python3 "$HERE/../$script" --out "$OUT_DIR" 2>&1 | tee "$OUT_DIR/$(basename "$script" .py).log"; then
+    failed+=("$script")
+  fi
 done
 
 for plot in "${PLOTS[@]}"; do
