@@ -1,24 +1,11 @@
 // The avx2 trilinear texture kernels (native width 8): instantiations only, see
-// texture_sample.h.
-#include "texture/texture_kernels.h"
-#include "texture/texture_sample.h"
-
-CORAY_ISA_BEGIN
-namespace {
-template <int W>
-void sample_w(const MipView& tex, WrapMode wrap_u, WrapMode wrap_v, const TextureLookups& q) {
-  sample_trilinear_stream<W>(tex, wrap_u, wrap_v, q.u, q.v, q.footprint, q.r, q.g, q.b, q.a, q.count);
-}
-}  // namespace
-CORAY_ISA_END
+// texture_sample.h and texture_kernels_impl.h.
+#include "texture/texture_kernels_impl.h"
 
 namespace coray {
 
 const TextureKernels* texture_kernels_avx2() {
-  static const TextureKernels table{"avx2", 8,
-                                    {CORAY_ISA_NS::sample_w<1>, CORAY_ISA_NS::sample_w<4>, CORAY_ISA_NS::sample_w<8>, CORAY_ISA_NS::sample_w<16>},
-                                    {1, 4, 8, 16},
-                                    CORAY_ISA_NS::sample_w<8>};
+  static const TextureKernels table = CORAY_ISA_NS::make_texture_kernels<8, 4, 8, 16>("avx2");
   return &table;
 }
 

@@ -1,24 +1,11 @@
 // The sse4 trilinear texture kernels (native width 4): instantiations only, see
-// texture_sample.h.
-#include "texture/texture_kernels.h"
-#include "texture/texture_sample.h"
-
-CORAY_ISA_BEGIN
-namespace {
-template <int W>
-void sample_w(const MipView& tex, WrapMode wrap_u, WrapMode wrap_v, const TextureLookups& q) {
-  sample_trilinear_stream<W>(tex, wrap_u, wrap_v, q.u, q.v, q.footprint, q.r, q.g, q.b, q.a, q.count);
-}
-}  // namespace
-CORAY_ISA_END
+// texture_sample.h and texture_kernels_impl.h.
+#include "texture/texture_kernels_impl.h"
 
 namespace coray {
 
 const TextureKernels* texture_kernels_sse4() {
-  static const TextureKernels table{"sse4", 4,
-                                    {CORAY_ISA_NS::sample_w<1>, CORAY_ISA_NS::sample_w<4>, CORAY_ISA_NS::sample_w<8>, CORAY_ISA_NS::sample_w<8>},
-                                    {1, 4, 8, 8},
-                                    CORAY_ISA_NS::sample_w<4>};
+  static const TextureKernels table = CORAY_ISA_NS::make_texture_kernels<4, 4, 8, 8>("sse4");
   return &table;
 }
 
