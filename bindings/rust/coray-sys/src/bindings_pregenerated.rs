@@ -98,7 +98,7 @@ unsafe extern "C" {
     ) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_device_set_error_callback — METHOD: set (or, with NULL, clear) the callback\n that receives every failing call of this device's objects. user_data is passed\n back unchanged and must outlive the device or the next call of this function.\n Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle. Not thread-safe with\n respect to other calls on the same device's objects."]
+    #[doc = " coray_device_set_error_callback — METHOD: set (or, with NULL, clear) the callback\n that receives every failing call of this device's objects. user_data is passed\n back unchanged; it must stay valid until the next call of this function or until\n the caller's last reference to the device is released (coray_release of the\n device handle), which clears the callback even though the device itself lives on\n inside the objects made from it.\n Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle. Thread-safe: the callback\n may be changed while other threads use the device's objects; a failure racing the\n change reaches either the old or the new callback."]
     pub fn coray_device_set_error_callback(
         device: CorayDevice,
         callback: CorayErrorCallback,
@@ -215,7 +215,7 @@ unsafe extern "C" {
     ) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_geometry_get_id — METHOD: the id reported in hits. Errors: as get_info."]
+    #[doc = " coray_geometry_get_id — METHOD: the id reported in hits (fixed at creation).\n Errors: as get_info. Thread-safe."]
     pub fn coray_geometry_get_id(geometry: CorayGeometry, out_id: *mut u32) -> CorayStatus;
 }
 unsafe extern "C" {
@@ -234,7 +234,7 @@ unsafe extern "C" {
     ) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_instance_get_transform — METHOD: read the pending transform (12 floats)."]
+    #[doc = " coray_instance_get_transform — METHOD: read the pending transform (12 floats).\n Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handle, NULL matrix). Thread-safe."]
     pub fn coray_instance_get_transform(
         instance: CorayInstance,
         world_from_object: *mut f32,
@@ -251,11 +251,11 @@ unsafe extern "C" {
     pub fn coray_scene_create(device: CorayDevice, out_scene: *mut CorayScene) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_scene_set_flags — METHOD: CoraySceneFlags, effective at the next commit."]
+    #[doc = " coray_scene_set_flags — METHOD: CoraySceneFlags, effective at the next commit.\n Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle or unknown bits. Not\n thread-safe for the same scene (serialize with its other changes and commits)."]
     pub fn coray_scene_set_flags(scene: CorayScene, flags: u32) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_scene_attach_instance — METHOD: add an instance (retained by the scene).\n *out_instance_id receives its id in this scene, reported in hits: the lowest id\n not in use, starting at 0. One instance may be attached to several scenes, and\n more than once to one scene (each attachment gets its own id).\n Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handles, another device's instance)."]
+    #[doc = " coray_scene_attach_instance — METHOD: add an instance (retained by the scene).\n *out_instance_id receives its id in this scene, reported in hits: the lowest id\n not in use, starting at 0. One instance may be attached to several scenes, and\n more than once to one scene (each attachment gets its own id).\n Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handles, another device's instance).\n Not thread-safe for the same scene (serialize with its other changes and commits)."]
     pub fn coray_scene_attach_instance(
         scene: CorayScene,
         instance: CorayInstance,
@@ -263,7 +263,7 @@ unsafe extern "C" {
     ) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_scene_detach_instance — METHOD: remove the attachment with this id (its id\n may be reused later). Effective at the next commit.\n Errors: CORAY_ERROR_INVALID_ARGUMENT for an id not attached."]
+    #[doc = " coray_scene_detach_instance — METHOD: remove the attachment with this id (its id\n may be reused later). Effective at the next commit.\n Errors: CORAY_ERROR_INVALID_ARGUMENT for an id not attached. Not thread-safe for\n the same scene."]
     pub fn coray_scene_detach_instance(scene: CorayScene, instance_id: u32) -> CorayStatus;
 }
 unsafe extern "C" {
@@ -314,7 +314,7 @@ const _: () = {
         [::core::mem::offset_of!(CoraySceneInfo, flags) - 68usize];
 };
 unsafe extern "C" {
-    #[doc = " coray_scene_get_info — METHOD: as coray_geometry_get_info(), for a scene."]
+    #[doc = " coray_scene_get_info — METHOD: as coray_geometry_get_info(), for a scene.\n Thread-safe with queries; not with changes or commits of the same scene."]
     pub fn coray_scene_get_info(scene: CorayScene, info: *mut CoraySceneInfo) -> CorayStatus;
 }
 #[doc = " One ray: the segment org + t * dir for t in [tnear, tfar]. tnear >= 0 and\n tnear <= tfar; tfar may be INFINITY. A ray with a NaN in any field, or with a zero\n direction, misses. Directions need not be normalized; -0 and +0 components are\n both fine."]
@@ -580,7 +580,7 @@ unsafe extern "C" {
     ) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_intersect4/8/16 — METHOD: first hits of a packet. valid[i] != 0 marks lane\n i active; inactive lanes of *hits are not written. Lanes whose direction signs\n differ are traced as coherent sub-packets; the results equal those of\n coray_intersect1 lane by lane (same primitive; t within a few ulps)."]
+    #[doc = " coray_intersect4/8/16 — METHOD: first hits of a packet. valid[i] != 0 marks lane\n i active; inactive lanes of *hits are not written. Lanes whose direction signs\n differ are traced as coherent sub-packets; the results equal those of\n coray_intersect1 lane by lane (same primitive; t within a few ulps), except that\n where a ray passes exactly through an edge or vertex shared by several triangles\n at the same t, either of them may be reported."]
     pub fn coray_intersect4(
         valid: *const i32,
         scene: CorayScene,

@@ -240,9 +240,10 @@ impl Device {
     /// previous one. The callback must not make coray calls that fail (they are not
     /// reported to it again) nor change this device's objects.
     ///
-    /// The callback is shared by the device's clones and by the objects made from it
-    /// (errors of a geometry still reach it after the `Device` itself is dropped, as
-    /// in C). It is dropped with the last of them, or by [`Device::clear_error_callback`].
+    /// The callback is shared by the device's clones. As in C, it stops receiving
+    /// errors when the last `Device` handle (clone) is dropped, even though the
+    /// objects made from the device keep working; the closure itself is dropped
+    /// with the last of those objects, or by [`Device::clear_error_callback`].
     ///
     /// ```
     /// use std::sync::{Arc, Mutex};

@@ -116,10 +116,11 @@ fn error_callback_receives_errors_of_the_device_objects() {
         assert_eq!(seen[0].0, err.status());
         assert_eq!(seen[0].1, err.message());
     }
-    // still delivered after the Device itself is dropped, cleared on request
+    // not delivered once the last Device handle is dropped (the C contract), though
+    // the geometry keeps working; cleared on request
     drop(d);
     assert!(g.commit().is_err());
-    assert_eq!(seen.lock().unwrap().len(), 2);
+    assert_eq!(seen.lock().unwrap().len(), 1);
     let d = device();
     d.set_error_callback(|_, _| panic!("a panicking callback must not unwind into C"));
     let mut s = Scene::new(&d).unwrap();
