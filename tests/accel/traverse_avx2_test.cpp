@@ -1,4 +1,5 @@
-// Traversal kernels of the avx2 table against the brute-force reference (see
+// Traversal kernels of the avx2 table (built into the library for that ISA; this file
+// needs no ISA flags, so its CPU check runs safely anywhere) against the brute-force reference (see
 // brute_force.h for the rules and tolerances). Exits 77 on a CPU without avx2.
 #include "accel/brute_force.h"
 
@@ -18,7 +19,7 @@ static void random_scenes_avx2(void**) {
 
 int main() {
   if (!coray_test_cpu_has("avx2")) {
-    std::printf("traverse_test_avx2: this CPU lacks avx2; not run\n");
+    std::printf("traverse_avx2_test: this CPU lacks avx2; not run\n");
     return CORAY_TEST_EXIT_NOT_RUN;
   }
   const struct CMUnitTest tests[] = {

@@ -1,4 +1,5 @@
-// Traversal kernels of the sse4 table against the brute-force reference (see
+// Traversal kernels of the sse4 table (built into the library for that ISA; this file
+// needs no ISA flags, so its CPU check runs safely anywhere) against the brute-force reference (see
 // brute_force.h for the rules and tolerances). Exits 77 on a CPU without sse4.
 #include "accel/brute_force.h"
 
@@ -18,7 +19,7 @@ static void random_scenes_sse4(void**) {
 
 int main() {
   if (!coray_test_cpu_has("sse4")) {
-    std::printf("traverse_test_sse4: this CPU lacks sse4; not run\n");
+    std::printf("traverse_sse4_test: this CPU lacks sse4; not run\n");
     return CORAY_TEST_EXIT_NOT_RUN;
   }
   const struct CMUnitTest tests[] = {
