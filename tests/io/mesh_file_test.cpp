@@ -1,6 +1,11 @@
 // OBJ meshes through tinyobjloader: positions, fan triangulation, errors naming the
 // file, and a mutation fuzz (random byte edits of a valid file never crash and
 // either load a consistent mesh or throw).
+// GCC 12 warns falsely (-Wrestrict, its bug 105651) inside libstdc++'s string
+// concatenation at -O3; the edits below are plain std::string operations.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -76,7 +81,6 @@ static void mutated_files_never_crash(void**) {
       size_t at = rng() % text.size();
       switch (rng() % 3) {
         case 0: text[at] = alphabet[rng() % (sizeof alphabet - 1)]; break;
-        // Rebuilt rather than insert()/erase(): GCC 12 warns falsely (-Wrestrict) on those.
         case 1: text = text.substr(0, at) + alphabet[rng() % (sizeof alphabet - 1)] + text.substr(at); break;
         default: text = text.substr(0, at) + text.substr(std::min(text.size(), at + 1 + rng() % 3)); break;
       }
