@@ -78,9 +78,11 @@ constexpr uint32_t kMaxStalls = CORAY_BSP_MAX_STALLS;
 // meshes stay well below it; without it, heavily overlapping triangles in a flat or
 // thin cell (where the children's areas add up to the parent's, so the SAH rewards
 // every split that lowers both counts) or around a vertex shared by thousands of
-// triangles multiply their references at every level.
+// triangles multiply their references at every level. 3 was measured best on the
+// bunny (make bench, against 4 and 6: fastest primary and shadow packets, 0.52 s
+// build instead of 0.92 s, 115 instead of 156 bytes per triangle).
 #ifndef CORAY_BSP_DUPLICATION_BUDGET
-#define CORAY_BSP_DUPLICATION_BUDGET 6.0
+#define CORAY_BSP_DUPLICATION_BUDGET 3.0
 #endif
 constexpr double kDuplicationBudget = CORAY_BSP_DUPLICATION_BUDGET;
 
