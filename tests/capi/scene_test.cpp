@@ -181,6 +181,9 @@ static void query_racing_a_commit_is_reported(void** state) {
       else other++;
     }
   });
+  // Start committing only once the reader runs, so that the two really overlap
+  // even when the machine is busy and the reader thread starts late.
+  while (ok.load() == 0 && other.load() == 0) std::this_thread::yield();
   long commits_ok = 0, commits_refused = 0, commits_other = 0;
   for (int i = 0; i < 2000; ++i) {
     CorayStatus s = coray_scene_commit(f->scene);
