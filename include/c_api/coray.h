@@ -742,6 +742,9 @@ typedef enum CorayLightType {
   CORAY_LIGHT_RECTANGLE = 6, /* one-sided Lambertian parallelogram, corner position, edges
                                edge_u, edge_v, facing edge_u x edge_v; intensity = candela
                                along its normal */
+  CORAY_LIGHT_GONIOMETRIC = 7, /* a luminaire measured on a photometric web (an IES file):
+                               created by coray_light_create_from_ies(); intensity =
+                               multiplier of the file's candela (1: as measured) */
   CORAY_LIGHT_TYPE_FORCE32 = 0x7FFFFFFF
 } CorayLightType;
 
@@ -756,6 +759,12 @@ typedef enum CorayLightType {
  * Area lights (linear, disk, rectangle) are estimated with `samples` stratified
  * points per shading point, each with its own shadow ray (soft shadows); a
  * Lambertian area source of luminance L and area A has intensity = L * A.
+ * Goniometric lights (type C photometry, docs/ies.md): I(direction) = intensity x the
+ * web's candela, bilinear between its angles, times the lamp-tilt factor of a
+ * TILT=INCLUDE file. `direction` is where the luminaire's nadir (vertical angle 0)
+ * points, `edge_u` the direction of its horizontal angle 0 (the 0-180 plane; made
+ * perpendicular to direction), `up` the world's up, from which the lamp's tilt is
+ * measured for the TILT table.
  */
 typedef struct CorayLightDesc {
   uint32_t struct_size;      /* sizeof(CorayLightDesc) */
@@ -772,10 +781,13 @@ typedef struct CorayLightDesc {
   float edge_v[3];           /* rectangle: second edge; default (0,1,0) */
   float radius;              /* disk radius > 0; default 0.5 */
   uint32_t samples;          /* points per shading point, 1..4096, stratified; default 16 */
+  /* Goniometric lights (appended in 0.1). */
+  float up[3];               /* the world's up, for the lamp tilt; default (0,1,0) */
 } CorayLightDesc;
 
 /** coray_light_desc_init — fill *desc with the defaults of type (100 cd, white,
- * position 0, direction -z, spot 0.3/0.5 rad, exponent 1). */
+ * position 0, direction -z, spot 0.3/0.5 rad, exponent 1; goniometric: intensity 1,
+ * direction -y, edge_u +x). */
 CORAY_API void coray_light_desc_init(CorayLightType type, CorayLightDesc* desc);
 
 /**
@@ -786,8 +798,45 @@ CORAY_API void coray_light_desc_init(CorayLightType type, CorayLightDesc* desc);
  */
 CORAY_API CorayStatus coray_light_create(CorayDevice device, const CorayLightDesc* desc,
                                          CorayLight* out_light);
+/**
+ * coray_light_create_from_ies — CONSTRUCTOR: a goniometric light from an IES LM-63
+ * file (1986, 1991, 1995, 2002, 2019; photometric type C; TILT=NONE, INCLUDE or a
+ * TILT file beside it). desc gives position, orientation and multiplier (NULL: the
+ * defaults of CORAY_LIGHT_GONIOMETRIC; its type must be CORAY_LIGHT_GONIOMETRIC). The
+ * light keeps the photometry for its lifetime: coray_light_set() may move and re-aim
+ * it (type stays goniometric). Nothing is created on error.
+ * Errors: CORAY_ERROR_IO (the file cannot be read; the message names the path),
+ *   CORAY_ERROR_PARSE ("<path>:<line>: <problem>", e.g. photometric type A or B),
+ *   CORAY_ERROR_INVALID_ARGUMENT (NULL path/out, a bad desc field named).
+ *   Thread-safe.
+ */
+CORAY_API CorayStatus coray_light_create_from_ies(CorayDevice device, const char* path,
+                                                  const CorayLightDesc* desc, CorayLight* out_light);
+
+/**
+ * coray_light_create_from_ies_data — CONSTRUCTOR: as coray_light_create_from_ies() from
+ * the file's bytes in memory (size bytes, copied; no terminating zero needed); name
+ * (may be NULL: "ies data") prefixes parse messages. A TILT=<file> reference is
+ * refused (there is no folder to read it from).
+ */
+CORAY_API CorayStatus coray_light_create_from_ies_data(CorayDevice device, const char* data, size_t size,
+                                                       const char* name, const CorayLightDesc* desc,
+                                                       CorayLight* out_light);
+
+/**
+ * coray_light_get_flux — METHOD: the light's total luminous flux in lumen as its
+ * parameters give it now: omni and linear 4 pi I; spot 2 pi I ((1 - cos inner) +
+ * (cos inner - cos outer) / 2); directed 2 pi I / (exponent + 1); disk and rectangle
+ * pi I; goniometric the integral of the bilinear web (exact up to rounding) times
+ * multiplier and tilt factor.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handle, NULL out, a parallel light: its
+ *   flux is not finite).
+ */
+CORAY_API CorayStatus coray_light_get_flux(CorayLight light, double* out_lumens);
+
 /** coray_light_set — METHOD: replace the parameters (validated as at create; on error
- * nothing changes); scenes see them at their next commit. */
+ * nothing changes); scenes see them at their next commit. A goniometric light keeps its
+ * photometry; a light without one cannot become goniometric (INVALID_ARGUMENT). */
 CORAY_API CorayStatus coray_light_set(CorayLight light, const CorayLightDesc* desc);
 /** coray_light_get — METHOD: the current parameters, within desc->struct_size.
  * Errors (set and get): CORAY_ERROR_INVALID_ARGUMENT (dead handle, NULL desc,

@@ -11,7 +11,7 @@ namespace coray {
 // The C enums and the internal ones share their values (to_desc casts).
 static_assert(int(MaterialType::kDielectric) == CORAY_MATERIAL_DIELECTRIC && int(MaterialType::kMirror) == CORAY_MATERIAL_MIRROR);
 static_assert(int(LightType::kDirected) == CORAY_LIGHT_DIRECTED && int(LightType::kParallel) == CORAY_LIGHT_PARALLEL &&
-              int(LightType::kSpot) == CORAY_LIGHT_SPOT);
+              int(LightType::kSpot) == CORAY_LIGHT_SPOT && int(LightType::kGoniometric) == CORAY_LIGHT_GONIOMETRIC);
 static_assert(int(CameraType::kThinLens) == CORAY_CAMERA_THIN_LENS);
 static_assert(int(TonemapOperator::kClamp) == CORAY_TONEMAP_CLAMP && int(TonemapOperator::kExposure) == CORAY_TONEMAP_EXPOSURE);
 static_assert(int(TonemapEncoding::kLinear) == CORAY_ENCODING_LINEAR && int(TonemapEncoding::kGamma) == CORAY_ENCODING_GAMMA);
@@ -49,6 +49,7 @@ const FieldSpan kLightFields[] = {
     CORAY_FIELD(CorayLightDesc, outer_angle), CORAY_FIELD(CorayLightDesc, exponent),
     CORAY_FIELD(CorayLightDesc, edge_u),      CORAY_FIELD(CorayLightDesc, edge_v),
     CORAY_FIELD(CorayLightDesc, radius),      CORAY_FIELD(CorayLightDesc, samples),
+    CORAY_FIELD(CorayLightDesc, up),
 };
 const FieldSpan kCameraFields[] = {
     CORAY_FIELD(CorayCameraDesc, type),    CORAY_FIELD(CorayCameraDesc, position),
@@ -174,9 +175,11 @@ LightParams light_params_from_desc(const CorayLightDesc& input) {
     case CORAY_LIGHT_LINEAR: p.type = LightType::kLinear; break;
     case CORAY_LIGHT_DISK: p.type = LightType::kDisk; break;
     case CORAY_LIGHT_RECTANGLE: p.type = LightType::kRectangle; break;
+    case CORAY_LIGHT_GONIOMETRIC: p.type = LightType::kGoniometric; break;
     default:
       fail(CORAY_ERROR_INVALID_ARGUMENT,
-           "type = %d is not a CorayLightType (0 omni, 1 spot, 2 parallel, 3 directed, 4 linear, 5 disk, 6 rectangle)",
+           "type = %d is not a CorayLightType (0 omni, 1 spot, 2 parallel, 3 directed, 4 linear, 5 disk, 6 rectangle, "
+           "7 goniometric)",
            enum_value(d.type));
   }
   copy3(p.position, d.position);
@@ -190,6 +193,7 @@ LightParams light_params_from_desc(const CorayLightDesc& input) {
   copy3(p.edge_v, d.edge_v);
   p.radius = d.radius;
   p.samples = d.samples;
+  copy3(p.up, d.up);
   return p;
 }
 
@@ -207,6 +211,7 @@ void light_desc_from_params(const LightParams& p, CorayLightDesc* out) {
   copy3(d.edge_v, p.edge_v);
   d.radius = p.radius;
   d.samples = p.samples;
+  copy3(d.up, p.up);
   copy_fields(*out, d, out->struct_size, kLightFields);
 }
 

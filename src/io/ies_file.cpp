@@ -524,17 +524,6 @@ const char* ies_opening_shape_name(IesOpeningShape shape) {
   return "?";
 }
 
-double IesTilt::factor(double angle) const {
-  if (angles_deg.empty()) return 1.0;
-  if (!(angle > angles_deg.front())) return factors.front();  // NaN too
-  if (angle >= angles_deg.back()) return factors.back();
-  const std::size_t k = std::size_t(std::upper_bound(angles_deg.begin(), angles_deg.end(), angle,
-                                                     [](double a, float b) { return a < double(b); }) -
-                                    angles_deg.begin());
-  const double a0 = angles_deg[k - 1], a1 = angles_deg[k];
-  const double t = (angle - a0) / (a1 - a0);
-  return (1.0 - t) * factors[k - 1] + t * factors[k];
-}
 
 double IesProfile::ballast_lamp_factor() const {
   return version <= IesVersion::kLm63_1995 ? ballast_lamp_field : 1.0;
@@ -567,6 +556,20 @@ PhotometricWeb photometric_web(const IesProfile& profile, double lamp_tilt_deg) 
   w.candela = profile.candela;
   w.scale = profile.candela_scale() * profile.tilt.factor(lamp_tilt_deg);
   return w;
+}
+
+std::shared_ptr<const Photometry> ies_photometry(const IesProfile& profile) {
+  auto photometry = std::make_shared<Photometry>();
+  photometry->name = profile.name;
+  photometry->tilt = profile.tilt;  // the TiltTable part
+  PhotometricWeb web = photometric_web(profile);
+  web.scale = profile.candela_scale();  // the tilt factor is the light's, by its orientation
+  try {
+    photometry->distribution = GoniometricDistribution(web);
+  } catch (const std::invalid_argument& e) {
+    throw SceneFileError(SceneFileError::Kind::kParse, profile.name + ": " + e.what());
+  }
+  return photometry;
 }
 
 GoniometricDistribution goniometric_distribution(const IesProfile& profile, double lamp_tilt_deg) {

@@ -22,6 +22,7 @@
 // or kIo for a file that cannot be read. Nothing else escapes parse_ies for any input.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -77,13 +78,10 @@ struct IesKeyword {
   int line = 0;
 };
 
-struct IesTilt {
+// The TILT data: the lamp-to-luminaire geometry and the factor table (angles and
+// factors, TiltTable::factor()).
+struct IesTilt : TiltTable {
   int lamp_to_luminaire_geometry = 0;  // 1 vertical lamp, 2 horizontal staying horizontal, 3 horizontal tilting
-  std::vector<float> angles_deg;       // strictly increasing, in [0, 180]
-  std::vector<float> factors;          // >= 0, one per angle
-  // The factor at a tilt angle: linear between the table's angles, the end values
-  // beyond them; 1 for an empty table (TILT=NONE).
-  double factor(double angle_deg) const;
 };
 
 struct IesProfile {
@@ -144,5 +142,9 @@ PhotometricWeb photometric_web(const IesProfile& profile, double lamp_tilt_deg =
 // refuses the web: a parsed profile is refused only when its symmetry-expanded grid
 // is too large for 32-bit lookup indices.
 GoniometricDistribution goniometric_distribution(const IesProfile& profile, double lamp_tilt_deg = 0.0);
+// The photometry a goniometric light holds: the distribution at tilt factor 1 and the
+// profile's tilt table (applied per light, by its orientation). Throws as
+// goniometric_distribution().
+std::shared_ptr<const Photometry> ies_photometry(const IesProfile& profile);
 
 }  // namespace coray

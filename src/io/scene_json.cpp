@@ -4,6 +4,7 @@
 #include <map>
 #include <numbers>
 
+#include "io/ies_file.h"
 #include "io/json_reader.h"
 #include "io/scene_json_geometry.h"
 #include "io/scene_path.h"
@@ -278,36 +279,44 @@ class SceneJsonReader {
   void read_light(const JsonValue& value) {
     const JsonObject o(value,
                        {"name", "type", "position", "direction", "look_at", "color", "intensity", "inner_angle_deg",
-                        "outer_angle_deg", "exponent", "edge_u", "edge_v", "radius", "samples"},
+                        "outer_angle_deg", "exponent", "edge_u", "edge_v", "radius", "samples", "ies", "up"},
                        "a light");
-    LightParams light;
-    light.type =
-        LightType(o.at("type").choice({"omni", "spot", "parallel", "directed", "linear", "disk", "rectangle"}));
-    const char* type_name[] = {"omni", "spot", "parallel", "directed", "linear", "disk", "rectangle"};
-    const std::string not_for = std::string("does not apply to ") + type_name[int(light.type)] + " lights";
-    if (light.type != LightType::kSpot) {
+    const LightType type = LightType(o.at("type").choice(
+        {"omni", "spot", "parallel", "directed", "linear", "disk", "rectangle", "goniometric"}));
+    LightParams light = default_light(type);
+    const char* type_name = light_type_name(type);
+    const bool goniometric = type == LightType::kGoniometric;
+    const std::string not_for = std::string("does not apply to ") + type_name + " lights";
+    if (type != LightType::kSpot) {
       o.forbid("inner_angle_deg", not_for);
       o.forbid("outer_angle_deg", not_for);
     }
-    if (light.type != LightType::kDirected) o.forbid("exponent", not_for);
-    if (light.type != LightType::kLinear && light.type != LightType::kRectangle) o.forbid("edge_u", not_for);
-    if (light.type != LightType::kRectangle) o.forbid("edge_v", not_for);
-    if (light.type != LightType::kDisk) o.forbid("radius", not_for);
-    if (!light_is_area(light.type)) o.forbid("samples", not_for);
-    if (light.type == LightType::kOmni || light.type == LightType::kLinear || light.type == LightType::kRectangle) {
+    if (type != LightType::kDirected) o.forbid("exponent", not_for);
+    if (type != LightType::kLinear && type != LightType::kRectangle && !goniometric) o.forbid("edge_u", not_for);
+    if (type != LightType::kRectangle) o.forbid("edge_v", not_for);
+    if (type != LightType::kDisk) o.forbid("radius", not_for);
+    if (!light_is_area(type)) o.forbid("samples", not_for);
+    if (!goniometric) {
+      o.forbid("ies", not_for);
+      o.forbid("up", not_for);
+    }
+    if (type == LightType::kOmni || type == LightType::kLinear || type == LightType::kRectangle) {
       o.forbid("direction", not_for);
       o.forbid("look_at", not_for);
     }
-    if (light.type == LightType::kParallel) {
+    if (type == LightType::kParallel) {
       o.forbid("position", std::string(not_for) + " (they are infinitely far away; give a direction)");
       o.forbid("look_at", std::string(not_for) + " (they are infinitely far away; give a direction)");
       o.at("direction").floats(light.direction, 3);
     } else {
       o.at("position").floats(light.position, 3);
     }
-    if (light.type == LightType::kSpot || light.type == LightType::kDirected || light.type == LightType::kDisk) {
-      if (o.has("direction") == o.has("look_at")) o.fail("a " + std::string(type_name[int(light.type)]) +
-                                                         " light needs exactly one of direction and look_at");
+    if (type == LightType::kSpot || type == LightType::kDirected || type == LightType::kDisk || goniometric) {
+      // A goniometric luminaire points its nadir straight down (-y) unless aimed.
+      if (o.has("direction") && o.has("look_at"))
+        o.fail(std::string("a ") + type_name + " light takes one of direction and look_at, not both");
+      if (!goniometric && !o.has("direction") && !o.has("look_at"))
+        o.fail(std::string("a ") + type_name + " light needs exactly one of direction and look_at");
       if (auto direction = o.find("direction")) direction->floats(light.direction, 3);
       if (auto look_at = o.find("look_at")) {
         float target[3];
@@ -318,22 +327,33 @@ class SceneJsonReader {
       }
     }
     o.get_rgb("color", light.color);
-    light.intensity = o.at("intensity").to_float();
+    // A goniometric light's intensity multiplies its file's candela (1: as measured).
+    if (goniometric) light.intensity = o.get_float("intensity", light.intensity);
+    else light.intensity = o.at("intensity").to_float();
     // Defaults in degrees: a 30 degree cone with full intensity inside 24 degrees.
     const float outer_deg = o.get_float("outer_angle_deg", 30.0f);
     light.outer_angle = json_degrees_to_radians(outer_deg);
     light.inner_angle = json_degrees_to_radians(o.get_float("inner_angle_deg", std::fmin(24.0f, outer_deg)));
     light.exponent = o.get_float("exponent", light.exponent);
     if (auto u = o.find("edge_u")) u->floats(light.edge_u, 3);
-    else if (light.type == LightType::kLinear || light.type == LightType::kRectangle)
-      o.fail(std::string("a ") + type_name[int(light.type)] + " light needs edge_u");
+    else if (type == LightType::kLinear || type == LightType::kRectangle)
+      o.fail(std::string("a ") + type_name + " light needs edge_u");
     if (auto v = o.find("edge_v")) v->floats(light.edge_v, 3);
-    else if (light.type == LightType::kRectangle) o.fail("a rectangle light needs edge_v");
+    else if (type == LightType::kRectangle) o.fail("a rectangle light needs edge_v");
+    if (auto up = o.find("up")) up->floats(light.up, 3);
     light.radius = o.get_float("radius", light.radius);
     const float samples = o.get_float("samples", float(light.samples));
     if (!(samples >= 1.0f && samples <= 4096.0f && samples == std::floor(samples)))
       o.at("samples").fail("samples must be a whole number in [1, 4096]");
     light.samples = uint32_t(samples);
+    if (goniometric) {
+      const JsonValue file = o.at("ies");
+      try {
+        light.photometry = ies_photometry(read_ies_file(resolve_scene_path(folder_, file.string())));
+      } catch (const SceneFileError& e) {
+        throw SceneFileError(e.kind(), file_name_ + ": " + file.pointer() + ": " + e.what());
+      }
+    }
     if (std::string problem = check_light(light); !problem.empty())
       o.fail_check(problem, {{"inner_angle", "inner_angle_deg"}, {"outer_angle", "outer_angle_deg"}});
     scene_.lights.push_back(light);

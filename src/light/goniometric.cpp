@@ -137,6 +137,18 @@ double luminaire_tilt_deg(const LuminaireFrame& frame, const float world_up[3]) 
   return std::acos(std::clamp(c, -1.0, 1.0)) / kRadPerDeg;
 }
 
+double TiltTable::factor(double angle) const {
+  if (angles_deg.empty()) return 1.0;
+  if (!(angle > angles_deg.front())) return factors.front();  // NaN too
+  if (angle >= angles_deg.back()) return factors.back();
+  const std::size_t k = std::size_t(std::upper_bound(angles_deg.begin(), angles_deg.end(), angle,
+                                                     [](double a, float b) { return a < double(b); }) -
+                                    angles_deg.begin());
+  const double a0 = angles_deg[k - 1], a1 = angles_deg[k];
+  const double t = (angle - a0) / (a1 - a0);
+  return (1.0 - t) * factors[k - 1] + t * factors[k];
+}
+
 // ---------------------------------------------------------------------------
 // The distribution
 

@@ -34,6 +34,7 @@
 // (e.g. above 90 for a 0-90 file) the intensity is 0.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -146,6 +147,26 @@ class GoniometricDistribution {
   HorizontalSymmetry symmetry_ = HorizontalSymmetry::kAxial;
   double flux_lumens_ = 0.0;
   double intensity_max_ = 0.0;
+};
+
+// A lamp-tilt table (LM-63 TILT=INCLUDE or a TILT file): the factor every candela
+// value is multiplied by when the lamp is tilted from its photometric position
+// (luminaire_tilt_deg()), for lamps whose output depends on their burning position.
+struct TiltTable {
+  std::vector<float> angles_deg;  // strictly increasing, in [0, 180]
+  std::vector<float> factors;     // >= 0, one per angle
+  // The factor at a tilt angle: linear between the table's angles, the end values
+  // beyond them (and for NaN); 1 for an empty table (no tilt dependence).
+  double factor(double angle_deg) const;
+};
+
+// A luminaire's photometry as a goniometric light holds it (shared, immutable): the
+// distribution with every factor of the source applied except the lamp-tilt factor,
+// which depends on how the light is oriented and is applied per light.
+struct Photometry {
+  std::string name;                      // where it came from (a file name), for messages
+  GoniometricDistribution distribution;  // candela at tilt factor 1
+  TiltTable tilt;                        // empty: no tilt dependence (TILT=NONE)
 };
 
 }  // namespace coray

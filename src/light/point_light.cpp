@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace coray {
 namespace {
@@ -36,11 +37,28 @@ bool light_vector_finite(const float v[3]) { return std::isfinite(v[0]) && std::
 
 }  // namespace
 
+const char* light_type_name(LightType type) {
+  static const char* const names[kLightTypeCount] = {"omni", "spot",     "parallel", "directed",
+                                                     "linear", "disk", "rectangle", "goniometric"};
+  return uint32_t(type) < kLightTypeCount ? names[uint32_t(type)] : "unknown";
+}
+
+LightParams default_light(LightType type) {
+  LightParams light;
+  light.type = type;
+  if (type == LightType::kGoniometric) {
+    light.direction[0] = 0.0f, light.direction[1] = -1.0f, light.direction[2] = 0.0f;
+    light.intensity = 1.0f;
+  }
+  return light;
+}
+
 std::string check_light(const LightParams& light) {
-  const bool known = uint32_t(light.type) <= uint32_t(LightType::kRectangle);
+  const bool known = uint32_t(light.type) < kLightTypeCount;
   if (!known)
     return "type = " + std::to_string(uint32_t(light.type)) +
-           " is not a light type (0 omni, 1 spot, 2 parallel, 3 directed, 4 linear, 5 disk, 6 rectangle)";
+           " is not a light type (0 omni, 1 spot, 2 parallel, 3 directed, 4 linear, 5 disk, 6 rectangle, "
+           "7 goniometric)";
   if (!std::isfinite(light.intensity) || light.intensity < 0.0f)
     return "intensity = " + light_value_text(light.intensity) + " must be finite and >= 0";
   for (int i = 0; i < 3; ++i)
@@ -89,7 +107,64 @@ std::string check_light(const LightParams& light) {
     if (light.type == LightType::kDisk && !(std::isfinite(light.radius) && light.radius > 0.0f))
       return "radius = " + light_value_text(light.radius) + " must be finite and > 0";
   }
+  if (light.type == LightType::kGoniometric) {
+    if (!light.photometry)
+      return "a goniometric light needs its photometry (coray_light_create_from_ies(), or \"ies\" in a scene file)";
+    if (!light_vector_finite(light.edge_u)) return "edge_u = " + light_vector_text(light.edge_u) + " is not finite";
+    if (!light_vector_finite(light.up)) return "up = " + light_vector_text(light.up) + " is not finite";
+    if (light.up[0] == 0.0f && light.up[1] == 0.0f && light.up[2] == 0.0f)
+      return "up = " + light_vector_text(light.up) + " must be non-zero";
+    try {
+      (void)luminaire_frame_aimed(light.direction, light.edge_u);
+    } catch (const std::invalid_argument&) {
+      return "edge_u = " + light_vector_text(light.edge_u) + " is parallel to direction = " +
+             light_vector_text(light.direction) + ": it must give the luminaire's horizontal angle 0";
+    }
+  }
   return "";
+}
+
+double light_tilt_factor(const LightParams& light) {
+  if (light.type != LightType::kGoniometric || !light.photometry || light.photometry->tilt.angles_deg.empty())
+    return 1.0;
+  return light.photometry->tilt.factor(luminaire_tilt_deg(luminaire_frame_aimed(light.direction, light.edge_u), light.up));
+}
+
+void finalize_light(LightParams& light) {
+  const float len = std::sqrt(light.direction[0] * light.direction[0] + light.direction[1] * light.direction[1] +
+                              light.direction[2] * light.direction[2]);
+  if (light.type == LightType::kGoniometric) {
+    light.intensity = float(double(light.intensity) * light_tilt_factor(light));
+    light.frame = luminaire_frame_aimed(light.direction, light.edge_u);
+    light.view = light.photometry->distribution.view();
+  }
+  if (len > 0.0f)
+    for (float& d : light.direction) d /= len;
+  const float y = rec709_luminance(light.color);
+  if (y > 0.0f)
+    for (float& c : light.color) c /= y;
+}
+
+double light_flux_lumens(const LightParams& light) {
+  const double pi = std::numbers::pi;
+  const double i = light.intensity;
+  switch (light.type) {
+    case LightType::kOmni:
+    case LightType::kLinear: return 4.0 * pi * i;
+    case LightType::kSpot: {
+      // The smoothstep s(t) of t = (cos - cos_outer) / (cos_inner - cos_outer)
+      // integrates to 1/2 over [0, 1], so the fall-off band gives half its solid angle.
+      const double ci = std::cos(double(light.inner_angle)), co = std::cos(double(light.outer_angle));
+      return 2.0 * pi * i * ((1.0 - ci) + 0.5 * (ci - co));
+    }
+    case LightType::kParallel: return -1.0;
+    case LightType::kDirected: return 2.0 * pi * i / (double(light.exponent) + 1.0);
+    case LightType::kDisk:
+    case LightType::kRectangle: return pi * i;
+    case LightType::kGoniometric:
+      return light.photometry ? i * light_tilt_factor(light) * light.photometry->distribution.total_flux_lumens() : 0.0;
+  }
+  return -1.0;
 }
 
 }  // namespace coray

@@ -28,13 +28,24 @@
 //   kRectangle a one-sided Lambertian parallelogram with corner `position` and edges
 //              `edge_u`, `edge_v`, facing edge_u x edge_v: I = intensity * cos,
 //              L = intensity / |edge_u x edge_v|.
+//   kGoniometric a luminaire measured on a photometric web (an IES file): its
+//              distribution (photometry, candela) looked up in the direction from
+//              the light to the point, times `intensity` (a dimensionless multiplier,
+//              1 for the luminaire as measured) and the lamp-tilt factor of its
+//              orientation. Oriented by `direction`, where its nadir (vertical angle
+//              0) points, and `edge_u`, the direction of horizontal angle 0 (made
+//              perpendicular to direction); `up` is the world's up, from which the
+//              tilt of a TILT=INCLUDE lamp is measured (light/goniometric.h).
 // Area sources are estimated with `samples` points per shading point (stratified:
 // correlated multi-jitter over the area or the length, per pixel and sample), each
 // with its own shadow ray: the estimate is unbiased, its noise falls as 1/samples
 // for smooth visibility.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
+
+#include "light/goniometric.h"
 
 namespace coray {
 
@@ -46,7 +57,12 @@ enum class LightType : uint32_t {
   kLinear = 4,
   kDisk = 5,
   kRectangle = 6,
+  kGoniometric = 7,
 };
+constexpr uint32_t kLightTypeCount = 8;
+
+// "omni", "spot", ... "goniometric" (the names of scene files and messages).
+const char* light_type_name(LightType type);
 
 inline bool light_is_area(LightType t) {
   return t == LightType::kLinear || t == LightType::kDisk || t == LightType::kRectangle;
@@ -65,7 +81,35 @@ struct LightParams {
   float edge_v[3] = {0.0f, 1.0f, 0.0f};     // rectangle: second edge
   float radius = 0.5f;                      // disk, > 0
   uint32_t samples = 16;                    // area lights: points per shading point, 1..4096
+  float up[3] = {0.0f, 1.0f, 0.0f};         // goniometric: world up, for the lamp tilt
+  std::shared_ptr<const Photometry> photometry;  // goniometric: required
+
+  // Derived by finalize_light() for the kernels (goniometric): the rotation
+  // luminaire_from_world and the lookup view of photometry's distribution (valid
+  // while photometry lives, which this struct keeps alive).
+  LuminaireFrame frame;
+  GoniometricView view;
 };
+
+// The defaults of a type: those above, except goniometric (nadir -y, horizontal 0
+// along +x, intensity multiplier 1).
+LightParams default_light(LightType type);
+
+// The lamp-tilt factor of a goniometric light in its orientation (1 without a tilt
+// table or for other types).
+double light_tilt_factor(const LightParams& light);
+
+// What the kernels need: unit direction, colour normalized to luminance 1, and for a
+// goniometric light its frame, view and the tilt factor folded into intensity.
+// Precondition: check_light() passed.
+void finalize_light(LightParams& light);
+
+// The total luminous flux in lumen (omni and linear 4 pi I, spot
+// 2 pi I ((1 - cos inner) + (cos inner - cos outer) / 2) (exact for the smoothstep
+// fall-off), directed 2 pi I / (n + 1), disk and rectangle pi I, goniometric the
+// integral of its distribution times intensity and tilt factor); a negative value for
+// a parallel light, which has none. Precondition: check_light() passed.
+double light_flux_lumens(const LightParams& light);
 
 // "" when valid, else a message naming the first bad field and its value.
 std::string check_light(const LightParams& light);

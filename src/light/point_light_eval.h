@@ -1,12 +1,14 @@
 // Point lights for a packet of shading points (see point_light.h for the models and
 // units). sample_point_light() gives, per lane, the unit direction to the light, the
 // distance to it (+inf for parallel) and the illuminance factor I(direction) / r^2
-// (parallel: E), before the cosine at the surface and before shadows. Lanes a light
+// (parallel: E), before the cosine at the surface and before shadows. Goniometric
+// lights are point sources too: their intensity is the web's lookup. Lanes a light
 // cannot reach (outside a spot's cone, behind a directed lobe, zero intensity) are
 // cleared from the mask here, before any shadow ray is traced for them.
 #pragma once
 #include <cmath>
 
+#include "light/goniometric_eval.h"
 #include "light/point_light.h"
 #include "math/vec3_packet.h"
 #include "simd/fast_math.h"
@@ -49,7 +51,13 @@ inline LightSample<W> sample_point_light(const LightParams& light, const Vec3P<W
   s.wi = to_light * (V(1.0f) / s.distance);
   s.mask &= d2 > V(0.0f);
   V intensity(light.intensity);
-  if (light.type == LightType::kSpot || light.type == LightType::kDirected) {
+  if (light.type == LightType::kGoniometric) {
+    // The web's candela in the direction from the light to the point, all lanes at
+    // once (goniometric_eval.h); lanes in the luminaire's dark directions are masked.
+    const V candela = goniometric_intensity_world<W>(light.view, light.frame, -s.wi);
+    s.mask &= candela > V(0.0f);
+    intensity = intensity * candela;
+  } else if (light.type == LightType::kSpot || light.type == LightType::kDirected) {
     // Cosine between the light's axis and the direction from the light to the point.
     const V cos_axis = -dot(s.wi, Vec3P<W>::broadcast(light.direction));
     if (light.type == LightType::kSpot) {

@@ -42,22 +42,8 @@ void finalize_render_scene(RenderScene& scene) {
     if (m.emission[0] > 0 || m.emission[1] > 0 || m.emission[2] > 0) features |= kFeatureEmission;
   }
   for (LightParams& light : scene.lights) {
-    const float len = std::sqrt(light.direction[0] * light.direction[0] + light.direction[1] * light.direction[1] +
-                                light.direction[2] * light.direction[2]);
-    if (len > 0.0f)
-      for (float& d : light.direction) d /= len;
-    const float y = rec709_luminance(light.color);
-    if (y > 0.0f)
-      for (float& c : light.color) c /= y;
-    switch (light.type) {
-      case LightType::kOmni: features |= kFeatureOmni; break;
-      case LightType::kSpot: features |= kFeatureSpot; break;
-      case LightType::kParallel: features |= kFeatureParallel; break;
-      case LightType::kDirected: features |= kFeatureDirected; break;
-      case LightType::kLinear: features |= kFeatureLinear; break;
-      case LightType::kDisk: features |= kFeatureDisk; break;
-      case LightType::kRectangle: features |= kFeatureRectangle; break;
-    }
+    finalize_light(light);
+    features |= kFeatureOmni << uint32_t(light.type);
   }
   if (scene.environment && !scene.environment->black()) features |= kFeatureEnvironment;
   scene.features = features;

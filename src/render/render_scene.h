@@ -40,14 +40,15 @@ enum RenderFeature : uint32_t {
   kFeatureRefraction = 1u << 3,    // some material is a dielectric
   kFeatureSpecular = 1u << 4,      // some Phong material has a specular lobe
   kFeatureEmission = 1u << 5,      // some material emits
-  kFeatureOmni = 1u << 8,
+  kFeatureOmni = 1u << 8,          // light type t has bit kFeatureOmni << t
   kFeatureSpot = 1u << 9,
   kFeatureParallel = 1u << 10,
   kFeatureDirected = 1u << 11,
   kFeatureLinear = 1u << 12,
   kFeatureDisk = 1u << 13,
   kFeatureRectangle = 1u << 14,
-  kFeatureEnvironment = 1u << 15,  // an HDR environment lights the scene and shows on misses
+  kFeatureGoniometric = 1u << 15,
+  kFeatureEnvironment = 1u << 16,  // an HDR environment lights the scene and shows on misses
 };
 
 struct RenderScene {
@@ -60,7 +61,7 @@ struct RenderScene {
   uint32_t features = 0;
 };
 
-// Normalizes light directions and colours, clamps nothing, and computes `features`.
+// Finalizes the lights (finalize_light()), clamps nothing, and computes `features`.
 // Precondition: every material and light passed check_material()/check_light(),
 // instance_material has one valid entry per accel->instances entry. Throws
 // std::invalid_argument naming what is inconsistent otherwise.

@@ -101,9 +101,14 @@ static void bad_values_are_named(void** state) {
   d.intensity = -1;
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_light_create(f->device, &d, &l));
   CHECK_MESSAGE("intensity = -1");
-  coray_light_desc_init(static_cast<CorayLightType>(7), &d);
+  coray_light_desc_init(static_cast<CorayLightType>(8), &d);
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_light_set(l, &d));
-  CHECK_MESSAGE("type = 7 is not a CorayLightType");
+  CHECK_MESSAGE("type = 8 is not a CorayLightType");
+  // A light made without IES data cannot become goniometric.
+  coray_light_desc_init(CORAY_LIGHT_GONIOMETRIC, &d);
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_light_set(l, &d));
+  CHECK_MESSAGE("a goniometric light needs its photometry");
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_light_create(f->device, &d, &l));
   coray_light_desc_init(CORAY_LIGHT_OMNI, &d);
   d.struct_size = 7;
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_light_set(l, &d));
