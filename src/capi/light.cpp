@@ -83,12 +83,12 @@ extern "C" CORAY_API CorayStatus coray_light_create_from_ies(CorayDevice device,
   });
 }
 
-extern "C" CORAY_API CorayStatus coray_light_create_from_ies_data(CorayDevice device, const char* data, size_t size,
+extern "C" CORAY_API CorayStatus coray_light_create_from_ies_data(CorayDevice device, const void* data, size_t size,
                                                                   const char* name, const CorayLightDesc* desc,
                                                                   CorayLight* out_light) {
   return create_ies_light("coray_light_create_from_ies_data", device, desc, out_light, [&] {
     if (!data && size > 0) fail(CORAY_ERROR_INVALID_ARGUMENT, "data is NULL with size = %zu", size);
-    return parse_ies(std::string(data ? data : "", size), name ? name : "ies data");
+    return parse_ies(std::string(data ? static_cast<const char*>(data) : "", size), name ? name : "ies data");
   });
 }
 
@@ -97,7 +97,7 @@ extern "C" CORAY_API CorayStatus coray_light_get_flux(CorayLight light, double* 
     Light& l = call.get<Light>(light, "light");
     require_pointer(out_lumens, "out_lumens");
     const double flux = light_flux_lumens(l.get());
-    if (flux < 0.0) fail(CORAY_ERROR_INVALID_ARGUMENT, "a parallel light has no finite luminous flux");
+    if (flux < 0.0) fail(CORAY_ERROR_INVALID_OPERATION, "a parallel light has no finite luminous flux");
     *out_lumens = flux;
   });
 }

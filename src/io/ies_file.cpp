@@ -352,7 +352,7 @@ IesProfile parse_impl(const std::string& text, const std::string& name, const Ti
     if (!tilt_loader)
       fail(name, tilt_line,
            "TILT=" + printable(tilt_value) +
-               " names a separate tilt file, which parse_ies cannot open: read the profile with read_ies_file");
+               " names a separate tilt file, which cannot be found without the IES file's folder: load the IES file from its path");
     std::string tilt_name;
     const std::string tilt_text = (*tilt_loader)(tilt_value, tilt_line, tilt_name);
     NumberStream tin(tilt_text, 0, 1, tilt_name);

@@ -90,7 +90,7 @@ void test_flux_errors(void**) {
   CorayLight l = nullptr;
   CHECK_OK(coray_light_create(w.device, &d, &l));
   double flux = -1.0;
-  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_light_get_flux(l, &flux));
+  CHECK_STATUS(CORAY_ERROR_INVALID_OPERATION, coray_light_get_flux(l, &flux));
   CHECK_MESSAGE("a parallel light has no finite luminous flux");
   assert_true(flux == -1.0);
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_light_get_flux(l, nullptr));

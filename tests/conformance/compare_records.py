@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Checks that every record of the C conformance runner (the hits of a ray batch, or
-the RGBA plane of a render) was recorded byte for byte the same by each binding's
-runner.
+"""Checks that every record of the C conformance runner (the hits of a ray batch, the
+RGBA plane of a render, illuminance values, a light's flux) was recorded byte for byte
+the same by each binding's runner.
 
 usage: compare_records.py OUT_DIR c [binding_python] [binding_rust]
 """

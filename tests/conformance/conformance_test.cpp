@@ -131,7 +131,8 @@ CorayLightType light_type(const json& j) {
                                        {"directed", CORAY_LIGHT_DIRECTED},
                                        {"linear", CORAY_LIGHT_LINEAR},
                                        {"disk", CORAY_LIGHT_DISK},
-                                       {"rectangle", CORAY_LIGHT_RECTANGLE}});
+                                       {"rectangle", CORAY_LIGHT_RECTANGLE},
+                                       {"goniometric", CORAY_LIGHT_GONIOMETRIC}});
 }
 CorayCameraType camera_type(const json& j) {
   return enum_from<CorayCameraType>(j, {{"pinhole", CORAY_CAMERA_PINHOLE}, {"thin_lens", CORAY_CAMERA_THIN_LENS}});
@@ -308,9 +309,10 @@ void check_material(const CorayMaterialDesc& d, const json& expect, Handles& h, 
   }
 }
 
-CorayLightDesc light_desc(const json& fields, const std::string& where) {
+CorayLightDesc light_desc(const json& fields, const std::string& where,
+                          CorayLightType default_type = CORAY_LIGHT_OMNI) {
   CorayLightDesc d;
-  coray_light_desc_init(fields.contains("type") ? light_type(fields["type"]) : CORAY_LIGHT_OMNI, &d);
+  coray_light_desc_init(fields.contains("type") ? light_type(fields["type"]) : default_type, &d);
   for (auto& [key, value] : fields.items()) {
     if (key == "type") continue;
     else if (key == "position") numbers_into(d.position, value, 3, where);
@@ -324,6 +326,7 @@ CorayLightDesc light_desc(const json& fields, const std::string& where) {
     else if (key == "edge_v") numbers_into(d.edge_v, value, 3, where);
     else if (key == "radius") d.radius = number(value);
     else if (key == "samples") d.samples = value.get<uint32_t>();
+    else if (key == "up") numbers_into(d.up, value, 3, where);
     else case_fail(where + ": unknown light field " + key);
   }
   return d;
@@ -343,6 +346,7 @@ void check_light(const CorayLightDesc& d, const json& expect, const std::string&
     else if (key == "edge_u") expect_floats(d.edge_u, value, 3, key, where);
     else if (key == "edge_v") expect_floats(d.edge_v, value, 3, key, where);
     else if (key == "radius") expect_floats(&d.radius, value, 1, key, where);
+    else if (key == "up") expect_floats(d.up, value, 3, key, where);
     else if (key == "samples") {
       if (d.samples != value.get<uint32_t>()) case_fail(where + ": samples = " + std::to_string(d.samples));
     } else case_fail(where + ": unknown light field " + key);
@@ -755,6 +759,56 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
     d.struct_size = sizeof d;
     CorayStatus s = coray_light_get(static_cast<CorayLight>(h.get(step, "light")), &d);
     if (s == CORAY_OK) check_light(d, step.at("expect"), where);
+    return s;
+  }
+  if (op == "light_create_from_ies" || op == "light_create_from_ies_data") {
+    // fields: coray_light_desc_init(type, default goniometric) and the fields; none: NULL.
+    CorayLightDesc d;
+    const bool has_desc = step.contains("fields");
+    if (has_desc) d = light_desc(step["fields"], where, CORAY_LIGHT_GONIOMETRIC);
+    CorayDevice device = static_cast<CorayDevice>(h.get(step, "device"));
+    CorayLight l = nullptr;
+    CorayStatus s;
+    if (op == "light_create_from_ies") {
+      const fs::path path = g_conformance_dir / step.at("path").get<std::string>();
+      s = coray_light_create_from_ies(device, path.string().c_str(), has_desc ? &d : nullptr, &l);
+    } else {
+      const std::string data = step.at("data").get<std::string>();  // UTF-8 bytes, no terminating zero passed
+      const bool named = step.contains("name") && !step["name"].is_null();
+      const std::string name = named ? step["name"].get<std::string>() : "";
+      s = coray_light_create_from_ies_data(device, data.data(), data.size(), named ? name.c_str() : nullptr,
+                                           has_desc ? &d : nullptr, &l);
+    }
+    if (s == CORAY_OK) h.bind(step, l);
+    return s;
+  }
+  if (op == "light_get_flux") {
+    for (auto& [key, value] : step.items())
+      if (key != "op" && key != "light" && key != "expect_lumens" && key != "record" && key != "expect_status" &&
+          key != "expect_message")
+        case_fail(where + ": unknown flux field " + key);
+    double lumens = -1.0;
+    CorayStatus s = coray_light_get_flux(static_cast<CorayLight>(h.get(step, "light")), &lumens);
+    if (s != CORAY_OK) return s;
+    if (step.contains("expect_lumens")) {
+      const json& e = step["expect_lumens"];
+      for (auto& [key, value] : e.items())
+        if (key != "value" && key != "rel" && key != "abs") case_fail(where + ": unknown lumens field " + key);
+      // In double: the flux is a double (number() would round to float32).
+      const json& v = e.at("value");
+      const double want = v.is_string() ? double(number(v)) : v.get<double>();
+      const double rel = e.value("rel", 1e-9), abs_tol = e.value("abs", 0.0);
+      if (!(std::fabs(lumens - want) <= abs_tol + rel * std::fabs(want))) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf, ": flux = %.17g lm, expected %.17g (rel %g, abs %g)", lumens, want, rel,
+                      abs_tol);
+        case_fail(where + buf);
+      }
+    }
+    if (step.contains("record")) {
+      static_assert(sizeof(double) == 8, "float64 records");
+      record_bytes(case_name, step["record"].get<std::string>(), &lumens, sizeof lumens);  // little-endian hosts
+    }
     return s;
   }
   if (op == "camera_create") {

@@ -1050,6 +1050,283 @@ def case_illuminance():
            "named by index, bad environment fields.", "steps": steps})
 
 
+# ---------------------------------------------------------------------------------
+# Goniometric (IES) lights. The expectations come from the photometric web itself,
+# evaluated here in double precision: the luminaire frame of coray.h ("Lights": the
+# nadir along direction, horizontal angle 0 along edge_u made perpendicular to it),
+# type C angles theta = acos(-d.z) and phi = atan2(d.y, d.x) of the direction d in that
+# frame, the bilinear candela between the web's angles (0 outside its vertical range),
+# E = multiplier * I cos / r^2, and the flux as the exact integral of the bilinear web.
+
+# An asymmetric 0-90 x 0-360 web: every horizontal angle has its own candela (equal
+# at the nadir, where all of them meet; 0 on the horizon, so the light has no edge).
+WEB_VERTICAL = [0.0, 30.0, 60.0, 90.0]
+WEB_HORIZONTAL = [0.0, 90.0, 180.0, 270.0, 360.0]
+WEB_CANDELA = [[100.0, 90.0, 50.0, 0.0],   # at horizontal angle 0 (the 0-180 plane, +x of the luminaire)
+               [100.0, 140.0, 90.0, 0.0],  # 90
+               [100.0, 60.0, 30.0, 0.0],   # 180
+               [100.0, 110.0, 70.0, 0.0],  # 270
+               [100.0, 90.0, 50.0, 0.0]]   # 360 = 0
+
+
+def ies_text(vertical, horizontal, candela, tilt="TILT=NONE\n", photometric_type=1, test="conformance web"):
+    lines = ["IESNA:LM-63-2002", f"[TEST] {test}", "[MANUFAC] coray conformance"]
+    text = "\n".join(lines) + "\n" + tilt
+    text += f"1 -1 1 {len(vertical)} {len(horizontal)} {photometric_type} 2 0 0 0\n1 1 20\n"
+    text += " ".join(f"{a:g}" for a in vertical) + "\n" + " ".join(f"{a:g}" for a in horizontal) + "\n"
+    for row in candela:
+        text += " ".join(f"{c:g}" for c in row) + "\n"
+    return text
+
+
+ASYMMETRIC_IES = ies_text(WEB_VERTICAL, WEB_HORIZONTAL, WEB_CANDELA, test="asymmetric web")
+
+
+def web_candela(theta, phi):
+    """The bilinear candela of the web at (theta, phi) in degrees."""
+    if theta < WEB_VERTICAL[0] or theta > WEB_VERTICAL[-1]:
+        return 0.0
+    phi %= 360.0
+
+    def cell(angles, a):
+        k = max(i for i in range(len(angles) - 1) if angles[i] <= a)
+        return k, (a - angles[k]) / (angles[k + 1] - angles[k])
+
+    v, t = cell(WEB_VERTICAL, theta)
+    h, s = cell(WEB_HORIZONTAL, phi)
+    row = lambda hh: WEB_CANDELA[hh][v] + t * (WEB_CANDELA[hh][v + 1] - WEB_CANDELA[hh][v])  # noqa: E731
+    return row(h) + s * (row(h + 1) - row(h))
+
+
+def web_flux():
+    """The integral of the bilinear web over the sphere (lm per unit multiplier): per
+    cell, the phi integral of a bilinear function is the trapezoid (linear in theta),
+    and the integral of (a + b theta) sin(theta) is -a cos + b (sin - theta cos)."""
+    total = 0.0
+    for h in range(len(WEB_HORIZONTAL) - 1):
+        dphi = math.radians(WEB_HORIZONTAL[h + 1] - WEB_HORIZONTAL[h])
+        for v in range(len(WEB_VERTICAL) - 1):
+            t0, t1 = math.radians(WEB_VERTICAL[v]), math.radians(WEB_VERTICAL[v + 1])
+            i0 = dphi / 2 * (WEB_CANDELA[h][v] + WEB_CANDELA[h + 1][v])
+            i1 = dphi / 2 * (WEB_CANDELA[h][v + 1] + WEB_CANDELA[h + 1][v + 1])
+            b = (i1 - i0) / (t1 - t0)
+            a = i0 - b * t0
+            f = lambda x: -a * math.cos(x) + b * (math.sin(x) - x * math.cos(x))  # noqa: E731
+            total += f(t1) - f(t0)
+    # A numerical cross-check of the closed form (midpoint rule: 0.1 degree in theta and
+    # 1 degree in phi, cells that never straddle a grid angle).
+    n_t, n_p = 900, 360
+    d_t, d_p = 90.0 / n_t, 360.0 / n_p
+    numeric = 0.0
+    for i in range(n_t):
+        theta = (i + 0.5) * d_t
+        numeric += math.sin(math.radians(theta)) * sum(web_candela(theta, (j + 0.5) * d_p) for j in range(n_p))
+    numeric *= math.radians(d_t) * math.radians(d_p)
+    assert abs(numeric - total) < 1e-5 * total, (numeric, total)
+    return total
+
+
+def luminaire_frame(aim, zero):
+    """The rows x, y, z of the luminaire frame in world coordinates: z = -aim, x = zero
+    made perpendicular to z, y = z x x."""
+    aim, zero = [f32(a) for a in aim], [f32(a) for a in zero]
+    n = math.sqrt(dot(aim, aim))
+    z = [-a / n for a in aim]
+    uz = dot(zero, z)
+    x = [zero[k] - uz * z[k] for k in range(3)]
+    n = math.sqrt(dot(x, x))
+    x = [c / n for c in x]
+    return x, cross(z, x), z
+
+
+def goniometric_lux(multiplier, position, aim, zero, point, normal):
+    """E = multiplier * I(theta, phi) * cos / r^2 at point (0 facing away or in the dark)."""
+    position, point, normal = [f32(c) for c in position], [f32(c) for c in point], [f32(c) for c in normal]
+    d = sub(point, position)
+    r2 = dot(d, d)
+    r = math.sqrt(r2)
+    x, y, z = luminaire_frame(aim, zero)
+    lx, ly, lz = dot(d, x) / r, dot(d, y) / r, dot(d, z) / r
+    theta = math.degrees(math.acos(max(-1.0, min(1.0, -lz))))
+    phi = math.degrees(math.atan2(ly, lx)) % 360.0
+    cos = max(0.0, -dot(d, normal) / (r * math.sqrt(dot(normal, normal))))
+    return f32(multiplier) * web_candela(theta, phi) * cos / r2
+
+
+def flux_step(light, value, rel=1e-9, record=None, **extra):
+    step = {"op": "light_get_flux", "light": light, "expect_lumens": {"value": value, "rel": rel}}
+    if record:
+        step["record"] = record
+    step.update(extra)
+    return step
+
+
+def case_render_goniometric():
+    bad, parse = "CORAY_ERROR_INVALID_ARGUMENT", "CORAY_ERROR_PARSE"
+    flux = web_flux()
+    with open(os.path.join(HERE, "data", "asymmetric_web.ies"), "w") as f:
+        f.write(ASYMMETRIC_IES)
+    # Aimed obliquely with a turned 0-degree plane: the frame is neither the identity
+    # nor a rotation about one axis, so orientation errors (a swapped or mirrored axis,
+    # phi measured the wrong way) change the pixels.
+    placed = {"type": "goniometric", "position": [0.4, -0.3, 2.0], "direction": [0.35, 0.25, -1.0],
+              "edge_u": [0.3, 1.0, 0.2], "intensity": 1.5}
+    moved = {"type": "goniometric", "position": [-0.5, 0.6, 1.5], "direction": [-0.2, 0.1, -1.0],
+             "edge_u": [1.0, -1.0, 0.0], "intensity": 2.0}
+    steps = lit_plane_steps(lights=())
+    steps += [{"op": "light_create_from_ies_data", "device": "d", "data": ASYMMETRIC_IES, "name": "asymmetric.ies",
+               "fields": placed, "as": "g"},
+              {"op": "light_get", "light": "g", "expect": dict(placed, up=[0, 1, 0], color=[1, 1, 1])},
+              flux_step("g", 1.5 * flux, record="flux"),
+              {"op": "scene_attach_light", "scene": "s", "light": "g", "expect_id": 0},
+              {"op": "scene_commit", "scene": "s"},
+              # The same light in a scene without geometry, for sensors anywhere.
+              {"op": "scene_create", "device": "d", "as": "e"},
+              {"op": "scene_attach_light", "scene": "e", "light": "g", "expect_id": 0},
+              {"op": "scene_commit", "scene": "e"}]
+    sensors = [([0, 0, 0], [0, 0, 1]), ([1.1, 0.2, 0], [0, 0, 1]), ([2, 1, 0], [0, 0, 1]), ([-1.5, 1.5, 0], [0, 0, 1]),
+               ([-1, -2, 0.5], [0, 0, 1]), ([1.5, -1.5, 0], [0, 0, 1]), ([0.5, 1, 1], [0.2, -0.5, 1]),
+               ([3, 0, 0], [-1, 0, 0.3]), ([0.4, -0.3, 3], [0, 0, -1]), ([1, 1, 0], [0, 0, -1])]
+
+    def illuminance(light, record=None):
+        step = {"op": "illuminance", "scene": "e", "points": [p for p, _ in sensors],
+                "normals": [n for _, n in sensors],
+                "expect_lux": [{"value": goniometric_lux(light["intensity"], light["position"], light["direction"],
+                                                         light["edge_u"], p, n), "rel": 1e-4, "abs": 1e-6}
+                               for p, n in sensors]}
+        if record:
+            step["record"] = record
+        return step
+
+    def pixels(light):
+        out = []
+        for y in range(0, SIZE, 4):
+            for x in range(0, SIZE, 4):
+                e = goniometric_lux(light["intensity"], light["position"], light["direction"], light["edge_u"],
+                                    plane_hit(x, y), [0, 0, 1])
+                out.append(luminance_pixel(x, y, 0.8 / math.pi * e, 1e-4, 1e-6))
+        return out
+
+    n = SIZE * SIZE
+    steps += [illuminance(placed, "lux"),
+              render_step(pixels(placed), {"primary_rays": n, "shadow_rays": n}, record="aimed"),
+              # Moved, re-aimed and scaled by light_set: the photometry stays.
+              {"op": "light_set", "light": "g", "fields": moved},
+              {"op": "light_get", "light": "g", "expect": moved},
+              flux_step("g", 2.0 * flux),
+              illuminance(placed),  # not committed yet
+              {"op": "scene_commit", "scene": "e"},
+              {"op": "scene_commit", "scene": "s"},
+              illuminance(moved, "lux_moved"),
+              render_step(pixels(moved), record="moved"),
+              # A failed set changes nothing.
+              {"op": "light_set", "light": "g", "fields": dict(moved, edge_u=[0.4, -0.2, 2.0]), "expect_status": bad,
+               "expect_message": "edge_u = (0.4, -0.2, 2) is parallel to direction = (-0.2, 0.1, -1)"},
+              {"op": "light_set", "light": "g", "fields": dict(moved, up=[0, 0, 0]), "expect_status": bad,
+               "expect_message": "up = (0, 0, 0) must be non-zero"},
+              {"op": "light_get", "light": "g", "expect": dict(moved, up=[0, 1, 0])},
+              # Another type and back: the light keeps its web.
+              {"op": "light_set", "light": "g", "fields": {"type": "omni", "position": [0, 0, 3], "intensity": 50}},
+              flux_step("g", 4 * math.pi * 50),
+              {"op": "light_set", "light": "g", "fields": {"type": "goniometric", "position": [0, 0, 3],
+                                                          "direction": [0, 0, -1]}},
+              {"op": "light_get", "light": "g", "expect": {"type": "goniometric", "intensity": 1,
+                                                           "edge_u": [1, 0, 0], "up": [0, 1, 0]}},
+              flux_step("g", flux)]
+    # From the file (the same text under data/), with the defaults of a NULL desc.
+    steps += [{"op": "light_create_from_ies", "device": "d", "path": "data/asymmetric_web.ies", "as": "file"},
+              {"op": "light_get", "light": "file", "expect": {"type": "goniometric", "position": [0, 0, 0],
+                                                              "direction": [0, -1, 0], "edge_u": [1, 0, 0],
+                                                              "up": [0, 1, 0], "intensity": 1}},
+              flux_step("file", flux, record="flux_file"),
+              {"op": "light_create_from_ies_data", "device": "d", "data": ASYMMETRIC_IES, "as": "unnamed"},
+              flux_step("unnamed", flux)]
+    # The lamp-tilt table of TILT=INCLUDE is read at the angle between the luminaire's
+    # +Z (-direction) and up: 100 cd over the lower hemisphere (2 pi 100 lm) times 1,
+    # 0.8 or 0.5 at 0, 45 or 90 degrees.
+    tilted = ies_text([0, 90], [0], [[100, 100]], tilt="TILT=INCLUDE\n1\n3\n0 45 90\n1.0 0.8 0.5\n", test="tilt")
+    hemisphere = 2 * math.pi * 100
+    sideways = {"type": "goniometric", "direction": [0, 0, 1], "edge_u": [1, 0, 0]}
+    steps += [{"op": "light_create_from_ies_data", "device": "d", "data": tilted, "name": "tilt.ies",
+               "fields": sideways, "as": "tilt"},
+              flux_step("tilt", 0.5 * hemisphere, 1e-6, record="flux_tilt_90"),
+              {"op": "light_set", "light": "tilt", "fields": dict(sideways, up=[0, 0, -1])},
+              flux_step("tilt", hemisphere, 1e-6),
+              {"op": "light_set", "light": "tilt", "fields": {"type": "goniometric", "direction": [1, -1, 0],
+                                                             "edge_u": [0, 0, 1], "up": [0, 1, 0]}},
+              flux_step("tilt", 0.8 * hemisphere, 1e-5)]
+    # The flux of every other type (coray.h: coray_light_get_flux), angles as float32.
+    ci, co = math.cos(f32(0.2)), math.cos(f32(0.6))
+    others = [("omni", {"type": "omni", "intensity": 100}, 4 * math.pi * 100),
+              ("spot", {"type": "spot", "intensity": 100, "inner_angle": 0.2, "outer_angle": 0.6},
+               2 * math.pi * 100 * ((1 - ci) + (ci - co) / 2)),
+              ("directed", {"type": "directed", "intensity": 100, "exponent": 3}, 2 * math.pi * 100 / 4),
+              ("linear", {"type": "linear", "intensity": 80}, 4 * math.pi * 80),
+              ("disk", {"type": "disk", "intensity": 100}, math.pi * 100),
+              ("rectangle", {"type": "rectangle", "intensity": 30}, math.pi * 30)]
+    for name, fields, value in others:
+        steps += [{"op": "light_create", "device": "d", "fields": fields, "as": name},
+                  flux_step(name, value, 1e-12)]
+    # Errors: nothing is created, and the messages name the problem.
+    type_a = ASYMMETRIC_IES.replace("1 -1 1 4 5 1 2", "1 -1 1 4 5 3 2")
+    steps += [{"op": "light_create", "device": "d", "fields": {"type": "parallel", "direction": [0, -1, 0]},
+               "as": "sun"},
+              flux_step("sun", 0, expect_status="CORAY_ERROR_INVALID_OPERATION", expect_message="a parallel light has no finite luminous flux"),
+              {"op": "light_create_from_ies_data", "device": "d", "data": ASYMMETRIC_IES, "fields": {"type": "spot"},
+               "as": "never", "expect_status": bad,
+               "expect_message": "desc->type = 1: an IES file makes a goniometric light (type 7)"},
+              {"op": "light_create_from_ies_data", "device": "d", "data": ASYMMETRIC_IES,
+               "fields": {"edge_u": [0, 3, 0]}, "as": "never", "expect_status": bad,
+               "expect_message": "edge_u = (0, 3, 0) is parallel to direction = (0, -1, 0)"},
+              {"op": "light_create_from_ies_data", "device": "d", "data": ASYMMETRIC_IES,
+               "fields": {"intensity": -2}, "as": "never", "expect_status": bad,
+               "expect_message": "intensity = -2 must be finite and >= 0"},
+              {"op": "light_create_from_ies_data", "device": "d", "data": type_a, "name": "type_a.ies",
+               "as": "never", "expect_status": parse,
+               "expect_message": "type_a.ies:5: photometric type 3 (type A, polar axis along the length) is not "
+                                 "supported"},
+              {"op": "light_create_from_ies_data", "device": "d", "data": ASYMMETRIC_IES[:-10], "name": None,
+               "as": "never", "expect_status": parse, "expect_message": "ies data:13: the file ends before"},
+              {"op": "light_create_from_ies_data", "device": "d",
+               "data": ASYMMETRIC_IES.replace("100 60 30", "100 -60 30"), "name": "negative.ies", "as": "never",
+               "expect_status": parse,
+               "expect_message": "negative.ies:11: candela value -60 at horizontal angle 180, vertical angle 30 is "
+                                 "negative"},
+              {"op": "light_create_from_ies_data", "device": "d", "data": "", "name": "empty.ies", "as": "never",
+               "expect_status": parse, "expect_message": "empty.ies"},
+              {"op": "light_create_from_ies_data", "device": "d",
+               "data": ASYMMETRIC_IES.replace("TILT=NONE", "TILT=lamp.tlt"), "name": "t.ies", "as": "never",
+               "expect_status": parse, "expect_message": "t.ies:4: TILT=lamp.tlt names a separate tilt file"},
+              {"op": "light_create_from_ies", "device": "d", "path": "data/no_such_luminaire.ies", "as": "never",
+               "expect_status": "CORAY_ERROR_IO", "expect_message": "no_such_luminaire.ies"},
+              {"op": "light_create_from_ies", "device": "d", "path": "data/lit_plane.json", "as": "never",
+               "expect_status": parse, "expect_message": "lit_plane.json"},
+              # No goniometric light without photometry.
+              {"op": "light_create", "device": "d", "fields": {"type": "goniometric"}, "as": "never",
+               "expect_status": bad, "expect_message": "a goniometric light needs its photometry"},
+              {"op": "light_set", "light": "omni", "fields": {"type": "goniometric"}, "expect_status": bad,
+               "expect_message": "a goniometric light needs its photometry"},
+              {"op": "light_get", "light": "omni", "expect": {"type": "omni", "intensity": 100}},
+              flux_step("omni", 4 * math.pi * 100),
+              # Dead handles.
+              {"op": "release", "handle": "file"},
+              flux_step("file", flux, expect_status=bad, expect_message="not a live handle"),
+              {"op": "device_create", "as": "gone"},
+              {"op": "release", "handle": "gone"},
+              {"op": "light_create_from_ies_data", "device": "gone", "data": ASYMMETRIC_IES, "as": "never",
+               "expect_status": bad, "expect_message": "not a live handle"},
+              {"op": "light_create_from_ies", "device": "gone", "path": "data/asymmetric_web.ies", "as": "never",
+               "expect_status": bad, "expect_message": "not a live handle"}]
+    write({"name": "render_goniometric", "description": "Goniometric (IES) lights: an asymmetric 0-90 x 0-360 "
+           "web given inline (and as data/asymmetric_web.ies), aimed obliquely with a turned 0-degree plane over a "
+           "Lambertian plane: illuminance and pixels against multiplier * I(theta, phi) cos / r^2 from the "
+           "bilinear web in double precision; light_set moves and re-aims it keeping the photometry (also through "
+           "another type and back); the flux as the exact integral of the web, the TILT=INCLUDE factor following "
+           "the orientation and up, the flux of every other type; errors: a desc of another type, bad fields, "
+           "parse errors (type A, truncated, negative candela, empty, TILT=<file> from memory), a missing file, "
+           "goniometric without photometry, the flux of a parallel light, dead handles.", "steps": steps})
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     rng = random.Random(20261213)
@@ -1070,6 +1347,7 @@ def main():
     case_bad_render_objects()
     case_scene_load()
     case_illuminance()
+    case_render_goniometric()
 
 
 if __name__ == "__main__":

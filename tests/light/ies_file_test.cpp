@@ -276,7 +276,7 @@ void IesFile_tilt_file_next_to_the_ies_file(void**) {
   assert_int_equal(p.tilt.lamp_to_luminaire_geometry, 2);
   assert_true(p.tilt.factor(45) == 0.75);
   // parse_ies has no folder to look in: a clear refusal.
-  expect_parse_error(text, {"bad.ies:4: TILT=lamp_tilt.dat names a separate tilt file", "read_ies_file"});
+  expect_parse_error(text, {"bad.ies:4: TILT=lamp_tilt.dat names a separate tilt file", "load the IES file from its path"});
   // A missing tilt file is an I/O error naming both files.
   fs::remove(dir / "lamp_tilt.dat");
   try {

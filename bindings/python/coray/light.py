@@ -1,20 +1,23 @@
-"""Light: point sources in photometric units (omni, spot, parallel, directed)."""
+"""Light: point sources in photometric units (omni, spot, parallel, directed), area
+lights, and goniometric lights measured on an IES photometric web."""
 from __future__ import annotations
 
 import dataclasses
 import enum
+import os
 from dataclasses import dataclass
-from typing import Any, Optional, Sequence
+from typing import Any, Optional, Sequence, Union
 
 from coray._ffi import ffi, lib
 from coray._handle import Handle
-from coray._values import enum_member, enum_or_int, scalar, uint32, vector
+from coray._values import enum_member, enum_or_int, path_bytes, scalar, uint32, vector
 from coray.device import Device
 from coray.errors import check, invalid_argument
 
 
-# Every CORAY_LIGHT_* enumerator the header has (OMNI, SPOT, PARALLEL, DIRECTED, and the
-# types a newer header adds), so that the enum follows coray.h.
+# Every CORAY_LIGHT_* enumerator the header has (OMNI, SPOT, PARALLEL, DIRECTED, LINEAR,
+# DISK, RECTANGLE, GONIOMETRIC, and the types a newer header adds), so that the enum
+# follows coray.h.
 LightType = enum.IntEnum("LightType", {
     name[len("CORAY_LIGHT_"):]: getattr(lib, name) for name in sorted(dir(lib), key=lambda n: getattr(lib, n) if isinstance(getattr(lib, n), int) else 0)
     if name.startswith("CORAY_LIGHT_") and not name.endswith("_FORCE32") and isinstance(getattr(lib, name), int)
@@ -22,7 +25,9 @@ LightType = enum.IntEnum("LightType", {
 LightType.__doc__ = """CorayLightType: OMNI (uniform point source: I = intensity in cd), SPOT (a
 cone about direction with a smooth edge from inner_angle to outer_angle), PARALLEL (a
 distant source along direction; intensity in lux), DIRECTED (a cosine lobe: I =
-intensity * cos^exponent), and any further type of the header the binding was built
+intensity * cos^exponent), LINEAR, DISK and RECTANGLE (area lights), GONIOMETRIC (a
+luminaire measured on a photometric web: :meth:`Light.from_ies`; intensity multiplies
+the file's candela), and any further type of the header the binding was built
 against."""
 
 
@@ -39,7 +44,8 @@ _D = _c_defaults(lib.CORAY_LIGHT_OMNI)
 class LightParams:
     """The parameters of a light (``CorayLightDesc``); the defaults are those of
     ``coray_light_desc_init()``: 100 cd, white, at the origin, direction -z, spot
-    half-angles 0.3/0.5 rad, exponent 1.
+    half-angles 0.3/0.5 rad, exponent 1, world up +y (``LightParams.defaults(type)``
+    gives another type's: GONIOMETRIC has intensity 1, direction -y, edge_u +x).
 
     intensity is in candela along the brightest direction (for PARALLEL: lux on a
     surface facing the light). color is a relative tint normalized to luminance 1. A
@@ -51,6 +57,13 @@ class LightParams:
     edge), edge_v (its second edge), radius (a disk's), and samples (stratified points
     per shading point, 1..4096, each with its own shadow ray). A Lambertian area source
     of luminance L and area A has intensity = L * A.
+
+    Goniometric lights (GONIOMETRIC, type C photometry): I(direction) = intensity (a
+    multiplier, 1: as measured) x the web's candela, bilinear between its angles, times
+    the lamp-tilt factor of a TILT=INCLUDE file. direction is where the luminaire's
+    nadir (vertical angle 0) points, edge_u the direction of its horizontal angle 0
+    (made perpendicular to direction), up the world's up, from which the lamp's tilt
+    is measured for the tilt table.
     """
 
     type: LightType | int = LightType(_D.type)
@@ -65,6 +78,7 @@ class LightParams:
     edge_v: tuple[float, float, float] = tuple(_D.edge_v)
     radius: float = float(_D.radius)
     samples: int = int(_D.samples)
+    up: tuple[float, float, float] = tuple(_D.up)
 
     @classmethod
     def defaults(cls, light_type: LightType | str | int = LightType.OMNI) -> "LightParams":
@@ -79,7 +93,7 @@ class LightParams:
                    intensity=desc.intensity, inner_angle=desc.inner_angle,
                    outer_angle=desc.outer_angle, exponent=desc.exponent,
                    edge_u=tuple(desc.edge_u), edge_v=tuple(desc.edge_v), radius=desc.radius,
-                   samples=desc.samples)
+                   samples=desc.samples, up=tuple(desc.up))
 
     def _to_c(self) -> Any:
         desc = _c_defaults(enum_member(self.type, LightType, "type"))
@@ -94,6 +108,7 @@ class LightParams:
         desc.edge_v = list(vector(self.edge_v, "edge_v", broadcast=False))
         desc.radius = scalar(self.radius, "radius")
         desc.samples = uint32(self.samples, "samples")
+        desc.up = list(vector(self.up, "up", broadcast=False))
         return desc
 
 
@@ -115,20 +130,24 @@ class Light(Handle):
     Args:
         device: the owning device.
         params: a :class:`LightParams`; without it, the defaults of ``type``.
-        type: :class:`LightType` or "omni", "spot", "parallel", "directed"; without
-            params the other fields start from that type's defaults (default omni).
+        type: :class:`LightType` or "omni", "spot", "parallel", "directed", "linear",
+            "disk", "rectangle"; without params the other fields start from that
+            type's defaults (default omni). A goniometric light needs its photometry:
+            make it with :meth:`from_ies` or :meth:`from_ies_data`.
         **fields: any other :class:`LightParams` field, overriding.
 
     Raises:
         InvalidArgument: a bad value, naming the field ("inner_angle = 0.3 rad (...)
             is outside [0, outer_angle = 0.2 rad (...)]", "direction = (0, 0, 0) must
-            be non-zero"); a value of the wrong type.
+            be non-zero"); a value of the wrong type; type GONIOMETRIC ("a goniometric
+            light needs its photometry ...").
         TypeError: an unknown keyword.
 
     Shortcuts: :meth:`omni`, :meth:`spot`, :meth:`parallel`, :meth:`directed`,
-    :meth:`linear`, :meth:`disk`, :meth:`rectangle`. Each
-    field is a property (coray_light_get / coray_light_set); scenes see a change at
-    their next commit.
+    :meth:`linear`, :meth:`disk`, :meth:`rectangle`, :meth:`from_ies`,
+    :meth:`from_ies_data`. Each field is a property (coray_light_get /
+    coray_light_set); scenes see a change at their next commit. :attr:`flux` is the
+    luminous flux in lumen.
     """
 
     _C_TYPE = "CorayLight"
@@ -149,6 +168,101 @@ class Light(Handle):
         check(lib.coray_light_create(device.handle, wanted._to_c(), out))
         self._adopt(out[0])
         self.device: Device = device
+
+    @staticmethod
+    def _ies_desc(owner: str, device: Any, params: Optional[LightParams],
+                  fields: dict[str, Any]) -> Any:
+        """Checks the device and params of the IES constructors; returns their
+        CorayLightDesc * (NULL, the library's goniometric defaults, when neither params
+        nor fields are given)."""
+        if not isinstance(device, Device):
+            invalid_argument(f"device = {device!r} is not a coray.Device")
+        if params is not None and not isinstance(params, LightParams):
+            invalid_argument(f"params = {params!r} is not a coray.LightParams")
+        if params is None and not fields:
+            return ffi.NULL  # coray_light_desc_init(CORAY_LIGHT_GONIOMETRIC) in the library
+        base = params if params is not None else LightParams.defaults(LightType.GONIOMETRIC)
+        return _params_from_kwargs(owner, base, fields)._to_c()
+
+    @classmethod
+    def _adopted(cls, device: Device, raw: Any) -> "Light":
+        """A Light owning the one reference a CONSTRUCTOR returned in raw."""
+        light = cls.__new__(cls)
+        Handle.__init__(light)
+        light._adopt(raw)
+        light.device = device
+        return light
+
+    @classmethod
+    def from_ies(cls, device: Device, path: Union[str, bytes, os.PathLike],
+                 params: Optional[LightParams] = None, **fields: Any) -> "Light":
+        """coray_light_create_from_ies(): a goniometric light from an IES LM-63 file
+        (LM-63-1986 to 2019, photometric type C; TILT=NONE, INCLUDE or a tilt file
+        beside it).
+
+        Args:
+            device: the owning device.
+            path: a str, bytes or os.PathLike.
+            params: position, orientation (direction: the nadir; edge_u: horizontal
+                angle 0; up: the world's up for the lamp tilt) and multiplier
+                (intensity); its type must be GONIOMETRIC. Without it, the defaults of
+                ``LightParams.defaults("goniometric")``.
+            **fields: any :class:`LightParams` field, overriding.
+
+        The light keeps the photometry for its lifetime: assigning its fields (or
+        :attr:`params`) moves, re-aims and scales it, and it may even change its type
+        and come back.
+
+        Raises:
+            IOError_: the file cannot be read (the message names the path).
+            ParseError: not a readable IES file ("<path>:<line>: <problem>", e.g.
+                photometric type A or B).
+            InvalidArgument: a type other than GONIOMETRIC ("desc->type = 1: an IES
+                file makes a goniometric light (type 7)"), a bad field named, a bad
+                path or device.
+            TypeError: an unknown keyword.
+        """
+        desc = cls._ies_desc("Light.from_ies()", device, params, fields)
+        raw_path = path_bytes(path)
+        if b"\0" in raw_path:
+            invalid_argument(f"path = {path!r} contains a NUL byte")
+        out = ffi.new("CorayLight *")
+        check(lib.coray_light_create_from_ies(device.handle, raw_path, desc, out))
+        return cls._adopted(device, out[0])
+
+    @classmethod
+    def from_ies_data(cls, device: Device, data: Union[bytes, bytearray, memoryview, str],
+                      name: Optional[str] = None, params: Optional[LightParams] = None,
+                      **fields: Any) -> "Light":
+        """coray_light_create_from_ies_data(): as :meth:`from_ies` from the file's
+        contents in memory (bytes as read from the file, or a str, encoded as UTF-8;
+        copied). name (default "ies data") prefixes parse messages. A TILT=<file>
+        reference is refused: there is no folder to read it from.
+
+        Raises:
+            ParseError: not a readable IES file ("<name>:<line>: <problem>").
+            InvalidArgument: a type other than GONIOMETRIC, a bad field named, data
+                that is not bytes or str, a name that is not a str.
+            TypeError: an unknown keyword.
+        """
+        if isinstance(data, str):
+            raw = data.encode("utf-8")
+        elif isinstance(data, (bytes, bytearray, memoryview)):
+            raw = bytes(data)
+        else:
+            invalid_argument(f"data = {data!r} is not bytes or str")
+        if name is not None and not isinstance(name, str):
+            invalid_argument(f"name = {name!r} is not a str or None")
+        raw_name = name.encode("utf-8") if name is not None else None
+        if raw_name is not None and b"\0" in raw_name:
+            invalid_argument(f"name = {name!r} contains a NUL byte")
+        desc = cls._ies_desc("Light.from_ies_data()", device, params, fields)
+        out = ffi.new("CorayLight *")
+        # bytes pass as a pointer to their own buffer (no copy here; the library copies).
+        check(lib.coray_light_create_from_ies_data(device.handle, raw, len(raw),
+                                                   raw_name if raw_name is not None else ffi.NULL,
+                                                   desc, out))
+        return cls._adopted(device, out[0])
 
     @classmethod
     def omni(cls, device: Device, position: Sequence[float], intensity: float = 100.0,
@@ -208,9 +322,27 @@ class Light(Handle):
                    intensity=intensity, **fields)
 
     @property
+    def flux(self) -> float:
+        """coray_light_get_flux(): the total luminous flux in lumen as the current
+        parameters give it: omni and linear 4 pi I; spot 2 pi I ((1 - cos inner) +
+        (cos inner - cos outer) / 2); directed 2 pi I / (exponent + 1); disk and
+        rectangle pi I; goniometric the exact integral of the bilinear web times the
+        multiplier and the lamp-tilt factor. Read-only.
+
+        Raises:
+            InvalidOperation: a parallel light (its flux is not finite).
+            InvalidArgument: a released light.
+        """
+        out = ffi.new("double *")
+        check(lib.coray_light_get_flux(self._ptr, out))
+        return float(out[0])
+
+    @property
     def params(self) -> LightParams:
         """coray_light_get(): the current parameters; assigning replaces them all
-        (coray_light_set(); on error nothing changes)."""
+        (coray_light_set(); on error nothing changes). A goniometric light keeps its
+        photometry; a light made without one cannot become goniometric
+        (InvalidArgument)."""
         desc = ffi.new("CorayLightDesc *")
         desc.struct_size = ffi.sizeof("CorayLightDesc")
         check(lib.coray_light_get(self._ptr, desc))

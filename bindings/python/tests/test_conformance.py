@@ -3,7 +3,7 @@ tests/conformance/FORMAT.md), through the Python API. Each case file is one test
 op or field this runner does not know fails it — nothing is ever skipped.
 
 CORAY_CONFORMANCE_CASES overrides the case folder; with CORAY_CONFORMANCE_OUT set,
-``record`` steps write their raw hits (or rendered RGBA) to
+``record`` steps write their raw hits (or rendered RGBA, lux, flux) to
 $CORAY_CONFORMANCE_OUT/python/<case>.<name>.bin.
 """
 from __future__ import annotations
@@ -12,6 +12,7 @@ import dataclasses
 import json
 import math
 import os
+import struct
 from pathlib import Path
 from typing import Any, Callable, Optional
 
@@ -38,14 +39,14 @@ MATERIAL_TYPES = {"phong": coray.MaterialType.PHONG, "mirror": coray.MaterialTyp
 LIGHT_TYPES = {"omni": coray.LightType.OMNI, "spot": coray.LightType.SPOT,
                "parallel": coray.LightType.PARALLEL, "directed": coray.LightType.DIRECTED,
                "linear": coray.LightType.LINEAR, "disk": coray.LightType.DISK,
-               "rectangle": coray.LightType.RECTANGLE}
+               "rectangle": coray.LightType.RECTANGLE, "goniometric": coray.LightType.GONIOMETRIC}
 CAMERA_TYPES = {"pinhole": coray.CameraType.PINHOLE, "thin_lens": coray.CameraType.THIN_LENS}
 WRAP_MODES = {"repeat": coray.TextureWrap.REPEAT, "clamp": coray.TextureWrap.CLAMP}
 # Descriptor fields by kind: vectors (with their length) and scalars.
 MATERIAL_VECTORS = {"diffuse": 3, "specular": 3, "transmission": 3, "emission": 3, "uv_scale": 2,
                     "uv_offset": 2}
 MATERIAL_SCALARS = ("exponent", "ior", "opacity")
-LIGHT_VECTORS = {"position": 3, "direction": 3, "color": 3, "edge_u": 3, "edge_v": 3}
+LIGHT_VECTORS = {"position": 3, "direction": 3, "color": 3, "edge_u": 3, "edge_v": 3, "up": 3}
 LIGHT_SCALARS = ("intensity", "inner_angle", "outer_angle", "exponent", "radius")
 LIGHT_INTS = ("samples",)
 CAMERA_VECTORS = {"position": 3, "look_at": 3, "up": 3}
@@ -443,8 +444,8 @@ class Runner:
                 raise CaseFailure(f"{where}: unknown field {key!r}")
         return dataclasses.replace(base, **values)
 
-    def light_params(self, fields: dict, where: str) -> coray.LightParams:
-        base = coray.LightParams.defaults(enum_from(fields.get("type", "omni"), LIGHT_TYPES, where))
+    def light_params(self, fields: dict, where: str, default_type: str = "omni") -> coray.LightParams:
+        base = coray.LightParams.defaults(enum_from(fields.get("type", default_type), LIGHT_TYPES, where))
         return self.desc_params(fields, LIGHT_TYPES, LIGHT_VECTORS, LIGHT_SCALARS, base, where, LIGHT_INTS)
 
     def camera_params(self, fields: dict, where: str) -> coray.CameraParams:
@@ -486,6 +487,42 @@ class Runner:
     def op_camera_get(self, step: dict, where: str) -> None:
         self.check_desc(self.get(step, "camera", coray.Camera).params, step["expect"], CAMERA_TYPES,
                         CAMERA_VECTORS, CAMERA_SCALARS, where)
+
+    # -- goniometric lights, flux --------------------------------------------------
+
+    def ies_params(self, step: dict, where: str) -> Optional[coray.LightParams]:
+        """The step's fields over coray_light_desc_init(type, default goniometric), or
+        None (NULL) without fields."""
+        return self.light_params(step["fields"], where, "goniometric") if "fields" in step else None
+
+    def op_light_create_from_ies(self, step: dict, where: str) -> None:
+        device = self.get(step, "device", coray.Device)
+        self.bind(step, coray.Light.from_ies(device, CONFORMANCE_DIR / step["path"], self.ies_params(step, where)))
+
+    def op_light_create_from_ies_data(self, step: dict, where: str) -> None:
+        data, name = step["data"], step.get("name")
+        if not isinstance(data, str) or not (name is None or isinstance(name, str)):
+            raise CaseFailure(f"{where}: data must be a string, name a string or null")
+        device = self.get(step, "device", coray.Device)
+        self.bind(step, coray.Light.from_ies_data(device, data.encode("utf-8"), name,
+                                                  self.ies_params(step, where)))
+
+    def op_light_get_flux(self, step: dict, where: str) -> None:
+        known = {"op", "light", "expect_lumens", "record", "expect_status", "expect_message"}
+        if set(step) - known:
+            raise CaseFailure(f"{where}: unknown flux fields {sorted(set(step) - known)}")
+        lumens = self.get(step, "light", coray.Light).flux
+        if "expect_lumens" in step:
+            expect = step["expect_lumens"]
+            unknown = set(expect) - {"value", "rel", "abs"}
+            if unknown:
+                raise CaseFailure(f"{where}: unknown lumens fields {sorted(unknown)}")
+            value, rel = number(expect["value"]), float(expect.get("rel", 1e-9))
+            abs_tol = float(expect.get("abs", 0.0))
+            if not abs(lumens - value) <= abs_tol + rel * abs(value):
+                raise CaseFailure(f"{where}: flux = {lumens!r} lm, expected {value!r} (rel {rel}, abs {abs_tol})")
+        if "record" in step:
+            self.record_bytes(str(step["record"]), struct.pack("<d", lumens))
 
     def op_scene_attach_light(self, step: dict, where: str) -> None:
         light_id = self.get(step, "scene", coray.Scene).attach_light(self.get(step, "light", coray.Light))

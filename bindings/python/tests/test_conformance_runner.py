@@ -3,6 +3,7 @@ and unknown ops, rather than pass or skip them."""
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -104,6 +105,39 @@ def test_a_correct_render_case_passes_and_records(tmp_path, monkeypatch):
 def test_a_wrong_render_expectation_fails(tmp_path, step, reason):
     with pytest.raises(AssertionError, match=reason):
         run(tmp_path, RENDER_SETUP + [step])
+
+
+IES = ("IESNA:LM-63-2002\n[TEST] runner\nTILT=NONE\n1 1000 1 2 1 1 2 0 0 0\n1 1 10\n0 90\n0\n"
+       "100 100\n")  # 100 cd over the lower hemisphere: 200 pi lm
+IES_LIGHT = {"op": "light_create_from_ies_data", "device": "d", "data": IES, "name": "runner.ies", "as": "g"}
+
+
+def test_a_correct_flux_case_passes_and_records(tmp_path, monkeypatch):
+    monkeypatch.setenv("CORAY_CONFORMANCE_OUT", str(tmp_path / "out"))
+    run(tmp_path, [IES_LIGHT,
+                   {"op": "light_get", "light": "g", "expect": {"type": "goniometric", "up": [0, 1, 0]}},
+                   {"op": "light_get_flux", "light": "g", "expect_lumens": {"value": 200 * math.pi},
+                    "record": "flux"},
+                   {"op": "light_create_from_ies_data", "device": "d", "data": IES, "fields": {"type": "omni"},
+                    "as": "never", "expect_status": "CORAY_ERROR_INVALID_ARGUMENT",
+                    "expect_message": "an IES file makes a goniometric light"}])
+    data = (tmp_path / "out" / "python" / "probe.flux.bin").read_bytes()
+    assert np.frombuffer(data, "<f8")[0] == pytest.approx(200 * math.pi, rel=1e-12)
+
+
+@pytest.mark.parametrize("step, reason", [
+    ({"op": "light_get_flux", "light": "g", "expect_lumens": {"value": 600}}, "flux = "),
+    ({"op": "light_get_flux", "light": "g", "expect_lumens": {"value": 200 * math.pi, "tol": 1}},
+     "unknown lumens fields"),
+    ({"op": "light_get_flux", "light": "g", "lumens": 1}, "unknown flux fields"),
+    ({"op": "light_get", "light": "g", "expect": {"up": [0, 0, 1]}}, "up = "),
+    ({"op": "light_create_from_ies_data", "device": "d", "data": IES, "fields": {"tilt": 3}, "as": "x"},
+     "unknown field"),
+    ({"op": "light_create_from_ies_data", "device": "d", "data": ["not text"], "as": "x"}, "data must be a string"),
+])
+def test_a_wrong_flux_expectation_fails(tmp_path, step, reason):
+    with pytest.raises(AssertionError, match=reason):
+        run(tmp_path, [IES_LIGHT, step])
 
 
 def test_case_name_must_match_the_file(tmp_path):

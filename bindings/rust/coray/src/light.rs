@@ -1,6 +1,8 @@
-//! `Light`: point sources in photometric units (`CorayLight`), and their parameters,
-//! [`LightDesc`].
+//! `Light`: point sources in photometric units (`CorayLight`), goniometric lights
+//! measured on an IES photometric web, and their parameters, [`LightDesc`].
 
+use std::ffi::CString;
+use std::path::Path;
 use std::ptr::{self, NonNull};
 use std::sync::{Arc, Mutex};
 
@@ -8,7 +10,7 @@ use coray_sys as sys;
 
 use crate::device::{Device, DeviceShared};
 use crate::error::{check, Error, Result, Status};
-use crate::handle::{handle_impls, lock};
+use crate::handle::{handle_impls, lock, path_cstring};
 
 /// `CorayLightType`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -31,6 +33,10 @@ pub enum LightType {
     /// A one-sided Lambertian parallelogram (corner position, edges edge_u, edge_v)
     /// facing edge_u x edge_v; intensity is the candela along its normal.
     Rectangle,
+    /// A luminaire measured on a photometric web (an IES LM-63 file), made by
+    /// [`Light::from_ies`] or [`Light::from_ies_data`]; intensity is a multiplier of
+    /// the file's candela (1: as measured).
+    Goniometric,
     /// A raw value this binding does not know (the library rejects it unless newer).
     Unknown(u32),
 }
@@ -46,6 +52,7 @@ impl LightType {
             sys::CORAY_LIGHT_LINEAR => LightType::Linear,
             sys::CORAY_LIGHT_DISK => LightType::Disk,
             sys::CORAY_LIGHT_RECTANGLE => LightType::Rectangle,
+            sys::CORAY_LIGHT_GONIOMETRIC => LightType::Goniometric,
             other => LightType::Unknown(other),
         }
     }
@@ -60,6 +67,7 @@ impl LightType {
             LightType::Linear => sys::CORAY_LIGHT_LINEAR,
             LightType::Disk => sys::CORAY_LIGHT_DISK,
             LightType::Rectangle => sys::CORAY_LIGHT_RECTANGLE,
+            LightType::Goniometric => sys::CORAY_LIGHT_GONIOMETRIC,
             LightType::Unknown(raw) => raw,
         }
     }
@@ -68,12 +76,19 @@ impl LightType {
 /// A light's parameters (`CorayLightDesc`). [`LightDesc::new`] gives the defaults of
 /// `coray_light_desc_init` for a type (100 cd, white, at the origin, direction -z,
 /// spot half-angles 0.3/0.5 rad, exponent 1, edges +x and +y, radius 0.5, 16
-/// samples); [`Default`] those of an omni light.
+/// samples, world up +y; goniometric: intensity 1, direction -y, edge_u +x);
+/// [`Default`] those of an omni light.
 ///
 /// `intensity` is in candela along the brightest direction (for
-/// [`LightType::Parallel`]: lux on a surface facing the light); `color` is a relative
-/// tint normalized to luminance 1. A surface at distance r whose normal makes angle
-/// theta with the direction to the light receives E = I cos(theta) / r^2 lux.
+/// [`LightType::Parallel`]: lux on a surface facing the light; for
+/// [`LightType::Goniometric`]: a multiplier of the file's candela); `color` is a
+/// relative tint normalized to luminance 1. A surface at distance r whose normal makes
+/// angle theta with the direction to the light receives E = I cos(theta) / r^2 lux.
+///
+/// A goniometric light (type C photometry) points its nadir (vertical angle 0) along
+/// `direction`, its horizontal angle 0 (the 0-180 plane) along `edge_u` made
+/// perpendicular to `direction`; `up` is the world's up, from which the lamp's tilt
+/// is measured for a `TILT=INCLUDE` table.
 ///
 /// ```
 /// use coray::{LightDesc, LightType};
@@ -81,13 +96,16 @@ impl LightType {
 /// assert_eq!((spot.kind, spot.inner_angle, spot.outer_angle), (LightType::Spot, 0.2, 0.4));
 /// let sun = LightDesc::parallel([0.0, -1.0, -1.0], 80_000.0);
 /// assert_eq!(sun.intensity, 80_000.0);
+/// let aimed = LightDesc::goniometric([0.0, 4.0, 0.0], [0.0, -1.0, 0.2], [1.0, 0.0, 0.0]).intensity(2.0);
+/// assert_eq!((aimed.kind, aimed.up), (LightType::Goniometric, [0.0, 1.0, 0.0]));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LightDesc {
     /// `type`.
     pub kind: LightType,
     pub position: [f32; 3],
-    /// The axis (spot, directed) or the travel direction (parallel); need not be unit length.
+    /// The axis (spot, directed), the travel direction (parallel), the facing (disk) or
+    /// the nadir (goniometric); need not be unit length.
     pub direction: [f32; 3],
     pub color: [f32; 3],
     pub intensity: f32,
@@ -97,7 +115,8 @@ pub struct LightDesc {
     pub outer_angle: f32,
     /// Directed: the cosine exponent.
     pub exponent: f32,
-    /// Linear: the segment; rectangle: the first edge.
+    /// Linear: the segment; rectangle: the first edge; goniometric: the direction of
+    /// horizontal angle 0 (made perpendicular to `direction`).
     pub edge_u: [f32; 3],
     /// Rectangle: the second edge.
     pub edge_v: [f32; 3],
@@ -106,6 +125,9 @@ pub struct LightDesc {
     /// Area lights: stratified points per shading point (1..4096), each with its own
     /// shadow ray.
     pub samples: u32,
+    /// Goniometric: the world's up (non-zero), from which the luminaire's tilt is
+    /// measured for its lamp-tilt table; default +y.
+    pub up: [f32; 3],
 }
 
 fn raw_defaults(kind: LightType) -> sys::CorayLightDesc {
@@ -164,6 +186,19 @@ impl LightDesc {
         LightDesc { position: corner, edge_u, edge_v, intensity, ..LightDesc::new(LightType::Rectangle) }
     }
 
+    /// A goniometric light's placement (the photometry comes from [`Light::from_ies`]
+    /// or [`Light::from_ies_data`]): at `position`, its nadir along `direction`, its
+    /// horizontal angle 0 along `zero_plane` (made perpendicular to `direction`);
+    /// multiplier 1, world up +y.
+    pub fn goniometric(position: [f32; 3], direction: [f32; 3], zero_plane: [f32; 3]) -> LightDesc {
+        LightDesc { position, direction, edge_u: zero_plane, ..LightDesc::new(LightType::Goniometric) }
+    }
+
+    /// With this world up (goniometric lights: the lamp tilt is measured from it).
+    pub fn up(self, up: [f32; 3]) -> LightDesc {
+        LightDesc { up, ..self }
+    }
+
     /// With this many samples per shading point (area lights).
     pub fn samples(self, samples: u32) -> LightDesc {
         LightDesc { samples, ..self }
@@ -208,6 +243,7 @@ impl LightDesc {
         d.edge_v = self.edge_v;
         d.radius = self.radius;
         d.samples = self.samples;
+        d.up = self.up;
         d
     }
 
@@ -225,6 +261,7 @@ impl LightDesc {
             edge_v: d.edge_v,
             radius: d.radius,
             samples: d.samples,
+            up: d.up,
         }
     }
 }
@@ -237,6 +274,24 @@ impl LightDesc {
 /// let err = coray::Light::new(&device, &coray::LightDesc::spot([0.0; 3], [0.0, 0.0, -1.0], 100.0).angles(0.3, 0.2))
 ///     .unwrap_err();
 /// assert!(err.message().contains("inner_angle = 0.3 rad"));
+/// # Ok::<(), coray::Error>(())
+/// ```
+///
+/// A goniometric light from the text of an IES file (100 cd straight down, 80 cd at
+/// 45 degrees, nothing at the horizon), hung 3 m up:
+///
+/// ```
+/// use coray::{Device, Light, LightDesc, LightType};
+/// let device = Device::with_defaults()?;
+/// let ies = "IESNA:LM-63-2002\n[TEST] downlight\nTILT=NONE\n\
+///            1 1000 1 3 1 1 2 0 0 0\n1 1 10\n0 45 90\n0\n100 80 0\n";
+/// let desc = LightDesc::goniometric([0.0, 3.0, 0.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]);
+/// let light = Light::from_ies_data(&device, ies.as_bytes(), Some("downlight.ies"), Some(&desc))?;
+/// assert_eq!(light.get()?.kind, LightType::Goniometric);
+/// assert!(light.flux()? > 0.0); // lm: the integral of the web
+/// let err = Light::from_ies_data(&device, b"IESNA:LM-63-2002\nTILT=NONE\n1 1000", None, None).unwrap_err();
+/// assert_eq!(err.status(), coray::Status::Parse);
+/// assert!(err.message().contains("ies data:")); // the name prefixes the message
 /// # Ok::<(), coray::Error>(())
 /// ```
 pub struct Light {
@@ -256,17 +311,97 @@ unsafe impl Sync for Light {}
 impl Light {
     /// A light with `desc`'s parameters (`coray_light_create`). Errors:
     /// [`Status::InvalidArgument`] naming the bad field ("direction = (0, 0, 0) must be
-    /// non-zero").
+    /// non-zero"); a [`LightType::Goniometric`] `desc` (its photometry comes from
+    /// [`from_ies`](Light::from_ies) or [`from_ies_data`](Light::from_ies_data)).
     pub fn new(device: &Device, desc: &LightDesc) -> Result<Light> {
         let raw_desc = desc.to_raw();
         let mut raw: sys::CorayLight = ptr::null_mut();
         // SAFETY: live device, a valid descriptor, a valid out pointer.
         check(unsafe { sys::coray_light_create(device.as_raw(), &raw_desc, &mut raw) })?;
-        let raw = NonNull::new(raw).ok_or_else(|| Error::new(Status::Internal, "coray_light_create gave NULL"))?;
+        Light::adopt(raw, device, "coray_light_create")
+    }
+
+    fn adopt(raw: sys::CorayLight, device: &Device, what: &str) -> Result<Light> {
+        let raw = NonNull::new(raw).ok_or_else(|| Error::new(Status::Internal, format!("{what} gave NULL")))?;
         Ok(Light { raw, state: Arc::default(), device: device.shared.clone() })
     }
 
-    /// Replaces the parameters (`coray_light_set`; on error nothing changes).
+    /// A goniometric light from an IES LM-63 file (`coray_light_create_from_ies`;
+    /// LM-63-1986 to 2019, photometric type C, `TILT=NONE`, `INCLUDE` or a tilt file
+    /// beside it). `desc` places, aims and scales it (`None`: the defaults of
+    /// [`LightType::Goniometric`]); its `kind` must be [`LightType::Goniometric`]. The
+    /// light keeps the photometry for its lifetime: [`set`](Light::set) may move and
+    /// re-aim it, or even change its type and back. Errors: [`Status::Io`] naming the
+    /// path, [`Status::Parse`] (`"<path>:<line>: <problem>"`), [`Status::InvalidArgument`]
+    /// (another `kind`, a bad field named, a path with a NUL byte).
+    pub fn from_ies(device: &Device, path: impl AsRef<Path>, desc: Option<&LightDesc>) -> Result<Light> {
+        let path = path_cstring(path.as_ref())?;
+        let raw_desc = desc.map(LightDesc::to_raw);
+        let desc_ptr = raw_desc.as_ref().map_or(ptr::null(), |d| d as *const sys::CorayLightDesc);
+        let mut raw: sys::CorayLight = ptr::null_mut();
+        // SAFETY: live device, NUL-terminated path, a valid descriptor or NULL, a valid out pointer.
+        check(unsafe { sys::coray_light_create_from_ies(device.as_raw(), path.as_ptr(), desc_ptr, &mut raw) })?;
+        Light::adopt(raw, device, "coray_light_create_from_ies")
+    }
+
+    /// As [`from_ies`](Light::from_ies), from the file's bytes in memory
+    /// (`coray_light_create_from_ies_data`; copied). `name` (`None`: "ies data")
+    /// prefixes parse messages; a `TILT=<file>` reference is refused as there is no
+    /// folder to read it from. Errors: [`Status::Parse`], [`Status::InvalidArgument`]
+    /// (another `kind`, a bad field named, a name with a NUL byte).
+    pub fn from_ies_data(device: &Device, data: &[u8], name: Option<&str>, desc: Option<&LightDesc>) -> Result<Light> {
+        let name = name
+            .map(|n| {
+                CString::new(n)
+                    .map_err(|_| Error::new(Status::InvalidArgument, format!("name {n:?} contains a NUL byte")))
+            })
+            .transpose()?;
+        let name_ptr = name.as_ref().map_or(ptr::null(), |n| n.as_ptr());
+        let raw_desc = desc.map(LightDesc::to_raw);
+        let desc_ptr = raw_desc.as_ref().map_or(ptr::null(), |d| d as *const sys::CorayLightDesc);
+        let mut raw: sys::CorayLight = ptr::null_mut();
+        // SAFETY: live device; data.len() readable bytes (a dangling but non-NULL
+        // pointer for an empty slice, which the library does not read); a
+        // NUL-terminated name or NULL; a valid descriptor or NULL; a valid out pointer.
+        check(unsafe {
+            sys::coray_light_create_from_ies_data(
+                device.as_raw(),
+                data.as_ptr().cast(),
+                data.len(),
+                name_ptr,
+                desc_ptr,
+                &mut raw,
+            )
+        })?;
+        Light::adopt(raw, device, "coray_light_create_from_ies_data")
+    }
+
+    /// The total luminous flux in lumen as the current parameters give it
+    /// (`coray_light_get_flux`): omni and linear 4 pi I; spot
+    /// 2 pi I ((1 - cos inner) + (cos inner - cos outer) / 2); directed
+    /// 2 pi I / (exponent + 1); disk and rectangle pi I; goniometric the exact integral
+    /// of the bilinear web times the multiplier and the lamp-tilt factor. Errors:
+    /// [`Status::InvalidOperation`] for a parallel light (its flux is not finite).
+    ///
+    /// ```
+    /// let device = coray::Device::with_defaults()?;
+    /// let omni = coray::Light::new(&device, &coray::LightDesc::omni([0.0; 3], 100.0))?;
+    /// assert!((omni.flux()? - 400.0 * std::f64::consts::PI).abs() < 1e-9);
+    /// let sun = coray::Light::new(&device, &coray::LightDesc::parallel([0.0, -1.0, 0.0], 1e5))?;
+    /// assert_eq!(sun.flux().unwrap_err().status(), coray::Status::InvalidOperation);
+    /// # Ok::<(), coray::Error>(())
+    /// ```
+    pub fn flux(&self) -> Result<f64> {
+        let _state = lock(&self.state);
+        let mut lumens = 0.0f64;
+        // SAFETY: live handle, a valid out pointer.
+        check(unsafe { sys::coray_light_get_flux(self.raw.as_ptr(), &mut lumens) })?;
+        Ok(lumens)
+    }
+
+    /// Replaces the parameters (`coray_light_set`; on error nothing changes). A
+    /// goniometric light keeps its photometry; a light made without one cannot become
+    /// goniometric ([`Status::InvalidArgument`]).
     pub fn set(&mut self, desc: &LightDesc) -> Result<()> {
         let _state = lock(&self.state);
         let raw_desc = desc.to_raw();

@@ -8,7 +8,7 @@
 //!
 //! Environment: `CORAY_CONFORMANCE_CASES` (another case directory; `scene_load` paths
 //! are relative to its parent), `CORAY_CONFORMANCE_OUT` (where `record` steps write
-//! `rust/<case>.<name>.bin`: hits, or the rendered RGBA plane).
+//! `rust/<case>.<name>.bin`: hits, the rendered RGBA plane, lux, or a flux).
 
 use std::ffi::{c_void, CStr};
 use std::path::{Path, PathBuf};
@@ -307,10 +307,10 @@ fn handle_fields(op: &str) -> &'static [&'static str] {
         "geometry_set_material" => &["geometry", "material"],
         "instance_set_material" => &["instance", "material"],
         "texture_create_rgba" | "material_create" | "light_create" | "camera_create" | "framebuffer_create"
-        | "scene_load" => &["device"],
+        | "scene_load" | "light_create_from_ies" | "light_create_from_ies_data" => &["device"],
         "texture_set_wrap" | "texture_size" => &["texture"],
         "material_set" | "material_get" => &["material"],
-        "light_set" | "light_get" => &["light"],
+        "light_set" | "light_get" | "light_get_flux" => &["light"],
         "camera_set" | "camera_get" => &["camera"],
         "framebuffer_size" => &["framebuffer"],
         "scene_attach_light" => &["scene", "light"],
@@ -474,6 +474,26 @@ fn run_raw_step(op: &str, step: &Value, h: &mut Handles) -> Result<Outcome, Fail
             "light_get" => {
                 let mut d = sys::CorayLightDesc { struct_size: std::mem::size_of::<sys::CorayLightDesc>() as u32, ..Default::default() };
                 sys::coray_light_get(s(h, "light")?.cast(), &mut d)
+            }
+            "light_get_flux" => {
+                let mut lumens = 0.0f64;
+                sys::coray_light_get_flux(s(h, "light")?.cast(), &mut lumens)
+            }
+            "light_create_from_ies" | "light_create_from_ies_data" => {
+                let d = ies_desc_from(step)?.map(|d| d.to_raw());
+                let dp = d.as_ref().map_or(std::ptr::null(), |d| d as *const sys::CorayLightDesc);
+                let mut l = std::ptr::null_mut();
+                let st = if op == "light_create_from_ies" {
+                    let path = conformance_dir().join(str_field(step, "path")?).to_string_lossy().into_owned();
+                    let path = std::ffi::CString::new(path).map_err(|_| "a NUL in the path".to_string())?;
+                    sys::coray_light_create_from_ies(s(h, "device")?.cast(), path.as_ptr(), dp, &mut l)
+                } else {
+                    let data = str_field(step, "data")?;
+                    sys::coray_light_create_from_ies_data(s(h, "device")?.cast(), data.as_ptr().cast(), data.len(),
+                                                          std::ptr::null(), dp, &mut l)
+                };
+                sys::coray_release(l.cast());
+                st
             }
             "camera_create" | "camera_set" => {
                 let d = camera_desc_from(field(step, "fields")?)?.to_raw();
@@ -946,6 +966,27 @@ fn run_step(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<O
             }
             Ok(out)
         }
+        "light_create_from_ies" | "light_create_from_ies_data" => {
+            let desc = ies_desc_from(step)?;
+            let device = live!(h, step, "device", Device);
+            let made = if op == "light_create_from_ies" {
+                Light::from_ies(device, conformance_dir().join(str_field(step, "path")?), desc.as_ref())
+            } else {
+                let data = str_field(step, "data")?;
+                let name = match step.get("name") {
+                    None | Some(Value::Null) => None,
+                    Some(Value::String(n)) => Some(n.as_str()),
+                    Some(other) => return Err(format!("{where_}: name {other} is not a string or null")),
+                };
+                Light::from_ies_data(device, data.as_bytes(), name, desc.as_ref())
+            };
+            let (out, l) = outcome(made);
+            if let Some(l) = l {
+                h.bind(step, Obj::Light(l))?;
+            }
+            Ok(out)
+        }
+        "light_get_flux" => run_light_get_flux(case, step, h, where_),
         "light_get" => {
             let (out, d) = outcome(live!(h, step, "light", Light).get());
             if let Some(d) = d {
@@ -1097,6 +1138,33 @@ fn run_illuminance(case: &str, step: &Value, h: &mut Handles, where_: &str) -> R
     Ok(out)
 }
 
+fn run_light_get_flux(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<Outcome, Fail> {
+    for key in step.as_object().ok_or("a step is not an object")?.keys() {
+        if !["op", "light", "expect_lumens", "record", "expect_status", "expect_message"].contains(&key.as_str()) {
+            return Err(format!("{where_}: unknown flux field {key}"));
+        }
+    }
+    let (out, lumens) = outcome(live!(h, step, "light", Light).flux());
+    let Some(lumens) = lumens else { return Ok(out) };
+    if let Some(e) = step.get("expect_lumens") {
+        for key in e.as_object().ok_or("expect_lumens is not an object")?.keys() {
+            if !["value", "rel", "abs"].contains(&key.as_str()) {
+                return Err(format!("{where_}: unknown lumens field {key}"));
+            }
+        }
+        // In double: the flux is a double.
+        let value = num(field(e, "value")?)?;
+        let rel = e.get("rel").map(num).transpose()?.unwrap_or(1e-9);
+        let abs_tol = e.get("abs").map(num).transpose()?.unwrap_or(0.0);
+        if !((lumens - value).abs() <= abs_tol + rel * value.abs()) {
+            return Err(format!("{where_}: flux = {lumens} lm, expected {value} (rel {rel}, abs {abs_tol})"));
+        }
+    }
+    if let Some(name) = step.get("record") {
+        record_bytes(case, name.as_str().ok_or("record is not a string")?, &lumens.to_le_bytes())?;
+    }
+    Ok(out)
+}
 
 // ---------------------------------------------------------------------------------
 // Rendering: descriptors from fields, expectations, the render step
@@ -1121,6 +1189,7 @@ fn light_type_from(v: &Value) -> Result<LightType, Fail> {
         "linear" => LightType::Linear,
         "disk" => LightType::Disk,
         "rectangle" => LightType::Rectangle,
+        "goniometric" => LightType::Goniometric,
         _ => LightType::Unknown(UNKNOWN_ENUM),
     })
 }
@@ -1208,7 +1277,17 @@ fn material_desc_from(fields: &Value, texture: Option<Texture>) -> Result<Materi
 }
 
 fn light_desc_from(fields: &Value) -> Result<LightDesc, Fail> {
-    let kind = fields.get("type").map(light_type_from).transpose()?.unwrap_or(LightType::Omni);
+    light_desc_of(fields, LightType::Omni)
+}
+
+/// The `fields` of an IES step over the defaults of their type (default goniometric),
+/// or `None` (a NULL desc) without `fields`.
+fn ies_desc_from(step: &Value) -> Result<Option<LightDesc>, Fail> {
+    step.get("fields").map(|f| light_desc_of(f, LightType::Goniometric)).transpose()
+}
+
+fn light_desc_of(fields: &Value, default_kind: LightType) -> Result<LightDesc, Fail> {
+    let kind = fields.get("type").map(light_type_from).transpose()?.unwrap_or(default_kind);
     let mut d = LightDesc::new(kind);
     for (key, v) in fields.as_object().ok_or("'fields' is not an object")? {
         match key.as_str() {
@@ -1224,6 +1303,7 @@ fn light_desc_from(fields: &Value) -> Result<LightDesc, Fail> {
             "edge_v" => d.edge_v = vec3(v)?,
             "radius" => d.radius = f32_of(v)?,
             "samples" => d.samples = u32_of(v)?,
+            "up" => d.up = vec3(v)?,
             other => return Err(format!("unknown light field {other}")),
         }
     }
@@ -1330,6 +1410,7 @@ fn check_light(expect: &Value, d: &LightDesc, where_: &str) -> Result<(), Fail> 
             "edge_u" => expect_floats(&d.edge_u, v, key, where_)?,
             "edge_v" => expect_floats(&d.edge_v, v, key, where_)?,
             "radius" => expect_floats(&[d.radius], v, key, where_)?,
+            "up" => expect_floats(&d.up, v, key, where_)?,
             "samples" => {
                 if d.samples != u32_of(v)? {
                     return Err(format!("{where_}: samples = {}", d.samples));
