@@ -673,6 +673,8 @@ typedef enum CorayMaterialType {
   CORAY_MATERIAL_PHONG = 0,      /* energy-normalized Phong: diffuse/pi + specular lobe */
   CORAY_MATERIAL_MIRROR = 1,     /* ideal mirror, reflectance = specular */
   CORAY_MATERIAL_DIELECTRIC = 2, /* glass: Fresnel reflection and refraction by ior */
+  CORAY_MATERIAL_TABULATED = 3,  /* a measured or sampled BRDF table, created by
+                                    coray_material_create_from_brdf() */
   CORAY_MATERIAL_TYPE_FORCE32 = 0x7FFFFFFF
 } CorayMaterialType;
 
@@ -685,6 +687,11 @@ typedef enum CorayMaterialType {
  * opacity in [0, 1] (below 1 the surface lets (1 - opacity) of the light through,
  * for camera and shadow rays). diffuse_texture multiplies diffuse by its RGB (and,
  * with texture_alpha_is_opacity, opacity by its alpha) at uv * uv_scale + uv_offset.
+ * Tabulated: f = the table (RGB, 1/sr; docs/brdf_format.md) in the local shading
+ * frame (normal = shading normal, tangent = dp/du of the texture coordinates, else the
+ * first triangle edge); lit by the lights like Phong, no reflected rays; diffuse,
+ * specular, exponent and textures do not apply (a texture is refused); emission and
+ * opacity do.
  */
 typedef struct CorayMaterialDesc {
   uint32_t struct_size;            /* sizeof(CorayMaterialDesc) */
@@ -715,8 +722,38 @@ CORAY_API CorayStatus coray_material_create(CorayDevice device, const CorayMater
                                             CorayMaterial* out_material);
 
 /**
+ * coray_material_create_from_brdf — CONSTRUCTOR: a tabulated material from a BRDF
+ * table file: coray's binary or text format (docs/brdf_format.md; a table whose
+ * directional albedo exceeds 1 + 1e-3 anywhere is refused) or a Mitsuba measured
+ * tensor file (.pbsdf: its unpolarized part, resampled and renormalized to albedo <= 1),
+ * told apart by their first bytes. desc (NULL: the defaults with type
+ * CORAY_MATERIAL_TABULATED) gives emission and opacity; its type must be
+ * CORAY_MATERIAL_TABULATED. The material keeps the table for its lifetime:
+ * coray_material_set() may change the other fields (type stays tabulated, or becomes
+ * another and may come back). Nothing is created on error.
+ * Errors: CORAY_ERROR_IO (the file cannot be read; the message names the path),
+ *   CORAY_ERROR_PARSE ("<path>: byte 24: ...", the energy refusal naming the incident
+ *   angle), CORAY_ERROR_INVALID_ARGUMENT (NULL path/out, a bad desc field).
+ *   Thread-safe.
+ */
+CORAY_API CorayStatus coray_material_create_from_brdf(CorayDevice device, const char* path,
+                                                      const CorayMaterialDesc* desc,
+                                                      CorayMaterial* out_material);
+
+/**
+ * coray_material_create_from_brdf_data — CONSTRUCTOR: as coray_material_create_from_brdf()
+ * from the file's bytes in memory (size bytes, copied); name (may be NULL: "brdf data")
+ * stands for the file in messages.
+ */
+CORAY_API CorayStatus coray_material_create_from_brdf_data(CorayDevice device, const void* data,
+                                                           size_t size, const char* name,
+                                                           const CorayMaterialDesc* desc,
+                                                           CorayMaterial* out_material);
+
+/**
  * coray_material_set — METHOD: replace every parameter (validated as at create; on
- * error nothing changes). Scenes see it at their next commit.
+ * error nothing changes). Scenes see it at their next commit. A material made without
+ * a BRDF table cannot become tabulated (INVALID_ARGUMENT).
  */
 CORAY_API CorayStatus coray_material_set(CorayMaterial material, const CorayMaterialDesc* desc);
 
@@ -819,7 +856,7 @@ CORAY_API CorayStatus coray_light_create_from_ies(CorayDevice device, const char
  * (may be NULL: "ies data") prefixes parse messages. A TILT=<file> reference is
  * refused (there is no folder to read it from).
  */
-CORAY_API CorayStatus coray_light_create_from_ies_data(CorayDevice device, const char* data, size_t size,
+CORAY_API CorayStatus coray_light_create_from_ies_data(CorayDevice device, const void* data, size_t size,
                                                        const char* name, const CorayLightDesc* desc,
                                                        CorayLight* out_light);
 
@@ -829,8 +866,8 @@ CORAY_API CorayStatus coray_light_create_from_ies_data(CorayDevice device, const
  * (cos inner - cos outer) / 2); directed 2 pi I / (exponent + 1); disk and rectangle
  * pi I; goniometric the integral of the bilinear web (exact up to rounding) times
  * multiplier and tilt factor.
- * Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handle, NULL out, a parallel light: its
- *   flux is not finite).
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handle, NULL out),
+ *   CORAY_ERROR_INVALID_OPERATION (a parallel light: its flux is not finite).
  */
 CORAY_API CorayStatus coray_light_get_flux(CorayLight light, double* out_lumens);
 

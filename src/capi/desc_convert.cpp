@@ -9,7 +9,8 @@
 namespace coray {
 
 // The C enums and the internal ones share their values (to_desc casts).
-static_assert(int(MaterialType::kDielectric) == CORAY_MATERIAL_DIELECTRIC && int(MaterialType::kMirror) == CORAY_MATERIAL_MIRROR);
+static_assert(int(MaterialType::kDielectric) == CORAY_MATERIAL_DIELECTRIC && int(MaterialType::kMirror) == CORAY_MATERIAL_MIRROR &&
+              int(MaterialType::kTabulated) == CORAY_MATERIAL_TABULATED);
 static_assert(int(LightType::kDirected) == CORAY_LIGHT_DIRECTED && int(LightType::kParallel) == CORAY_LIGHT_PARALLEL &&
               int(LightType::kSpot) == CORAY_LIGHT_SPOT && int(LightType::kGoniometric) == CORAY_LIGHT_GONIOMETRIC);
 static_assert(int(CameraType::kThinLens) == CORAY_CAMERA_THIN_LENS);
@@ -124,8 +125,10 @@ MaterialParams material_params_from_desc(const CorayMaterialDesc& input, CorayTe
     case CORAY_MATERIAL_PHONG: p.type = MaterialType::kPhong; break;
     case CORAY_MATERIAL_MIRROR: p.type = MaterialType::kMirror; break;
     case CORAY_MATERIAL_DIELECTRIC: p.type = MaterialType::kDielectric; break;
+    case CORAY_MATERIAL_TABULATED: p.type = MaterialType::kTabulated; break;
     default:
-      fail(CORAY_ERROR_INVALID_ARGUMENT, "type = %d is not a CorayMaterialType (0 phong, 1 mirror, 2 dielectric)",
+      fail(CORAY_ERROR_INVALID_ARGUMENT,
+           "type = %d is not a CorayMaterialType (0 phong, 1 mirror, 2 dielectric, 3 tabulated)",
            enum_value(d.type));
   }
   copy3(p.diffuse, d.diffuse);

@@ -24,7 +24,9 @@ class Material final : public DeviceChild {
     std::shared_ptr<Texture> texture;
   };
 
-  explicit Material(std::shared_ptr<Device> device);
+  // brdf: the table of a material made from BRDF data (null otherwise); it never
+  // changes, and a tabulated material's parameters always use it.
+  explicit Material(std::shared_ptr<Device> device, std::shared_ptr<const BrdfTable> brdf = nullptr);
   ~Material() override;
 
   // params must have passed check_material(); texture_handle (may be null) is the
@@ -33,8 +35,10 @@ class Material final : public DeviceChild {
   Snapshot snapshot() const;
   // The parameters and the borrowed handle of the texture (null for none).
   MaterialParams get(CorayTexture* texture_handle) const;
+  const std::shared_ptr<const BrdfTable>& brdf() const { return brdf_; }
 
  private:
+  const std::shared_ptr<const BrdfTable> brdf_;
   mutable std::mutex mutex_;
   MaterialParams params_;
   std::shared_ptr<Texture> texture_;

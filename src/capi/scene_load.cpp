@@ -82,7 +82,7 @@ void make_materials(Loaded& out, const std::shared_ptr<Device>& device, const Sc
     std::shared_ptr<Texture> texture;
     if (params.diffuse_texture >= 0) texture = pick(out.textures, params.diffuse_texture, element, "texture");
     params.diffuse_texture = texture ? 0 : -1;  // the Material convention
-    auto material = std::make_shared<Material>(device);
+    auto material = std::make_shared<Material>(device, params.brdf);
     material->set(params, std::move(texture), nullptr);
     out.materials.push_back(std::move(material));
   }

@@ -765,6 +765,22 @@ PbsdfData parse_pbsdf(const std::string& bytes, const std::string& name) {
 
 PbsdfData read_pbsdf_file(const std::string& path) { return parse_pbsdf(read_whole_file(path), path); }
 
+std::shared_ptr<const BrdfTable> brdf_material_table(const std::string& bytes, const std::string& name) {
+  if (bytes.size() >= 12 && std::memcmp(bytes.data(), "tensor_file\0", 12) == 0)
+    return pbsdf_table(parse_pbsdf(bytes, name), name).table;
+  return std::make_shared<const BrdfTable>(parse_brdf_table(bytes, name, BrdfEnergyPolicy::kReject));
+}
+
+std::shared_ptr<const BrdfTable> read_brdf_material_file(const std::string& path) {
+  return brdf_material_table(read_whole_file(path), path);
+}
+
+std::shared_ptr<const BrdfTable> merl_fit_table(const std::string& csv_path, const std::string& fit_name) {
+  for (ImportedBrdf& b : load_merl_fit_tables(csv_path))
+    if (b.name == fit_name) return b.table;
+  throw SceneFileError(SceneFileError::Kind::kParse, csv_path + ": no fit named \"" + fit_name + "\"");
+}
+
 ImportedBrdf pbsdf_table(const PbsdfData& data, const std::string& name, int theta_count, int phi_count) {
   // Wavelength bands to channels (r, g, b).
   std::vector<int> band[3];

@@ -84,6 +84,16 @@ struct PbsdfData {
   }
 };
 PbsdfData read_pbsdf_file(const std::string& path);
+
+// The table of a tabulated material, from a file's bytes: a coray table (binary or
+// text, energy policy kReject) or a Mitsuba tensor file (pbsdf_table(), renormalized),
+// told apart by their first bytes. `name` stands for the file in messages.
+std::shared_ptr<const BrdfTable> brdf_material_table(const std::string& bytes, const std::string& name);
+// The same from a file (kIo when it cannot be read).
+std::shared_ptr<const BrdfTable> read_brdf_material_file(const std::string& path);
+// The table of the fit called `fit_name` in a MERL fit CSV (load_merl_fit_tables());
+// kParse naming the fit when the file has none of that name.
+std::shared_ptr<const BrdfTable> merl_fit_table(const std::string& csv_path, const std::string& fit_name);
 PbsdfData parse_pbsdf(const std::string& bytes, const std::string& name);
 // A kIsotropicFull table (theta axes denser towards grazing, phi_diff uniform on
 // [0, 2 pi]) resampled from the Rusinkiewicz (phi_d, theta_d, theta_h) data by trilinear

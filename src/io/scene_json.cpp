@@ -4,6 +4,7 @@
 #include <map>
 #include <numbers>
 
+#include "io/brdf_file.h"
 #include "io/ies_file.h"
 #include "io/json_reader.h"
 #include "io/scene_json_geometry.h"
@@ -180,11 +181,19 @@ class SceneJsonReader {
   void read_material(const JsonValue& value) {
     const JsonObject o(value,
                        {"name", "type", "diffuse", "specular", "exponent", "ior", "transmission", "opacity", "emission",
-                        "diffuse_texture", "texture_alpha_is_opacity", "uv_scale", "uv_offset"},
+                        "diffuse_texture", "texture_alpha_is_opacity", "uv_scale", "uv_offset", "brdf"},
                        "a material");
     const JsonValue name = o.at("name");
     MaterialParams m;
-    if (auto type = o.find("type")) m.type = MaterialType(type->choice({"phong", "mirror", "dielectric"}));
+    if (auto type = o.find("type"))
+      m.type = MaterialType(type->choice({"phong", "mirror", "dielectric", "tabulated"}));
+    if (m.type == MaterialType::kTabulated) {
+      for (const char* key : {"specular", "diffuse_texture", "texture_alpha_is_opacity", "uv_scale", "uv_offset"})
+        o.forbid(key, "does not apply to tabulated materials (the table is the BRDF)");
+      m.brdf = read_brdf(o.at("brdf"));
+    } else {
+      o.forbid("brdf", "applies to tabulated materials only");
+    }
     if (m.type != MaterialType::kPhong) {
       o.forbid("diffuse", "applies to phong materials only");
       o.forbid("exponent", "applies to phong materials only");
@@ -212,6 +221,30 @@ class SceneJsonReader {
     materials_.add(name, int32_t(scene_.materials.size()));
     scene_.material_names.push_back(name.string());
     scene_.materials.push_back(m);
+  }
+
+  // "brdf": a table file (coray's formats or a Mitsuba .pbsdf), or {"merl_fit": CSV,
+  // "name": fit}; each table is read once per scene file.
+  std::shared_ptr<const BrdfTable> read_brdf(const JsonValue& value) {
+    std::string key, path, fit;
+    if (value.json().is_string()) {
+      path = resolve_scene_path(folder_, value.string());
+      key = path;
+    } else {
+      const JsonObject b(value, {"merl_fit", "name"}, "a BRDF");
+      path = resolve_scene_path(folder_, b.at("merl_fit").string());
+      fit = b.at("name").string();
+      key = path + "#" + fit;
+    }
+    if (auto found = brdfs_.find(key); found != brdfs_.end()) return found->second;
+    std::shared_ptr<const BrdfTable> table;
+    try {
+      table = fit.empty() ? read_brdf_material_file(path) : merl_fit_table(path, fit);
+    } catch (const SceneFileError& e) {
+      throw SceneFileError(e.kind(), file_name_ + ": " + value.pointer() + ": " + e.what());
+    }
+    brdfs_.emplace(key, table);
+    return table;
   }
 
   static void read_pair(const JsonObject& o, const char* key, float out[2]) {
@@ -389,6 +422,7 @@ class SceneJsonReader {
 
   const std::string& file_name_;
   const std::string& folder_;
+  std::map<std::string, std::shared_ptr<const BrdfTable>> brdfs_;
   SceneDescription scene_;
   NameTable textures_{"texture"}, materials_{"material"}, meshes_{"mesh"};
   std::vector<MeshSlot> mesh_slots_;

@@ -1,5 +1,6 @@
 #include "material/material.h"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 
@@ -36,8 +37,10 @@ std::string check_material_finite(const std::string& field, float v) {
 }  // namespace
 
 std::string check_material(const MaterialParams& m, int64_t texture_count) {
-  if (m.type != MaterialType::kPhong && m.type != MaterialType::kMirror && m.type != MaterialType::kDielectric)
-    return "type = " + std::to_string(uint32_t(m.type)) + " is not a material type (0 phong, 1 mirror, 2 dielectric)";
+  if (m.type != MaterialType::kPhong && m.type != MaterialType::kMirror && m.type != MaterialType::kDielectric &&
+      m.type != MaterialType::kTabulated)
+    return "type = " + std::to_string(uint32_t(m.type)) +
+           " is not a material type (0 phong, 1 mirror, 2 dielectric, 3 tabulated)";
   std::string problem;
   if (!(problem = check_material_rgb("diffuse", m.diffuse, 0.0f, 1.0f)).empty()) return problem;
   if (!(problem = check_material_rgb("specular", m.specular, 0.0f, 1.0f)).empty()) return problem;
@@ -68,7 +71,27 @@ std::string check_material(const MaterialParams& m, int64_t texture_count) {
                " > 1: the material would create energy";
     }
   }
+  if (m.type == MaterialType::kTabulated) {
+    if (!m.brdf)
+      return "a tabulated material needs its BRDF table (coray_material_create_from_brdf(), or \"brdf\" in a scene "
+             "file)";
+    if (m.diffuse_texture >= 0)
+      return "diffuse_texture = " + std::to_string(m.diffuse_texture) +
+             ": a tabulated material takes no texture (its BRDF is the table)";
+    const BrdfTable::MaxAlbedo a = m.brdf->max_albedo();
+    if (a.value > 1.0 + kBrdfAlbedoTolerance)
+      return "the BRDF table \"" + m.brdf->name() + "\" reflects " + material_value_text(float(a.value)) +
+             " of the light it receives (channel " + std::to_string(a.channel) + "): more than 1 would create energy";
+  }
   return "";
+}
+
+void finalize_material(MaterialParams& m) {
+  if (m.type != MaterialType::kTabulated || !m.brdf) return;
+  m.brdf_view = m.brdf->view();
+  const double normal[3] = {0.0, 0.0, 1.0};
+  const std::array<double, 3> albedo = m.brdf->directional_albedo(normal);
+  for (int c = 0; c < 3; ++c) m.brdf_albedo[c] = float(albedo[c]);
 }
 
 }  // namespace coray

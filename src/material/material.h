@@ -8,6 +8,14 @@
 //                the reflected power at or below the incident one (a white furnace
 //                test checks it); check_material() rejects more.
 //   kMirror      ideal specular reflection with reflectance `specular` (per channel).
+//   kTabulated   a tabulated (measured or sampled) BRDF, `brdf` (material/brdf_table.h),
+//                in the local shading frame: normal = the shading normal, tangent =
+//                dp/du of the surface's texture coordinates (the first triangle edge
+//                without them) made perpendicular to it. Lit by every light source as
+//                Phong is; it casts no reflected rays (Whitted: only ideal mirrors and
+//                glass do). A table whose directional albedo exceeds 1 is refused (the
+//                readers renormalize or reject such files). diffuse, specular,
+//                exponent and textures do not apply.
 //   kDielectric  smooth glass: Fresnel (exact, unpolarized) reflection and refraction
 //                by the index of refraction `ior` (the outside is vacuum/air, 1.0), with
 //                total internal reflection; the refracted ray is tinted by
@@ -23,11 +31,14 @@
 // multiplies `opacity`. Texture coordinates are uv * uv_scale + uv_offset.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
+
+#include "material/brdf_table.h"
 
 namespace coray {
 
-enum class MaterialType : uint32_t { kPhong = 0, kMirror = 1, kDielectric = 2 };
+enum class MaterialType : uint32_t { kPhong = 0, kMirror = 1, kDielectric = 2, kTabulated = 3 };
 
 struct MaterialParams {
   MaterialType type = MaterialType::kPhong;
@@ -42,7 +53,19 @@ struct MaterialParams {
   bool texture_alpha_is_opacity = false;
   float uv_scale[2] = {1.0f, 1.0f};
   float uv_offset[2] = {0.0f, 0.0f};
+  std::shared_ptr<const BrdfTable> brdf;  // tabulated: required (shared, immutable)
+
+  // Derived by finalize_material() for the kernels (tabulated): the table's lookup
+  // view (valid while brdf lives, which this struct keeps alive) and its directional
+  // albedo at normal incidence, the "diffuse colour" for the ambient term and the
+  // albedo AOV.
+  BrdfTableView brdf_view;
+  float brdf_albedo[3] = {0.0f, 0.0f, 0.0f};
 };
+
+// What the kernels need (tabulated: brdf_view, brdf_albedo). Precondition:
+// check_material() passed.
+void finalize_material(MaterialParams& material);
 
 // "" when the parameters are valid, else a message naming the first bad field and its
 // value ("diffuse[1] = 1.5 is outside [0, 1]"). texture_count bounds diffuse_texture

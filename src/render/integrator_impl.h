@@ -8,11 +8,13 @@
 //   3. material parameters, one masked pass per distinct material: diffuse, specular,
 //      exponent, opacity, emission, and the diffuse texture (trilinear, footprint from
 //      the ray cone) only for the lanes of a textured material.
-//   4. direct light, once for all Phong lanes, light by light: the lanes a light
+//   4. direct light, once for all Phong and tabulated-BRDF lanes, light by light
+//      (a table is looked up in the local shading frame, one pass per distinct
+//      table among the lanes, brdf_table_eval.h): the lanes a light
 //      cannot reach are masked (sample_point_light, back side) before its shadow
 //      packet is traced; transparent surfaces attenuate shadow rays instead of
 //      blocking them (all-hits traversal, only when the scene has transparency).
-//      L += opacity * f_phong * E, E = I cos(theta) / r^2.
+//      L += opacity * f * E, E = I cos(theta) / r^2, f the Phong lobe or the table.
 //   5. secondary packets, each traced once for all lanes that need it: reflection
 //      (mirror: `specular`; glass: Fresnel R), refraction (glass: (1 - R) * tint /
 //      eta^2, the radiance compression of a change of medium), and pass-through
@@ -28,6 +30,7 @@
 
 #include "accel/traverse_all_hits.h"
 #include "light/point_light_eval.h"
+#include "material/brdf_table_eval.h"
 #include "material/fresnel.h"
 #include "material/phong.h"
 #include "math/sampling.h"
@@ -87,7 +90,7 @@ template <int W>
 struct MaterialPacket {
   Vec3P<W> diffuse, specular, emission, transmission;
   vfloat<W> exponent, opacity, ior;
-  vmask<W> phong, mirror, glass;
+  vmask<W> phong, mirror, glass, tabulated;
 };
 
 namespace integrator_detail {
@@ -129,7 +132,7 @@ inline void gather_materials(const RenderScene& rs, const SurfacePacket<W>& s, c
   mat.exponent = V(1.0f);
   mat.opacity = V(1.0f);
   mat.ior = V(1.5f);
-  mat.phong = mat.mirror = mat.glass = vmask<W>(false);
+  mat.phong = mat.mirror = mat.glass = mat.tabulated = vmask<W>(false);
   const bool textures = (rs.features & kFeatureTextures) != 0;
   for (uint32_t rest = movemask(s.valid); rest;) {
     const int lane = __builtin_ctz(rest);
@@ -149,6 +152,11 @@ inline void gather_materials(const RenderScene& rs, const SurfacePacket<W>& s, c
       case MaterialType::kPhong: mat.phong |= m; break;
       case MaterialType::kMirror: mat.mirror |= m; break;
       case MaterialType::kDielectric: mat.glass |= m; break;
+      case MaterialType::kTabulated:
+        mat.tabulated |= m;
+        // The albedo at normal incidence stands for the colour (ambient, albedo AOV).
+        mat.diffuse = select(m, Vec3P<W>::broadcast(mp.brdf_albedo), mat.diffuse);
+        break;
     }
     if (textures && mp.diffuse_texture >= 0) apply_texture(rs, mp, m, s, footprint_world, mat);
   }
@@ -310,7 +318,47 @@ inline Vec3P<W> miss_radiance(const IntegratorContext& ctx, const RayPacketW<W>&
   return Vec3P<W>(vfloat<W>::loadu(r[0]), vfloat<W>::loadu(r[1]), vfloat<W>::loadu(r[2]));
 }
 
-// Step 4: direct light from every light for the Phong lanes.
+// The local shading frame of tabulated BRDFs: normal n, tangent dp/du made
+// perpendicular to n, or where that is degenerate (no tangents computed: isotropic
+// tables do not depend on it) any perpendicular (Duff et al. 2017, per lane).
+template <int W>
+struct ShadingFrame {
+  Vec3P<W> t, b, n;
+  CORAY_SIMD_INLINE Vec3P<W> to_local(const Vec3P<W>& w) const { return {dot(w, t), dot(w, b), dot(w, n)}; }
+};
+
+template <int W>
+inline ShadingFrame<W> shading_frame(const Vec3P<W>& n, const Vec3P<W>& dpdu) {
+  using V = vfloat<W>;
+  const V sign = select(n.z >= V(0.0f), V(1.0f), V(-1.0f));
+  const V a = V(-1.0f) / (sign + n.z);
+  const V nb = n.x * n.y * a;
+  const Vec3P<W> any_t(madd(sign * n.x, n.x * a, V(1.0f)), sign * nb, -sign * n.x);
+  const Vec3P<W> tp = dpdu - n * dot(n, dpdu);
+  const V len2 = dot(tp, tp);
+  const vmask<W> usable = len2 > V(1e-24f);
+  const Vec3P<W> t = select(usable, tp * (V(1.0f) / sqrt(select(usable, len2, V(1.0f)))), any_t);
+  return {t, cross(n, t), n};
+}
+
+// f of the tabulated lanes of `m` (one pass per distinct material: the lanes of a
+// material share one table); wo_local precomputed per packet.
+template <int W>
+inline Vec3P<W> tabulated_brdf(const RenderScene& rs, const vint<W>& material, const vmask<W>& m,
+                               const ShadingFrame<W>& frame, const Vec3P<W>& wi, const Vec3P<W>& wo_local) {
+  Vec3P<W> f = Vec3P<W>::splat(0.0f);
+  const Vec3P<W> wi_local = frame.to_local(wi);
+  for (uint32_t rest = movemask(m); rest;) {
+    const int32_t id = material[__builtin_ctz(rest)];
+    const uint32_t group = rest & movemask(material == vint<W>(id));
+    rest &= ~group;
+    const Vec3P<W> fg = brdf_table_eval<W>(rs.materials[uint32_t(id)].brdf_view, wi_local, wo_local);
+    f = select(vmask<W>::from_bits(group), fg, f);
+  }
+  return f;
+}
+
+// Step 4: direct light from every light for the Phong and tabulated lanes.
 template <int W>
 inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& ray, const SurfacePacket<W>& s,
                              const Vec3P<W>& n, const Vec3P<W>& ng, const MaterialPacket<W>& mat,
@@ -321,6 +369,14 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
   const Vec3P<W> shadow_org = offset_ray_origin(s.p, ng);
   const Vec3P<W> wo = -ray.dir;
   const bool specular = (ctx.rs.features & kFeatureSpecular) != 0;
+  const vmask<W> tabulated = lit & mat.tabulated;
+  const bool any_tabulated = (ctx.rs.features & kFeatureTabulated) && any(tabulated);
+  ShadingFrame<W> frame;
+  Vec3P<W> wo_local;
+  if (any_tabulated) {
+    frame = shading_frame<W>(n, s.dpdu);
+    wo_local = frame.to_local(wo);
+  }
   auto add = [&](const LightSample<W>& ls, const Vec3P<W>& color) {
     const V cos_l = dot(n, ls.wi);
     // Lit side: in front of both the shading and the geometric normal.
@@ -332,7 +388,9 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
     m &= vis > V(0.0f);
     if (none(m)) return;
     const V e = ls.scale * cos_l * vis;  // illuminance, lux per unit colour
-    const Vec3P<W> f = phong_brdf(mat.diffuse, mat.specular, mat.exponent, ls.wi, wo, n, specular);
+    Vec3P<W> f = phong_brdf(mat.diffuse, mat.specular, mat.exponent, ls.wi, wo, n, specular);
+    if (any_tabulated && any(m & tabulated))
+      f = select(tabulated, tabulated_brdf<W>(ctx.rs, s.material, m & tabulated, frame, ls.wi, wo_local), f);
     const Vec3P<W> contribution = f * color * e;
     sum = select(m, sum + contribution, sum);
   };
@@ -411,10 +469,11 @@ inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray,
   // Emission and the ambient term, weighted by opacity.
   if (rs.features & kFeatureEmission) L = select(hit_mask, madd(mat.emission, mat.opacity, L), L);
   const Vec3P<W> ambient = Vec3P<W>::broadcast(ctx.params.ambient);
-  const vmask<W> phong = hit_mask & mat.phong;
-  L = select(phong, madd(mat.diffuse * ambient, mat.opacity, L), L);
-  const Vec3P<W> direct = direct_light(ctx, ray, s, n, ng, mat, phong);
-  L = select(phong, madd(direct, mat.opacity, L), L);
+  // Lit lanes: Phong and tabulated BRDFs (mirrors and glass only pass rays on).
+  const vmask<W> lit = hit_mask & (mat.phong | mat.tabulated);
+  L = select(lit, madd(mat.diffuse * ambient, mat.opacity, L), L);
+  const Vec3P<W> direct = direct_light(ctx, ray, s, n, ng, mat, lit);
+  L = select(lit, madd(direct, mat.opacity, L), L);
 
   if (depth >= ctx.params.max_depth) return L;
   const uint32_t features = rs.features;

@@ -25,8 +25,14 @@ void finalize_render_scene(RenderScene& scene) {
   std::vector<bool> used(scene.materials.size(), false);
   for (uint32_t m : scene.instance_material) used[m] = true;
   for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+    finalize_material(scene.materials[i]);
     if (!used[i]) continue;
     const MaterialParams& m = scene.materials[i];
+    if (m.type == MaterialType::kTabulated) {
+      if (!m.brdf) throw std::invalid_argument("render scene: material " + std::to_string(i) + " has no BRDF table");
+      features |= kFeatureTabulated;
+      if (m.brdf->kind() == BrdfTableKind::kAnisotropic) features |= kFeatureAnisotropic;
+    }
     if (m.diffuse_texture >= 0) {
       if (std::size_t(m.diffuse_texture) >= scene.textures.size() || !scene.textures[m.diffuse_texture])
         throw std::invalid_argument("render scene: material " + std::to_string(i) + " uses texture " +

@@ -40,6 +40,8 @@ enum RenderFeature : uint32_t {
   kFeatureRefraction = 1u << 3,    // some material is a dielectric
   kFeatureSpecular = 1u << 4,      // some Phong material has a specular lobe
   kFeatureEmission = 1u << 5,      // some material emits
+  kFeatureTabulated = 1u << 6,     // some material has a tabulated BRDF
+  kFeatureAnisotropic = 1u << 7,   // ... an anisotropic one (surfaces need tangents)
   kFeatureOmni = 1u << 8,          // light type t has bit kFeatureOmni << t
   kFeatureSpot = 1u << 9,
   kFeatureParallel = 1u << 10,

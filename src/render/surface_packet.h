@@ -29,6 +29,10 @@ struct SurfacePacket {
   // texture footprint (Akenine-Moeller et al. 2019, "Texture level of detail
   // strategies for real-time ray tracing", ray cones).
   vfloat<W> uv_density;
+  // World dp/du (not unit): the tangent of anisotropic BRDFs. Filled only when the
+  // scene has one (kFeatureAnisotropic), else zero; from the texture coordinates, or
+  // the first triangle edge where the mesh has none or they are degenerate.
+  Vec3P<W> dpdu;
 };
 
 namespace surface_detail {
@@ -77,6 +81,8 @@ inline void fetch_surfaces(const RenderScene& rs, const PacketHitState<W>& hit, 
   s.u = s.v = V(0.0f);
   s.material = vint<W>(0);
   s.uv_density = V(0.0f);
+  s.dpdu = Vec3P<W>::splat(0.0f);
+  const bool tangents = (rs.features & kFeatureAnisotropic) != 0;
   for (uint32_t rest = movemask(hit_mask); rest;) {
     const int lane = __builtin_ctz(rest);
     const int32_t inst_index = hit.inst[lane];
@@ -109,6 +115,7 @@ inline void fetch_surfaces(const RenderScene& rs, const PacketHitState<W>& hit, 
     Vec3P<W> n = ngv;
     V u = bu, v = bv;
     float density = 0.0f;
+    float dpdu[3] = {e1[0], e1[1], e1[2]};
     const MeshShading& sh = mesh.shading;
     if (!sh.indices.empty()) {
       const uint32_t caller = mesh.primitive_ids[uint32_t(prim)];
@@ -139,6 +146,12 @@ inline void fetch_surfaces(const RenderScene& rs, const PacketHitState<W>& hit, 
         const float uv_area2 =
             std::fabs((t1[0] - t0[0]) * (t2[1] - t0[1]) - (t2[0] - t0[0]) * (t1[1] - t0[1]));
         density = world_area2 > 0.0f ? std::sqrt(uv_area2 / world_area2) : 0.0f;
+        // dp/du from p - p0 = e1 (u - u0 along edge 1) ... solved for the u direction:
+        // dp/du = (dv2 e1 - dv1 e2) / (du1 dv2 - du2 dv1).
+        const float du1 = t1[0] - t0[0], dv1 = t1[1] - t0[1], du2 = t2[0] - t0[0], dv2 = t2[1] - t0[1];
+        const float det = du1 * dv2 - du2 * dv1;
+        if (tangents && det != 0.0f && std::isfinite(1.0f / det))
+          for (int a = 0; a < 3; ++a) dpdu[a] = (dv2 * e1[a] - dv1 * e2[a]) / det;
       }
     }
     if (density == 0.0f && world_area2 > 0.0f) density = std::sqrt(1.0f / world_area2);  // barycentric uv: area 1/2
@@ -146,6 +159,7 @@ inline void fetch_surfaces(const RenderScene& rs, const PacketHitState<W>& hit, 
     s.u = select(m, u, s.u);
     s.v = select(m, v, s.v);
     s.uv_density = select(m, V(density), s.uv_density);
+    if (tangents) s.dpdu = select(m, Vec3P<W>::broadcast(dpdu), s.dpdu);
     s.material = select(m, vint<W>(int32_t(rs.instance_material[uint32_t(inst_index)])), s.material);
   }
 }

@@ -241,7 +241,7 @@ static void wrong_types_fail(void**) {
   expect_parse_error("{\"materials\": [{\"name\": \"a\", \"diffuse\": \"red\"}]}", {"/materials/0/diffuse: expected an array of 3"});
   expect_parse_error("{\"materials\": {\"name\": \"a\"}}", {"/materials: expected an array, got an object"});
   expect_parse_error("{\"materials\": [{\"name\": \"a\", \"type\": \"metal\"}]}",
-                     {"/materials/0/type: expected one of \"phong\", \"mirror\", \"dielectric\", got \"metal\""});
+                     {"/materials/0/type: expected one of \"phong\", \"mirror\", \"dielectric\", \"tabulated\", got \"metal\""});
   expect_parse_error("{\"materials\": [{\"name\": 3}]}", {"/materials/0/name: expected a string, got a number"});
   expect_parse_error("{\"materials\": [{\"name\": \"a\", \"texture_alpha_is_opacity\": 1}]}", {"expected true or false"});
   expect_parse_error("{\"lights\": [{\"type\": \"omni\", \"position\": [0, 0, 0]}]}", {"/lights/0: missing required key \"intensity\""});

@@ -771,9 +771,10 @@ unsafe extern "C" {
 pub const CORAY_MATERIAL_PHONG: CorayMaterialType = 0;
 pub const CORAY_MATERIAL_MIRROR: CorayMaterialType = 1;
 pub const CORAY_MATERIAL_DIELECTRIC: CorayMaterialType = 2;
+pub const CORAY_MATERIAL_TABULATED: CorayMaterialType = 3;
 pub const CORAY_MATERIAL_TYPE_FORCE32: CorayMaterialType = 2147483647;
 pub type CorayMaterialType = ::core::ffi::c_uint;
-#[doc = " A material's parameters (coray_material_desc_init() fills the defaults).\n Phong: f = diffuse / pi + specular * (exponent + 2) / (2 pi) * cos^exponent(alpha),\n alpha the angle between the light's mirror direction and the view direction; it\n conserves energy when diffuse + specular <= 1 per channel, which is required.\n Every type: emission (cd/m^2, seen directly and in reflections, lights nothing),\n opacity in [0, 1] (below 1 the surface lets (1 - opacity) of the light through,\n for camera and shadow rays). diffuse_texture multiplies diffuse by its RGB (and,\n with texture_alpha_is_opacity, opacity by its alpha) at uv * uv_scale + uv_offset."]
+#[doc = " A material's parameters (coray_material_desc_init() fills the defaults).\n Phong: f = diffuse / pi + specular * (exponent + 2) / (2 pi) * cos^exponent(alpha),\n alpha the angle between the light's mirror direction and the view direction; it\n conserves energy when diffuse + specular <= 1 per channel, which is required.\n Every type: emission (cd/m^2, seen directly and in reflections, lights nothing),\n opacity in [0, 1] (below 1 the surface lets (1 - opacity) of the light through,\n for camera and shadow rays). diffuse_texture multiplies diffuse by its RGB (and,\n with texture_alpha_is_opacity, opacity by its alpha) at uv * uv_scale + uv_offset.\n Tabulated: f = the table (RGB, 1/sr; docs/brdf_format.md) in the local shading\n frame (normal = shading normal, tangent = dp/du of the texture coordinates, else the\n first triangle edge); lit by the lights like Phong, no reflected rays; diffuse,\n specular, exponent and textures do not apply (a texture is refused); emission and\n opacity do."]
 #[repr(C)]
 #[derive(Debug, Copy, Clone, PartialEq)]
 pub struct CorayMaterialDesc {
@@ -844,7 +845,27 @@ unsafe extern "C" {
     ) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_material_set — METHOD: replace every parameter (validated as at create; on\n error nothing changes). Scenes see it at their next commit."]
+    #[doc = " coray_material_create_from_brdf — CONSTRUCTOR: a tabulated material from a BRDF\n table file: coray's binary or text format (docs/brdf_format.md; a table whose\n directional albedo exceeds 1 + 1e-3 anywhere is refused) or a Mitsuba measured\n tensor file (.pbsdf: its unpolarized part, resampled and renormalized to albedo <= 1),\n told apart by their first bytes. desc (NULL: the defaults with type\n CORAY_MATERIAL_TABULATED) gives emission and opacity; its type must be\n CORAY_MATERIAL_TABULATED. The material keeps the table for its lifetime:\n coray_material_set() may change the other fields (type stays tabulated, or becomes\n another and may come back). Nothing is created on error.\n Errors: CORAY_ERROR_IO (the file cannot be read; the message names the path),\n   CORAY_ERROR_PARSE (\"<path>: byte 24: ...\", the energy refusal naming the incident\n   angle), CORAY_ERROR_INVALID_ARGUMENT (NULL path/out, a bad desc field).\n   Thread-safe."]
+    pub fn coray_material_create_from_brdf(
+        device: CorayDevice,
+        path: *const ::core::ffi::c_char,
+        desc: *const CorayMaterialDesc,
+        out_material: *mut CorayMaterial,
+    ) -> CorayStatus;
+}
+unsafe extern "C" {
+    #[doc = " coray_material_create_from_brdf_data — CONSTRUCTOR: as coray_material_create_from_brdf()\n from the file's bytes in memory (size bytes, copied); name (may be NULL: \"brdf data\")\n stands for the file in messages."]
+    pub fn coray_material_create_from_brdf_data(
+        device: CorayDevice,
+        data: *const ::core::ffi::c_void,
+        size: usize,
+        name: *const ::core::ffi::c_char,
+        desc: *const CorayMaterialDesc,
+        out_material: *mut CorayMaterial,
+    ) -> CorayStatus;
+}
+unsafe extern "C" {
+    #[doc = " coray_material_set — METHOD: replace every parameter (validated as at create; on\n error nothing changes). Scenes see it at their next commit. A material made without\n a BRDF table cannot become tabulated (INVALID_ARGUMENT)."]
     pub fn coray_material_set(
         material: CorayMaterial,
         desc: *const CorayMaterialDesc,
@@ -862,9 +883,10 @@ pub const CORAY_LIGHT_DIRECTED: CorayLightType = 3;
 pub const CORAY_LIGHT_LINEAR: CorayLightType = 4;
 pub const CORAY_LIGHT_DISK: CorayLightType = 5;
 pub const CORAY_LIGHT_RECTANGLE: CorayLightType = 6;
+pub const CORAY_LIGHT_GONIOMETRIC: CorayLightType = 7;
 pub const CORAY_LIGHT_TYPE_FORCE32: CorayLightType = 2147483647;
 pub type CorayLightType = ::core::ffi::c_uint;
-#[doc = " A light's parameters (coray_light_desc_init() fills the defaults for a type).\n intensity: candela along the brightest direction; for CORAY_LIGHT_PARALLEL the\n illuminance in lux on a surface facing it. color: a relative RGB tint normalized to\n luminance 1, so the luminous intensity is exactly `intensity`. A surface at\n distance r whose normal makes angle theta with the direction to the light receives\n E = I cos(theta) / r^2 lux. Angles are half-angles in radians,\n 0 <= inner_angle <= outer_angle <= pi/2 (spot); direction need not be unit length.\n Area lights (linear, disk, rectangle) are estimated with `samples` stratified\n points per shading point, each with its own shadow ray (soft shadows); a\n Lambertian area source of luminance L and area A has intensity = L * A."]
+#[doc = " A light's parameters (coray_light_desc_init() fills the defaults for a type).\n intensity: candela along the brightest direction; for CORAY_LIGHT_PARALLEL the\n illuminance in lux on a surface facing it. color: a relative RGB tint normalized to\n luminance 1, so the luminous intensity is exactly `intensity`. A surface at\n distance r whose normal makes angle theta with the direction to the light receives\n E = I cos(theta) / r^2 lux. Angles are half-angles in radians,\n 0 <= inner_angle <= outer_angle <= pi/2 (spot); direction need not be unit length.\n Area lights (linear, disk, rectangle) are estimated with `samples` stratified\n points per shading point, each with its own shadow ray (soft shadows); a\n Lambertian area source of luminance L and area A has intensity = L * A.\n Goniometric lights (type C photometry, docs/ies.md): I(direction) = intensity x the\n web's candela, bilinear between its angles, times the lamp-tilt factor of a\n TILT=INCLUDE file. `direction` is where the luminaire's nadir (vertical angle 0)\n points, `edge_u` the direction of its horizontal angle 0 (the 0-180 plane; made\n perpendicular to direction), `up` the world's up, from which the lamp's tilt is\n measured for the TILT table."]
 #[repr(C)]
 #[derive(Debug, Copy, Clone, PartialEq)]
 pub struct CorayLightDesc {
@@ -881,10 +903,11 @@ pub struct CorayLightDesc {
     pub edge_v: [f32; 3usize],
     pub radius: f32,
     pub samples: u32,
+    pub up: [f32; 3usize],
 }
 #[allow(clippy::unnecessary_operation, clippy::identity_op)]
 const _: () = {
-    ["Size of CorayLightDesc"][::core::mem::size_of::<CorayLightDesc>() - 92usize];
+    ["Size of CorayLightDesc"][::core::mem::size_of::<CorayLightDesc>() - 104usize];
     ["Alignment of CorayLightDesc"][::core::mem::align_of::<CorayLightDesc>() - 4usize];
     ["Offset of field: CorayLightDesc::struct_size"]
         [::core::mem::offset_of!(CorayLightDesc, struct_size) - 0usize];
@@ -912,6 +935,7 @@ const _: () = {
         [::core::mem::offset_of!(CorayLightDesc, radius) - 84usize];
     ["Offset of field: CorayLightDesc::samples"]
         [::core::mem::offset_of!(CorayLightDesc, samples) - 88usize];
+    ["Offset of field: CorayLightDesc::up"][::core::mem::offset_of!(CorayLightDesc, up) - 92usize];
 };
 impl Default for CorayLightDesc {
     fn default() -> Self {
@@ -923,7 +947,7 @@ impl Default for CorayLightDesc {
     }
 }
 unsafe extern "C" {
-    #[doc = " coray_light_desc_init — fill *desc with the defaults of type (100 cd, white,\n position 0, direction -z, spot 0.3/0.5 rad, exponent 1)."]
+    #[doc = " coray_light_desc_init — fill *desc with the defaults of type (100 cd, white,\n position 0, direction -z, spot 0.3/0.5 rad, exponent 1; goniometric: intensity 1,\n direction -y, edge_u +x)."]
     pub fn coray_light_desc_init(type_: CorayLightType, desc: *mut CorayLightDesc);
 }
 unsafe extern "C" {
@@ -935,7 +959,31 @@ unsafe extern "C" {
     ) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_light_set — METHOD: replace the parameters (validated as at create; on error\n nothing changes); scenes see them at their next commit."]
+    #[doc = " coray_light_create_from_ies — CONSTRUCTOR: a goniometric light from an IES LM-63\n file (1986, 1991, 1995, 2002, 2019; photometric type C; TILT=NONE, INCLUDE or a\n TILT file beside it). desc gives position, orientation and multiplier (NULL: the\n defaults of CORAY_LIGHT_GONIOMETRIC; its type must be CORAY_LIGHT_GONIOMETRIC). The\n light keeps the photometry for its lifetime: coray_light_set() may move and re-aim\n it (type stays goniometric). Nothing is created on error.\n Errors: CORAY_ERROR_IO (the file cannot be read; the message names the path),\n   CORAY_ERROR_PARSE (\"<path>:<line>: <problem>\", e.g. photometric type A or B),\n   CORAY_ERROR_INVALID_ARGUMENT (NULL path/out, a bad desc field named).\n   Thread-safe."]
+    pub fn coray_light_create_from_ies(
+        device: CorayDevice,
+        path: *const ::core::ffi::c_char,
+        desc: *const CorayLightDesc,
+        out_light: *mut CorayLight,
+    ) -> CorayStatus;
+}
+unsafe extern "C" {
+    #[doc = " coray_light_create_from_ies_data — CONSTRUCTOR: as coray_light_create_from_ies() from\n the file's bytes in memory (size bytes, copied; no terminating zero needed); name\n (may be NULL: \"ies data\") prefixes parse messages. A TILT=<file> reference is\n refused (there is no folder to read it from)."]
+    pub fn coray_light_create_from_ies_data(
+        device: CorayDevice,
+        data: *const ::core::ffi::c_void,
+        size: usize,
+        name: *const ::core::ffi::c_char,
+        desc: *const CorayLightDesc,
+        out_light: *mut CorayLight,
+    ) -> CorayStatus;
+}
+unsafe extern "C" {
+    #[doc = " coray_light_get_flux — METHOD: the light's total luminous flux in lumen as its\n parameters give it now: omni and linear 4 pi I; spot 2 pi I ((1 - cos inner) +\n (cos inner - cos outer) / 2); directed 2 pi I / (exponent + 1); disk and rectangle\n pi I; goniometric the integral of the bilinear web (exact up to rounding) times\n multiplier and tilt factor.\n Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handle, NULL out),\n   CORAY_ERROR_INVALID_OPERATION (a parallel light: its flux is not finite)."]
+    pub fn coray_light_get_flux(light: CorayLight, out_lumens: *mut f64) -> CorayStatus;
+}
+unsafe extern "C" {
+    #[doc = " coray_light_set — METHOD: replace the parameters (validated as at create; on error\n nothing changes); scenes see them at their next commit. A goniometric light keeps its\n photometry; a light without one cannot become goniometric (INVALID_ARGUMENT)."]
     pub fn coray_light_set(light: CorayLight, desc: *const CorayLightDesc) -> CorayStatus;
 }
 unsafe extern "C" {
