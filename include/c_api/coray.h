@@ -1166,6 +1166,75 @@ CORAY_API void coray_environment_desc_init(CorayEnvironmentDesc* desc);
 CORAY_API CorayStatus coray_scene_set_environment(CorayScene scene, CorayTexture texture,
                                                   const CorayEnvironmentDesc* desc);
 
+/* ------------------------------------------------------------------------------ */
+/* Daylight: the sun and a clear sky for a place and a time                        */
+
+/**
+ * Where, when and how the scene is oriented (coray_daylight_desc_init(): 2000-01-01
+ * 12:00 UTC at (0, 0), standard atmosphere, turbidity 3, black ground, up +Y, north
+ * -Z, a 256 x 128 sky sampled 64 times). Local time = UTC + timezone_hours (no
+ * daylight-saving lookup). Latitude north positive, longitude east positive, degrees.
+ * The sun position is the NREL SPA (+-0.0003 degrees); the sun's illuminance follows
+ * the air mass (Kasten-Young); the sky is Preetham et al. 1999 (docs/natural_light.md).
+ */
+typedef struct CorayDaylightDesc {
+  uint32_t struct_size;       /* sizeof(CorayDaylightDesc) */
+  int32_t year, month, day;   /* -2000..6000, 1..12, 1..days of the month */
+  int32_t hour, minute;       /* 0..24, 0..59, local time */
+  double second;              /* [0, 60) */
+  double timezone_hours;      /* local - UTC, [-18, 18] */
+  double latitude, longitude; /* degrees */
+  double elevation_m;         /* above the ellipsoid */
+  double pressure_mbar;       /* annual mean, [0, 5000]; 0: no refraction */
+  double temperature_c;       /* annual mean */
+  double turbidity;           /* 1.7..10: 2 very clear, 3 clear, 6 hazy */
+  double ground_albedo;       /* [0, 1]: the ground below the horizon in the sky */
+  float up[3];                /* the scene's up */
+  float north[3];             /* geographic north in the scene, perpendicular to up */
+  uint32_t sky_width, sky_height; /* the baked sky panorama, 8..8192 x 4..4096 */
+  uint32_t sky_samples;       /* environment importance samples, 1..4096 */
+} CorayDaylightDesc;
+
+/** What a daylight desc gives: the sun position and the illuminances. */
+typedef struct CorayDaylightInfo {
+  uint32_t struct_size;          /* set by the caller: sizeof(CorayDaylightInfo) */
+  double zenith_degrees;         /* topocentric, refracted */
+  double azimuth_degrees;        /* from north, eastward */
+  float to_sun[3];               /* unit, scene axes */
+  double sun_illuminance_lux;    /* on a surface facing the sun; 0 at night */
+  double sky_horizontal_lux;     /* the sky's illuminance on a horizontal surface */
+} CorayDaylightInfo;
+
+CORAY_API void coray_daylight_desc_init(CorayDaylightDesc* desc);
+
+/**
+ * coray_daylight_compute — the sun position and illuminances of desc, no scene
+ * involved (the sky is baked to integrate sky_horizontal_lux). info->struct_size set
+ * by the caller; fields beyond it are not written.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT naming the bad field ("desc->month = 13 ...",
+ *   "north = (0, 1, 0) is not perpendicular to up = (0, 1, 0)"), NULL pointers.
+ *   Thread-safe.
+ */
+CORAY_API CorayStatus coray_daylight_compute(const CorayDaylightDesc* desc, CorayDaylightInfo* info);
+
+/**
+ * coray_light_create_sun — CONSTRUCTOR: the sun of desc as a parallel light
+ * (direction = -to_sun, intensity = sun_illuminance_lux, white). At night its
+ * intensity is 0. Attach it like any light.
+ * Errors: as coray_daylight_compute().
+ */
+CORAY_API CorayStatus coray_light_create_sun(CorayDevice device, const CorayDaylightDesc* desc,
+                                             CorayLight* out_light);
+
+/**
+ * coray_scene_set_sky — METHOD: the clear sky of desc as the scene's environment
+ * (replacing any), from the next commit: it lights Phong and tabulated surfaces and is
+ * seen by rays that miss. The sun's disc is not in it (use coray_light_create_sun()).
+ * At night (the sun's centre below the horizon) the scene gets no environment.
+ * Errors: as coray_daylight_compute(), dead scene handle.
+ */
+CORAY_API CorayStatus coray_scene_set_sky(CorayScene scene, const CorayDaylightDesc* desc);
+
 #ifdef __cplusplus
 }
 #endif

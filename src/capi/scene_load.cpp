@@ -127,7 +127,9 @@ void make_scene(Loaded& out, const std::shared_ptr<Device>& device, const SceneD
       fail(CORAY_ERROR_PARSE, "%s: %s", element_name(path, "light", i, "").c_str(), problem.c_str());
     out.scene->attach_light(std::make_shared<Light>(device, desc.lights[i]));
   }
-  if (desc.has_environment) {
+  if (desc.has_environment && desc.environment.sky) {
+    out.scene->set_environment(desc.environment.sky);
+  } else if (desc.has_environment) {
     const EnvironmentData& env = desc.environment;
     EnvironmentParams params;
     params.scale = env.scale;

@@ -5,12 +5,14 @@
 // validated description or throws SceneFileError: nothing half-made ever escapes.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "image/image_read.h"
 #include "image/tonemap.h"
+#include "light/environment.h"
 #include "light/point_light.h"
 #include "material/material.h"
 #include "render/render_params.h"
@@ -47,6 +49,9 @@ struct EnvironmentData {
   float rotation_degrees = 0.0f;
   float up[3] = {0.0f, 1.0f, 0.0f};
   uint32_t samples = 16;
+  // A ready environment (a daylight sky, already oriented): used instead of texture,
+  // scale, rotation and up when set.
+  std::shared_ptr<const EnvironmentLight> sky;
 };
 
 struct SceneDescription {

@@ -1,10 +1,12 @@
 #include "io/scene_json.h"
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 
 #include "io/brdf_file.h"
+#include "light/daylight.h"
 #include "io/ies_file.h"
 #include "io/json_reader.h"
 #include "io/scene_json_geometry.h"
@@ -61,7 +63,7 @@ class SceneJsonReader {
     const JsonValue root_value(document, file_name_, "");
     const JsonObject root(root_value,
                           {"format", "version", "camera", "render", "textures", "materials", "meshes", "instances", "lights",
-                           "environment"},
+                           "environment", "daylight"},
                           "a coray scene");
     if (auto format = root.find("format"))
       if (format->string() != "coray-scene") format->fail("expected \"coray-scene\", got " + format->json().dump());
@@ -85,6 +87,10 @@ class SceneJsonReader {
       for (const JsonValue& l : lights->elements()) read_light(l);
     if (auto camera = root.find("camera")) read_camera(*camera);
     if (auto environment = root.find("environment")) read_environment(*environment);
+    if (auto daylight = root.find("daylight")) {
+      if (root.has("environment")) daylight->fail("a scene takes an environment or a daylight sky, not both");
+      read_daylight(*daylight);
+    }
     validate_scene_description(scene_, file_name_);  // every rule once more, as the C API applies them
     return std::move(scene_);
   }
@@ -176,6 +182,58 @@ class SceneJsonReader {
     for (float v : env.texture.image.rgba)
       if (!std::isfinite(v) || v < 0.0f) file.fail("the panorama has a negative or non-finite texel");
     scene_.has_environment = true;
+  }
+
+  // "daylight": the sun (a parallel light) and the Preetham sky (the environment)
+  // for a place and a local time (light/daylight.h).
+  void read_daylight(const JsonValue& value) {
+    const JsonObject o(value,
+                       {"date", "time", "timezone", "latitude", "longitude", "elevation", "pressure", "temperature",
+                        "turbidity", "ground_albedo", "up", "north", "sky_size", "samples", "sun", "sky"},
+                       "daylight");
+    DaylightParams p;
+    SunPositionInput& w = p.when;
+    const JsonValue date = o.at("date");
+    char tail = 0;
+    if (std::sscanf(date.string().c_str(), "%d-%d-%d%c", &w.year, &w.month, &w.day, &tail) != 3)
+      date.fail("expected a date \"YYYY-MM-DD\", got \"" + date.string() + "\"");
+    const JsonValue time = o.at("time");
+    double second = 0.0;
+    const int fields = std::sscanf(time.string().c_str(), "%d:%d:%lf%c", &w.hour, &w.minute, &second, &tail);
+    if (fields != 2 && fields != 3) time.fail("expected a local time \"HH:MM\" or \"HH:MM:SS\", got \"" + time.string() + "\"");
+    w.second = second;
+    w.timezone_hours = o.at("timezone").number();
+    w.latitude = o.at("latitude").number();
+    w.longitude = o.at("longitude").number();
+    if (auto v = o.find("elevation")) w.elevation_m = v->number();
+    if (auto v = o.find("pressure")) w.pressure_mbar = v->number();
+    if (auto v = o.find("temperature")) w.temperature_c = v->number();
+    if (auto v = o.find("turbidity")) p.turbidity = v->number();
+    if (auto v = o.find("ground_albedo")) p.ground_albedo = v->number();
+    if (auto v = o.find("up")) v->floats(p.up, 3);
+    if (auto v = o.find("north")) v->floats(p.north, 3);
+    if (auto v = o.find("sky_size")) {
+      const std::vector<JsonValue> wh = v->elements();
+      if (wh.size() != 2) v->fail("expected [width, height]");
+      p.sky_width = int(wh[0].integer(8, 8192));
+      p.sky_height = int(wh[1].integer(4, 4096));
+    }
+    if (auto v = o.find("samples")) p.sky_samples = uint32_t(v->integer(1, 4096));
+    if (std::string problem = check_daylight(p); !problem.empty()) o.fail(problem);
+    const Daylight d = make_daylight(p);
+    if (o.get_bool("sun", true)) scene_.lights.push_back(d.sun);
+    if (o.get_bool("sky", true) && d.sky) {
+      EnvironmentData& env = scene_.environment;
+      env.texture.name = "daylight sky";
+      env.texture.encoding = TextureEncoding::kLinear;
+      env.samples = p.sky_samples;
+      env.sky = d.sky;
+      scene_.has_environment = true;
+    }
+    scene_.notes.push_back(file_name_ + ": " + value.pointer() + ": sun at zenith " + std::to_string(d.position.zenith) +
+                           " deg, azimuth " + std::to_string(d.position.azimuth) + " deg, " +
+                           std::to_string(int(d.sun_normal_lux + 0.5)) + " lux normal to the beam, sky " +
+                           std::to_string(int(d.sky_horizontal_lux + 0.5)) + " lux on the horizontal");
   }
 
   void read_material(const JsonValue& value) {
