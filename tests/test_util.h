@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "shared_data_path.h"
+
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -30,26 +32,5 @@ inline bool coray_test_cpu_has(const char* isa) {
          __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
 }
 
-// The shared test data folder (real IES files, BRDF data, sky renders): $CORAY_SHARED_DATA,
-// else the first shared/data found in a folder above the repository (../shared/data is
-// the project's layout; a clone nested deeper finds the same one). `sub` is a folder
-// inside it. Empty when none exists (the suites then fail: a case skipped for want of
-// its data is a defect, not a pass).
-inline std::string coray_test_shared_data(const char* sub) {
-  std::vector<std::filesystem::path> roots;
-  if (const char* env = std::getenv("CORAY_SHARED_DATA")) roots.emplace_back(env);
-#ifdef CORAY_SOURCE_DIR
-  std::error_code ec;
-  std::filesystem::path dir = std::filesystem::absolute(CORAY_SOURCE_DIR, ec);
-  for (int up = 0; up < 8 && dir.has_parent_path() && dir != dir.parent_path(); ++up) {
-    dir = dir.parent_path();
-    roots.push_back(dir / "shared" / "data");
-  }
-#endif
-  for (const std::filesystem::path& root : roots) {
-    const std::filesystem::path dir = root / sub;
-    std::error_code ec;
-    if (std::filesystem::is_directory(dir, ec)) return dir.lexically_normal().string();
-  }
-  return "";
-}
+// The shared test data folder: shared_data_path.h (also used by the benches).
+inline std::string coray_test_shared_data(const char* sub) { return coray_shared_data_path(sub); }

@@ -116,13 +116,13 @@ struct RadialIntervals {
 //
 // The azimuth integral takes `steps` midpoints. Without a window (half_width >= pi)
 // they cover the full circle: exact to rounding for a smooth periodic integrand (a
-// disk around the foot), error falling as steps^-2 where the region has corners. A
-// region seen from outside lies within the window phi_centre +- half_width (a disk
-// of radius R at distance D: half_width = asin(R / D)); there the midpoints are taken
-// in t with phi = phi_centre + half_width sin(t), which removes the square-root kinks
-// of the interval ends where the rays graze the window's edges. 4096 steps give
-// about 1e-15 relative for a whole disk and 1e-8 or better for the
-// bench's rectangles.
+// disk around the foot), error falling as steps^-2 where the region has corners
+// (about 1e-6 relative at 4096 steps for the bench's rectangles). A region seen from
+// outside lies within the window phi_centre +- half_width (a disk of radius R at
+// distance D: half_width = asin(R / D)); there the midpoints are taken in t with
+// phi = phi_centre + half_width sin(t), which removes the square-root kinks of the
+// interval ends where the rays graze the window's edges (a whole disk: exact to
+// rounding from 256 steps on; the plain midpoint rule gave 5e-5 at 4096).
 template <typename Radial>
 double parallel_region_illuminance(double L, double h, Radial&& radial, int steps = 4096, double phi_centre = 0.0,
                                    double half_width = std::numbers::pi) {

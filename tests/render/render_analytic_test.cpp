@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "light/area_light_reference.h"
 #include "render/render_kernels.h"
 #include "render_fixtures.h"
 // After the C++ headers: cmocka defines a fail() macro that <ios> would collide with.
@@ -323,24 +324,6 @@ void test_glass_fresnel_image(void**) {
 }
 
 
-// Lambert's formula for the illuminance at the origin (normal +z) from a uniform
-// Lambertian polygon of luminance L: E = L/2 * sum_i angle(u_i, u_i+1) * n . unit(u_i x u_i+1).
-double polygon_illuminance(const std::vector<std::array<double, 3>>& verts, const double x[3], double L) {
-  double sum = 0.0;
-  const std::size_t n = verts.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    double a[3], b[3];
-    for (int k = 0; k < 3; ++k) a[k] = verts[i][k] - x[k], b[k] = verts[(i + 1) % n][k] - x[k];
-    const double la = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-    const double lb = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
-    const double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-    const double lc = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-    const double angle = std::acos(std::clamp((a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) / (la * lb), -1.0, 1.0));
-    sum += angle * c[2] / lc;
-  }
-  return std::fabs(0.5 * L * sum);
-}
-
 // Area lights against closed forms: a rectangle (Lambert's polygon formula), a disk
 // on its axis (E = I / (R^2 + h^2) for I = L pi R^2) and an isotropic line
 // (E = I/len * [l / (d sqrt(d^2 + l^2))] between the ends), within 1% at 256 samples.
@@ -382,15 +365,13 @@ void test_area_lights(void**) {
           double E = 0.0;
           if (kind == 0) {
             const double L = 300.0 / (0.8 * 0.5);
-            E = polygon_illuminance({{{-0.3, 0.2, h}}, {{0.5, 0.2, h}}, {{0.5, -0.3, h}}, {{-0.3, -0.3, h}}}, px, L);
+            const RefVec3 verts[4] = {{-0.3, 0.2, h}, {0.5, 0.2, h}, {0.5, -0.3, h}, {-0.3, -0.3, h}};
+            E = polygon_illuminance(verts, {px[0], px[1], px[2]}, {0.0, 0.0, 1.0}, L);
           } else if (kind == 1) {
-            if (x != 10 || y != 10) continue;  // the closed form holds on the axis
-            E = 300.0 / (0.4 * 0.4 + h * h);
+            if (x != 10 || y != 10) continue;  // on the axis (the formula holds off it too)
+            E = disk_illuminance_parallel(300.0 / (kPi * 0.4 * 0.4), 0.4, h, 0.0);
           } else {
-            const double d = std::sqrt(px[1] * px[1] + h * h);
-            const double cos_to_plane = h / d;  // the plane's normal against the direction to the line
-            auto F = [&](double l) { return l / (d * std::sqrt(d * d + l * l)); };
-            E = 300.0 / 1.2 * (F(0.7 - px[0]) - F(-0.5 - px[0])) * cos_to_plane;
+            E = segment_illuminance({-0.5, 0.0, h}, {0.7, 0.0, h}, 300.0 / 1.2, {px[0], px[1], px[2]}, {0.0, 0.0, 1.0});
           }
           expect_rel(luminance_at(fb, x, y), float(rho / kPi * E), 0.01f, kind == 0 ? "rectangle" : kind == 1 ? "disk" : "line", v, x, y);
         }
