@@ -5,9 +5,9 @@
 //   hash32            Wellons' "lowbias32" integer hash (bias 0.17 in his avalanche
 //                     measure), chained for several keys.
 //   cmj_sample        Kensler's correlated multi-jittered sampling (Pixar tech memo
-//                     13-01, 2013): sample s of n in [0,1)^2, stratified both as an
-//                     m x k grid (m k = n) and as n rows and n columns; pattern p
-//                     selects one of 2^32 decorrelated patterns.
+//                     13-01, 2013): sample s of n in [0,1)^2, stratified as m
+//                     columns and n rows for any n; pattern p selects one of 2^32
+//                     decorrelated patterns.
 //   concentric_disk   Shirley-Chiu area-preserving square -> unit disk map.
 // Plain scalar code (namespace coray); the kernels call it per lane where needed.
 #pragma once
@@ -77,20 +77,25 @@ inline float randfloat(uint32_t i, uint32_t p) {
 }
 }  // namespace sampling_detail
 
-// Sample s (0 <= s < n) of a correlated multi-jittered pattern, in [0, 1)^2.
+// Sample s (0 <= s < n) of a correlated multi-jittered pattern, in [0, 1)^2:
+// Kensler's form for any n (his memo's cmj() with aspect 1): m = floor(sqrt(n))
+// columns of k = ceil(n / m) sub-rows, and n strata in y, so every count is
+// stratified in both axes and unbiased (an m x k grid with m k > n, filled as if it
+// were n, would leave its last cells empty).
 inline void cmj_sample(uint32_t s, uint32_t n, uint32_t p, float& x, float& y) {
   using namespace sampling_detail;
-  // m columns, k rows, m * k >= n (equal when n is m * k; near-square grid).
-  const uint32_t root = uint32_t(std::sqrt(float(n)) + 0.5f);
-  const uint32_t m = root > 0 ? root : 1u;
+  uint32_t m = uint32_t(std::sqrt(double(n)));
+  while (m * m > n) --m;  // exact floor whatever the rounding of sqrt
+  while ((m + 1) * (m + 1) <= n) ++m;
+  m = m > 0 ? m : 1u;
   const uint32_t k = (n + m - 1) / m;
   s = permute(s, n, p * 0x51633e2du);
   const uint32_t sx = permute(s % m, m, p * 0x68bc21ebu);
   const uint32_t sy = permute(s / m, k, p * 0x02e5be93u);
   const float jx = randfloat(s, p * 0x967a889bu);
   const float jy = randfloat(s, p * 0x368cc8b7u);
-  x = (float(s % m) + (float(sy) + jx) / float(k)) / float(m);
-  y = (float(s / m) + (float(sx) + jy) / float(m)) / float(k);
+  x = (float(sx) + (float(sy) + jx) / float(k)) / float(m);
+  y = (float(s) + jy) / float(n);
   x = x < 1.0f ? x : 0.99999994f;
   y = y < 1.0f ? y : 0.99999994f;
 }
