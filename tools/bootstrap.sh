@@ -13,7 +13,7 @@ APT_PACKAGES=(
   glmark2-data
 )
 # Peers measured by `make bench` only; the library never links them.
-APT_BENCH_PACKAGES=(libembree-dev)
+APT_BENCH_PACKAGES=(libembree-dev assimp-testmodels)   # assimp-testmodels: the Wuson of scenes/room.json (20.6 MB)
 PYTHON_MODULES=(cffi numpy pytest matplotlib setuptools wheel)   # import names = pip names here
 
 want_bench=1
