@@ -122,7 +122,10 @@ Enum enum_from(const json& name, std::initializer_list<std::pair<const char*, En
 
 CorayMaterialType material_type(const json& j) {
   return enum_from<CorayMaterialType>(
-      j, {{"phong", CORAY_MATERIAL_PHONG}, {"mirror", CORAY_MATERIAL_MIRROR}, {"dielectric", CORAY_MATERIAL_DIELECTRIC}});
+      j, {{"phong", CORAY_MATERIAL_PHONG},
+          {"mirror", CORAY_MATERIAL_MIRROR},
+          {"dielectric", CORAY_MATERIAL_DIELECTRIC},
+          {"tabulated", CORAY_MATERIAL_TABULATED}});
 }
 CorayLightType light_type(const json& j) {
   return enum_from<CorayLightType>(j, {{"omni", CORAY_LIGHT_OMNI},
@@ -266,9 +269,11 @@ struct Handles {
 };
 
 
-CorayMaterialDesc material_desc(const json& fields, Handles& h, const std::string& where) {
+CorayMaterialDesc material_desc(const json& fields, Handles& h, const std::string& where,
+                                CorayMaterialType default_type = CORAY_MATERIAL_PHONG) {
   CorayMaterialDesc d;
   coray_material_desc_init(&d);
+  d.type = default_type;
   for (auto& [key, value] : fields.items()) {
     if (key == "type") d.type = material_type(value);
     else if (key == "diffuse") numbers_into(d.diffuse, value, 3, where);
@@ -733,6 +738,27 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
   if (op == "material_set") {
     CorayMaterialDesc d = material_desc(step.at("fields"), h, where);
     return coray_material_set(static_cast<CorayMaterial>(h.get(step, "material")), &d);
+  }
+  if (op == "material_create_from_brdf" || op == "material_create_from_brdf_data") {
+    // fields: coray_material_desc_init, type (default tabulated) and the fields; none: NULL.
+    CorayMaterialDesc d;
+    const bool has_desc = step.contains("fields");
+    if (has_desc) d = material_desc(step["fields"], h, where, CORAY_MATERIAL_TABULATED);
+    CorayDevice device = static_cast<CorayDevice>(h.get(step, "device"));
+    CorayMaterial m = nullptr;
+    CorayStatus s;
+    if (op == "material_create_from_brdf") {
+      const fs::path path = g_conformance_dir / step.at("path").get<std::string>();
+      s = coray_material_create_from_brdf(device, path.string().c_str(), has_desc ? &d : nullptr, &m);
+    } else {
+      const std::string data = step.at("data").get<std::string>();  // UTF-8 bytes, no terminating zero passed
+      const bool named = step.contains("name") && !step["name"].is_null();
+      const std::string name = named ? step["name"].get<std::string>() : "";
+      s = coray_material_create_from_brdf_data(device, data.data(), data.size(), named ? name.c_str() : nullptr,
+                                               has_desc ? &d : nullptr, &m);
+    }
+    if (s == CORAY_OK) h.bind(step, m);
+    return s;
   }
   if (op == "material_get") {
     CorayMaterialDesc d;

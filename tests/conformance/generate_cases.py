@@ -1327,6 +1327,364 @@ def case_render_goniometric():
            "goniometric without photometry, the flux of a parallel light, dead handles.", "steps": steps})
 
 
+
+# ---------------------------------------------------------------------------------
+# Tabulated-BRDF materials. The expectations come from the tables themselves,
+# evaluated here in double precision as docs/brdf_format.md defines them: directions in
+# the local shading frame (normal +z, tangent dp/du of the texture coordinates made
+# perpendicular to the normal, bitangent n x t), theta = acos(z), phi = atan2(y, x) in
+# [0, 2 pi), phi_diff = |atan2(cross, dot)| of the xy projections (folded into [0, pi]);
+# per axis the cell found by binary search (constant beyond the first and last node),
+# multilinear interpolation of the float32 node values; L = f * I cos / r^2.
+#
+# Tolerances: the renderer's lookup takes its angles from fast acos/atan2 (within 1e-6
+# rad of the double-precision angles, docs/brdf_format.md), and the pixel's hit point
+# and directions are float32 (a few 1e-7 rad more), so f may differ from the reference
+# by up to 2e-6 * (L_0 + L_1 + L_2 [+ L_3]) + 4e-6 * max, L_k the table's largest
+# |value step| / |axis step| along axis k: each pixel's abs tolerance is that bound
+# times its E, plus rel 1e-5 for the float32 E and products.
+
+TAU32 = 6.2831855  # float32(2 pi), the upper end of a phi axis (the float just above 2 pi)
+
+ISO_AXES = [[0.0, 0.3, 0.65, 1.0, 1.5707964],     # theta_in: irregular
+            [0.0, 0.2, 0.45, 0.8, 1.5707964],     # theta_out
+            [0.0, 0.7, 1.6, 2.5, 3.1415927]]      # phi_diff, folded: [0, pi]
+ANISO_AXES = [[0.0, 0.35, 0.8, 1.5707964],        # theta_in
+              [0.0, 1.2, 2.9, 4.4, TAU32],        # phi_in, both ends listed
+              [0.0, 0.25, 0.6, 1.5707964],        # theta_out
+              [0.0, 1.0, 2.2, 3.6, 5.0, TAU32]]   # phi_out
+
+
+def channels(v):
+    """RGB of one node from a grey value (the channels differ, so a swapped channel shows)."""
+    return [v, 0.8 * v + 0.01, 0.5 * v + 0.02]
+
+
+def iso_value(a, n):
+    """A node value of the isotropic table at angles a (theta_in, theta_out, phi_diff),
+    indices n: a broad part and a lobe towards phi_diff = pi, irregular in phi_diff, that
+    vanishes at theta_in = 0 and theta_out = 0 (where phi_diff is undefined, every
+    phi_diff node must agree)."""
+    ti, to = a[0], a[1]
+    broad = 0.06 + 0.05 * math.cos(2.1 * ti) * (1 - 0.6 * to) + 0.03 * to
+    lobe = 0.0 if n[0] == 0 or n[1] == 0 else 0.12 * math.sin(ti) * math.sin(to)
+    return broad + lobe * [0.0, 0.1, 0.35, 0.8, 1.0][n[2]]
+
+
+def aniso_value(a, n):
+    """A node value of the anisotropic table at angles a (theta_in, phi_in, theta_out,
+    phi_out), indices n: periodic in both phi (the 0 and 2 pi nodes agree), independent
+    of phi_in at theta_in = 0 and of phi_out at theta_out = 0."""
+    ti, to = a[0], a[2]
+    pi_ = 0.0 if n[1] == len(ANISO_AXES[1]) - 1 else a[1]
+    po = 0.0 if n[3] == len(ANISO_AXES[3]) - 1 else a[3]
+    broad = 0.05 + 0.04 * math.cos(1.7 * ti) + 0.02 * to
+    lobe = 0.0 if n[0] == 0 or n[2] == 0 else 0.15 * math.sin(ti + 0.3) * math.sin(to + 0.2)
+    q = 0.55 + 0.45 * math.cos(2 * po - 0.8) * (0.6 + 0.4 * math.sin(pi_ + 0.3))
+    return broad + lobe * q
+
+
+def make_table(kind, axes, value, conserves_energy=True):
+    """axes and rgb rounded to float32 (as the files store them), nodes in C order;
+    value(angles, indices) gives a node's grey value."""
+    axes = [[f32(a) for a in axis] for axis in axes]
+    rgb = []
+
+    def walk(angles, index):
+        if len(angles) == len(axes):
+            rgb.append([f32(c) for c in channels(value(angles, index))])
+            return
+        for n, a in enumerate(axes[len(angles)]):
+            walk(angles + [a], index + [n])
+
+    walk([], [])
+    table = {"kind": kind, "axes": axes, "rgb": rgb}
+    peak = max(max(c) for c in rgb)
+    # f <= peak everywhere (the interpolant never exceeds a node), so the albedo (the
+    # cosine-weighted integral over the hemisphere) is at most pi * peak < 1.
+    assert (math.pi * peak < 0.95) == conserves_energy, peak
+    return table
+
+
+def table_strides(table):
+    sizes = [len(a) for a in table["axes"]]
+    strides = [1] * len(sizes)
+    for k in range(len(sizes) - 2, -1, -1):
+        strides[k] = strides[k + 1] * sizes[k + 1]
+    return strides
+
+
+def table_slopes(table):
+    """Per axis, the largest |value step| / |axis step| over its cells and channels."""
+    strides = table_strides(table)
+    sizes = [len(a) for a in table["axes"]]
+    slopes = [0.0] * len(sizes)
+    for node, rgb in enumerate(table["rgb"]):
+        for k, axis in enumerate(table["axes"]):
+            i = node // strides[k] % sizes[k]
+            if i + 1 < sizes[k]:
+                nxt = table["rgb"][node + strides[k]]
+                step = max(abs(a - b) for a, b in zip(nxt, rgb))
+                slopes[k] = max(slopes[k], step / (axis[i + 1] - axis[i]))
+    return slopes
+
+
+def locate(axis, x):
+    """The cell of x by binary search and its weight, constant beyond either end."""
+    if x <= axis[0]:
+        return 0, 0.0
+    if x >= axis[-1]:
+        return len(axis) - 2, 1.0
+    lo, hi = 0, len(axis) - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if axis[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    return lo, (x - axis[lo]) / (axis[lo + 1] - axis[lo])
+
+
+def table_lookup(table, coords):
+    """The multilinear interpolant at the axis coordinates, in double."""
+    strides = table_strides(table)
+    cells = [locate(axis, x) for axis, x in zip(table["axes"], coords)]
+    out = [0.0, 0.0, 0.0]
+    for corner in range(1 << len(cells)):
+        w, node = 1.0, 0
+        for k, (i, t) in enumerate(cells):
+            upper = (corner >> k) & 1
+            w *= t if upper else 1.0 - t
+            node += (i + upper) * strides[k]
+        for c in range(3):
+            out[c] += w * table["rgb"][node][c]
+    return out
+
+
+def brdf_angles(kind, wi, wo):
+    """The table coordinates of a direction pair in the local frame (docs/brdf_format.md)."""
+    theta = lambda z: math.acos(max(-1.0, min(1.0, z)))  # noqa: E731
+    phi = lambda y, x: math.atan2(y, x) % (2 * math.pi)  # noqa: E731
+    if kind == "anisotropic":
+        return [theta(wi[2]), phi(wi[1], wi[0]), theta(wo[2]), phi(wo[1], wo[0])]
+    d = math.atan2(wi[0] * wo[1] - wi[1] * wo[0], wi[0] * wo[0] + wi[1] * wo[1])
+    return [theta(wi[2]), theta(wo[2]), abs(d) if kind == "isotropic" else d % (2 * math.pi)]
+
+
+def table_text(table, name):
+    """The text form: every number printed so that it reads back as the same float32."""
+    names = {"isotropic": ["theta_in", "theta_out", "phi_diff"],
+             "anisotropic": ["theta_in", "phi_in", "theta_out", "phi_out"]}[table["kind"]]
+    lines = ["coray_brdf_text 1", "# written by tests/conformance/generate_cases.py", f"kind {table['kind']}",
+             f"name {name}"]
+    for axis_name, axis in zip(names, table["axes"]):
+        lines += [f"axis {axis_name} {len(axis)}", " ".join(f"{a:.9g}" for a in axis)]
+    lines.append("data")
+    lines += [" ".join(f"{c:.9g}" for c in rgb) for rgb in table["rgb"]]
+    return "\n".join(lines + ["end", ""])
+
+
+def table_binary(table, name):
+    """The binary form (docs/brdf_format.md), little-endian."""
+    import struct
+    kind = {"isotropic": 1, "isotropic_full": 2, "anisotropic": 3}[table["kind"]]
+    axes = table["axes"]
+    out = b"\x89CBRDF\r\n" + struct.pack("<3I", 1, kind, len(axes)) + struct.pack(f"<{len(axes)}I", *map(len, axes))
+    out += struct.pack("<I", len(name)) + name.encode()
+    for axis in axes:
+        out += struct.pack(f"<{len(axis)}f", *axis)
+    for rgb in table["rgb"]:
+        out += struct.pack("<3f", *rgb)
+    return out
+
+
+ISO_TABLE = make_table("isotropic", ISO_AXES, iso_value)
+ANISO_TABLE = make_table("anisotropic", ANISO_AXES, aniso_value)
+ISO_TEXT = table_text(ISO_TABLE, "conformance isotropic")
+ANISO_TEXT = table_text(ANISO_TABLE, "conformance anisotropic")
+# A small table for the error steps (3 x 2 x 2 nodes of f = 0.2: albedo 0.2 pi).
+SMALL_AXES = [[0.0, 0.6, 1.5707964], [0.0, 1.5707964], [0.0, 3.1415927]]
+SMALL_TEXT = table_text(make_table("isotropic", SMALL_AXES, lambda a, n: 0.2), "small")
+
+
+def tabulated_pixel(table, x, y, light, intensity, tangent_angle=0.0, emission=(0.0, 0.0, 0.0), opacity=1.0,
+                    background=0.0):
+    """The expected RGBA of pixel (x, y) of the plane z = 0 (normal +z, tangent at
+    tangent_angle from +x) under an omni light: opacity * (emission + f I cos / r^2) +
+    (1 - opacity) * background, with the abs tolerance from the table's slopes."""
+    p = plane_hit(x, y)
+    light = [f32(c) for c in light]
+    to_light, to_eye = sub(light, p), sub([0.0, 0.0, EYE], p)
+    r2 = dot(to_light, to_light)
+    wi = [c / math.sqrt(r2) for c in to_light]
+    wo = [c / math.sqrt(dot(to_eye, to_eye)) for c in to_eye]
+    t = [math.cos(tangent_angle), math.sin(tangent_angle), 0.0]
+    b = [-t[1], t[0], 0.0]  # n x t
+    local = lambda w: [dot(w, t), dot(w, b), w[2]]  # noqa: E731
+    f = table_lookup(table, brdf_angles(table["kind"], local(wi), local(wo)))
+    e = f32(intensity) * wi[2] / r2
+    peak = max(max(c) for c in table["rgb"])
+    f_tol = 2e-6 * sum(table_slopes(table)) + 4e-6 * peak
+    rgb = [f32(opacity) * (f32(em) + fc * e) + (1 - f32(opacity)) * background for fc, em in zip(f, emission)]
+    return {"x": x, "y": y, "rgba": rgb + [1.0], "rel": 1e-5, "abs": f32(opacity) * f_tol * e + 1e-7}
+
+
+def quad_texcoords(angle):
+    """Texture coordinates of QUAD whose dp/du points at angle from +x: (u, v) = the
+    vertex turned by -angle, / 20."""
+    c, s = math.cos(angle), math.sin(angle)
+    return [[(x * c + y * s) / 20, (-x * s + y * c) / 20] for x, y, _ in QUAD]
+
+
+def case_render_tabulated():
+    bad, parse = "CORAY_ERROR_INVALID_ARGUMENT", "CORAY_ERROR_PARSE"
+    with open(os.path.join(HERE, "data", "tabulated_isotropic.txt"), "w") as f:
+        f.write(ISO_TEXT)
+    with open(os.path.join(HERE, "data", "tabulated_anisotropic.cbrdf"), "wb") as f:
+        f.write(table_binary(ANISO_TABLE, "conformance anisotropic"))
+    # The lamp off the axis, low over the plane: theta_in spans 0 .. 1.07 rad, the view
+    # theta_out 0 .. 0.53, phi_diff all of [0, pi], so most cells of the table are seen.
+    lamp = {"type": "omni", "position": [0.9, -0.6, 2.2], "intensity": 40}
+    lamp_at = [f32(c) for c in lamp["position"]]
+    grid = [(x, y) for y in range(0, SIZE, 4) for x in range(0, SIZE, 4)]
+
+    def pixels(table, light, **extra):
+        return [tabulated_pixel(table, x, y, light["position"], light["intensity"], **extra) for x, y in grid]
+
+    n = SIZE * SIZE
+    steps = lit_plane_steps(lights=(("lamp", lamp),))
+    steps += [{"op": "material_create_from_brdf_data", "device": "d", "data": ISO_TEXT, "name": "iso.txt",
+               "as": "iso"},
+              {"op": "material_get", "material": "iso",
+               "expect": {"type": "tabulated", "emission": [0, 0, 0], "opacity": 1, "diffuse_texture": None,
+                          "diffuse": [0.8, 0.8, 0.8]}},
+              {"op": "geometry_set_material", "geometry": "g", "material": "iso"},
+              {"op": "geometry_commit", "geometry": "g"},
+              # Not committed yet: the default material.
+              render_step([grey_pixel(x, y, lambert(0.8, 40, lamp_at, plane_hit(x, y))) for x, y in grid[::9]]),
+              {"op": "scene_commit", "scene": "s"},
+              render_step(pixels(ISO_TABLE, lamp), {"primary_rays": n, "shadow_rays": n, "secondary_rays": 0},
+                          record="isotropic"),
+              # Emission and opacity apply: opacity * (emission + f E) + (1 - opacity) * background.
+              {"op": "material_set", "material": "iso",
+               "fields": {"type": "tabulated", "emission": [0.02, 0.04, 0.06], "opacity": 0.5}},
+              {"op": "material_get", "material": "iso", "expect": {"type": "tabulated", "emission": [0.02, 0.04, 0.06],
+                                                                   "opacity": 0.5}},
+              {"op": "scene_commit", "scene": "s"},
+              render_step(pixels(ISO_TABLE, lamp, emission=(0.02, 0.04, 0.06), opacity=0.5, background=0.25),
+                          settings={"background": [0.25, 0.25, 0.25]}, record="emission_opacity"),
+              # Another type and back: the material keeps its table.
+              {"op": "material_set", "material": "iso", "fields": {"type": "phong", "diffuse": [0.5, 0.5, 0.5]}},
+              {"op": "scene_commit", "scene": "s"},
+              render_step([grey_pixel(x, y, lambert(0.5, 40, lamp_at, plane_hit(x, y))) for x, y in grid[::7]]),
+              {"op": "material_set", "material": "iso", "fields": {"type": "tabulated"}},
+              {"op": "scene_commit", "scene": "s"},
+              render_step(pixels(ISO_TABLE, lamp)),
+              # A texture does not apply to a table: refused, nothing changes.
+              {"op": "texture_create_rgba", "device": "d", "width": 1, "height": 1, "texels": [[0.5, 0.5, 0.5, 1]],
+               "as": "t"},
+              {"op": "material_set", "material": "iso", "fields": {"type": "tabulated", "diffuse_texture": "t"},
+               "expect_status": bad, "expect_message": "a tabulated material takes no texture"},
+              {"op": "material_get", "material": "iso", "expect": {"type": "tabulated", "diffuse_texture": None,
+                                                                   "opacity": 1}},
+              {"op": "material_create_from_brdf_data", "device": "d", "data": SMALL_TEXT,
+               "fields": {"diffuse_texture": "t"}, "as": "never", "expect_status": bad,
+               "expect_message": "a tabulated material takes no texture"}]
+    # The same table from the file under data/ (a NULL desc), on the instance (which
+    # overrides the geometry's material): the same bits.
+    steps += [{"op": "material_create_from_brdf", "device": "d", "path": "data/tabulated_isotropic.txt",
+               "as": "iso_file"},
+              {"op": "material_get", "material": "iso_file", "expect": {"type": "tabulated", "opacity": 1}},
+              {"op": "instance_set_material", "instance": "i", "material": "iso_file"},
+              {"op": "scene_commit", "scene": "s"},
+              render_step(pixels(ISO_TABLE, lamp), record="isotropic_file")]
+    # The anisotropic table on texture coordinates whose dp/du is turned by 35 and then
+    # 110 degrees from +x: the tangent turns the highlight.
+    moved = {"type": "omni", "position": [-0.7, 0.5, 1.8], "intensity": 30}
+    for angle, source, record in [(35.0, "data", "anisotropic"), (110.0, "file", "anisotropic_turned")]:
+        a = math.radians(angle)
+        if source == "data":
+            steps += [{"op": "light_set", "light": "lamp", "fields": moved},
+                      {"op": "material_create_from_brdf_data", "device": "d", "data": ANISO_TEXT, "name": None,
+                       "fields": {"type": "tabulated"}, "as": "aniso"}]
+        else:
+            steps += [{"op": "material_create_from_brdf", "device": "d", "path": "data/tabulated_anisotropic.cbrdf",
+                       "fields": {}, "as": "aniso_file"}]
+        steps += [{"op": "geometry_set_texcoords", "geometry": "g", "texcoords": quad_texcoords(a)},
+                  {"op": "geometry_commit", "geometry": "g"},
+                  {"op": "instance_set_material", "instance": "i",
+                   "material": "aniso" if source == "data" else "aniso_file"},
+                  {"op": "scene_commit", "scene": "s"},
+                  render_step(pixels(ANISO_TABLE, moved, tangent_angle=a), record=record)]
+    # Errors: nothing is created, and the messages name the problem.
+    lines = SMALL_TEXT.split("\n")
+    assert lines[5] == "0 0.600000024 1.57079637", lines[5]
+    decreasing = "\n".join(lines[:5] + ["0 0.6 0.5"] + lines[6:])
+    nan_value = SMALL_TEXT.replace("\ndata\n", "\ndata\nnan ", 1)
+    hot = table_text(make_table("isotropic", SMALL_AXES, lambda a, n: 0.35, conserves_energy=False), "hot")
+    steps += [{"op": "material_create_from_brdf_data", "device": "d", "data": SMALL_TEXT, "fields": {"type": "phong"},
+               "as": "never", "expect_status": bad,
+               "expect_message": "desc->type = 0: a BRDF table makes a tabulated material (type 3)"},
+              {"op": "material_create_from_brdf_data", "device": "d", "data": SMALL_TEXT, "fields": {"type": "mirror"},
+               "as": "never", "expect_status": bad, "expect_message": "desc->type = 1"},
+              {"op": "material_create_from_brdf_data", "device": "d", "data": SMALL_TEXT, "fields": {"opacity": 2},
+               "as": "never", "expect_status": bad, "expect_message": "opacity = 2"},
+              {"op": "material_create_from_brdf", "device": "d", "path": "data/tabulated_isotropic.txt",
+               "fields": {"type": "dielectric"}, "as": "never", "expect_status": bad,
+               "expect_message": "desc->type = 2"},
+              {"op": "material_create_from_brdf_data", "device": "d", "data": SMALL_TEXT[:-20], "name": "cut.txt",
+               "as": "never", "expect_status": parse,
+               "expect_message": "cut.txt:23:21: unexpected end of file, expected an rgb value"},
+              {"op": "material_create_from_brdf_data", "device": "d", "data": decreasing, "name": "order.txt",
+               "as": "never", "expect_status": parse,
+               "expect_message": "order.txt:6:7: axis 0 (theta_in) value 2 = 0.5 is not greater than value 1 = 0.6"},
+              {"op": "material_create_from_brdf_data", "device": "d", "data": nan_value, "name": "nan.txt",
+               "as": "never", "expect_status": parse, "expect_message": "nan.txt:12:1: rgb value 0 (node 0, r) = nan is not finite"},
+              {"op": "material_create_from_brdf_data", "device": "d",
+               "data": SMALL_TEXT.replace("axis phi_diff", "axis phi_out"), "name": "axis.txt", "as": "never",
+               "expect_status": parse, "expect_message": "table is phi_diff, got 'phi_out'"},
+              {"op": "material_create_from_brdf_data", "device": "d", "data": "hello", "name": None, "as": "never",
+               "expect_status": parse, "expect_message": "brdf data: not a coray BRDF table"},
+              {"op": "material_create_from_brdf_data", "device": "d", "data": "", "name": "empty.txt",
+               "as": "never", "expect_status": parse, "expect_message": "empty.txt: not a coray BRDF table"},
+              # A table that would create energy: albedo 0.35 pi > 1 + 1e-3 at every incidence.
+              {"op": "material_create_from_brdf_data", "device": "d", "data": hot, "name": "hot.txt", "as": "never",
+               "expect_status": parse,
+               "expect_message": "hot.txt: the table reflects more energy than it receives: directional albedo "
+                                 f"{math.pi * f32(0.35):.6g} (channel r)"},
+              {"op": "material_create_from_brdf", "device": "d", "path": "data/no_such_table.cbrdf", "as": "never",
+               "expect_status": "CORAY_ERROR_IO", "expect_message": "no_such_table.cbrdf"},
+              {"op": "material_create_from_brdf", "device": "d", "path": "data/lit_plane.json", "as": "never",
+               "expect_status": parse, "expect_message": "lit_plane.json: not a coray BRDF table"},
+              # No tabulated material without a table.
+              {"op": "material_create", "device": "d", "fields": {"type": "tabulated"}, "as": "never",
+               "expect_status": bad, "expect_message": "a tabulated material needs its BRDF table"},
+              {"op": "material_create", "device": "d", "fields": {"diffuse": [0.4, 0.4, 0.4]}, "as": "plain"},
+              {"op": "material_set", "material": "plain", "fields": {"type": "tabulated"}, "expect_status": bad,
+               "expect_message": "a tabulated material needs its BRDF table"},
+              {"op": "material_get", "material": "plain", "expect": {"type": "phong", "diffuse": [0.4, 0.4, 0.4]}},
+              # Dead handles.
+              {"op": "release", "handle": "plain"},
+              {"op": "material_set", "material": "plain", "fields": {"type": "tabulated"}, "expect_status": bad,
+               "expect_message": "not a live handle"},
+              {"op": "device_create", "as": "gone"},
+              {"op": "release", "handle": "gone"},
+              {"op": "material_create_from_brdf_data", "device": "gone", "data": SMALL_TEXT, "as": "never",
+               "expect_status": bad, "expect_message": "not a live handle"},
+              {"op": "material_create_from_brdf", "device": "gone", "path": "data/tabulated_isotropic.txt",
+               "as": "never", "expect_status": bad, "expect_message": "not a live handle"}]
+    write({"name": "render_tabulated", "description": "Tabulated-BRDF materials: an isotropic table (irregular "
+           "axes, a lobe towards phi_diff = pi) given inline in the text form (and as data/tabulated_isotropic.txt) "
+           "on a plane under an omni light, every 4th pixel against f(wi, wo) I cos / r^2 from the table's "
+           "trilinear interpolant in double precision (tolerances from the table's slopes and the 1e-6 rad angle "
+           "error of the lookup); emission and opacity; another type and back keeping the table; an anisotropic "
+           "table (text inline, binary data/tabulated_anisotropic.cbrdf) on texture coordinates turned by 35 and 110 "
+           "degrees, quadrilinear in the local frame of dp/du; errors: a desc of another type or a bad field, "
+           "corrupt tables (truncated, decreasing axis, NaN, wrong axis name, not a table, empty), a table with "
+           "albedo > 1, a missing file, a texture refused, a tabulated desc on a plain material, dead handles.",
+           "steps": steps})
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     rng = random.Random(20261213)
@@ -1348,6 +1706,7 @@ def main():
     case_scene_load()
     case_illuminance()
     case_render_goniometric()
+    case_render_tabulated()
 
 
 if __name__ == "__main__":

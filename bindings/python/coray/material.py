@@ -1,14 +1,16 @@
-"""Material: how a surface reflects, refracts and emits (Phong, mirror, dielectric)."""
+"""Material: how a surface reflects, refracts and emits (Phong, mirror, dielectric), and
+tabulated materials whose BRDF is a measured or sampled table."""
 from __future__ import annotations
 
 import dataclasses
 import enum
+import os
 from dataclasses import dataclass
-from typing import Any, Optional
+from typing import Any, Optional, Union
 
 from coray._ffi import ffi, lib
 from coray._handle import Handle
-from coray._values import enum_member, enum_or_int, optional_handle, scalar, vector
+from coray._values import enum_member, enum_or_int, optional_handle, path_bytes, scalar, vector
 from coray.device import Device
 from coray.errors import check, invalid_argument
 from coray.texture import Texture
@@ -20,6 +22,8 @@ class MaterialType(enum.IntEnum):
     PHONG = lib.CORAY_MATERIAL_PHONG            #: energy-normalized Phong: diffuse/pi + a lobe
     MIRROR = lib.CORAY_MATERIAL_MIRROR          #: ideal mirror, reflectance = specular
     DIELECTRIC = lib.CORAY_MATERIAL_DIELECTRIC  #: glass: Fresnel reflection and refraction by ior
+    #: a measured or sampled BRDF table: :meth:`Material.from_brdf`, :meth:`Material.from_brdf_data`
+    TABULATED = lib.CORAY_MATERIAL_TABULATED
 
 
 def _c_defaults() -> Any:
@@ -41,6 +45,13 @@ class MaterialParams:
     nothing), opacity in [0, 1]. diffuse_texture multiplies diffuse by its RGB (and,
     with texture_alpha_is_opacity, opacity by its alpha) at uv * uv_scale + uv_offset.
     The C library checks the values and names the first bad field.
+
+    Tabulated (TABULATED, made by :meth:`Material.from_brdf` or
+    :meth:`Material.from_brdf_data`): f is the table (RGB, 1/sr, docs/brdf_format.md)
+    in the local shading frame (normal = the shading normal, tangent = dp/du of the
+    texture coordinates, else the first triangle edge), lit by the lights like Phong
+    with no reflected rays; diffuse, specular and exponent do not apply, a
+    diffuse_texture is refused; emission and opacity do apply.
     """
 
     type: MaterialType | int = MaterialType(_D.type)
@@ -122,7 +133,9 @@ class Material(Handle):
         device: the owning device.
         params: a :class:`MaterialParams` (default: the C defaults).
         **fields: any :class:`MaterialParams` field, overriding params: ``type``
-            (:class:`MaterialType`, "phong", "mirror", "dielectric"), ``diffuse``
+            (:class:`MaterialType`, "phong", "mirror", "dielectric"; a tabulated
+            material needs its table: make it with :meth:`from_brdf` or
+            :meth:`from_brdf_data`), ``diffuse``
             (one number or three), ``specular``, ``exponent``, ``ior``,
             ``transmission``, ``opacity``, ``emission``, ``diffuse_texture`` (a
             :class:`Texture` or None), ``texture_alpha_is_opacity``, ``uv_scale``,
@@ -130,13 +143,16 @@ class Material(Handle):
 
     Raises:
         InvalidArgument: a bad value, naming the field ("diffuse[1] + specular[1] =
-            1.3 > 1: the material would create energy"); a value of the wrong type.
+            1.3 > 1: the material would create energy"); a value of the wrong type;
+            type TABULATED ("a tabulated material needs its BRDF table ...").
         TypeError: an unknown keyword.
 
     Each field is also a property: reading calls coray_material_get(), assigning
     replaces that one field (coray_material_set()); :attr:`params` reads or replaces
     all at once and :meth:`update` changes several. Scenes see a change at their next
-    commit.
+    commit. A tabulated material keeps its table whatever is assigned (it may even
+    become another type and come back); a material made without a table cannot
+    become tabulated.
     """
 
     _C_TYPE = "CorayMaterial"
@@ -154,6 +170,106 @@ class Material(Handle):
         self._adopt(out[0])
         self.device: Device = device
         self._texture: Optional[Texture] = wanted.diffuse_texture
+
+    @staticmethod
+    def _brdf_desc(owner: str, device: Any, params: Optional[MaterialParams],
+                   fields: dict[str, Any]) -> Any:
+        """Checks the device and params of the BRDF constructors; returns their
+        CorayMaterialDesc * (NULL, the library's tabulated defaults, when neither params
+        nor fields are given)."""
+        if not isinstance(device, Device):
+            invalid_argument(f"device = {device!r} is not a coray.Device")
+        if params is not None and not isinstance(params, MaterialParams):
+            invalid_argument(f"params = {params!r} is not a coray.MaterialParams")
+        if params is None and not fields:
+            return ffi.NULL  # coray_material_desc_init() with type TABULATED in the library
+        base = params if params is not None else MaterialParams(type=MaterialType.TABULATED)
+        return _params_from_kwargs(owner, base, fields)._to_c()
+
+    @classmethod
+    def _adopted(cls, device: Device, raw: Any) -> "Material":
+        """A Material owning the one reference a CONSTRUCTOR returned in raw (tabulated:
+        never with a texture)."""
+        material = cls.__new__(cls)
+        Handle.__init__(material)
+        material._adopt(raw)
+        material.device = device
+        material._texture = None
+        return material
+
+    @classmethod
+    def from_brdf(cls, device: Device, path: Union[str, bytes, os.PathLike],
+                  params: Optional[MaterialParams] = None, **fields: Any) -> "Material":
+        """coray_material_create_from_brdf(): a tabulated material from a BRDF table
+        file: coray's binary or text table (docs/brdf_format.md) or a Mitsuba measured
+        tensor file (.pbsdf: its unpolarized part, resampled and renormalized to albedo
+        <= 1), told apart by their first bytes.
+
+        Args:
+            device: the owning device.
+            path: a str, bytes or os.PathLike.
+            params: emission and opacity (the other fields do not apply); its type must
+                be TABULATED. Without it, the defaults with type TABULATED.
+            **fields: any :class:`MaterialParams` field, overriding (over the defaults
+                with type TABULATED when params is not given).
+
+        The material keeps the table for its lifetime: assigning its fields (or
+        :attr:`params`) changes the rest, and it may even become another type and come
+        back.
+
+        Raises:
+            IOError_: the file cannot be read (the message names the path).
+            ParseError: not a readable table ("<path>: byte 24: ...",
+                "<path>:7:12: ..."), or a coray table whose directional albedo exceeds
+                1 + 1e-3 ("... reflects more energy than it receives ...").
+            InvalidArgument: a type other than TABULATED ("desc->type = 0: a BRDF
+                table makes a tabulated material (type 3)"), a diffuse_texture ("a
+                tabulated material takes no texture"), a bad field named, a bad path or
+                device.
+            TypeError: an unknown keyword.
+        """
+        desc = cls._brdf_desc("Material.from_brdf()", device, params, fields)
+        raw_path = path_bytes(path)
+        if b"\0" in raw_path:
+            invalid_argument(f"path = {path!r} contains a NUL byte")
+        out = ffi.new("CorayMaterial *")
+        check(lib.coray_material_create_from_brdf(device.handle, raw_path, desc, out))
+        return cls._adopted(device, out[0])
+
+    @classmethod
+    def from_brdf_data(cls, device: Device, data: Union[bytes, bytearray, memoryview, str],
+                       name: Optional[str] = None, params: Optional[MaterialParams] = None,
+                       **fields: Any) -> "Material":
+        """coray_material_create_from_brdf_data(): as :meth:`from_brdf` from the file's
+        contents in memory (bytes as read from the file, or a str, the text form,
+        encoded as UTF-8; copied). name (default "brdf data") stands for the file in
+        messages.
+
+        Raises:
+            ParseError: not a readable table ("<name>: ..."), or one that would create
+                energy.
+            InvalidArgument: a type other than TABULATED, a diffuse_texture, a bad field
+                named, data that is not bytes or str, a name that is not a str.
+            TypeError: an unknown keyword.
+        """
+        if isinstance(data, str):
+            raw = data.encode("utf-8")
+        elif isinstance(data, (bytes, bytearray, memoryview)):
+            raw = bytes(data)
+        else:
+            invalid_argument(f"data = {data!r} is not bytes or str")
+        if name is not None and not isinstance(name, str):
+            invalid_argument(f"name = {name!r} is not a str or None")
+        raw_name = name.encode("utf-8") if name is not None else None
+        if raw_name is not None and b"\0" in raw_name:
+            invalid_argument(f"name = {name!r} contains a NUL byte")
+        desc = cls._brdf_desc("Material.from_brdf_data()", device, params, fields)
+        out = ffi.new("CorayMaterial *")
+        # bytes pass as a pointer to their own buffer (no copy here; the library copies).
+        check(lib.coray_material_create_from_brdf_data(device.handle, raw, len(raw),
+                                                       raw_name if raw_name is not None else ffi.NULL,
+                                                       desc, out))
+        return cls._adopted(device, out[0])
 
     @property
     def params(self) -> MaterialParams:

@@ -35,7 +35,7 @@ UNKNOWN_ENUM = 0x40000000      # an enumerator name the runner does not know
 AOV_NAMES = {"depth": coray.Plane.DEPTH, "normal": coray.Plane.NORMAL, "albedo": coray.Plane.ALBEDO,
              "primitive_id": coray.Plane.PRIMITIVE_ID}
 MATERIAL_TYPES = {"phong": coray.MaterialType.PHONG, "mirror": coray.MaterialType.MIRROR,
-                  "dielectric": coray.MaterialType.DIELECTRIC}
+                  "dielectric": coray.MaterialType.DIELECTRIC, "tabulated": coray.MaterialType.TABULATED}
 LIGHT_TYPES = {"omni": coray.LightType.OMNI, "spot": coray.LightType.SPOT,
                "parallel": coray.LightType.PARALLEL, "directed": coray.LightType.DIRECTED,
                "linear": coray.LightType.LINEAR, "disk": coray.LightType.DISK,
@@ -375,8 +375,8 @@ class Runner:
         got = {"width": width, "height": height, "levels": texture.levels}
         check_info(step["expect"], type("Size", (), got), set(got), where)
 
-    def material_params(self, fields: dict, where: str) -> coray.MaterialParams:
-        params: dict[str, Any] = {}
+    def material_params(self, fields: dict, where: str, default_type: str = "phong") -> coray.MaterialParams:
+        params: dict[str, Any] = {"type": enum_from(default_type, MATERIAL_TYPES, where)}
         for key, value in fields.items():
             if key == "type":
                 params[key] = enum_from(value, MATERIAL_TYPES, where)
@@ -419,6 +419,26 @@ class Runner:
                 expect_equal(got, want, key, where)
             else:
                 raise CaseFailure(f"{where}: unknown material field {key!r}")
+
+    # -- tabulated (BRDF table) materials ---------------------------------------------
+
+    def brdf_params(self, step: dict, where: str) -> Optional[coray.MaterialParams]:
+        """The step's fields over coray_material_desc_init with type (default tabulated),
+        or None (NULL) without fields."""
+        return self.material_params(step["fields"], where, "tabulated") if "fields" in step else None
+
+    def op_material_create_from_brdf(self, step: dict, where: str) -> None:
+        device = self.get(step, "device", coray.Device)
+        self.bind(step, coray.Material.from_brdf(device, CONFORMANCE_DIR / step["path"],
+                                                 self.brdf_params(step, where)))
+
+    def op_material_create_from_brdf_data(self, step: dict, where: str) -> None:
+        data, name = step["data"], step.get("name")
+        if not isinstance(data, str) or not (name is None or isinstance(name, str)):
+            raise CaseFailure(f"{where}: data must be a string, name a string or null")
+        device = self.get(step, "device", coray.Device)
+        self.bind(step, coray.Material.from_brdf_data(device, data.encode("utf-8"), name,
+                                                      self.brdf_params(step, where)))
 
     def named_handle(self, name: str) -> int:
         if name not in self.named:

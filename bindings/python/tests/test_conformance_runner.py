@@ -140,6 +140,43 @@ def test_a_wrong_flux_expectation_fails(tmp_path, step, reason):
         run(tmp_path, [IES_LIGHT, step])
 
 
+BRDF = ("coray_brdf_text 1\nkind isotropic\naxis theta_in 2\n0 1.5707964\naxis theta_out 2\n0 1.5707964\n"
+        "axis phi_diff 2\n0 3.1415927\ndata\n" + "0.1 0.1 0.1\n" * 8 + "end\n")  # f = 0.1: albedo 0.1 pi
+BRDF_MATERIAL = {"op": "material_create_from_brdf_data", "device": "d", "data": BRDF, "name": "runner.txt",
+                 "as": "tab"}
+
+
+def test_a_correct_tabulated_case_passes(tmp_path):
+    run(tmp_path, RENDER_SETUP + [
+        BRDF_MATERIAL,
+        {"op": "material_get", "material": "tab", "expect": {"type": "tabulated", "opacity": 1}},
+        {"op": "geometry_set_material", "geometry": "g", "material": "tab"},
+        {"op": "scene_commit", "scene": "s"},
+        dict(RENDER, expect_pixels=[{"x": 1, "y": 1, "rgba": [10, 10, 10, 1], "rel": 1e-5}]),  # 0.1 * 100 / 1
+        {"op": "material_create_from_brdf_data", "device": "d", "data": BRDF, "fields": {"type": "phong"},
+         "as": "never", "expect_status": "CORAY_ERROR_INVALID_ARGUMENT",
+         "expect_message": "a BRDF table makes a tabulated material"},
+        {"op": "material_create_from_brdf_data", "device": "d", "data": BRDF, "fields": {"emission": [1, 1, 1]},
+         "as": "glowing"},
+        {"op": "material_get", "material": "glowing", "expect": {"type": "tabulated", "emission": [1, 1, 1]}},
+    ])
+
+
+@pytest.mark.parametrize("step, reason", [
+    ({"op": "material_get", "material": "tab", "expect": {"type": "phong"}}, "type = "),
+    ({"op": "material_create_from_brdf_data", "device": "d", "data": BRDF, "fields": {"table": 3}, "as": "x"},
+     "unknown material field"),
+    ({"op": "material_create_from_brdf_data", "device": "d", "data": [1, 2], "as": "x"}, "data must be a string"),
+    ({"op": "material_create_from_brdf_data", "device": "d", "data": BRDF[:-4], "as": "x"},
+     "raised CORAY_ERROR_PARSE"),
+    ({"op": "material_create_from_brdf", "device": "d", "path": "data/tabulated_isotropic.txt",
+      "expect_status": "CORAY_ERROR_IO", "as": "x"}, "returned CORAY_OK"),
+])
+def test_a_wrong_tabulated_expectation_fails(tmp_path, step, reason):
+    with pytest.raises(AssertionError, match=reason):
+        run(tmp_path, [BRDF_MATERIAL, step])
+
+
 def test_case_name_must_match_the_file(tmp_path):
     path = tmp_path / "a.json"
     path.write_text(json.dumps({"name": "b", "steps": []}))

@@ -1349,3 +1349,123 @@ unsafe extern "C" {
         desc: *const CorayEnvironmentDesc,
     ) -> CorayStatus;
 }
+#[doc = " Where, when and how the scene is oriented (coray_daylight_desc_init(): 2000-01-01\n 12:00 UTC at (0, 0), standard atmosphere, turbidity 3, black ground, up +Y, north\n -Z, a 256 x 128 sky sampled 64 times). Local time = UTC + timezone_hours (no\n daylight-saving lookup). Latitude north positive, longitude east positive, degrees.\n The sun position is the NREL SPA (+-0.0003 degrees); the sun's illuminance follows\n the air mass (Kasten-Young); the sky is Preetham et al. 1999 (docs/natural_light.md)."]
+#[repr(C)]
+#[derive(Debug, Default, Copy, Clone, PartialEq)]
+pub struct CorayDaylightDesc {
+    pub struct_size: u32,
+    pub year: i32,
+    pub month: i32,
+    pub day: i32,
+    pub hour: i32,
+    pub minute: i32,
+    pub second: f64,
+    pub timezone_hours: f64,
+    pub latitude: f64,
+    pub longitude: f64,
+    pub elevation_m: f64,
+    pub pressure_mbar: f64,
+    pub temperature_c: f64,
+    pub turbidity: f64,
+    pub ground_albedo: f64,
+    pub up: [f32; 3usize],
+    pub north: [f32; 3usize],
+    pub sky_width: u32,
+    pub sky_height: u32,
+    pub sky_samples: u32,
+}
+#[allow(clippy::unnecessary_operation, clippy::identity_op)]
+const _: () = {
+    ["Size of CorayDaylightDesc"][::core::mem::size_of::<CorayDaylightDesc>() - 136usize];
+    ["Alignment of CorayDaylightDesc"][::core::mem::align_of::<CorayDaylightDesc>() - 8usize];
+    ["Offset of field: CorayDaylightDesc::struct_size"]
+        [::core::mem::offset_of!(CorayDaylightDesc, struct_size) - 0usize];
+    ["Offset of field: CorayDaylightDesc::year"]
+        [::core::mem::offset_of!(CorayDaylightDesc, year) - 4usize];
+    ["Offset of field: CorayDaylightDesc::month"]
+        [::core::mem::offset_of!(CorayDaylightDesc, month) - 8usize];
+    ["Offset of field: CorayDaylightDesc::day"]
+        [::core::mem::offset_of!(CorayDaylightDesc, day) - 12usize];
+    ["Offset of field: CorayDaylightDesc::hour"]
+        [::core::mem::offset_of!(CorayDaylightDesc, hour) - 16usize];
+    ["Offset of field: CorayDaylightDesc::minute"]
+        [::core::mem::offset_of!(CorayDaylightDesc, minute) - 20usize];
+    ["Offset of field: CorayDaylightDesc::second"]
+        [::core::mem::offset_of!(CorayDaylightDesc, second) - 24usize];
+    ["Offset of field: CorayDaylightDesc::timezone_hours"]
+        [::core::mem::offset_of!(CorayDaylightDesc, timezone_hours) - 32usize];
+    ["Offset of field: CorayDaylightDesc::latitude"]
+        [::core::mem::offset_of!(CorayDaylightDesc, latitude) - 40usize];
+    ["Offset of field: CorayDaylightDesc::longitude"]
+        [::core::mem::offset_of!(CorayDaylightDesc, longitude) - 48usize];
+    ["Offset of field: CorayDaylightDesc::elevation_m"]
+        [::core::mem::offset_of!(CorayDaylightDesc, elevation_m) - 56usize];
+    ["Offset of field: CorayDaylightDesc::pressure_mbar"]
+        [::core::mem::offset_of!(CorayDaylightDesc, pressure_mbar) - 64usize];
+    ["Offset of field: CorayDaylightDesc::temperature_c"]
+        [::core::mem::offset_of!(CorayDaylightDesc, temperature_c) - 72usize];
+    ["Offset of field: CorayDaylightDesc::turbidity"]
+        [::core::mem::offset_of!(CorayDaylightDesc, turbidity) - 80usize];
+    ["Offset of field: CorayDaylightDesc::ground_albedo"]
+        [::core::mem::offset_of!(CorayDaylightDesc, ground_albedo) - 88usize];
+    ["Offset of field: CorayDaylightDesc::up"]
+        [::core::mem::offset_of!(CorayDaylightDesc, up) - 96usize];
+    ["Offset of field: CorayDaylightDesc::north"]
+        [::core::mem::offset_of!(CorayDaylightDesc, north) - 108usize];
+    ["Offset of field: CorayDaylightDesc::sky_width"]
+        [::core::mem::offset_of!(CorayDaylightDesc, sky_width) - 120usize];
+    ["Offset of field: CorayDaylightDesc::sky_height"]
+        [::core::mem::offset_of!(CorayDaylightDesc, sky_height) - 124usize];
+    ["Offset of field: CorayDaylightDesc::sky_samples"]
+        [::core::mem::offset_of!(CorayDaylightDesc, sky_samples) - 128usize];
+};
+#[doc = " What a daylight desc gives: the sun position and the illuminances."]
+#[repr(C)]
+#[derive(Debug, Default, Copy, Clone, PartialEq)]
+pub struct CorayDaylightInfo {
+    pub struct_size: u32,
+    pub zenith_degrees: f64,
+    pub azimuth_degrees: f64,
+    pub to_sun: [f32; 3usize],
+    pub sun_illuminance_lux: f64,
+    pub sky_horizontal_lux: f64,
+}
+#[allow(clippy::unnecessary_operation, clippy::identity_op)]
+const _: () = {
+    ["Size of CorayDaylightInfo"][::core::mem::size_of::<CorayDaylightInfo>() - 56usize];
+    ["Alignment of CorayDaylightInfo"][::core::mem::align_of::<CorayDaylightInfo>() - 8usize];
+    ["Offset of field: CorayDaylightInfo::struct_size"]
+        [::core::mem::offset_of!(CorayDaylightInfo, struct_size) - 0usize];
+    ["Offset of field: CorayDaylightInfo::zenith_degrees"]
+        [::core::mem::offset_of!(CorayDaylightInfo, zenith_degrees) - 8usize];
+    ["Offset of field: CorayDaylightInfo::azimuth_degrees"]
+        [::core::mem::offset_of!(CorayDaylightInfo, azimuth_degrees) - 16usize];
+    ["Offset of field: CorayDaylightInfo::to_sun"]
+        [::core::mem::offset_of!(CorayDaylightInfo, to_sun) - 24usize];
+    ["Offset of field: CorayDaylightInfo::sun_illuminance_lux"]
+        [::core::mem::offset_of!(CorayDaylightInfo, sun_illuminance_lux) - 40usize];
+    ["Offset of field: CorayDaylightInfo::sky_horizontal_lux"]
+        [::core::mem::offset_of!(CorayDaylightInfo, sky_horizontal_lux) - 48usize];
+};
+unsafe extern "C" {
+    pub fn coray_daylight_desc_init(desc: *mut CorayDaylightDesc);
+}
+unsafe extern "C" {
+    #[doc = " coray_daylight_compute — the sun position and illuminances of desc, no scene\n involved (the sky is baked to integrate sky_horizontal_lux). info->struct_size set\n by the caller; fields beyond it are not written.\n Errors: CORAY_ERROR_INVALID_ARGUMENT naming the bad field (\"desc->month = 13 ...\",\n   \"north = (0, 1, 0) is not perpendicular to up = (0, 1, 0)\"), NULL pointers.\n   Thread-safe."]
+    pub fn coray_daylight_compute(
+        desc: *const CorayDaylightDesc,
+        info: *mut CorayDaylightInfo,
+    ) -> CorayStatus;
+}
+unsafe extern "C" {
+    #[doc = " coray_light_create_sun — CONSTRUCTOR: the sun of desc as a parallel light\n (direction = -to_sun, intensity = sun_illuminance_lux, white). At night its\n intensity is 0. Attach it like any light.\n Errors: as coray_daylight_compute()."]
+    pub fn coray_light_create_sun(
+        device: CorayDevice,
+        desc: *const CorayDaylightDesc,
+        out_light: *mut CorayLight,
+    ) -> CorayStatus;
+}
+unsafe extern "C" {
+    #[doc = " coray_scene_set_sky — METHOD: the clear sky of desc as the scene's environment\n (replacing any), from the next commit: it lights Phong and tabulated surfaces and is\n seen by rays that miss. The sun's disc is not in it (use coray_light_create_sun()).\n At night (the sun's centre below the horizon) the scene gets no environment.\n Errors: as coray_daylight_compute(), dead scene handle."]
+    pub fn coray_scene_set_sky(scene: CorayScene, desc: *const CorayDaylightDesc) -> CorayStatus;
+}

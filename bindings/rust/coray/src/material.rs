@@ -1,6 +1,9 @@
-//! `Material`: how a surface reflects, refracts and emits (`CorayMaterial`), and its
-//! parameters, [`MaterialDesc`].
+//! `Material`: how a surface reflects, refracts and emits (`CorayMaterial`), tabulated
+//! materials whose BRDF is a measured or sampled table, and their parameters,
+//! [`MaterialDesc`].
 
+use std::ffi::CString;
+use std::path::Path;
 use std::ptr::{self, NonNull};
 use std::sync::{Arc, Mutex};
 
@@ -8,7 +11,7 @@ use coray_sys as sys;
 
 use crate::device::{Device, DeviceShared};
 use crate::error::{check, Error, Result, Status};
-use crate::handle::{handle_impls, lock};
+use crate::handle::{handle_impls, lock, path_cstring};
 use crate::texture::Texture;
 
 /// `CorayMaterialType`.
@@ -21,6 +24,9 @@ pub enum MaterialType {
     Mirror,
     /// Glass: Fresnel reflection and refraction by ior.
     Dielectric,
+    /// A measured or sampled BRDF table (RGB, 1/sr, `docs/brdf_format.md`), made by
+    /// [`Material::from_brdf`] or [`Material::from_brdf_data`].
+    Tabulated,
     /// A raw value this binding does not know (the library rejects it unless newer).
     Unknown(u32),
 }
@@ -32,6 +38,7 @@ impl MaterialType {
             sys::CORAY_MATERIAL_PHONG => MaterialType::Phong,
             sys::CORAY_MATERIAL_MIRROR => MaterialType::Mirror,
             sys::CORAY_MATERIAL_DIELECTRIC => MaterialType::Dielectric,
+            sys::CORAY_MATERIAL_TABULATED => MaterialType::Tabulated,
             other => MaterialType::Unknown(other),
         }
     }
@@ -42,6 +49,7 @@ impl MaterialType {
             MaterialType::Phong => sys::CORAY_MATERIAL_PHONG,
             MaterialType::Mirror => sys::CORAY_MATERIAL_MIRROR,
             MaterialType::Dielectric => sys::CORAY_MATERIAL_DIELECTRIC,
+            MaterialType::Tabulated => sys::CORAY_MATERIAL_TABULATED,
             MaterialType::Unknown(raw) => raw,
         }
     }
@@ -56,6 +64,12 @@ impl MaterialType {
 /// with `texture_alpha_is_opacity`, opacity by its alpha) at uv * uv_scale + uv_offset.
 /// The library checks the values and names the first bad field.
 ///
+/// Tabulated ([`MaterialType::Tabulated`], [`MaterialDesc::tabulated`]): f is the table
+/// in the local shading frame (normal = the shading normal, tangent = dp/du of the
+/// texture coordinates, else the first triangle edge), lit by the lights like Phong with
+/// no reflected rays; diffuse, specular and exponent do not apply and a texture is
+/// refused; emission and opacity apply.
+///
 /// The builder methods return the changed descriptor:
 ///
 /// ```
@@ -65,6 +79,8 @@ impl MaterialType {
 /// let glass = MaterialDesc::dielectric(1.5);
 /// assert_eq!(glass.ior, 1.5);
 /// assert_eq!(MaterialDesc::default().diffuse, [0.8; 3]);
+/// let glowing_table = MaterialDesc::tabulated().emission([0.5; 3]);
+/// assert_eq!(glowing_table.kind, MaterialType::Tabulated);
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct MaterialDesc {
@@ -110,6 +126,13 @@ impl MaterialDesc {
     /// Glass of index of refraction `ior`.
     pub fn dielectric(ior: f32) -> MaterialDesc {
         MaterialDesc { kind: MaterialType::Dielectric, ior, ..MaterialDesc::default() }
+    }
+
+    /// The defaults with type [`MaterialType::Tabulated`], what
+    /// [`Material::from_brdf`] takes for `None` (the table comes from there or from
+    /// [`Material::from_brdf_data`]; only emission and opacity apply).
+    pub fn tabulated() -> MaterialDesc {
+        MaterialDesc { kind: MaterialType::Tabulated, ..MaterialDesc::default() }
     }
 
     /// With `type` = kind.
@@ -205,6 +228,31 @@ impl MaterialDesc {
 /// assert_eq!(red.get()?.diffuse, [0.8, 0.1, 0.1]); // a failed set changes nothing
 /// # Ok::<(), coray::Error>(())
 /// ```
+///
+/// A tabulated material from the text form of a BRDF table (`docs/brdf_format.md`): a
+/// Lambertian 0.5 / pi on a 2 x 2 x 2 grid, given an emission:
+///
+/// ```
+/// use coray::{Device, Material, MaterialDesc, MaterialType, Status};
+/// let device = Device::with_defaults()?;
+/// let table = "coray_brdf_text 1\nkind isotropic\nname grey\n\
+///              axis theta_in 2\n0 1.5707964\naxis theta_out 2\n0 1.5707964\n\
+///              axis phi_diff 2\n0 3.1415927\ndata\n"
+///     .to_string()
+///     + &"0.15915494 0.15915494 0.15915494\n".repeat(8)
+///     + "end\n";
+/// let desc = MaterialDesc::tabulated().emission([0.1; 3]);
+/// let mut grey = Material::from_brdf_data(&device, table.as_bytes(), Some("grey.txt"), Some(&desc))?;
+/// assert_eq!(grey.get()?, desc);
+/// grey.set(&desc.clone().opacity(0.5))?; // the table stays
+/// assert_eq!(grey.get()?.kind, MaterialType::Tabulated);
+/// // A table that reflects more than it receives is refused.
+/// let hot = table.replace("0.15915494", "0.5");
+/// let err = Material::from_brdf_data(&device, hot.as_bytes(), Some("hot.txt"), None).unwrap_err();
+/// assert_eq!(err.status(), Status::Parse);
+/// assert!(err.message().contains("hot.txt: the table reflects more energy than it receives"));
+/// # Ok::<(), coray::Error>(())
+/// ```
 pub struct Material {
     raw: NonNull<sys::CorayMaterialImpl>,
     /// The texture of the current parameters, kept for `get`; also the lock that
@@ -230,11 +278,77 @@ impl Material {
         let mut raw: sys::CorayMaterial = ptr::null_mut();
         // SAFETY: live device; the descriptor (and its texture handle) valid for the call.
         check(unsafe { sys::coray_material_create(device.as_raw(), &raw_desc, &mut raw) })?;
-        let raw = NonNull::new(raw).ok_or_else(|| Error::new(Status::Internal, "coray_material_create gave NULL"))?;
-        Ok(Material { raw, state: Arc::new(Mutex::new(desc.diffuse_texture.clone())), device: device.shared.clone() })
+        Material::adopt(raw, device, desc.diffuse_texture.clone(), "coray_material_create")
     }
 
-    /// Replaces every parameter (`coray_material_set`; on error nothing changes).
+    fn adopt(raw: sys::CorayMaterial, device: &Device, texture: Option<Texture>, what: &str) -> Result<Material> {
+        let raw = NonNull::new(raw).ok_or_else(|| Error::new(Status::Internal, format!("{what} gave NULL")))?;
+        Ok(Material { raw, state: Arc::new(Mutex::new(texture)), device: device.shared.clone() })
+    }
+
+    /// A tabulated material from a BRDF table file (`coray_material_create_from_brdf`):
+    /// coray's binary or text table (`docs/brdf_format.md`) or a Mitsuba measured tensor
+    /// file (`.pbsdf`: its unpolarized part, resampled and renormalized to albedo <= 1),
+    /// told apart by their first bytes. `desc` gives emission and opacity (`None`:
+    /// [`MaterialDesc::tabulated`]); its `kind` must be [`MaterialType::Tabulated`] and
+    /// it takes no texture. The material keeps the table for its lifetime:
+    /// [`set`](Material::set) may change the other fields, or the type and back.
+    /// Errors: [`Status::Io`] naming the path, [`Status::Parse`] (`"<path>: byte 24:
+    /// ..."`, or a coray table whose directional albedo exceeds 1 + 1e-3: "the table
+    /// reflects more energy than it receives ..."), [`Status::InvalidArgument`] (another
+    /// `kind`: "desc->type = 0: a BRDF table makes a tabulated material (type 3)", a
+    /// texture, a bad field named, a path with a NUL byte).
+    pub fn from_brdf(device: &Device, path: impl AsRef<Path>, desc: Option<&MaterialDesc>) -> Result<Material> {
+        let path = path_cstring(path.as_ref())?;
+        let raw_desc = desc.map(MaterialDesc::to_raw);
+        let desc_ptr = raw_desc.as_ref().map_or(ptr::null(), |d| d as *const sys::CorayMaterialDesc);
+        let mut raw: sys::CorayMaterial = ptr::null_mut();
+        // SAFETY: live device, NUL-terminated path, a valid descriptor (its texture
+        // handle borrowed from `desc`) or NULL, a valid out pointer.
+        check(unsafe { sys::coray_material_create_from_brdf(device.as_raw(), path.as_ptr(), desc_ptr, &mut raw) })?;
+        Material::adopt(raw, device, None, "coray_material_create_from_brdf")
+    }
+
+    /// As [`from_brdf`](Material::from_brdf), from the file's bytes in memory
+    /// (`coray_material_create_from_brdf_data`; copied). `name` (`None`: "brdf data")
+    /// stands for the file in messages. Errors: [`Status::Parse`],
+    /// [`Status::InvalidArgument`] (another `kind`, a texture, a bad field named, a name
+    /// with a NUL byte).
+    pub fn from_brdf_data(
+        device: &Device,
+        data: &[u8],
+        name: Option<&str>,
+        desc: Option<&MaterialDesc>,
+    ) -> Result<Material> {
+        let name = name
+            .map(|n| {
+                CString::new(n)
+                    .map_err(|_| Error::new(Status::InvalidArgument, format!("name {n:?} contains a NUL byte")))
+            })
+            .transpose()?;
+        let name_ptr = name.as_ref().map_or(ptr::null(), |n| n.as_ptr());
+        let raw_desc = desc.map(MaterialDesc::to_raw);
+        let desc_ptr = raw_desc.as_ref().map_or(ptr::null(), |d| d as *const sys::CorayMaterialDesc);
+        let mut raw: sys::CorayMaterial = ptr::null_mut();
+        // SAFETY: live device; data.len() readable bytes (a dangling but non-NULL
+        // pointer for an empty slice, which the library does not read); a
+        // NUL-terminated name or NULL; a valid descriptor or NULL; a valid out pointer.
+        check(unsafe {
+            sys::coray_material_create_from_brdf_data(
+                device.as_raw(),
+                data.as_ptr().cast(),
+                data.len(),
+                name_ptr,
+                desc_ptr,
+                &mut raw,
+            )
+        })?;
+        Material::adopt(raw, device, None, "coray_material_create_from_brdf_data")
+    }
+
+    /// Replaces every parameter (`coray_material_set`; on error nothing changes). A
+    /// tabulated material keeps its table; a material made without one cannot become
+    /// tabulated, and a tabulated one takes no texture ([`Status::InvalidArgument`]).
     pub fn set(&mut self, desc: &MaterialDesc) -> Result<()> {
         let mut texture = lock(&self.state);
         let raw_desc = desc.to_raw();

@@ -307,7 +307,8 @@ fn handle_fields(op: &str) -> &'static [&'static str] {
         "geometry_set_material" => &["geometry", "material"],
         "instance_set_material" => &["instance", "material"],
         "texture_create_rgba" | "material_create" | "light_create" | "camera_create" | "framebuffer_create"
-        | "scene_load" | "light_create_from_ies" | "light_create_from_ies_data" => &["device"],
+        | "scene_load" | "light_create_from_ies" | "light_create_from_ies_data" | "material_create_from_brdf"
+        | "material_create_from_brdf_data" => &["device"],
         "texture_set_wrap" | "texture_size" => &["texture"],
         "material_set" | "material_get" => &["material"],
         "light_set" | "light_get" | "light_get_flux" => &["light"],
@@ -455,6 +456,30 @@ fn run_raw_step(op: &str, step: &Value, h: &mut Handles) -> Result<Outcome, Fail
                     sys::coray_release(m.cast());
                     st
                 }
+            }
+            "material_create_from_brdf" | "material_create_from_brdf_data" => {
+                let fields = step.get("fields");
+                let d = brdf_desc_from(step, None)?.map(|d| {
+                    let mut d = d.to_raw();
+                    d.diffuse_texture = fields
+                        .and_then(|f| h.raw_optional(f, "diffuse_texture").ok())
+                        .unwrap_or(std::ptr::null_mut())
+                        .cast();
+                    d
+                });
+                let dp = d.as_ref().map_or(std::ptr::null(), |d| d as *const sys::CorayMaterialDesc);
+                let mut m = std::ptr::null_mut();
+                let st = if op == "material_create_from_brdf" {
+                    let path = conformance_dir().join(str_field(step, "path")?).to_string_lossy().into_owned();
+                    let path = std::ffi::CString::new(path).map_err(|_| "a NUL in the path".to_string())?;
+                    sys::coray_material_create_from_brdf(s(h, "device")?.cast(), path.as_ptr(), dp, &mut m)
+                } else {
+                    let data = str_field(step, "data")?;
+                    sys::coray_material_create_from_brdf_data(s(h, "device")?.cast(), data.as_ptr().cast(), data.len(),
+                                                              std::ptr::null(), dp, &mut m)
+                };
+                sys::coray_release(m.cast());
+                st
             }
             "material_get" => {
                 let mut d = sys::CorayMaterialDesc { struct_size: std::mem::size_of::<sys::CorayMaterialDesc>() as u32, ..Default::default() };
@@ -948,6 +973,30 @@ fn run_step(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<O
             }
             Ok(out)
         }
+        "material_create_from_brdf" | "material_create_from_brdf_data" => {
+            let texture = match step.get("fields").and_then(|f| f.get("diffuse_texture")) {
+                Some(t) if !t.is_null() => Some(live_clone!(h, field(step, "fields")?, "diffuse_texture", Texture)),
+                _ => None,
+            };
+            let desc = brdf_desc_from(step, texture)?;
+            let device = live!(h, step, "device", Device);
+            let made = if op == "material_create_from_brdf" {
+                Material::from_brdf(device, conformance_dir().join(str_field(step, "path")?), desc.as_ref())
+            } else {
+                let data = str_field(step, "data")?;
+                let name = match step.get("name") {
+                    None | Some(Value::Null) => None,
+                    Some(Value::String(n)) => Some(n.as_str()),
+                    Some(other) => return Err(format!("{where_}: name {other} is not a string or null")),
+                };
+                Material::from_brdf_data(device, data.as_bytes(), name, desc.as_ref())
+            };
+            let (out, m) = outcome(made);
+            if let Some(m) = m {
+                h.bind(step, Obj::Material(m))?;
+            }
+            Ok(out)
+        }
         "material_get" => {
             let (out, desc) = outcome(live!(h, step, "material", Material).get());
             if let Some(desc) = desc {
@@ -1176,6 +1225,7 @@ fn material_type_from(v: &Value) -> Result<MaterialType, Fail> {
         "phong" => MaterialType::Phong,
         "mirror" => MaterialType::Mirror,
         "dielectric" => MaterialType::Dielectric,
+        "tabulated" => MaterialType::Tabulated,
         _ => MaterialType::Unknown(UNKNOWN_ENUM),
     })
 }
@@ -1254,7 +1304,21 @@ fn texels_from(step: &Value) -> Result<Vec<[f32; 4]>, Fail> {
 }
 
 fn material_desc_from(fields: &Value, texture: Option<Texture>) -> Result<MaterialDesc, Fail> {
-    let mut d = MaterialDesc::default();
+    material_desc_of(fields, texture, MaterialType::Phong)
+}
+
+/// The `fields` of a BRDF step over the defaults with their type (default tabulated), or
+/// `None` (a NULL desc) without `fields`.
+fn brdf_desc_from(step: &Value, texture: Option<Texture>) -> Result<Option<MaterialDesc>, Fail> {
+    step.get("fields").map(|f| material_desc_of(f, texture, MaterialType::Tabulated)).transpose()
+}
+
+fn material_desc_of(
+    fields: &Value,
+    texture: Option<Texture>,
+    default_kind: MaterialType,
+) -> Result<MaterialDesc, Fail> {
+    let mut d = MaterialDesc::default().kind(default_kind);
     for (key, v) in fields.as_object().ok_or("'fields' is not an object")? {
         match key.as_str() {
             "type" => d.kind = material_type_from(v)?,
