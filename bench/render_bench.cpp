@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
   const std::vector<CorayRay16> packets = primary_packets(best1);
   const double trace_w1 = trace_seconds(scalar1, packets, true, repeat);
   const double trace_best = trace_seconds(best1, packets, false, repeat);
-  CorayRenderStats stats_w1{sizeof(CorayRenderStats), 0, 0, 0, 0}, stats_best = stats_w1;
+  CorayRenderStats stats_w1{sizeof(CorayRenderStats), 0, 0, 0, 0, 0, 0}, stats_best = stats_w1;
   const double frame_w1 = frame_seconds(scalar1, fb_scalar, repeat, &stats_w1);
   const double frame_best = frame_seconds(best1, fb, repeat, &stats_best);
 
@@ -203,7 +203,7 @@ int main(int argc, char** argv) {
   load(best_all, "isa=" + best, scene);
   CorayFramebuffer fb_all = nullptr;
   check(coray_framebuffer_create(best_all.device, 1024, 768, 0, &fb_all), "framebuffer");
-  CorayRenderStats stats_all{sizeof(CorayRenderStats), 0, 0, 0, 0};
+  CorayRenderStats stats_all{sizeof(CorayRenderStats), 0, 0, 0, 0, 0, 0};
   const double frame_all = frame_seconds(best_all, fb_all, repeat, &stats_all);
 
   struct Row {

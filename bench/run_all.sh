@@ -30,9 +30,16 @@ BENCHES=(
   "render_bench"
   "ies_bench"
   "brdf_bench"
+  "area_light_bench"
+  "light_bench"
+  "seed_scenes_bench"
+  "aa_bench"
+  "kernel_bench"
 )
 PLOTS=(
   "plot_rays.py"
+  "plot_area_light.py"
+  "plot_aa.py"
 )
 # Python scripts, run as: python3 SCRIPT --out OUT_DIR (paths from the repository root).
 SCRIPTS=(

@@ -92,7 +92,8 @@ struct Config {
 
   // One frame; keeps the best time (thread CPU time on one thread, wall time on all).
   void render_once() {
-    CorayRenderStats s{sizeof(CorayRenderStats), 0, 0, 0, 0};
+    CorayRenderStats s{};
+    s.struct_size = sizeof s;
     const auto wall0 = Clock::now();
     const double cpu = coray_bench::cpu_seconds(
         [&] { check(coray_render(scene, camera, framebuffer, &settings, nullptr, nullptr, &s), "render"); });

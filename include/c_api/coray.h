@@ -1035,6 +1035,18 @@ CORAY_API CorayStatus coray_framebuffer_write_png(CorayFramebuffer framebuffer, 
 /* ------------------------------------------------------------------------------ */
 /* Rendering                                                                        */
 
+/**
+ * Anti-aliasing modes (CorayRenderSettings.aa_mode). Fixed values; new modes may be
+ * added. docs/rendering.md ("Adaptive anti-aliasing") describes the adaptive ones.
+ */
+typedef enum CorayAaMode {
+  CORAY_AA_UNIFORM = 0,       /* samples_per_pixel stratified jitter samples (1: the centre) */
+  CORAY_AA_OFF = 1,           /* one sample at the pixel centre, whatever samples_per_pixel says */
+  CORAY_AA_ADAPTIVE = 2,      /* more rays only at discontinuities, 4x visibility map */
+  CORAY_AA_ADAPTIVE_HIGH = 3, /* the same with a 6x visibility map */
+  CORAY_AA_MODE_FORCE32 = 0x7FFFFFFF
+} CorayAaMode;
+
 /** How to render (coray_render_settings_init() fills the defaults). */
 typedef struct CorayRenderSettings {
   uint32_t struct_size;        /* sizeof(CorayRenderSettings) */
@@ -1044,6 +1056,8 @@ typedef struct CorayRenderSettings {
   float background[3];         /* radiance of rays that miss, cd/m^2; default 0 */
   float ambient[3];            /* constant term: adds ambient * diffuse reflectance, cd/m^2 */
   uint32_t width, height;      /* suggested framebuffer size (scene files set it); 640x480 */
+  uint32_t aa_mode;            /* a CorayAaMode; default CORAY_AA_UNIFORM (appended field:
+                                  a shorter struct_size gets the default) */
 } CorayRenderSettings;
 
 CORAY_API void coray_render_settings_init(CorayRenderSettings* settings);
@@ -1055,6 +1069,10 @@ typedef struct CorayRenderStats {
   uint64_t primary_rays;
   uint64_t shadow_rays;
   uint64_t secondary_rays;     /* reflection and refraction */
+  /* Appended (a shorter struct_size does not receive them). primary_rays counts the
+     shaded camera rays of every mode, so primary_rays / pixels is the rays per pixel. */
+  uint64_t visibility_rays;    /* adaptive AA: id-only rays of the visibility maps; else 0 */
+  uint64_t refined_pixels;     /* adaptive AA: pixels that needed more than their corners */
 } CorayRenderStats;
 
 /**

@@ -62,7 +62,7 @@ const FieldSpan kSettingsFields[] = {
     CORAY_FIELD(CorayRenderSettings, samples_per_pixel), CORAY_FIELD(CorayRenderSettings, max_depth),
     CORAY_FIELD(CorayRenderSettings, seed),              CORAY_FIELD(CorayRenderSettings, background),
     CORAY_FIELD(CorayRenderSettings, ambient),           CORAY_FIELD(CorayRenderSettings, width),
-    CORAY_FIELD(CorayRenderSettings, height),
+    CORAY_FIELD(CorayRenderSettings, height),            CORAY_FIELD(CorayRenderSettings, aa_mode),
 };
 const FieldSpan kTonemapFields[] = {
     CORAY_FIELD(CorayTonemapDesc, op),          CORAY_FIELD(CorayTonemapDesc, key),
@@ -73,6 +73,7 @@ const FieldSpan kTonemapFields[] = {
 const FieldSpan kStatsFields[] = {
     CORAY_FIELD(CorayRenderStats, seconds),     CORAY_FIELD(CorayRenderStats, primary_rays),
     CORAY_FIELD(CorayRenderStats, shadow_rays), CORAY_FIELD(CorayRenderStats, secondary_rays),
+    CORAY_FIELD(CorayRenderStats, visibility_rays), CORAY_FIELD(CorayRenderStats, refined_pixels),
 };
 #undef CORAY_FIELD
 
@@ -267,6 +268,8 @@ RenderParams render_params_from_settings(const CorayRenderSettings& input) {
   copy3(p.ambient, s.ambient);
   p.width = to_int(s.width, "width");
   p.height = to_int(s.height, "height");
+  // Out-of-range values are kept, for check_render_params to name.
+  p.aa_mode = AaMode(s.aa_mode);
   return p;
 }
 
@@ -279,6 +282,7 @@ void render_settings_from_params(const RenderParams& p, CorayRenderSettings* out
   copy3(s.ambient, p.ambient);
   s.width = uint32_t(p.width);
   s.height = uint32_t(p.height);
+  s.aa_mode = uint32_t(p.aa_mode);
   copy_fields(*out, s, out->struct_size, kSettingsFields);
 }
 
@@ -288,6 +292,8 @@ void render_stats_to_c(const RenderStats& stats, CorayRenderStats* out) {
   s.primary_rays = stats.primary_rays;
   s.shadow_rays = stats.shadow_rays;
   s.secondary_rays = stats.secondary_rays;
+  s.visibility_rays = stats.visibility_rays;
+  s.refined_pixels = stats.refined_pixels;
   copy_fields(*out, s, out->struct_size, kStatsFields);
 }
 

@@ -1,4 +1,4 @@
-// The `coray` command-line program: `coray render`, `coray info`.
+// The `coray` command-line program: `coray render`, `coray info`, `coray brdf`.
 #include <cstdio>
 #include <cstring>
 
@@ -11,7 +11,9 @@ static void usage(FILE* out) {
                "  render SCENE -o out.exr [--png out.png] [--width W] [--height H] [--spp N] [--depth D]\n"
                "         [--threads N] [--isa ISA] [--tonemap reinhard|exposure:EV|clamp] [--aovs] [--quiet]\n"
                "                                       render a scene file (.json, .gltf, .glb, .obj)\n"
-               "  info [SCENE] [--isa ISA]             version, ISAs, device choice, scene statistics\n");
+               "  info [SCENE] [--isa ISA]             version, ISAs, device choice, scene statistics\n"
+               "  brdf (--merl-fit CSV --name FIT | --pbsdf FILE) -o OUT.cbrdf [--text]\n"
+               "                                       convert BRDF data into a coray BRDF table file\n");
 }
 
 int main(int argc, char** argv) {
@@ -25,6 +27,7 @@ int main(int argc, char** argv) {
   }
   if (!std::strcmp(argv[1], "info")) return coray::cli::run_info(argc - 1, argv + 1);
   if (!std::strcmp(argv[1], "render")) return coray::cli::run_render(argc - 1, argv + 1);
+  if (!std::strcmp(argv[1], "brdf")) return coray::cli::run_brdf(argc - 1, argv + 1);
   std::fprintf(stderr, "coray: unknown command '%s'\n", argv[1]);
   usage(stderr);
   return 2;

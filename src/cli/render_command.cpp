@@ -19,6 +19,7 @@ struct Options {
   long width = 0, height = 0, spp = 0, depth = -1, threads = -1;
   std::string isa;
   std::string tonemap;  // reinhard | exposure:EV | clamp
+  std::string aa;       // off | uniform | adaptive | adaptive_high; empty: the scene file's
   bool quiet = false;
   bool aovs = false;
 };
@@ -35,7 +36,7 @@ int usage_error(const char* message, const char* value) {
   std::fprintf(stderr, "coray render: %s%s%s\n", message, value ? " " : "", value ? value : "");
   std::fprintf(stderr,
                "usage: coray render SCENE -o out.exr [--png out.png] [--width W] [--height H] [--spp N]\n"
-               "                    [--depth D] [--threads N] [--isa ISA] [--tonemap reinhard|exposure:EV|clamp]\n"
+               "                    [--aa off|uniform|adaptive|adaptive_high] [--depth D] [--threads N] [--isa ISA] [--tonemap reinhard|exposure:EV|clamp]\n"
                "                    [--aovs] [--quiet]\n");
   return 2;
 }
@@ -67,6 +68,11 @@ int parse(int argc, char** argv, Options& o) {
       else if (!std::strcmp(a, "--spp")) o.spp = n;
       else if (depth) o.depth = n;
       else o.threads = n;
+    } else if (!std::strcmp(a, "--aa")) {
+      if (!(v = value(a))) return usage_error("missing value after", a);
+      o.aa = v;
+      if (o.aa != "off" && o.aa != "uniform" && o.aa != "adaptive" && o.aa != "adaptive_high")
+        return usage_error("bad value for --aa (off, uniform, adaptive, adaptive_high):", v);
     } else if (!std::strcmp(a, "--isa")) {
       if (!(v = value(a))) return usage_error("missing value after", a);
       o.isa = v;
@@ -153,7 +159,7 @@ int run_render(int argc, char** argv) {
   coray_tonemap_desc_init(&tonemap);
   int rc = 0;
   CorayFramebuffer fb = nullptr;
-  CorayRenderStats stats = {sizeof(CorayRenderStats), 0.0, 0, 0, 0};
+  CorayRenderStats stats = {sizeof(CorayRenderStats), 0.0, 0, 0, 0, 0, 0};
   if (coray_scene_load(device, o.scene.c_str(), &scene, &camera, &settings, &tonemap) != CORAY_OK) {
     rc = fail("cannot load the scene");
   } else if (!apply_tonemap_option(o.tonemap, tonemap)) {
@@ -162,6 +168,10 @@ int run_render(int argc, char** argv) {
     if (o.width) settings.width = uint32_t(o.width);
     if (o.height) settings.height = uint32_t(o.height);
     if (o.spp) settings.samples_per_pixel = uint32_t(o.spp);
+    if (o.aa == "uniform") settings.aa_mode = CORAY_AA_UNIFORM;
+    if (o.aa == "off") settings.aa_mode = CORAY_AA_OFF;
+    if (o.aa == "adaptive") settings.aa_mode = CORAY_AA_ADAPTIVE;
+    if (o.aa == "adaptive_high") settings.aa_mode = CORAY_AA_ADAPTIVE_HIGH;
     if (o.depth >= 0) settings.max_depth = uint32_t(o.depth);
     const uint32_t aovs = o.aovs ? (CORAY_PLANE_DEPTH | CORAY_PLANE_NORMAL | CORAY_PLANE_ALBEDO | CORAY_PLANE_PRIMITIVE_ID) : 0u;
     ProgressBar bar{!o.quiet && isatty(fileno(stderr)) != 0};
@@ -185,6 +195,11 @@ int run_render(int argc, char** argv) {
                 stats.seconds, (unsigned long long)rays, (unsigned long long)stats.primary_rays,
                 (unsigned long long)stats.shadow_rays, (unsigned long long)stats.secondary_rays,
                 stats.seconds > 0 ? double(rays) / stats.seconds * 1e-6 : 0.0);
+    if (settings.aa_mode == CORAY_AA_ADAPTIVE || settings.aa_mode == CORAY_AA_ADAPTIVE_HIGH)
+      std::printf("adaptive AA: %.3f shaded rays per pixel, %.2f id-only rays per pixel, %.1f%% pixels refined\n",
+                  double(stats.primary_rays) / (double(settings.width) * settings.height),
+                  double(stats.visibility_rays) / (double(settings.width) * settings.height),
+                  100.0 * double(stats.refined_pixels) / (double(settings.width) * settings.height));
     if (!o.exr.empty()) std::printf("wrote %s\n", o.exr.c_str());
     if (!o.png.empty()) std::printf("wrote %s\n", o.png.c_str());
   }

@@ -97,13 +97,15 @@ class SceneJsonReader {
 
  private:
   void read_render(const JsonValue& value) {
-    const JsonObject o(value, {"width", "height", "spp", "max_depth", "seed", "background", "ambient", "tonemap"},
+    const JsonObject o(value, {"width", "height", "spp", "aa", "max_depth", "seed", "background", "ambient", "tonemap"},
                        "render settings");
     RenderParams& r = scene_.render;
     // int range here (the value must fit); the meaningful ranges are check_render_params'.
     if (auto v = o.find("width")) r.width = int(v->integer(INT32_MIN, INT32_MAX));
     if (auto v = o.find("height")) r.height = int(v->integer(INT32_MIN, INT32_MAX));
     if (auto v = o.find("spp")) r.samples_per_pixel = int(v->integer(INT32_MIN, INT32_MAX));
+    // The choice's index is the AaMode value.
+    if (auto v = o.find("aa")) r.aa_mode = AaMode(v->choice({"uniform", "off", "adaptive", "adaptive_high"}));
     if (auto v = o.find("max_depth")) r.max_depth = int(v->integer(INT32_MIN, INT32_MAX));
     if (auto v = o.find("seed")) r.seed = uint32_t(v->integer(0, UINT32_MAX));
     o.get_rgb("background", r.background);

@@ -47,6 +47,18 @@ CORAY_ISA_BEGIN
 
 inline constexpr float kMinPathWeight = 1.0e-4f;
 
+// Feature masks a shading kernel is compiled for (RenderFeature bits): code for a
+// feature outside the mask is not in the kernel at all; inside it, the scene's own
+// features (RenderScene::features) still switch stages off per packet. kFeaturesAll
+// is the general kernel; render_kernels.h lists the specialised ones.
+inline constexpr uint32_t kFeaturesAll = ~0u;
+
+// True when kernel mask F has `bit` and the scene uses it.
+template <uint32_t F>
+CORAY_SIMD_INLINE bool has_feature(const RenderScene& rs, uint32_t bit) {
+  return (F & bit) != 0 && (rs.features & bit) != 0;
+}
+
 struct IntegratorCounters {
   uint64_t primary_rays = 0;
   uint64_t shadow_rays = 0;
@@ -123,7 +135,7 @@ inline void apply_texture(const RenderScene& rs, const MaterialParams& mp, const
 }
 
 // Step 3: one masked pass per distinct material among the lanes of s.valid.
-template <int W>
+template <int W, uint32_t F = kFeaturesAll>
 inline void gather_materials(const RenderScene& rs, const SurfacePacket<W>& s, const vfloat<W>& footprint_world,
                              MaterialPacket<W>& mat) {
   using V = vfloat<W>;
@@ -133,7 +145,7 @@ inline void gather_materials(const RenderScene& rs, const SurfacePacket<W>& s, c
   mat.opacity = V(1.0f);
   mat.ior = V(1.5f);
   mat.phong = mat.mirror = mat.glass = mat.tabulated = vmask<W>(false);
-  const bool textures = (rs.features & kFeatureTextures) != 0;
+  const bool textures = has_feature<F>(rs, kFeatureTextures);
   for (uint32_t rest = movemask(s.valid); rest;) {
     const int lane = __builtin_ctz(rest);
     const int32_t id = s.material[lane];
@@ -220,13 +232,13 @@ inline float shadow_transmittance1(const RenderScene& rs, const float org[3], co
 
 // Visibility of each lane's light segment: 1 free, 0 blocked, in between through
 // transparent surfaces.
-template <int W>
+template <int W, uint32_t F = kFeaturesAll>
 inline vfloat<W> shadow_visibility(const IntegratorContext& ctx, const vmask<W>& mask, const Vec3P<W>& org,
                                    const Vec3P<W>& dir, const vfloat<W>& tfar) {
   using V = vfloat<W>;
   const SceneAccel& scene = *ctx.rs.accel;
   ctx.counters.shadow_rays += uint64_t(popcount(mask));
-  if (!(ctx.rs.features & kFeatureTransparency)) {
+  if (!has_feature<F>(ctx.rs, kFeatureTransparency)) {
     const vmask<W> blocked = trace_occluded(scene, mask, org, dir, tfar);
     return select(blocked, V(0.0f), V(1.0f));
   }
@@ -300,9 +312,9 @@ inline void environment_samples(const EnvironmentLight& env, const RayPacketW<W>
 }
 
 // Radiance of the environment (or the background colour) along the missing lanes.
-template <int W>
+template <int W, uint32_t F = kFeaturesAll>
 inline Vec3P<W> miss_radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray, const vmask<W>& missed) {
-  if (!(ctx.rs.features & kFeatureEnvironment))
+  if (!has_feature<F>(ctx.rs, kFeatureEnvironment))
     return select(missed, Vec3P<W>::broadcast(ctx.params.background), Vec3P<W>::splat(0.0f));
   const EnvironmentLight& env = *ctx.rs.environment;
   alignas(64) float dx[W], dy[W], dz[W], r[3][W];
@@ -359,7 +371,7 @@ inline Vec3P<W> tabulated_brdf(const RenderScene& rs, const vint<W>& material, c
 }
 
 // Step 4: direct light from every light for the Phong and tabulated lanes.
-template <int W>
+template <int W, uint32_t F = kFeaturesAll>
 inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& ray, const SurfacePacket<W>& s,
                              const Vec3P<W>& n, const Vec3P<W>& ng, const MaterialPacket<W>& mat,
                              const vmask<W>& lit) {
@@ -368,9 +380,9 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
   if (none(lit)) return sum;
   const Vec3P<W> shadow_org = offset_ray_origin(s.p, ng);
   const Vec3P<W> wo = -ray.dir;
-  const bool specular = (ctx.rs.features & kFeatureSpecular) != 0;
+  const bool specular = has_feature<F>(ctx.rs, kFeatureSpecular);
   const vmask<W> tabulated = lit & mat.tabulated;
-  const bool any_tabulated = (ctx.rs.features & kFeatureTabulated) && any(tabulated);
+  const bool any_tabulated = has_feature<F>(ctx.rs, kFeatureTabulated) && any(tabulated);
   ShadingFrame<W> frame;
   Vec3P<W> wo_local;
   if (any_tabulated) {
@@ -384,7 +396,7 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
     if (none(m)) return;
     // Stop short of the light itself (a light on a surface must not shadow itself).
     const V tfar = ls.distance * V(1.0f - 1.0f / 4096.0f);
-    const V vis = shadow_visibility(ctx, m, shadow_org, ls.wi, tfar);
+    const V vis = shadow_visibility<W, F>(ctx, m, shadow_org, ls.wi, tfar);
     m &= vis > V(0.0f);
     if (none(m)) return;
     const V e = ls.scale * cos_l * vis;  // illuminance, lux per unit colour
@@ -396,7 +408,8 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
   };
   for (std::size_t li = 0; li < ctx.rs.lights.size(); ++li) {
     const LightParams& light = ctx.rs.lights[li];
-    if (!light_is_area(light.type)) {
+    constexpr uint32_t kArea = kFeatureLinear | kFeatureDisk | kFeatureRectangle;
+    if (!(F & kArea) || !light_is_area(light.type)) {
       add(sample_point_light(light, s.p, lit), Vec3P<W>::broadcast(light.color));
       continue;
     }
@@ -406,7 +419,7 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
       add(sample_area_light(light, s.p, lit, su, sv, light.samples), Vec3P<W>::broadcast(light.color));
     }
   }
-  if (ctx.rs.features & kFeatureEnvironment) {
+  if (has_feature<F>(ctx.rs, kFeatureEnvironment)) {
     const EnvironmentLight& env = *ctx.rs.environment;
     const uint32_t count = env.params().samples;
     for (uint32_t k = 0; k < count; ++k) {
@@ -423,7 +436,9 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
 
 // Radiance (cd/m^2) arriving along each active lane of `ray`. depth: bounces so far.
 // aov (primary packets only, else null) receives the first hit's attributes.
-template <int W>
+// F: the kernel's feature mask (kFeaturesAll: the general kernel; a scene may use only
+// features inside a specialised kernel's mask, render_kernels.h picks it).
+template <int W, uint32_t F = kFeaturesAll>
 inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray, int depth, PrimaryAov<W>* aov) {
   using namespace integrator_detail;
   using V = vfloat<W>;
@@ -431,7 +446,7 @@ inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray,
   PacketHitState<W> hit;
   trace_closest(*rs.accel, ray.active, ray.org, ray.dir, V::pos_inf(), hit);
   const vmask<W> hit_mask = ray.active & (hit.inst >= vint<W>(0));
-  Vec3P<W> L = miss_radiance(ctx, ray, andnot(hit_mask, ray.active));
+  Vec3P<W> L = miss_radiance<W, F>(ctx, ray, andnot(hit_mask, ray.active));
   if (aov) {
     aov->hit = hit_mask;
     aov->depth = select(hit_mask, hit.limit, V::pos_inf());
@@ -451,7 +466,7 @@ inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray,
   const V footprint = madd(ray.cone_spread, hit.limit, ray.cone_width) / cos_v;
 
   MaterialPacket<W> mat;
-  gather_materials(rs, s, footprint, mat);
+  gather_materials<W, F>(rs, s, footprint, mat);
   if (aov && aov->attributes) {
     aov->normal = n;
     aov->albedo = select(hit_mask, mat.diffuse, Vec3P<W>::splat(0.0f));
@@ -467,16 +482,16 @@ inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray,
   }
 
   // Emission and the ambient term, weighted by opacity.
-  if (rs.features & kFeatureEmission) L = select(hit_mask, madd(mat.emission, mat.opacity, L), L);
+  if (has_feature<F>(rs, kFeatureEmission)) L = select(hit_mask, madd(mat.emission, mat.opacity, L), L);
   const Vec3P<W> ambient = Vec3P<W>::broadcast(ctx.params.ambient);
   // Lit lanes: Phong and tabulated BRDFs (mirrors and glass only pass rays on).
   const vmask<W> lit = hit_mask & (mat.phong | mat.tabulated);
   L = select(lit, madd(mat.diffuse * ambient, mat.opacity, L), L);
-  const Vec3P<W> direct = direct_light(ctx, ray, s, n, ng, mat, lit);
+  const Vec3P<W> direct = direct_light<W, F>(ctx, ray, s, n, ng, mat, lit);
   L = select(lit, madd(direct, mat.opacity, L), L);
 
   if (depth >= ctx.params.max_depth) return L;
-  const uint32_t features = rs.features;
+  const uint32_t features = rs.features & F;
   auto continue_lanes = [&](const vmask<W>& m, const Vec3P<W>& w, const Vec3P<W>& org, const Vec3P<W>& dir) {
     RayPacketW<W> next;
     next.weight = ray.weight * w;
@@ -489,7 +504,7 @@ inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray,
     next.cone_spread = ray.cone_spread;
     next.pattern = ray.pattern * vint<W>(int32_t(0x9e3779b1u)) + vint<W>(depth + 1);
     next.sample = ray.sample;
-    const Vec3P<W> Li = radiance<W>(ctx, next, depth + 1, nullptr);
+    const Vec3P<W> Li = radiance<W, F>(ctx, next, depth + 1, nullptr);
     L = select(next.active, L + Li * w, L);
   };
 

@@ -33,12 +33,47 @@ using RenderTileFn = void (*)(const TileJob& job, TileCounters& counters);
 using IlluminanceFn = void (*)(const RenderScene& scene, const float* points, const float* normals, std::size_t count,
                                std::size_t first_index, uint32_t seed, float* out_lux, uint64_t& shadow_rays);
 
+// The specialised shading kernels (DESIGN.md "Skip what the scene does not need"):
+// each is the integrator compiled for a feature mask, so that code for features
+// outside it is not in the kernel at all. A scene whose features fit in one runs the
+// first that fits (at the ISA's native width); any other scene runs the general kernel
+// (tile[]), which tests every feature at run time.
+inline constexpr uint32_t kPointLightFeatures =
+    kFeatureOmni | kFeatureSpot | kFeatureParallel | kFeatureDirected | kFeatureGoniometric;
+inline constexpr uint32_t kAreaLightFeatures = kFeatureLinear | kFeatureDisk | kFeatureRectangle;
+inline constexpr int kSpecialisedKernelCount = 3;
+struct SpecialisedKernelInfo {
+  const char* name;
+  uint32_t features;
+};
+inline constexpr SpecialisedKernelInfo kSpecialisedKernels[kSpecialisedKernelCount] = {
+    // Phong (and emitters) under point lights: no textures, no secondary rays.
+    {"direct", kPointLightFeatures | kFeatureSpecular | kFeatureEmission},
+    // Whitted scenes: + textures, mirrors, glass and transparency, point lights only.
+    {"whitted", kPointLightFeatures | kFeatureSpecular | kFeatureEmission | kFeatureTextures | kFeatureMirror |
+                    kFeatureRefraction | kFeatureTransparency},
+    // Lighting studies: + area lights, the environment and tabulated BRDFs, no
+    // secondary rays.
+    {"lighting", kPointLightFeatures | kAreaLightFeatures | kFeatureEnvironment | kFeatureSpecular |
+                     kFeatureEmission | kFeatureTextures | kFeatureTabulated | kFeatureAnisotropic},
+};
+
+// The index of the first specialised kernel whose mask holds every feature of a
+// scene, or -1 (the general kernel).
+inline int specialised_kernel_for(uint32_t scene_features) {
+  for (int k = 0; k < kSpecialisedKernelCount; ++k)
+    if ((scene_features & ~kSpecialisedKernels[k].features) == 0) return k;
+  return -1;
+}
+
 struct RenderKernels {
   const char* isa_name;  // "scalar", "sse4", "avx2", "avx512"
   int native_width;      // 1, 4, 8, 16
-  // tile[k] traces primary packets of 1, 4, 8, 16 lanes (k = 0..3); null where this
-  // ISA has no kernel of that width (scalar: only 1).
+  // tile[k] traces primary packets of 1, 4, 8, 16 lanes (k = 0..3) with the general
+  // kernel; null where this ISA has no kernel of that width (scalar: only 1).
   RenderTileFn tile[4];
+  // specialised[k]: kSpecialisedKernels[k] at the native width.
+  RenderTileFn specialised[kSpecialisedKernelCount];
   IlluminanceFn illuminance;  // at the native width
 };
 

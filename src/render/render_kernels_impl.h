@@ -23,7 +23,8 @@ struct PacketBlock {
   static constexpr int kHeight = W / kWidth;
 };
 
-template <int W>
+// F: the feature mask of the shading kernel (integrator_impl.h).
+template <int W, uint32_t F = kFeaturesAll>
 inline void render_tile(const TileJob& job, TileCounters& out) {
   using V = vfloat<W>;
   using Block = PacketBlock<W>;
@@ -92,7 +93,7 @@ inline void render_tile(const TileJob& job, TileCounters& out) {
         ray.sample = uint32_t(s);
         counters.primary_rays += uint64_t(popcount(valid));
         PrimaryAov<W>& a = s == 0 ? aov0 : aov;
-        sum += radiance<W>(ctx, ray, 0, &a);
+        sum += radiance<W, F>(ctx, ray, 0, &a);
         coverage = coverage + select(a.hit, V(1.0f), V(0.0f));
       }
       const V inv(1.0f / float(spp));
@@ -144,6 +145,10 @@ inline RenderKernels make_render_kernels(const char* name) {
     k.tile[2] = &render_tile<8>;
   }
   if constexpr (Native >= 8) k.tile[3] = &render_tile<16>;
+  k.specialised[0] = &render_tile<Native, kSpecialisedKernels[0].features>;
+  k.specialised[1] = &render_tile<Native, kSpecialisedKernels[1].features>;
+  k.specialised[2] = &render_tile<Native, kSpecialisedKernels[2].features>;
+  static_assert(kSpecialisedKernelCount == 3, "instantiate every specialised kernel");
   k.illuminance = &illuminance_points<Native>;
   return k;
 }

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <string_view>
 
 namespace coray {
 namespace {
@@ -80,8 +81,30 @@ std::string check_camera(const CameraParams& camera) {
   return "";
 }
 
+const char* aa_mode_name(AaMode mode) {
+  switch (mode) {
+    case AaMode::kUniform: return "uniform";
+    case AaMode::kOff: return "off";
+    case AaMode::kAdaptive: return "adaptive";
+    case AaMode::kAdaptiveHigh: return "adaptive_high";
+  }
+  return nullptr;
+}
+
+bool aa_mode_from_name(const char* name, AaMode& mode) {
+  for (AaMode m : {AaMode::kUniform, AaMode::kOff, AaMode::kAdaptive, AaMode::kAdaptiveHigh})
+    if (std::string_view(name) == aa_mode_name(m)) {
+      mode = m;
+      return true;
+    }
+  return false;
+}
+
 std::string check_render_params(const RenderParams& params) {
   std::string problem;
+  if (!aa_mode_name(params.aa_mode))
+    return "aa_mode = " + std::to_string(uint32_t(params.aa_mode)) +
+           " is not an anti-aliasing mode (0 uniform, 1 off, 2 adaptive, 3 adaptive high)";
   if (!(problem = check_render_int("width", params.width, 1, 65536)).empty()) return problem;
   if (!(problem = check_render_int("height", params.height, 1, 65536)).empty()) return problem;
   if (!(problem = check_render_int("samples_per_pixel", params.samples_per_pixel, 1, 65536)).empty()) return problem;

@@ -27,6 +27,15 @@ struct CameraParams {
 // "" when valid, else a message naming the first bad field and its value.
 std::string check_camera(const CameraParams& camera);
 
+// Anti-aliasing: how the samples of a pixel are chosen (fixed values: the C API's
+// CorayAaMode mirrors them).
+//   kUniform       samples_per_pixel samples of a correlated multi-jittered pattern
+//                  (stratified: N x N for spp = N^2; 1: the pixel centre); the default
+//   kOff           one sample at the pixel centre, whatever samples_per_pixel says
+//   kAdaptive      adaptive refinement (adaptive_aa.h) with a 4x visibility map
+//   kAdaptiveHigh  the same with a 6x visibility map
+enum class AaMode : uint32_t { kUniform = 0, kOff = 1, kAdaptive = 2, kAdaptiveHigh = 3 };
+
 // How to render one image.
 struct RenderParams {
   int width = 640, height = 480;     // framebuffer size when a loader creates one
@@ -35,7 +44,13 @@ struct RenderParams {
   uint32_t seed = 0;                 // the same seed gives the same image at any thread count
   float background[3] = {0.0f, 0.0f, 0.0f};  // radiance of rays that miss, cd/m^2
   float ambient[3] = {0.0f, 0.0f, 0.0f};     // constant term: adds ambient * diffuse reflectance, cd/m^2
+  AaMode aa_mode = AaMode::kUniform;
 };
+
+// "uniform", "off", "adaptive", "adaptive_high"; null for a value outside the enum.
+const char* aa_mode_name(AaMode mode);
+// The mode of a name above; false (mode untouched) for any other string.
+bool aa_mode_from_name(const char* name, AaMode& mode);
 
 // "" when valid, else a message naming the first bad field and its value.
 std::string check_render_params(const RenderParams& params);

@@ -11,6 +11,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "render/adaptive_kernels.h"
 #include "render/camera_frame.h"
 #include "render/render_kernels.h"
 #include "simd/cpu_isa.h"
@@ -27,7 +28,7 @@ const RenderKernels* render_kernels_for(const char* isa_name) {
 
 namespace {
 
-RenderTileFn pick_tile_kernel(const RenderOptions& options) {
+RenderTileFn pick_tile_kernel(const RenderOptions& options, uint32_t scene_features) {
   const char* isa = options.isa ? options.isa : cpu_best_isa();
   const RenderKernels* kernels = render_kernels_for(isa);
   if (!kernels) throw std::invalid_argument(std::string("render: isa ") + isa + " is not available on this CPU");
@@ -43,8 +44,27 @@ RenderTileFn pick_tile_kernel(const RenderOptions& options) {
   if (slot < 0 || !kernels->tile[slot])
     throw std::invalid_argument("render: packet width " + std::to_string(width) + " is not available for isa " +
                                 kernels->isa_name);
+  const int specialised = specialised_kernel_for(scene_features);
+  if (width == kernels->native_width && !options.general_kernel && specialised >= 0)
+    return kernels->specialised[specialised];
   return kernels->tile[slot];
 }
+
+// The adaptive AA kernel of the same ISA and width as the tile kernel would use.
+AdaptiveTileFn pick_adaptive_kernel(const RenderOptions& options) {
+  const char* isa = options.isa ? options.isa : cpu_best_isa();
+  const AdaptiveKernels* kernels = adaptive_kernels_for(isa);
+  const RenderKernels* shading = render_kernels_for(isa);
+  if (!kernels || !shading) throw std::invalid_argument(std::string("render: isa ") + isa + " is not available on this CPU");
+  const int width = options.packet_width ? options.packet_width : shading->native_width;
+  const int slot = width == 1 ? 0 : width == 4 ? 1 : width == 8 ? 2 : width == 16 ? 3 : -1;
+  if (slot < 0 || !kernels->tile[slot])
+    throw std::invalid_argument("render: packet width " + std::to_string(width) + " is not available for isa " +
+                                kernels->isa_name);
+  return kernels->tile[slot];
+}
+
+bool is_adaptive(AaMode mode) { return mode == AaMode::kAdaptive || mode == AaMode::kAdaptiveHigh; }
 
 void clear_tile(Framebuffer& fb, const TileRect& r) {
   for (int y = r.y0; y < r.y1; ++y)
@@ -62,12 +82,16 @@ RenderStats render_frame(const RenderScene& scene, const CameraParams& camera, c
   const std::string problem = check_render_params(params);
   if (!problem.empty()) throw std::invalid_argument("render settings: " + problem);
   if (!scene.accel) throw std::invalid_argument("render: the scene has no committed state");
-  const RenderTileFn tile_fn = pick_tile_kernel(options);
+  const RenderTileFn tile_fn = pick_tile_kernel(options, scene.features);
+  // Anti-aliasing: adaptive tiles go to the adaptive kernel; "off" is one centre sample.
+  const AdaptiveTileFn adaptive_fn = is_adaptive(params.aa_mode) ? pick_adaptive_kernel(options) : nullptr;
+  RenderParams tile_params = params;
+  if (params.aa_mode == AaMode::kOff) tile_params.samples_per_pixel = 1;
   const CameraFrame frame = make_camera_frame(camera, framebuffer.width(), framebuffer.height());
   framebuffer.clear();
 
   const int tiles = framebuffer.tile_count();
-  std::vector<TileCounters> counters(static_cast<std::size_t>(tiles));
+  std::vector<AdaptiveTileCounters> counters(static_cast<std::size_t>(tiles));
   std::vector<uint8_t> done(static_cast<std::size_t>(tiles), 0);
   std::atomic<int> finished{0};
   std::atomic<bool> cancel{false};
@@ -80,8 +104,11 @@ RenderStats render_frame(const RenderScene& scene, const CameraParams& camera, c
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
     for (int t = range.begin(); t != range.end(); ++t) {
       if (cancel.load(std::memory_order_relaxed)) return;
-      const TileJob job{&scene, &frame, &params, &framebuffer, framebuffer.tile(t)};
-      tile_fn(job, counters[std::size_t(t)]);
+      const TileJob job{&scene, &frame, &tile_params, &framebuffer, framebuffer.tile(t)};
+      if (adaptive_fn)
+        adaptive_fn(job, counters[std::size_t(t)]);
+      else
+        tile_fn(job, counters[std::size_t(t)].shading);
       done[std::size_t(t)] = 1;
       const int n = finished.fetch_add(1, std::memory_order_acq_rel) + 1;
       if (progress && std::this_thread::get_id() == caller && n < tiles) {
@@ -97,10 +124,12 @@ RenderStats render_frame(const RenderScene& scene, const CameraParams& camera, c
   if (progress) progress(1.0f);  // the image is complete: a "stop" now changes nothing
 
   RenderStats stats;
-  for (const TileCounters& c : counters) {
-    stats.primary_rays += c.primary_rays;
-    stats.shadow_rays += c.shadow_rays;
-    stats.secondary_rays += c.secondary_rays;
+  for (const AdaptiveTileCounters& c : counters) {
+    stats.primary_rays += c.shading.primary_rays;
+    stats.shadow_rays += c.shading.shadow_rays;
+    stats.secondary_rays += c.shading.secondary_rays;
+    stats.visibility_rays += c.visibility_rays;
+    stats.refined_pixels += c.refined_pixels;
   }
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return stats;

@@ -22,6 +22,11 @@ struct RenderStats {
   uint64_t primary_rays = 0;
   uint64_t shadow_rays = 0;
   uint64_t secondary_rays = 0;
+  // Adaptive anti-aliasing only (0 otherwise): id-only rays of the visibility maps,
+  // and the pixels that needed more than their corners. primary_rays counts shaded
+  // camera rays in every mode, so primary_rays / pixels is the rays per pixel.
+  uint64_t visibility_rays = 0;
+  uint64_t refined_pixels = 0;
 };
 
 // Called from the rendering thread with the fraction of tiles done; returns false to
@@ -36,6 +41,10 @@ class RenderCancelled : public std::runtime_error {
 struct RenderOptions {
   const char* isa = nullptr;  // "scalar", "sse4", "avx2", "avx512"; null: the widest the CPU has
   int packet_width = 0;       // lanes per primary packet: 1, 4, 8, 16; 0: the ISA's native width
+  // Shading kernel: at the native width a scene runs the specialised kernel its
+  // features fit (render_kernels.h) unless this asks for the general one (benches and
+  // tests compare the two); other widths always run the general one.
+  bool general_kernel = false;
 };
 
 // Renders every pixel of `framebuffer` (RGBA and its AOV planes). Throws

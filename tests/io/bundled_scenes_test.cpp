@@ -192,9 +192,13 @@ static void seed_scenes_keep_their_figures(void**) {
       assert_int_equal(s.render.max_depth, e.depth);
     }
   }
-  // Car: the paint (to become the measured BRDF), refracting glass, a transparent cover.
+  // Car: the paint is a measured tabulated BRDF, refracting glass, a transparent cover.
   const SceneDescription car = load(kScenes / "car.json");
-  assert_true(material_index(car, "car_paint") >= 0);
+  const int paint = material_index(car, "car_paint");
+  assert_true(paint >= 0);
+  assert_true(car.materials[std::size_t(paint)].type == MaterialType::kTabulated &&
+              car.materials[std::size_t(paint)].brdf != nullptr);
+  assert_true(used_materials(car, MaterialType::kTabulated) >= 1);
   assert_true(used_materials(car, MaterialType::kDielectric) >= 2);
   assert_true(used_materials(car, MaterialType::kPhong, /*transparent_only=*/true) >= 1);
   // Glass: refracting glassware and many textured surfaces.

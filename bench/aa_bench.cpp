@@ -1,0 +1,181 @@
+// aa_bench [--quick] [--out DIR] — anti-aliasing error against time: uniform 1, 4, 9,
+// 16, 25 spp and the two adaptive modes, against a 256-spp stratified reference, on
+// the demo scene (scenes/demo.json) and a synthetic edge scene (white half-planes and
+// thin wires at several angles, and a lit sphere, on black). Writes DIR/aa_error.csv:
+//   scene,mode,spp,shaded_rays_per_pixel,id_rays_per_pixel,refined_share,seconds,rmse,max_error
+// Errors are on the linear RGB in cd/m^2 divided by the reference image's mean
+// luminance-ish level (the mean of its RGB), so the two scenes compare. Time: the wall
+// time of the render on one thread (threads=1), best of `repeat` runs.
+// bench/plot_aa.py makes DIR/aa_error.png from it.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "c_api/coray.h"
+
+namespace {
+
+void check(CorayStatus s, const char* what) {
+  if (s != CORAY_OK) {
+    std::fprintf(stderr, "aa_bench: %s: %s\n", what, coray_last_error());
+    std::exit(1);
+  }
+}
+
+// The synthetic edge scene: a camera looking down at z = 0; half-planes and wires 0.1
+// pixel wide (at 512 px) at several angles, a sphere under a light; ambient lit, so
+// the edges are black/white steps and the sphere's terminator and shadow are smooth.
+std::string edge_scene_json(int width, int height) {
+  const double pixel = 2.0 * 2.0 * std::tan(20.0 * 3.14159265358979 / 180.0) / height;
+  std::string s = R"({"format": "coray-scene", "version": 1,
+  "camera": {"position": [0, 0, 2], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov": 40},
+  "render": {"width": )" + std::to_string(width) + R"(, "height": )" + std::to_string(height) +
+                  R"(, "ambient": [1, 1, 1], "background": [0, 0, 0]},
+  "materials": [{"name": "white", "diffuse": 1.0}, {"name": "grey", "diffuse": 0.5, "specular": 0.3, "exponent": 40}],
+  "meshes": [)";
+  int strips = 0;
+  auto strip = [&](double cx, double cy, double degrees, double w, double len) {
+    const double a = degrees * 3.14159265358979 / 180.0, t[2] = {std::cos(a), std::sin(a)},
+                 n[2] = {-std::sin(a), std::cos(a)};
+    const double p[4][2] = {{cx - len * t[0], cy - len * t[1]},
+                            {cx + len * t[0], cy + len * t[1]},
+                            {cx + len * t[0] + w * n[0], cy + len * t[1] + w * n[1]},
+                            {cx - len * t[0] + w * n[0], cy - len * t[1] + w * n[1]}};
+    char buf[600];
+    std::snprintf(buf, sizeof buf,
+                  R"({"name": "strip%d", "material": "white", "inline": {"positions": [%.6f, %.6f, 0, %.6f, %.6f, 0, %.6f, %.6f, 0, %.6f, %.6f, 0], "indices": [0, 1, 2, 0, 2, 3]}},)",
+                  strips++, p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1], p[3][0], p[3][1]);
+    s += buf;
+  };
+  // A wedge between two half-plane edges (the region left of each), wires in the rest.
+  strip(-0.2, -0.05, 17.0, 3.0, 3.0);
+  strip(0.35, 0.2, 71.0, 0.3, 0.25);
+  for (int i = 0; i < 5; ++i) strip(-0.55 + 0.1 * i, -0.45, 8.0 + 19.0 * i, 0.1 * pixel, 0.25);
+  s += R"({"name": "ball", "material": "grey", "sphere": {"center": [0.3, -0.35, 0.12], "radius": 0.12}}],
+  "lights": [{"type": "omni", "position": [1, 1, 2], "intensity": 6}]})";
+  return s;
+}
+
+struct Image {
+  std::vector<float> rgb;
+  int w = 0, h = 0;
+};
+
+struct Loaded {
+  CorayDevice device = nullptr;
+  CorayScene scene = nullptr;
+  CorayCamera camera = nullptr;
+  CorayRenderSettings settings{};
+};
+
+struct Run {
+  Image image;
+  CorayRenderStats stats{};
+  double seconds = 0;
+};
+
+Run render(Loaded& l, uint32_t mode, uint32_t spp, int repeat) {
+  CorayRenderSettings s = l.settings;
+  s.aa_mode = mode;
+  s.samples_per_pixel = spp;
+  CorayFramebuffer fb = nullptr;
+  check(coray_framebuffer_create(l.device, s.width, s.height, 0, &fb), "framebuffer");
+  Run r;
+  r.seconds = 1e30;
+  r.stats.struct_size = sizeof(CorayRenderStats);
+  for (int i = 0; i < repeat; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    check(coray_render(l.scene, l.camera, fb, &s, nullptr, nullptr, &r.stats), "render");
+    r.seconds = std::min(r.seconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  void* data = nullptr;
+  size_t stride = 0;
+  check(coray_framebuffer_map(fb, CORAY_PLANE_RGBA, &data, &stride), "map");
+  r.image.w = int(s.width), r.image.h = int(s.height);
+  r.image.rgb.resize(std::size_t(s.width) * s.height * 3);
+  for (uint32_t y = 0; y < s.height; ++y) {
+    const float* row = reinterpret_cast<const float*>(static_cast<const char*>(data) + y * stride);
+    for (uint32_t x = 0; x < s.width; ++x)
+      for (int c = 0; c < 3; ++c) r.image.rgb[(std::size_t(y) * s.width + x) * 3 + c] = row[4 * x + c];
+  }
+  coray_release(fb);
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  std::string out = ".";
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--quick")) quick = true;
+    else if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: aa_bench [--quick] [--out DIR]\n");
+      return 2;
+    }
+  }
+  std::filesystem::create_directories(out);
+  const int width = quick ? 192 : 512, height = quick ? 144 : 384;
+  const int repeat = quick ? 1 : 2;
+  const uint32_t reference_spp = quick ? 64 : 256;
+  const std::string edge_path = out + "/aa_edge_scene.json";
+  std::ofstream(edge_path) << edge_scene_json(width, height);
+  const std::string demo_path = std::string(CORAY_SOURCE_DIR) + "/scenes/demo.json";
+
+  std::FILE* csv = std::fopen((out + "/aa_error.csv").c_str(), "w");
+  if (!csv) {
+    std::fprintf(stderr, "aa_bench: cannot write %s/aa_error.csv\n", out.c_str());
+    return 1;
+  }
+  std::fprintf(csv, "scene,mode,spp,shaded_rays_per_pixel,id_rays_per_pixel,refined_share,seconds,rmse,max_error\n");
+  for (const auto& [name, path] : {std::pair<const char*, std::string>{"edges", edge_path}, {"demo", demo_path}}) {
+    Loaded l;
+    check(coray_device_create("threads=1", &l.device), "device");
+    coray_render_settings_init(&l.settings);
+    check(coray_scene_load(l.device, path.c_str(), &l.scene, &l.camera, &l.settings, nullptr), path.c_str());
+    l.settings.width = uint32_t(width), l.settings.height = uint32_t(height);
+    const Run ref = render(l, CORAY_AA_UNIFORM, reference_spp, 1);
+    double level = 0;
+    for (float v : ref.image.rgb) level += v;
+    level /= double(ref.image.rgb.size());
+    struct Config {
+      const char* mode;
+      uint32_t aa, spp;
+    };
+    const Config configs[] = {{"uniform", CORAY_AA_UNIFORM, 1},  {"uniform", CORAY_AA_UNIFORM, 4},
+                              {"uniform", CORAY_AA_UNIFORM, 9},  {"uniform", CORAY_AA_UNIFORM, 16},
+                              {"uniform", CORAY_AA_UNIFORM, 25}, {"adaptive", CORAY_AA_ADAPTIVE, 1},
+                              {"adaptive_high", CORAY_AA_ADAPTIVE_HIGH, 1}};
+    for (const Config& c : configs) {
+      const Run r = render(l, c.aa, c.spp, repeat);
+      double sum = 0, worst = 0;
+      for (std::size_t i = 0; i < r.image.rgb.size(); ++i) {
+        const double d = (double(r.image.rgb[i]) - double(ref.image.rgb[i])) / level;
+        sum += d * d;
+        worst = std::max(worst, std::fabs(d));
+      }
+      const double pixels = double(width) * height;
+      const double rmse = std::sqrt(sum / double(r.image.rgb.size()));
+      std::fprintf(csv, "%s,%s,%u,%.4f,%.3f,%.4f,%.4f,%.6f,%.6f\n", name, c.mode, c.spp,
+                   double(r.stats.primary_rays) / pixels, double(r.stats.visibility_rays) / pixels,
+                   double(r.stats.refined_pixels) / pixels, r.seconds, rmse, worst);
+      std::printf("%-6s %-14s spp %2u: %6.3f shaded + %5.2f id rays/px, %5.1f%% refined, %7.3f s, rmse %.5f, max %.4f\n",
+                  name, c.mode, c.spp, double(r.stats.primary_rays) / pixels, double(r.stats.visibility_rays) / pixels,
+                  100.0 * double(r.stats.refined_pixels) / pixels, r.seconds, rmse, worst);
+    }
+    coray_release(l.camera);
+    coray_release(l.scene);
+    coray_release(l.device);
+  }
+  std::fclose(csv);
+  std::printf("wrote %s/aa_error.csv\n", out.c_str());
+  return 0;
+}

@@ -1,0 +1,174 @@
+// Adaptive anti-aliasing: the fixed design of the three refinement levels (sample
+// positions, zones, discontinuity tables, box-filter weights, thresholds). Plain
+// constexpr data shared by every ISA's kernel (adaptive_kernels_impl.h) and by the
+// tests, which check the tables against the rules written here.
+//
+// Per 64x64 tile:
+//   visibility map  kVisibilityFactor{Normal,High} x that many id-only rays per pixel
+//                   (plus a one-sample ring round the tile); neighbouring samples that
+//                   see different objects, strongly different normals or depths mark
+//                   the pixels they touch, the zones their midpoint lies in, and vote
+//                   for the edge's direction (visibility_map_impl.h).
+//   level 1         rays through the pixel corners, a (w+1) x (h+1) matrix shared by
+//                   neighbouring pixels. A pixel with no mark and no corner contrast
+//                   is the corners' average. Otherwise the corner differences decide
+//                   the direction: a discontinuity whose colour changes along x
+//                   ("vertical") is handled in a frame rotated by 90 degrees, so one
+//                   code path, written for a horizontal discontinuity (colour changing
+//                   along v), serves both.
+//   level 2         rays through E, F, G, H, the centres of the pixel's quadrants in
+//                   the local frame. Per channel (R, G, B) one quad of comparisons
+//                   (A-E, B-F, C-G, D-H) gives a 4-bit mask; the mask indexes the
+//                   discontinuity table of the pixel's column case (does A-C, does
+//                   B-D contrast in that channel), giving zone flags z0..z4; the three
+//                   channels' flags are OR-ed, with the zones the visibility map marked.
+//   level 3         one zigzag packet into each flagged zone: points 1/20 pixel apart
+//                   along v (the high gradient), alternating between two columns.
+//                   Even points are traced; an odd point is traced where its zone was
+//                   marked by the visibility map (geometry may be thinner than 1/10
+//                   pixel) or its two neighbours contrast, else interpolated as their
+//                   mean. The box filter then writes the pixel at once: each zone
+//                   weighs its area, a flagged zone by the mean of its points, an
+//                   unflagged one by its fixed level-1/2 samples (kZoneSampleWeights).
+//
+// Local frame: (u, v) in [0, 1]^2, u to the right, v downwards for a horizontal
+// discontinuity (identity); for a vertical one the frame is the pixel turned by 90
+// degrees: x = 1 - v, y = u (so the colour change along x becomes one along v).
+//
+//   v=0   A +----------+----------+ B        zones (local frame):
+//           |   z0  E  |  F  z1   |            z0 = [0, .5] x [0, .25]   area 1/8
+//   v=.25   +----------+----------+            z1 = [.5, 1] x [0, .25]   area 1/8
+//           |          z4         |            z4 = [0, 1] x [.25, .75]  area 1/2
+//   v=.75   +----------+----------+            z2 = [0, .5] x [.75, 1]   area 1/8
+//           |   z2  G  |  H  z3   |            z3 = [.5, 1] x [.75, 1]   area 1/8
+//   v=1   C +----------+----------+ D        E(.25,.25) F(.75,.25) G(.25,.75) H(.75,.75)
+//
+// Discontinuity tables: on the left column the transitions A->E (bit 0: z0), E->G
+// (inferred: z4) and G->C (bit 2: z2) must add up to A->C: the middle transition is
+// inferred by parity, m = b0 ^ b2 ^ contrast(A, C); likewise on the right with bits
+// 1, 3 and contrast(B, D). A mask with no bit and no column contrast (a pixel marked
+// only by the visibility map) flags nothing here: the visibility map's zones cover it,
+// and a pixel left with no zone at all gets z4.
+#pragma once
+#include <array>
+#include <cstdint>
+
+namespace coray::adaptive_aa {
+
+// Visibility samples per pixel along each axis: normal and high quality.
+inline constexpr int kVisibilityFactorNormal = 4;
+inline constexpr int kVisibilityFactorHigh = 6;
+
+// Colour contrast of two samples, per channel: |a - b| > kContrastRelative * max(a, b)
+// + kContrastAbsolute (cd/m^2). Relative, because the framebuffer is in physical units
+// of any scale; the absolute floor only keeps 0 and 1e-20 from counting as an edge.
+inline constexpr float kContrastRelative = 0.1f;
+inline constexpr float kContrastAbsolute = 1.0e-6f;
+// Visibility discontinuity between two samples of the same object (different
+// triangles): normals more than kNormalAngle apart (cosine below this) or depths
+// differing by more than kDepthRelative of the nearer one.
+inline constexpr float kNormalCosine = 0.8191520f;  // cos(35 degrees)
+inline constexpr float kDepthRelative = 0.1f;
+
+inline constexpr int kZoneCount = 5;
+inline constexpr uint32_t kAllZones = (1u << kZoneCount) - 1u;
+
+struct Point2 {
+  float u, v;
+};
+
+// Level 2 samples E, F, G, H in the local frame (quadrant centres).
+inline constexpr std::array<Point2, 4> kLevel2Points = {{{0.25f, 0.25f}, {0.75f, 0.25f}, {0.25f, 0.75f}, {0.75f, 0.75f}}};
+
+// Zone rectangles [u0, u1] x [v0, v1] in the local frame, and their areas.
+struct ZoneRect {
+  float u0, v0, u1, v1;
+};
+inline constexpr std::array<ZoneRect, kZoneCount> kZones = {{{0.0f, 0.0f, 0.5f, 0.25f},
+                                                            {0.5f, 0.0f, 1.0f, 0.25f},
+                                                            {0.0f, 0.75f, 0.5f, 1.0f},
+                                                            {0.5f, 0.75f, 1.0f, 1.0f},
+                                                            {0.0f, 0.25f, 1.0f, 0.75f}}};
+inline constexpr std::array<float, kZoneCount> kZoneArea = {0.125f, 0.125f, 0.125f, 0.125f, 0.5f};
+
+// Zigzag points of each zone: 1/20 pixel apart along v, alternating between the two
+// quarter columns of the zone. z0..z3 have 5 points (v extent 1/4), z4 has 10.
+inline constexpr float kZigzagStep = 0.05f;
+inline constexpr std::array<int, kZoneCount> kZigzagCount = {5, 5, 5, 5, 10};
+inline constexpr int kMaxZigzagCount = 10;
+inline constexpr int kMaxZigzagPoints = 30;  // all five zones
+
+constexpr Point2 zigzag_point(int zone, int k) {
+  const ZoneRect& z = kZones[std::size_t(zone)];
+  const float du = 0.25f * (z.u1 - z.u0);
+  const float u = (k % 2 == 0) ? z.u0 + du : z.u1 - du;
+  // z2 and z3 run upwards from the bottom edge (the mirror images of z0 and z1).
+  const float v = (zone == 2 || zone == 3) ? z.v1 - 0.025f - kZigzagStep * float(k)
+                                           : z.v0 + 0.025f + kZigzagStep * float(k);
+  // z0 and z2 start in the left column; z1 and z3 in the right (mirror images).
+  const float uu = (zone == 1 || zone == 3) ? z.u0 + z.u1 - u : u;
+  return {uu, v};
+}
+
+// The known level-2 sample that closes a zone's zigzag after its last point (an odd
+// last point interpolates between its predecessor and this one): z4's last point
+// (.75, .725) lies next to H. -1: the zone has an odd count and ends on a traced point.
+inline constexpr std::array<int, kZoneCount> kZigzagEndSample = {-1, -1, -1, -1, 7};
+
+// Samples of a pixel, as indices into its sample vector: A B C D (corners in the
+// local frame), E F G H (level 2).
+enum SampleIndex : int { kA = 0, kB, kC, kD, kE, kF, kG, kH, kFixedSamples };
+
+// An unflagged zone's value: the mean of its corner and its quadrant centre (z0..z3),
+// the mean of E..H (z4).
+inline constexpr float kZoneSampleWeights[kZoneCount][kFixedSamples] = {
+    {0.5f, 0, 0, 0, 0.5f, 0, 0, 0},
+    {0, 0.5f, 0, 0, 0, 0.5f, 0, 0},
+    {0, 0, 0.5f, 0, 0, 0, 0.5f, 0},
+    {0, 0, 0, 0.5f, 0, 0, 0, 0.5f},
+    {0, 0, 0, 0, 0.25f, 0.25f, 0.25f, 0.25f}};
+
+// Zone flags from one channel's level-2 mask (bit i: sample i of A..D contrasts with
+// its quadrant centre E..H) and column case (bit 0: A-C contrasts, bit 1: B-D).
+constexpr uint32_t discontinuity_zones(uint32_t mask, uint32_t column_case) {
+  const uint32_t b0 = mask & 1u, b1 = (mask >> 1) & 1u, b2 = (mask >> 2) & 1u, b3 = (mask >> 3) & 1u;
+  const uint32_t left = column_case & 1u, right = (column_case >> 1) & 1u;
+  uint32_t zones = (b0 << 0) | (b1 << 1) | (b2 << 2) | (b3 << 3);
+  if ((b0 ^ b2 ^ left) | (b1 ^ b3 ^ right)) zones |= 1u << 4;
+  return zones;
+}
+
+using DiscontinuityTable = std::array<uint8_t, 16>;
+
+constexpr std::array<DiscontinuityTable, 4> make_discontinuity_tables() {
+  std::array<DiscontinuityTable, 4> tables{};
+  for (uint32_t c = 0; c < 4; ++c)
+    for (uint32_t m = 0; m < 16; ++m) tables[c][m] = uint8_t(discontinuity_zones(m, c));
+  return tables;
+}
+
+// tables[column case][level-2 mask] -> zone flags, built at compile time.
+inline constexpr std::array<DiscontinuityTable, 4> kDiscontinuityTables = make_discontinuity_tables();
+
+// The zones (bit set) whose closed rectangle contains the local point (u, v).
+constexpr uint32_t zones_containing(float u, float v) {
+  uint32_t zones = 0;
+  for (int z = 0; z < kZoneCount; ++z) {
+    const ZoneRect& r = kZones[std::size_t(z)];
+    if (u >= r.u0 && u <= r.u1 && v >= r.v0 && v <= r.v1) zones |= 1u << z;
+  }
+  return zones;
+}
+
+// Local frame of a pixel -> offset inside the pixel (x right, y down, [0, 1]^2).
+// vertical: the frame turned by 90 degrees (x = 1 - v, y = u).
+constexpr Point2 local_to_pixel(bool vertical, Point2 p) { return vertical ? Point2{1.0f - p.v, p.u} : p; }
+// Its inverse.
+constexpr Point2 pixel_to_local(bool vertical, Point2 q) { return vertical ? Point2{q.v, 1.0f - q.u} : q; }
+
+// Corner c (A, B, C, D of the local frame) of a pixel as offsets (dx, dy) in {0, 1}.
+constexpr Point2 local_corner(bool vertical, int c) {
+  return local_to_pixel(vertical, Point2{float(c & 1), float(c >> 1)});
+}
+
+}  // namespace coray::adaptive_aa

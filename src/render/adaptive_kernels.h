@@ -1,0 +1,34 @@
+// The table of adaptive anti-aliasing tile kernels of one ISA
+// (adaptive_kernels_<isa>.cpp, only instantiations of adaptive_kernels_impl.h), and
+// the pick for an ISA name. The renderer sends the tiles of an adaptive AA mode here.
+#pragma once
+#include <cstdint>
+
+#include "render/render_kernels.h"
+
+namespace coray {
+
+// What an adaptive tile did beyond the shading counters.
+struct AdaptiveTileCounters {
+  TileCounters shading;             // primary = shaded camera rays (corners, E..H, zigzags, AOV centres)
+  uint64_t visibility_rays = 0;     // id-only rays of the visibility map
+  uint64_t refined_pixels = 0;      // pixels that went past level 1
+};
+
+using AdaptiveTileFn = void (*)(const TileJob& job, AdaptiveTileCounters& counters);
+
+struct AdaptiveKernels {
+  const char* isa_name;
+  // tile[k]: packets of 1, 4, 8, 16 lanes (k = 0..3); null where the ISA lacks it.
+  AdaptiveTileFn tile[4];
+};
+
+const AdaptiveKernels* adaptive_kernels_scalar();
+const AdaptiveKernels* adaptive_kernels_sse4();
+const AdaptiveKernels* adaptive_kernels_avx2();
+const AdaptiveKernels* adaptive_kernels_avx512();
+
+// The table for an ISA the CPU runs, else null.
+const AdaptiveKernels* adaptive_kernels_for(const char* isa_name);
+
+}  // namespace coray
