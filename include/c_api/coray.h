@@ -691,7 +691,8 @@ typedef enum CorayMaterialType {
  * frame (normal = shading normal, tangent = dp/du of the texture coordinates, else the
  * first triangle edge); lit by the lights like Phong, no reflected rays; diffuse,
  * specular, exponent and textures do not apply (a texture is refused); emission and
- * opacity do.
+ * opacity do. The render settings' ambient term reaches it times the table's
+ * directional albedo at normal incidence (which also fills the albedo AOV).
  */
 typedef struct CorayMaterialDesc {
   uint32_t struct_size;            /* sizeof(CorayMaterialDesc) */

@@ -336,7 +336,7 @@ BrdfTable parse_text(const std::string& bytes, const std::string& name, BrdfEner
       parse_error(in.where(word), "expected 'axis', got '" + std::string(word.text.substr(0, 40)) + "'");
     const Token axis_name = in.expect("an axis name");
     if (axis_name.text != brdf_axis_name(kind, k))
-      parse_error(in.where(axis_name), "axis " + std::to_string(k) + " of a " + brdf_kind_name(kind) +
+      parse_error(in.where(axis_name), "axis " + std::to_string(k) + " of " + "an " + brdf_kind_name(kind) +
                                            " table is " + brdf_axis_name(kind, k) + ", got '" +
                                            std::string(axis_name.text.substr(0, 40)) + "'");
     const uint64_t n = in.unsigned_value("an axis size", uint64_t(kBrdfMaxAxisSize));

@@ -76,8 +76,7 @@ std::string check_material(const MaterialParams& m, int64_t texture_count) {
       return "a tabulated material needs its BRDF table (coray_material_create_from_brdf(), or \"brdf\" in a scene "
              "file)";
     if (m.diffuse_texture >= 0)
-      return "diffuse_texture = " + std::to_string(m.diffuse_texture) +
-             ": a tabulated material takes no texture (its BRDF is the table)";
+      return "diffuse_texture is set: a tabulated material takes no texture (its BRDF is the table)";
     const BrdfTable::MaxAlbedo a = m.brdf->max_albedo();
     if (a.value > 1.0 + kBrdfAlbedoTolerance)
       return "the BRDF table \"" + m.brdf->name() + "\" reflects " + material_value_text(float(a.value)) +
