@@ -82,12 +82,17 @@ inline float randfloat(uint32_t i, uint32_t p) {
 // columns of k = ceil(n / m) sub-rows, and n strata in y, so every count is
 // stratified in both axes and unbiased (an m x k grid with m k > n, filled as if it
 // were n, would leave its last cells empty).
-inline void cmj_sample(uint32_t s, uint32_t n, uint32_t p, float& x, float& y) {
-  using namespace sampling_detail;
+// The columns m = floor(sqrt(n)) (at least 1) of a pattern of n samples.
+inline uint32_t cmj_columns(uint32_t n) {
   uint32_t m = uint32_t(std::sqrt(double(n)));
   while (m * m > n) --m;  // exact floor whatever the rounding of sqrt
   while ((m + 1) * (m + 1) <= n) ++m;
-  m = m > 0 ? m : 1u;
+  return m > 0 ? m : 1u;
+}
+
+inline void cmj_sample(uint32_t s, uint32_t n, uint32_t p, float& x, float& y) {
+  using namespace sampling_detail;
+  const uint32_t m = cmj_columns(n);
   const uint32_t k = (n + m - 1) / m;
   s = permute(s, n, p * 0x51633e2du);
   const uint32_t sx = permute(s % m, m, p * 0x68bc21ebu);

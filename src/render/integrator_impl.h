@@ -34,6 +34,7 @@
 #include "material/fresnel.h"
 #include "material/phong.h"
 #include "math/sampling.h"
+#include "math/sampling_packet.h"
 #include "math/vec3_packet.h"
 #include "render/offset_ray.h"
 #include "render/packet_trace.h"
@@ -266,15 +267,17 @@ inline void area_sample_points(const RayPacketW<W>& ray, uint32_t li, uint32_t k
   const uint32_t spp = params.samples_per_pixel > 0 ? uint32_t(params.samples_per_pixel) : 1u;
   const uint32_t total = light.samples * spp;
   const uint32_t index = ray.sample * light.samples + k;
-  alignas(64) int32_t pattern[W];
-  alignas(64) float u[W], v[W];
-  storeu(pattern, ray.pattern);
-  for (int i = 0; i < W; ++i) {
-    cmj_sample(index, total, hash_combine(uint32_t(pattern[i]), li), u[i], v[i]);
-    if (light.type == LightType::kDisk) concentric_disk(u[i], v[i], u[i], v[i]);
+  // The lanes' patterns: hash_combine(pattern, li) lane-wise (math/sampling.h).
+  const vint<W> seed = ray.pattern;
+  const vint<W> mixed = seed ^ (vint<W>(int32_t(li + 0x9e3779b9u)) + (seed << 6) + srl(seed, 2));
+  cmj_sample_packet<W>(index, total, hash32_packet<W>(mixed), su, sv);
+  if (light.type == LightType::kDisk) {
+    alignas(64) float u[W], v[W];
+    storeu(u, su), storeu(v, sv);
+    for (int i = 0; i < W; ++i) concentric_disk(u[i], v[i], u[i], v[i]);
+    su = vfloat<W>::loadu(u);
+    sv = vfloat<W>::loadu(v);
   }
-  su = vfloat<W>::loadu(u);
-  sv = vfloat<W>::loadu(v);
 }
 
 // Importance sample k of `count` of the environment for every lane of `active`: the

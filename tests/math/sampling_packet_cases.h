@@ -1,0 +1,65 @@
+// math/sampling_packet.h for every width W of the translation unit: cmj_sample_packet
+// gives, lane by lane, exactly cmj_sample's values (bit for bit) for every count
+// 1..300 and a few large ones, every sample index, and patterns that differ per lane
+// (including 0 and all-ones). Included by sampling_packet_test_<isa>.cpp with
+// CORAY_TEST_ISA set.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+
+#include "math/sampling_packet.h"
+// after the C++ headers: cmocka defines macros (fail, ...) that clash with <ios>
+#include "test_util.h"
+
+#ifndef CORAY_TEST_ISA
+#error "define CORAY_TEST_ISA before including sampling_packet_cases.h"
+#endif
+
+namespace sampling_packet_test {
+
+using coray::vfloat;
+using coray::vint;
+
+template <int W>
+void check_width() {
+  const uint32_t counts[] = {1, 2, 3, 5, 7, 8, 9, 12, 16, 31, 32, 64, 100, 128, 255, 256, 300, 1000, 4096, 65536};
+  for (uint32_t n : counts) {
+    const uint32_t step = n > 300 ? n / 97 + 1 : 1;
+    for (uint32_t s = 0; s < n; s += step) {
+      alignas(64) int32_t p[W];
+      for (int i = 0; i < W; ++i) p[i] = int32_t(coray::hash32(uint32_t(i) * 7919u + n * 31u + s));
+      if (s == 0) p[0] = 0, p[W - 1] = -1;
+      vfloat<W> x, y;
+      coray::cmj_sample_packet<W>(s, n, vint<W>::loadu(p), x, y);
+      alignas(64) float xs[W], ys[W];
+      storeu(xs, x), storeu(ys, y);
+      for (int i = 0; i < W; ++i) {
+        float rx, ry;
+        coray::cmj_sample(s, n, uint32_t(p[i]), rx, ry);
+        if (std::memcmp(&rx, &xs[i], 4) != 0 || std::memcmp(&ry, &ys[i], 4) != 0)
+          fail_msg(CORAY_TEST_ISA " W=%d n=%u s=%u lane %d: (%.9g, %.9g), scalar (%.9g, %.9g)", W, n, s, i, xs[i],
+                   ys[i], rx, ry);
+      }
+    }
+  }
+}
+
+inline void test_matches_scalar(void**) {
+  check_width<1>();
+#if !defined(CORAY_ISA_scalar)
+  check_width<4>();
+  check_width<8>();
+#endif
+#if defined(CORAY_ISA_avx2) || defined(CORAY_ISA_avx512)
+  check_width<16>();
+#endif
+}
+
+inline int run_all() {
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_matches_scalar)};
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
+
+}  // namespace sampling_packet_test

@@ -1,0 +1,6 @@
+// math/sampling_packet.h for every width of a scalar translation unit, against the
+// scalar cmj_sample (see sampling_packet_cases.h).
+#define CORAY_TEST_ISA "scalar"
+#include "sampling_packet_cases.h"
+
+int main() { return sampling_packet_test::run_all(); }
