@@ -61,6 +61,7 @@ from coray.errors import (Cancelled, CancelledError, Error, InternalError,  # no
                           ParseError, Status, Unsupported, check, status_name)
 from coray.texture import Texture, TextureEncoding, TextureWrap  # noqa: E402
 from coray.material import Material, MaterialParams, MaterialType  # noqa: E402
+from coray.daylight import Daylight, DaylightInfo, daylight_compute  # noqa: E402
 from coray.light import Light, LightParams, LightType  # noqa: E402
 from coray.camera import Camera, CameraParams, CameraType  # noqa: E402
 from coray.tonemap import OutputEncoding, TonemapOperator, TonemapSettings  # noqa: E402
@@ -71,7 +72,7 @@ from coray.rays import (HIT_DTYPE, INVALID_ID, MISS_RECORD, RAY_DTYPE, Hit, Ray,
                         make_rays, rays_from)
 from coray.scene import (DEFAULT, DYNAMIC, PACKET_WIDTHS, ROBUST, HitList, Scene,  # noqa: E402
                          SceneInfo, iter_packets)
-from coray.render import (LoadedScene, ProgressCallback, RenderSettings,  # noqa: E402
+from coray.render import (AaMode, LoadedScene, ProgressCallback, RenderSettings,  # noqa: E402
                           RenderStats, load_scene, render)
 
 #: The version string of the coray.h the binding was built against.
@@ -89,8 +90,8 @@ def version() -> str:
 __version__ = version()
 
 __all__ = [
-    "ALL_AOVS", "Camera", "CameraParams", "CameraType", "Cancelled", "CancelledError",
-    "DEFAULT", "DYNAMIC", "Device", "Error", "Framebuffer", "Geometry", "GeometryInfo",
+    "ALL_AOVS", "AaMode", "Camera", "CameraParams", "CameraType", "Cancelled", "CancelledError",
+    "DEFAULT", "Daylight", "DaylightInfo", "DYNAMIC", "Device", "Error", "Framebuffer", "Geometry", "GeometryInfo",
     "HIT_DTYPE", "Hit", "HitList", "IDENTITY", "INVALID_ID", "ISA_AVX2", "ISA_AVX512",
     "ISA_NAMES", "ISA_SCALAR", "ISA_SSE4", "IOError_", "Instance", "InternalError",
     "InvalidArgument", "InvalidOperation", "IoError", "Isa", "Light", "LightParams",
@@ -99,6 +100,6 @@ __all__ = [
     "ProgressCallback", "RAY_DTYPE", "ROBUST", "Ray", "RenderSettings", "RenderStats",
     "Scene", "SceneInfo", "Status", "TRANSPARENT", "Texture", "TextureEncoding",
     "TextureWrap", "TonemapOperator", "TonemapSettings", "Unsupported", "check",
-    "header_version", "header_version_number", "iter_packets", "load_scene", "make_rays",
+    "daylight_compute", "header_version", "header_version_number", "iter_packets", "load_scene", "make_rays",
     "rays_from", "render", "status_name", "version", "version_number",
 ]

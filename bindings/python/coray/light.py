@@ -11,6 +11,7 @@ from typing import Any, Optional, Sequence, Union
 from coray._ffi import ffi, lib
 from coray._handle import Handle
 from coray._values import enum_member, enum_or_int, path_bytes, scalar, uint32, vector
+from coray.daylight import daylight_desc
 from coray.device import Device
 from coray.errors import check, invalid_argument
 
@@ -262,6 +263,23 @@ class Light(Handle):
         check(lib.coray_light_create_from_ies_data(device.handle, raw, len(raw),
                                                    raw_name if raw_name is not None else ffi.NULL,
                                                    desc, out))
+        return cls._adopted(device, out[0])
+
+    @classmethod
+    def sun(cls, device: Device, daylight: Any) -> "Light":
+        """coray_light_create_sun(): the sun of a :class:`coray.Daylight` as a parallel
+        light (direction = -to_sun, intensity = sun_illuminance_lux lux, white). At
+        night its intensity is 0. Attach it like any light.
+
+        Raises:
+            InvalidArgument: a bad daylight field, named (as
+                :func:`coray.daylight_compute`); a bad device or daylight.
+        """
+        if not isinstance(device, Device):
+            invalid_argument(f"device = {device!r} is not a coray.Device")
+        desc = daylight_desc(daylight)
+        out = ffi.new("CorayLight *")
+        check(lib.coray_light_create_sun(device.handle, desc, out))
         return cls._adopted(device, out[0])
 
     @classmethod

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import dataclasses
+import enum
 from dataclasses import dataclass
 from typing import Any, Callable, Optional
 
 from coray._ffi import ffi, lib
-from coray._values import path_bytes, uint32, vector
+from coray._values import enum_member, enum_or_int, path_bytes, uint32, vector
 from coray.camera import Camera
 from coray.device import Device
 from coray.errors import check, invalid_argument
@@ -25,6 +26,19 @@ def _c_defaults() -> Any:
 _D = _c_defaults()
 
 
+# Every CORAY_AA_* enumerator of the header (UNIFORM, OFF, ADAPTIVE, ADAPTIVE_HIGH, and
+# the modes a newer header adds), so that the enum follows coray.h.
+AaMode = enum.IntEnum("AaMode", {
+    name[len("CORAY_AA_"):]: getattr(lib, name)
+    for name in sorted((n for n in dir(lib) if n.startswith("CORAY_AA_") and n != "CORAY_AA_MODE_FORCE32"
+                        and isinstance(getattr(lib, n), int)), key=lambda n: getattr(lib, n))
+}, module=__name__)
+AaMode.__doc__ = """CorayAaMode: UNIFORM (samples_per_pixel stratified jitter samples; 1: the
+centre), OFF (one sample at the pixel centre whatever samples_per_pixel says),
+ADAPTIVE (more rays only at discontinuities, a 4x visibility map), ADAPTIVE_HIGH (the
+same with a 6x visibility map)."""
+
+
 @dataclass
 class RenderSettings:
     """How to render (``CorayRenderSettings``); the defaults are those of
@@ -38,6 +52,9 @@ class RenderSettings:
         ambient: a constant term adding ambient * diffuse reflectance, cd/m^2.
         width, height: the suggested framebuffer size (scene files set it), used by
             :func:`render` when it makes the framebuffer.
+        aa_mode: an :class:`AaMode` (or its name, or its number); default UNIFORM. A
+            value the library does not know is refused by :func:`render`
+            (InvalidArgument).
     """
 
     samples_per_pixel: int = int(_D.samples_per_pixel)
@@ -47,12 +64,13 @@ class RenderSettings:
     ambient: tuple[float, float, float] = tuple(_D.ambient)
     width: int = int(_D.width)
     height: int = int(_D.height)
+    aa_mode: AaMode | int = enum_or_int(_D.aa_mode, AaMode)
 
     @classmethod
     def _from_c(cls, s: Any) -> "RenderSettings":
         return cls(samples_per_pixel=s.samples_per_pixel, max_depth=s.max_depth, seed=s.seed,
                    background=tuple(s.background), ambient=tuple(s.ambient), width=s.width,
-                   height=s.height)
+                   height=s.height, aa_mode=enum_or_int(s.aa_mode, AaMode))
 
     def _to_c(self) -> Any:
         s = _c_defaults()
@@ -63,6 +81,7 @@ class RenderSettings:
         s.ambient = list(vector(self.ambient, "ambient"))
         s.width = uint32(self.width, "width")
         s.height = uint32(self.height, "height")
+        s.aa_mode = uint32(enum_member(self.aa_mode, AaMode, "aa_mode"), "aa_mode")
         return s
 
 
@@ -74,6 +93,8 @@ class RenderStats:
     primary_rays: int
     shadow_rays: int
     secondary_rays: int     #: reflection and refraction
+    visibility_rays: int = 0  #: adaptive AA: id-only rays of the visibility maps; else 0
+    refined_pixels: int = 0   #: adaptive AA: pixels that needed more than their corners
 
     @property
     def rays(self) -> int:
@@ -173,7 +194,8 @@ def render(scene: Scene, camera: Camera, framebuffer: Optional[Framebuffer] = No
             raise error
     check(status)
     return framebuffer, RenderStats(stats.seconds, stats.primary_rays, stats.shadow_rays,
-                                    stats.secondary_rays)
+                                    stats.secondary_rays, stats.visibility_rays,
+                                    stats.refined_pixels)
 
 
 class LoadedScene:

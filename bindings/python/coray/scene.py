@@ -11,6 +11,7 @@ import numpy as np
 from coray._ffi import ffi, lib
 from coray._handle import Handle
 from coray._values import scalar, uint32, vector
+from coray.daylight import daylight_desc
 from coray.device import Device
 from coray.errors import check, invalid_argument
 from coray.instance import Instance
@@ -285,6 +286,18 @@ class Scene(Handle):
         desc.up = list(vector(up, "up", broadcast=False))
         desc.samples = uint32(samples, "samples")
         check(lib.coray_scene_set_environment(self._ptr, ffi.NULL if texture is None else texture.handle, desc))
+
+    def set_sky(self, daylight: Any) -> None:
+        """coray_scene_set_sky(): the clear sky of a :class:`coray.Daylight` as the
+        scene's environment (replacing any), from the next commit on: it lights Phong
+        and tabulated surfaces and is seen by rays that miss. The sun's disc is not in
+        it (attach :meth:`coray.Light.sun`). At night (the sun's centre below the
+        horizon) the scene gets no environment.
+
+        Raises InvalidArgument for a bad daylight field (named, as
+        :func:`coray.daylight_compute`) or a daylight that is not a coray.Daylight.
+        """
+        check(lib.coray_scene_set_sky(self._ptr, daylight_desc(daylight)))
 
     @property
     def info(self) -> SceneInfo:

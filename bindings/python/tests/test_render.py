@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import coray
-from conftest import (LIGHT_DISTANCE, LIGHT_INTENSITY, centre_luminance, lambert,
+from conftest import (LIGHT_DISTANCE, LIGHT_INTENSITY, centre_luminance, lambert, plane_geometry,
                       lit_plane)
 
 SIZE = 65  # odd: the centre pixel looks straight down the axis
@@ -269,3 +269,30 @@ def test_other_python_threads_run_during_a_render(one_thread):
     margin = 0.25 * (end - start)
     assert end - start > 0.02, "the render is too short to tell"
     assert any(start + margin < t < end - margin for t in stamps)
+
+
+def test_adaptive_anti_aliasing_refines_edges(device):
+    # A small square on a black background: its edges need more than the corners.
+    geometry = plane_geometry(device, half=1.0)
+    scene = coray.Scene(device)
+    scene.attach(coray.Instance(device, geometry))
+    scene.attach_light(coray.Light.omni(device, (0, 0, LIGHT_DISTANCE), LIGHT_INTENSITY))
+    scene.commit()
+    camera = coray.Camera(device)
+    assert coray.RenderSettings().aa_mode == coray.AaMode.UNIFORM
+    assert [m.name for m in coray.AaMode][:4] == ["UNIFORM", "OFF", "ADAPTIVE", "ADAPTIVE_HIGH"]
+    assert [int(m) for m in coray.AaMode][:4] == [0, 1, 2, 3]
+    for mode in (coray.AaMode.ADAPTIVE, "adaptive_high"):
+        settings = coray.RenderSettings(aa_mode=mode, width=32, height=32)
+        fb, stats = coray.render(scene, camera, settings=settings)
+        assert stats.visibility_rays > 0 and stats.refined_pixels > 0, mode
+        assert 0 < stats.refined_pixels < 32 * 32
+    _, uniform = coray.render(scene, camera, settings=coray.RenderSettings(width=32, height=32))
+    assert uniform.visibility_rays == 0 and uniform.refined_pixels == 0
+    _, off = coray.render(scene, camera, settings=coray.RenderSettings(
+        aa_mode=coray.AaMode.OFF, samples_per_pixel=4, width=32, height=32))
+    assert off.primary_rays == 32 * 32
+    with pytest.raises(coray.InvalidArgument, match="aa_mode"):
+        coray.render(scene, camera, settings=coray.RenderSettings(aa_mode=99, width=8, height=8))
+    with pytest.raises(coray.InvalidArgument, match="aa_mode"):
+        coray.RenderSettings(aa_mode="fancy")._to_c()

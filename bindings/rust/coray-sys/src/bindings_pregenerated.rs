@@ -774,7 +774,7 @@ pub const CORAY_MATERIAL_DIELECTRIC: CorayMaterialType = 2;
 pub const CORAY_MATERIAL_TABULATED: CorayMaterialType = 3;
 pub const CORAY_MATERIAL_TYPE_FORCE32: CorayMaterialType = 2147483647;
 pub type CorayMaterialType = ::core::ffi::c_uint;
-#[doc = " A material's parameters (coray_material_desc_init() fills the defaults).\n Phong: f = diffuse / pi + specular * (exponent + 2) / (2 pi) * cos^exponent(alpha),\n alpha the angle between the light's mirror direction and the view direction; it\n conserves energy when diffuse + specular <= 1 per channel, which is required.\n Every type: emission (cd/m^2, seen directly and in reflections, lights nothing),\n opacity in [0, 1] (below 1 the surface lets (1 - opacity) of the light through,\n for camera and shadow rays). diffuse_texture multiplies diffuse by its RGB (and,\n with texture_alpha_is_opacity, opacity by its alpha) at uv * uv_scale + uv_offset.\n Tabulated: f = the table (RGB, 1/sr; docs/brdf_format.md) in the local shading\n frame (normal = shading normal, tangent = dp/du of the texture coordinates, else the\n first triangle edge); lit by the lights like Phong, no reflected rays; diffuse,\n specular, exponent and textures do not apply (a texture is refused); emission and\n opacity do."]
+#[doc = " A material's parameters (coray_material_desc_init() fills the defaults).\n Phong: f = diffuse / pi + specular * (exponent + 2) / (2 pi) * cos^exponent(alpha),\n alpha the angle between the light's mirror direction and the view direction; it\n conserves energy when diffuse + specular <= 1 per channel, which is required.\n Every type: emission (cd/m^2, seen directly and in reflections, lights nothing),\n opacity in [0, 1] (below 1 the surface lets (1 - opacity) of the light through,\n for camera and shadow rays). diffuse_texture multiplies diffuse by its RGB (and,\n with texture_alpha_is_opacity, opacity by its alpha) at uv * uv_scale + uv_offset.\n Tabulated: f = the table (RGB, 1/sr; docs/brdf_format.md) in the local shading\n frame (normal = shading normal, tangent = dp/du of the texture coordinates, else the\n first triangle edge); lit by the lights like Phong, no reflected rays; diffuse,\n specular, exponent and textures do not apply (a texture is refused); emission and\n opacity do. The render settings' ambient term reaches it times the table's\n directional albedo at normal incidence (which also fills the albedo AOV)."]
 #[repr(C)]
 #[derive(Debug, Copy, Clone, PartialEq)]
 pub struct CorayMaterialDesc {
@@ -1195,6 +1195,13 @@ unsafe extern "C" {
         desc: *const CorayTonemapDesc,
     ) -> CorayStatus;
 }
+pub const CORAY_AA_UNIFORM: CorayAaMode = 0;
+pub const CORAY_AA_OFF: CorayAaMode = 1;
+pub const CORAY_AA_ADAPTIVE: CorayAaMode = 2;
+pub const CORAY_AA_ADAPTIVE_HIGH: CorayAaMode = 3;
+pub const CORAY_AA_MODE_FORCE32: CorayAaMode = 2147483647;
+#[doc = " Anti-aliasing modes (CorayRenderSettings.aa_mode). Fixed values; new modes may be\n added. docs/rendering.md (\"Adaptive anti-aliasing\") describes the adaptive ones."]
+pub type CorayAaMode = ::core::ffi::c_uint;
 #[doc = " How to render (coray_render_settings_init() fills the defaults)."]
 #[repr(C)]
 #[derive(Debug, Default, Copy, Clone, PartialEq)]
@@ -1207,10 +1214,11 @@ pub struct CorayRenderSettings {
     pub ambient: [f32; 3usize],
     pub width: u32,
     pub height: u32,
+    pub aa_mode: u32,
 }
 #[allow(clippy::unnecessary_operation, clippy::identity_op)]
 const _: () = {
-    ["Size of CorayRenderSettings"][::core::mem::size_of::<CorayRenderSettings>() - 48usize];
+    ["Size of CorayRenderSettings"][::core::mem::size_of::<CorayRenderSettings>() - 52usize];
     ["Alignment of CorayRenderSettings"][::core::mem::align_of::<CorayRenderSettings>() - 4usize];
     ["Offset of field: CorayRenderSettings::struct_size"]
         [::core::mem::offset_of!(CorayRenderSettings, struct_size) - 0usize];
@@ -1228,6 +1236,8 @@ const _: () = {
         [::core::mem::offset_of!(CorayRenderSettings, width) - 40usize];
     ["Offset of field: CorayRenderSettings::height"]
         [::core::mem::offset_of!(CorayRenderSettings, height) - 44usize];
+    ["Offset of field: CorayRenderSettings::aa_mode"]
+        [::core::mem::offset_of!(CorayRenderSettings, aa_mode) - 48usize];
 };
 unsafe extern "C" {
     pub fn coray_render_settings_init(settings: *mut CorayRenderSettings);
@@ -1241,10 +1251,12 @@ pub struct CorayRenderStats {
     pub primary_rays: u64,
     pub shadow_rays: u64,
     pub secondary_rays: u64,
+    pub visibility_rays: u64,
+    pub refined_pixels: u64,
 }
 #[allow(clippy::unnecessary_operation, clippy::identity_op)]
 const _: () = {
-    ["Size of CorayRenderStats"][::core::mem::size_of::<CorayRenderStats>() - 40usize];
+    ["Size of CorayRenderStats"][::core::mem::size_of::<CorayRenderStats>() - 56usize];
     ["Alignment of CorayRenderStats"][::core::mem::align_of::<CorayRenderStats>() - 8usize];
     ["Offset of field: CorayRenderStats::struct_size"]
         [::core::mem::offset_of!(CorayRenderStats, struct_size) - 0usize];
@@ -1256,6 +1268,10 @@ const _: () = {
         [::core::mem::offset_of!(CorayRenderStats, shadow_rays) - 24usize];
     ["Offset of field: CorayRenderStats::secondary_rays"]
         [::core::mem::offset_of!(CorayRenderStats, secondary_rays) - 32usize];
+    ["Offset of field: CorayRenderStats::visibility_rays"]
+        [::core::mem::offset_of!(CorayRenderStats, visibility_rays) - 40usize];
+    ["Offset of field: CorayRenderStats::refined_pixels"]
+        [::core::mem::offset_of!(CorayRenderStats, refined_pixels) - 48usize];
 };
 #[doc = " Progress callback: fraction in [0, 1] of the tiles done, called from the thread\n that called coray_render() (never concurrently), at least once per finished\n batch of tiles and once with 1.0 at the end. Return non-zero to cancel."]
 pub type CorayProgressCallback = ::core::option::Option<

@@ -63,6 +63,7 @@
 #![warn(missing_debug_implementations)]
 
 mod camera;
+mod daylight;
 mod device;
 mod error;
 mod framebuffer;
@@ -79,6 +80,7 @@ mod tonemap;
 
 pub use camera::{Camera, CameraDesc, CameraType};
 pub use coray_sys as sys;
+pub use daylight::{daylight_compute, DaylightDesc, DaylightInfo};
 pub use device::{check_version, version, version_number, Device, Isa};
 pub use error::{Error, Result, Status};
 pub use framebuffer::{Aovs, ExrFlags, Framebuffer, PlanePixel, PlaneView, PlaneViewMut};
@@ -87,7 +89,7 @@ pub use instance::{Instance, IDENTITY};
 pub use light::{Light, LightDesc, LightType};
 pub use material::{Material, MaterialDesc, MaterialType};
 pub use ray::{Hit, Hit16, Hit4, Hit8, HitPacket, Ray, Ray16, Ray4, Ray8, RayPacket, INVALID_ID};
-pub use render::{load_scene, render, LoadedScene, RenderSettings, RenderStats};
+pub use render::{load_scene, render, AaMode, LoadedScene, RenderSettings, RenderStats};
 pub use scene::{EnvironmentDesc, Scene, SceneFlags, SceneInfo};
 pub use texture::{Texture, TextureEncoding, TextureSize, TextureWrap};
 pub use tonemap::{OutputEncoding, TonemapDesc, TonemapOperator};

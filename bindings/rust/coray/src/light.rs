@@ -8,6 +8,7 @@ use std::sync::{Arc, Mutex};
 
 use coray_sys as sys;
 
+use crate::daylight::DaylightDesc;
 use crate::device::{Device, DeviceShared};
 use crate::error::{check, Error, Result, Status};
 use crate::handle::{handle_impls, lock, path_cstring};
@@ -324,6 +325,17 @@ impl Light {
     fn adopt(raw: sys::CorayLight, device: &Device, what: &str) -> Result<Light> {
         let raw = NonNull::new(raw).ok_or_else(|| Error::new(Status::Internal, format!("{what} gave NULL")))?;
         Ok(Light { raw, state: Arc::default(), device: device.shared.clone() })
+    }
+
+    /// The sun of `daylight` as a parallel light (`coray_light_create_sun`: direction
+    /// = -to_sun, intensity = the sun's illuminance in lux, white); at night its
+    /// intensity is 0. Errors: as [`daylight_compute`](crate::daylight_compute).
+    pub fn sun(device: &Device, daylight: &DaylightDesc) -> Result<Light> {
+        let raw_desc = daylight.to_raw();
+        let mut raw: sys::CorayLight = ptr::null_mut();
+        // SAFETY: live device, a valid daylight desc, a valid out pointer.
+        check(unsafe { sys::coray_light_create_sun(device.as_raw(), &raw_desc, &mut raw) })?;
+        Light::adopt(raw, device, "coray_light_create_sun")
     }
 
     /// A goniometric light from an IES LM-63 file (`coray_light_create_from_ies`;

@@ -17,9 +17,49 @@ use crate::handle::path_cstring;
 use crate::scene::Scene;
 use crate::tonemap::TonemapDesc;
 
+/// Anti-aliasing modes (`CorayAaMode`, [`RenderSettings::aa_mode`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum AaMode {
+    /// `samples_per_pixel` stratified jitter samples (1: the pixel centre).
+    #[default]
+    Uniform,
+    /// One sample at the pixel centre, whatever `samples_per_pixel` says.
+    Off,
+    /// More rays only at discontinuities, a 4x visibility map.
+    Adaptive,
+    /// The same with a 6x visibility map.
+    AdaptiveHigh,
+    /// A raw value this binding does not know (the library rejects it unless newer).
+    Unknown(u32),
+}
+
+impl AaMode {
+    /// The mode of a raw `CorayAaMode`.
+    pub fn from_raw(raw: u32) -> AaMode {
+        match raw {
+            sys::CORAY_AA_UNIFORM => AaMode::Uniform,
+            sys::CORAY_AA_OFF => AaMode::Off,
+            sys::CORAY_AA_ADAPTIVE => AaMode::Adaptive,
+            sys::CORAY_AA_ADAPTIVE_HIGH => AaMode::AdaptiveHigh,
+            other => AaMode::Unknown(other),
+        }
+    }
+
+    /// The raw `CorayAaMode`.
+    pub fn to_raw(self) -> u32 {
+        match self {
+            AaMode::Uniform => sys::CORAY_AA_UNIFORM,
+            AaMode::Off => sys::CORAY_AA_OFF,
+            AaMode::Adaptive => sys::CORAY_AA_ADAPTIVE,
+            AaMode::AdaptiveHigh => sys::CORAY_AA_ADAPTIVE_HIGH,
+            AaMode::Unknown(raw) => raw,
+        }
+    }
+}
+
 /// How to render (`CorayRenderSettings`). [`Default`] gives the defaults of
 /// `coray_render_settings_init`: 1 sample per pixel (its centre), 5 bounces, seed 0,
-/// black background, no ambient term, 640 x 480.
+/// black background, no ambient term, 640 x 480, [`AaMode::Uniform`].
 ///
 /// ```
 /// let settings = coray::RenderSettings::default().samples_per_pixel(4).ambient([0.5; 3]);
@@ -40,6 +80,9 @@ pub struct RenderSettings {
     /// The suggested framebuffer size (scene files set it).
     pub width: u32,
     pub height: u32,
+    /// The anti-aliasing mode; a value the library does not know is refused by
+    /// [`render`] ([`Status::InvalidArgument`](crate::Status::InvalidArgument)).
+    pub aa_mode: AaMode,
 }
 
 impl Default for RenderSettings {
@@ -76,6 +119,10 @@ impl RenderSettings {
     pub fn size(self, width: u32, height: u32) -> RenderSettings {
         RenderSettings { width, height, ..self }
     }
+    /// With this anti-aliasing mode.
+    pub fn aa_mode(self, aa_mode: AaMode) -> RenderSettings {
+        RenderSettings { aa_mode, ..self }
+    }
 
     /// The C struct.
     pub fn to_raw(&self) -> sys::CorayRenderSettings {
@@ -89,6 +136,7 @@ impl RenderSettings {
         s.ambient = self.ambient;
         s.width = self.width;
         s.height = self.height;
+        s.aa_mode = self.aa_mode.to_raw();
         s
     }
 
@@ -101,6 +149,7 @@ impl RenderSettings {
             ambient: s.ambient,
             width: s.width,
             height: s.height,
+            aa_mode: AaMode::from_raw(s.aa_mode),
         }
     }
 }
@@ -114,6 +163,10 @@ pub struct RenderStats {
     pub shadow_rays: u64,
     /// Reflection and refraction rays.
     pub secondary_rays: u64,
+    /// Adaptive anti-aliasing: the id-only rays of the visibility maps; else 0.
+    pub visibility_rays: u64,
+    /// Adaptive anti-aliasing: the pixels that needed more than their corners.
+    pub refined_pixels: u64,
 }
 
 /// What the C progress trampoline reaches through user_data.
@@ -218,6 +271,8 @@ pub fn render(
         primary_rays: stats.primary_rays,
         shadow_rays: stats.shadow_rays,
         secondary_rays: stats.secondary_rays,
+        visibility_rays: stats.visibility_rays,
+        refined_pixels: stats.refined_pixels,
     })
 }
 

@@ -7,6 +7,7 @@ use std::sync::{Arc, Mutex};
 
 use coray_sys as sys;
 
+use crate::daylight::DaylightDesc;
 use crate::device::{Device, DeviceShared};
 use crate::error::{check, Error, Result, Status};
 use crate::handle::{handle_impls, lock};
@@ -245,6 +246,18 @@ impl Scene {
         let texture = texture.map_or(ptr::null_mut(), Texture::as_raw);
         // SAFETY: live handles (or NULL), a valid descriptor.
         check(unsafe { sys::coray_scene_set_environment(self.raw.as_ptr(), texture, &raw_desc) })
+    }
+
+    /// The clear sky of `daylight` as the scene's environment (`coray_scene_set_sky`,
+    /// replacing any), from the next commit on: it lights Phong and tabulated surfaces
+    /// and is seen by rays that miss. The sun's disc is not in it (attach
+    /// [`Light::sun`](crate::Light::sun)). At night the scene gets no environment.
+    /// Errors: as [`daylight_compute`](crate::daylight_compute).
+    pub fn set_sky(&mut self, daylight: &DaylightDesc) -> Result<()> {
+        let _state = lock(&self.state);
+        let raw_desc = daylight.to_raw();
+        // SAFETY: live handle, a valid daylight desc.
+        check(unsafe { sys::coray_scene_set_sky(self.raw.as_ptr(), &raw_desc) })
     }
 
     /// Statistics of the committed state.

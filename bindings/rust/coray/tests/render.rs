@@ -597,3 +597,38 @@ fn renders_into_different_framebuffers_run_concurrently() {
         }
     });
 }
+
+#[test]
+fn adaptive_anti_aliasing_refines_edges() {
+    // A small square on a black background: its edges need more than the corners.
+    let device = device();
+    let geometry = square(&device, 1.0, 0.0);
+    let instance = Instance::new(&device, &geometry).unwrap();
+    let mut scene = Scene::new(&device).unwrap();
+    scene.attach(&instance).unwrap();
+    let light = Light::new(&device, &LightDesc::omni([0.0, 0.0, EYE as f32], INTENSITY)).unwrap();
+    scene.attach_light(&light).unwrap();
+    scene.commit().unwrap();
+    let camera = Camera::new(&device, &CameraDesc::default()).unwrap();
+    assert_eq!(RenderSettings::default().aa_mode, AaMode::Uniform);
+    assert_eq!(
+        [AaMode::Uniform, AaMode::Off, AaMode::Adaptive, AaMode::AdaptiveHigh].map(AaMode::to_raw),
+        [0, 1, 2, 3]
+    );
+    assert_eq!(AaMode::from_raw(3), AaMode::AdaptiveHigh);
+    assert_eq!(AaMode::from_raw(77), AaMode::Unknown(77));
+    let mut fb = Framebuffer::new(&device, 32, 32, Aovs::NONE).unwrap();
+    for mode in [AaMode::Adaptive, AaMode::AdaptiveHigh] {
+        let stats = render(&scene, &camera, &mut fb, &RenderSettings::default().aa_mode(mode), None).unwrap();
+        assert!(stats.visibility_rays > 0 && stats.refined_pixels > 0, "{mode:?}: {stats:?}");
+        assert!(stats.refined_pixels < 32 * 32, "{mode:?}: {stats:?}");
+    }
+    let uniform = render(&scene, &camera, &mut fb, &RenderSettings::default(), None).unwrap();
+    assert_eq!((uniform.visibility_rays, uniform.refined_pixels), (0, 0));
+    let off = render(&scene, &camera, &mut fb, &RenderSettings::default().aa_mode(AaMode::Off).samples_per_pixel(4), None)
+        .unwrap();
+    assert_eq!(off.primary_rays, 32 * 32);
+    let e = render(&scene, &camera, &mut fb, &RenderSettings::default().aa_mode(AaMode::Unknown(99)), None).unwrap_err();
+    assert_eq!(e.status(), Status::InvalidArgument);
+    assert!(e.message().contains("aa_mode"), "{}", e.message());
+}
