@@ -7,6 +7,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 ws="$(cd "$here/.." && pwd)"
 target="${CARGO_TARGET_DIR:-$ws/target}"
 cd "$ws"
+mkdir -p "$target"  # the out-dir note below is written before cargo creates it
 cargo build -p coray-sys --features buildtime_bindgen --message-format=json-render-diagnostics \
   | grep '"reason":"build-script-executed"' | grep '"package_id":"[^"]*coray-sys' \
   | sed -E 's/.*"out_dir":"([^"]*)".*/\1/' > "$target/.coray-sys-out-dir"
