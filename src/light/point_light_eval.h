@@ -97,7 +97,9 @@ inline LightSample<W> sample_area_light(const LightParams& light, const Vec3P<W>
   float normal[3] = {0.0f, 0.0f, 0.0f};
   const Vec3P<W> origin = Vec3P<W>::broadcast(light.position);
   if (light.type == LightType::kLinear) {
-    q = madd(Vec3P<W>::broadcast(light.edge_u), su, origin);
+    // sv: the pattern's coordinate with exactly `count` strata (cmj_sample's y), so
+    // the 1-D segment is stratified for every sample count, not only for squares.
+    q = madd(Vec3P<W>::broadcast(light.edge_u), sv, origin);
   } else if (light.type == LightType::kDisk) {
     float t1[3], t2[3];
     light_tangent_frame(light.direction, t1, t2);
