@@ -314,6 +314,56 @@ void check_material(const CorayMaterialDesc& d, const json& expect, Handles& h, 
   }
 }
 
+// A JSON number in double precision (number() rounds to float32): the daylight desc's
+// double fields and its expectations.
+double number64(const json& j) { return j.is_string() ? double(number(j)) : j.get<double>(); }
+
+CorayDaylightDesc daylight_desc(const json& fields, const std::string& where) {
+  CorayDaylightDesc d;
+  coray_daylight_desc_init(&d);
+  for (auto& [key, value] : fields.items()) {
+    if (key == "year") d.year = value.get<int32_t>();
+    else if (key == "month") d.month = value.get<int32_t>();
+    else if (key == "day") d.day = value.get<int32_t>();
+    else if (key == "hour") d.hour = value.get<int32_t>();
+    else if (key == "minute") d.minute = value.get<int32_t>();
+    else if (key == "second") d.second = number64(value);
+    else if (key == "timezone_hours") d.timezone_hours = number64(value);
+    else if (key == "latitude") d.latitude = number64(value);
+    else if (key == "longitude") d.longitude = number64(value);
+    else if (key == "elevation_m") d.elevation_m = number64(value);
+    else if (key == "pressure_mbar") d.pressure_mbar = number64(value);
+    else if (key == "temperature_c") d.temperature_c = number64(value);
+    else if (key == "turbidity") d.turbidity = number64(value);
+    else if (key == "ground_albedo") d.ground_albedo = number64(value);
+    else if (key == "up") numbers_into(d.up, value, 3, where);
+    else if (key == "north") numbers_into(d.north, value, 3, where);
+    else if (key == "sky_width") d.sky_width = value.get<uint32_t>();
+    else if (key == "sky_height") d.sky_height = value.get<uint32_t>();
+    else if (key == "sky_samples") d.sky_samples = value.get<uint32_t>();
+    else case_fail(where + ": unknown daylight field " + key);
+  }
+  return d;
+}
+
+// |got - value| <= abs + rel * |value| for each of n components (expectation {"value", "rel", "abs"}).
+void expect_close(const double* got, std::size_t n, const json& e, const std::string& key, const std::string& where) {
+  for (auto& [k, v] : e.items())
+    if (k != "value" && k != "rel" && k != "abs") case_fail(where + ": unknown " + key + " tolerance field " + k);
+  const json& v = e.at("value");
+  if (n > 1 && (!v.is_array() || v.size() != n)) case_fail(where + ": " + key + " expects " + std::to_string(n) + " numbers");
+  const double rel = e.value("rel", 1e-9), abs_tol = e.value("abs", 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double want = number64(n > 1 ? v[i] : v);
+    if (!(std::fabs(got[i] - want) <= abs_tol + rel * std::fabs(want))) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf, ": %s[%zu] = %.17g, expected %.17g (rel %g, abs %g)", key.c_str(), i, got[i], want,
+                    rel, abs_tol);
+      case_fail(where + buf);
+    }
+  }
+}
+
 CorayLightDesc light_desc(const json& fields, const std::string& where,
                           CorayLightType default_type = CORAY_LIGHT_OMNI) {
   CorayLightDesc d;
@@ -837,6 +887,50 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
     }
     return s;
   }
+  if (op == "daylight_compute") {
+    for (auto& [key, value] : step.items())
+      if (key != "op" && key != "fields" && key != "expect" && key != "record" && key != "expect_status" &&
+          key != "expect_message")
+        case_fail(where + ": unknown daylight_compute field " + key);
+    const CorayDaylightDesc d = daylight_desc(step.at("fields"), where);
+    CorayDaylightInfo info;
+    std::memset(&info, 0, sizeof info);
+    info.struct_size = sizeof info;
+    CorayStatus s = coray_daylight_compute(&d, &info);
+    if (s != CORAY_OK) return s;
+    if (step.contains("expect")) {
+      for (auto& [key, e] : step["expect"].items()) {
+        if (key == "to_sun") {
+          const double v[3] = {info.to_sun[0], info.to_sun[1], info.to_sun[2]};
+          expect_close(v, 3, e, key, where);
+        } else {
+          const double got = key == "zenith_degrees"        ? info.zenith_degrees
+                             : key == "azimuth_degrees"     ? info.azimuth_degrees
+                             : key == "sun_illuminance_lux" ? info.sun_illuminance_lux
+                             : key == "sky_horizontal_lux"  ? info.sky_horizontal_lux
+                                                            : (case_fail(where + ": unknown daylight info field " + key), 0.0);
+          expect_close(&got, 1, e, key, where);
+        }
+      }
+    }
+    if (step.contains("record")) {  // zenith, azimuth (f64), to_sun (3 f32), sun lux, sky lux (f64): 44 bytes
+      unsigned char bytes[44];     // little-endian hosts
+      std::memcpy(bytes, &info.zenith_degrees, 8);
+      std::memcpy(bytes + 8, &info.azimuth_degrees, 8);
+      std::memcpy(bytes + 16, info.to_sun, 12);
+      std::memcpy(bytes + 28, &info.sun_illuminance_lux, 8);
+      std::memcpy(bytes + 36, &info.sky_horizontal_lux, 8);
+      record_bytes(case_name, step["record"].get<std::string>(), bytes, sizeof bytes);
+    }
+    return s;
+  }
+  if (op == "light_create_sun") {
+    const CorayDaylightDesc d = daylight_desc(step.at("fields"), where);
+    CorayLight l = nullptr;
+    CorayStatus s = coray_light_create_sun(static_cast<CorayDevice>(h.get(step, "device")), &d, &l);
+    if (s == CORAY_OK) h.bind(step, l);
+    return s;
+  }
   if (op == "camera_create") {
     CorayCameraDesc d = camera_desc(step.at("fields"), where);
     CorayCamera c = nullptr;
@@ -978,6 +1072,10 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
         case_fail(where + ": unknown environment field " + key);
     }
     return coray_scene_set_environment(scene, static_cast<CorayTexture>(h.get_optional(step, "texture")), &d);
+  }
+  if (op == "scene_set_sky") {
+    const CorayDaylightDesc d = daylight_desc(step.at("fields"), where);
+    return coray_scene_set_sky(scene, &d);
   }
   case_fail(where + ": unknown op '" + op + "'");
 }

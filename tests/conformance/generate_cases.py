@@ -1685,6 +1685,72 @@ def case_render_tabulated():
            "steps": steps})
 
 
+def case_daylight():
+    """The NREL SPA test vector (Reda & Andreas 2008, table A4.1): 2003-10-17 12:30:30 local,
+    timezone -7, at NREL Golden; the sun light and the sky against the daylight info."""
+    bad = "CORAY_ERROR_INVALID_ARGUMENT"
+    spa = {"year": 2003, "month": 10, "day": 17, "hour": 12, "minute": 30, "second": 30, "timezone_hours": -7,
+           "latitude": 39.742476, "longitude": -105.1786, "elevation_m": 1830.14, "pressure_mbar": 820,
+           "temperature_c": 11}
+    zenith, azimuth = 50.111622, 194.340241  # the SPA paper's values
+    # What coray_daylight_compute gives for spa (the illuminances have no published reference:
+    # they fix the library's Kasten-Young and Preetham values; the steps below check the sun
+    # light and the sky against them).
+    sun_lux, sky_lux = 98923.48208322226, 27523.574749135314
+    z, a = math.radians(zenith), math.radians(azimuth)
+    zup = dict(spa, up=[0, 0, 1], north=[0, 1, 0])
+    horizontal = sun_lux * math.cos(z)  # E_sun cos z
+    steps = [{"op": "device_create", "as": "d"},
+             {"op": "daylight_compute", "fields": spa,
+              "expect": {"zenith_degrees": {"value": zenith, "abs": 1e-3},
+                         "azimuth_degrees": {"value": azimuth, "abs": 1e-3},
+                         "sun_illuminance_lux": {"value": sun_lux, "rel": 1e-6},
+                         "sky_horizontal_lux": {"value": sky_lux, "rel": 1e-3}},
+              "record": "spa"},
+             # Z up, north +Y: to_sun = (east, north, up) = (sin z sin a, sin z cos a, cos z).
+             {"op": "daylight_compute", "fields": zup,
+              "expect": {"zenith_degrees": {"value": zenith, "abs": 1e-3},
+                         "to_sun": {"value": [math.sin(z) * math.sin(a), math.sin(z) * math.cos(a), math.cos(z)],
+                                    "abs": 1e-5}},
+              "record": "zup"},
+             # The sun as a parallel light: E on a horizontal sensor = E_sun cos z.
+             {"op": "light_create_sun", "device": "d", "fields": zup, "as": "sun"},
+             {"op": "light_get", "light": "sun", "expect": {"type": "parallel", "intensity": sun_lux,
+                                                             "color": [1, 1, 1]}},
+             {"op": "scene_create", "device": "d", "as": "s"},
+             {"op": "scene_attach_light", "scene": "s", "light": "sun"},
+             {"op": "scene_commit", "scene": "s"},
+             {"op": "illuminance", "scene": "s", "points": [[0, 0, 0], [3, -2, 1]], "normals": [[0, 0, 1], [0, 0, 1]],
+              "expect_lux": [{"value": horizontal, "rel": 1e-4}] * 2, "record": "sun"},
+             # The sky alone: its horizontal illuminance (Monte Carlo, 1024 samples) within 3%.
+             {"op": "scene_create", "device": "d", "as": "sky"},
+             {"op": "scene_set_sky", "scene": "sky", "fields": dict(zup, sky_samples=1024)},
+             {"op": "scene_commit", "scene": "sky"},
+             {"op": "illuminance", "scene": "sky", "points": [[0, 0, 0], [5, 1, 2]], "normals": [[0, 0, 1], [0, 0, 1]],
+              "seed": 7, "expect_lux": [{"value": sky_lux, "rel": 0.03}] * 2, "record": "sky"},
+             # At night (2:30 local) the sun is below the horizon: intensity 0.
+             {"op": "light_create_sun", "device": "d", "fields": dict(spa, hour=2), "as": "night"},
+             {"op": "light_get", "light": "night", "expect": {"type": "parallel", "intensity": 0}},
+             # Errors, named.
+             {"op": "daylight_compute", "fields": dict(spa, month=13), "expect_status": bad,
+              "expect_message": "month = 13"},
+             {"op": "light_create_sun", "device": "d", "fields": dict(spa, month=13), "as": "bad_sun",
+              "expect_status": bad, "expect_message": "month = 13"},
+             {"op": "scene_set_sky", "scene": "sky", "fields": dict(spa, north=[0, 1, 0]), "expect_status": bad,
+              "expect_message": "not perpendicular to up"},
+             {"op": "daylight_compute", "fields": dict(zup, north=[0, 0.5, 1]), "expect_status": bad,
+              "expect_message": "not perpendicular to up"},
+             # A released scene.
+             {"op": "release", "handle": "sky"},
+             {"op": "scene_set_sky", "scene": "sky", "fields": spa, "expect_status": bad,
+              "expect_message": "not a live handle"}]
+    write({"name": "daylight", "description": "Daylight: the NREL SPA test vector (zenith 50.111622, azimuth "
+           "194.340241 within 1e-3 degrees), to_sun in Z-up scene axes, the sun as a parallel light giving "
+           "E_sun cos z on a horizontal sensor, the sky (coray_scene_set_sky) giving sky_horizontal_lux within 3%, "
+           "no sun at night, and errors: month 13, north not perpendicular to up, a released scene.",
+           "steps": steps})
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     rng = random.Random(20261213)
@@ -1707,6 +1773,7 @@ def main():
     case_illuminance()
     case_render_goniometric()
     case_render_tabulated()
+    case_daylight()
 
 
 if __name__ == "__main__":

@@ -701,6 +701,66 @@ class Runner:
         texture = self.optional_handle(step, "texture", coray.Texture)
         self.get(step, "scene", coray.Scene).set_environment(texture, **values)
 
+    # -- daylight -------------------------------------------------------------------
+
+    DAYLIGHT_INTS = ("year", "month", "day", "hour", "minute", "sky_width", "sky_height", "sky_samples")
+    DAYLIGHT_DOUBLES = ("second", "timezone_hours", "latitude", "longitude", "elevation_m", "pressure_mbar",
+                        "temperature_c", "turbidity", "ground_albedo")
+    DAYLIGHT_INFO = ("zenith_degrees", "azimuth_degrees", "sun_illuminance_lux", "sky_horizontal_lux")
+
+    def daylight_params(self, fields: dict, where: str) -> coray.Daylight:
+        """The fields over coray_daylight_desc_init(): doubles unrounded, up and north
+        rounded to float32 (by the binding)."""
+        values: dict[str, Any] = {}
+        for key, value in fields.items():
+            if key in self.DAYLIGHT_INTS:
+                values[key] = int(value)
+            elif key in self.DAYLIGHT_DOUBLES:
+                values[key] = number(value)
+            elif key in ("up", "north"):
+                values[key] = numbers(value, 3, where)
+            else:
+                raise CaseFailure(f"{where}: unknown daylight field {key!r}")
+        return coray.Daylight().replace(**values)
+
+    @staticmethod
+    def expect_close(got: tuple, expect: Any, key: str, where: str) -> None:
+        if not isinstance(expect, dict) or set(expect) - {"value", "rel", "abs"}:
+            raise CaseFailure(f"{where}: bad {key} expectation {expect!r}")
+        want = expect["value"]
+        wants = [number(w) for w in want] if len(got) > 1 else [number(want)]
+        if len(wants) != len(got):
+            raise CaseFailure(f"{where}: {key} expects {len(got)} numbers")
+        rel, abs_tol = float(expect.get("rel", 1e-9)), float(expect.get("abs", 0.0))
+        for k, (g, w) in enumerate(zip(got, wants)):
+            if not abs(float(g) - w) <= abs_tol + rel * abs(w):
+                raise CaseFailure(f"{where}: {key}[{k}] = {float(g)!r}, expected {w!r} (rel {rel}, abs {abs_tol})")
+
+    def op_daylight_compute(self, step: dict, where: str) -> None:
+        known = {"op", "fields", "expect", "record", "expect_status", "expect_message"}
+        if set(step) - known:
+            raise CaseFailure(f"{where}: unknown daylight_compute fields {sorted(set(step) - known)}")
+        info = coray.daylight_compute(self.daylight_params(step["fields"], where))
+        for key, expect in step.get("expect", {}).items():
+            if key == "to_sun":
+                self.expect_close(info.to_sun, expect, key, where)
+            elif key in self.DAYLIGHT_INFO:
+                self.expect_close((getattr(info, key),), expect, key, where)
+            else:
+                raise CaseFailure(f"{where}: unknown daylight info field {key!r}")
+        if "record" in step:
+            self.record_bytes(str(step["record"]), struct.pack("<dd3fdd", info.zenith_degrees, info.azimuth_degrees,
+                                                               *info.to_sun, info.sun_illuminance_lux,
+                                                               info.sky_horizontal_lux))
+
+    def op_light_create_sun(self, step: dict, where: str) -> None:
+        params = self.daylight_params(step["fields"], where)
+        self.bind(step, coray.Light.sun(self.get(step, "device", coray.Device), params))
+
+    def op_scene_set_sky(self, step: dict, where: str) -> None:
+        params = self.daylight_params(step["fields"], where)
+        self.get(step, "scene", coray.Scene).set_sky(params)
+
     # -- scene files ----------------------------------------------------------------
 
     def op_scene_load(self, step: dict, where: str) -> None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import struct
 
 import numpy as np
 import pytest
@@ -182,3 +183,37 @@ def test_case_name_must_match_the_file(tmp_path):
     path.write_text(json.dumps({"name": "b", "steps": []}))
     with pytest.raises(AssertionError, match="file name"):
         runner.run_case(path)
+
+
+DAYLIGHT = {"year": 2003, "month": 10, "day": 17, "hour": 12, "minute": 30, "second": 30, "timezone_hours": -7,
+            "latitude": 39.742476, "longitude": -105.1786, "elevation_m": 1830.14, "pressure_mbar": 820,
+            "temperature_c": 11}
+
+
+def test_a_correct_daylight_case_passes_and_records(tmp_path, monkeypatch):
+    monkeypatch.setenv("CORAY_CONFORMANCE_OUT", str(tmp_path / "out"))
+    run(tmp_path, [{"op": "daylight_compute", "fields": DAYLIGHT,
+                    "expect": {"zenith_degrees": {"value": 50.111622, "abs": 1e-3},
+                               "to_sun": {"value": [0, 0, 0], "abs": 1}}, "record": "sun"},
+                   {"op": "light_create_sun", "device": "d", "fields": DAYLIGHT, "as": "sun"},
+                   {"op": "scene_set_sky", "scene": "s", "fields": dict(DAYLIGHT, sky_samples=1)},
+                   {"op": "daylight_compute", "fields": dict(DAYLIGHT, month=13),
+                    "expect_status": "CORAY_ERROR_INVALID_ARGUMENT", "expect_message": "month = 13"}])
+    data = (tmp_path / "out" / "python" / "probe.sun.bin").read_bytes()
+    assert len(data) == 44 and abs(struct.unpack_from("<d", data)[0] - 50.111622) < 1e-3
+
+
+@pytest.mark.parametrize("step, reason", [
+    ({"op": "daylight_compute", "fields": DAYLIGHT, "expect": {"zenith_degrees": {"value": 40}}},
+     r"zenith_degrees\[0\] = "),
+    ({"op": "daylight_compute", "fields": DAYLIGHT, "expect": {"to_sun": {"value": [0, 0, 0]}}}, r"to_sun\[0\] = "),
+    ({"op": "daylight_compute", "fields": DAYLIGHT, "expect": {"elevation": {"value": 0}}},
+     "unknown daylight info field"),
+    ({"op": "daylight_compute", "fields": DAYLIGHT, "expect": {"azimuth_degrees": {"value": 194, "tol": 1}}},
+     "bad azimuth_degrees expectation"),
+    ({"op": "daylight_compute", "fields": dict(DAYLIGHT, altitude=3)}, "unknown daylight field"),
+    ({"op": "light_create_sun", "device": "d", "fields": {"colour": 1}, "as": "x"}, "unknown daylight field"),
+])
+def test_a_wrong_daylight_expectation_fails(tmp_path, step, reason):
+    with pytest.raises(AssertionError, match=reason):
+        run(tmp_path, [step])

@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 use coray::sys;
 use coray::{
     Aovs, Camera, CameraDesc, CameraType, Device, Framebuffer, Geometry, GeometryFlags, Hit, HitPacket, Instance,
-    EnvironmentDesc, Light, LightDesc, LightType, Material, MaterialDesc, MaterialType, Ray, RayPacket, RenderSettings, Scene,
+    DaylightDesc, EnvironmentDesc, Light, LightDesc, LightType, Material, MaterialDesc, MaterialType, Ray, RayPacket, RenderSettings, Scene,
     SceneFlags, Status, Texture, TextureWrap,
 };
 use serde_json::Value;
@@ -308,7 +308,8 @@ fn handle_fields(op: &str) -> &'static [&'static str] {
         "instance_set_material" => &["instance", "material"],
         "texture_create_rgba" | "material_create" | "light_create" | "camera_create" | "framebuffer_create"
         | "scene_load" | "light_create_from_ies" | "light_create_from_ies_data" | "material_create_from_brdf"
-        | "material_create_from_brdf_data" => &["device"],
+        | "material_create_from_brdf_data" | "light_create_sun" => &["device"],
+        "scene_set_sky" => &["scene"],
         "texture_set_wrap" | "texture_size" => &["texture"],
         "material_set" | "material_get" => &["material"],
         "light_set" | "light_get" | "light_get_flux" => &["light"],
@@ -573,6 +574,17 @@ fn run_raw_step(op: &str, step: &Value, h: &mut Handles) -> Result<Outcome, Fail
             "scene_set_environment" => {
                 let desc = environment_desc_from(step)?.to_raw();
                 sys::coray_scene_set_environment(s(h, "scene")?.cast(), h.raw_optional(step, "texture")?.cast(), &desc)
+            }
+            "light_create_sun" => {
+                let d = daylight_desc_from(field(step, "fields")?)?.to_raw();
+                let mut l = std::ptr::null_mut();
+                let st = sys::coray_light_create_sun(s(h, "device")?.cast(), &d, &mut l);
+                sys::coray_release(l.cast());
+                st
+            }
+            "scene_set_sky" => {
+                let d = daylight_desc_from(field(step, "fields")?)?.to_raw();
+                sys::coray_scene_set_sky(s(h, "scene")?.cast(), &d)
             }
             other => return Err(format!("unknown op '{other}' (on a released handle)")),
         }
@@ -1121,6 +1133,19 @@ fn run_step(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<O
             let texture = if field(step, "texture")?.is_null() { None } else { Some(live_clone!(h, step, "texture", Texture)) };
             Ok(live!(h, step, "scene", Scene).set_environment(texture.as_ref(), &desc).err())
         }
+        "daylight_compute" => run_daylight_compute(case, step, where_),
+        "light_create_sun" => {
+            let desc = daylight_desc_from(field(step, "fields")?)?;
+            let (out, l) = outcome(Light::sun(live!(h, step, "device", Device), &desc));
+            if let Some(l) = l {
+                h.bind(step, Obj::Light(l))?;
+            }
+            Ok(out)
+        }
+        "scene_set_sky" => {
+            let desc = daylight_desc_from(field(step, "fields")?)?;
+            Ok(live!(h, step, "scene", Scene).set_sky(&desc).err())
+        }
         other => Err(format!("{where_}: unknown op '{other}'")),
     }
 }
@@ -1182,6 +1207,100 @@ fn run_illuminance(case: &str, step: &Value, h: &mut Handles, where_: &str) -> R
     }
     if let Some(name) = step.get("record") {
         let bytes: Vec<u8> = lux.iter().flat_map(|v| v.to_le_bytes()).collect();
+        record_bytes(case, name.as_str().ok_or("record is not a string")?, &bytes)?;
+    }
+    Ok(out)
+}
+
+fn i32_of(v: &Value) -> Result<i32, Fail> {
+    v.as_i64().and_then(|x| i32::try_from(x).ok()).ok_or_else(|| format!("expected an i32, got {v}"))
+}
+
+/// The daylight fields over `coray_daylight_desc_init` (doubles unrounded; `up`,
+/// `north` rounded to float32).
+fn daylight_desc_from(fields: &Value) -> Result<DaylightDesc, Fail> {
+    let mut d = DaylightDesc::default();
+    for (key, v) in fields.as_object().ok_or("'fields' is not an object")? {
+        match key.as_str() {
+            "year" => d.year = i32_of(v)?,
+            "month" => d.month = i32_of(v)?,
+            "day" => d.day = i32_of(v)?,
+            "hour" => d.hour = i32_of(v)?,
+            "minute" => d.minute = i32_of(v)?,
+            "second" => d.second = num(v)?,
+            "timezone_hours" => d.timezone_hours = num(v)?,
+            "latitude" => d.latitude = num(v)?,
+            "longitude" => d.longitude = num(v)?,
+            "elevation_m" => d.elevation_m = num(v)?,
+            "pressure_mbar" => d.pressure_mbar = num(v)?,
+            "temperature_c" => d.temperature_c = num(v)?,
+            "turbidity" => d.turbidity = num(v)?,
+            "ground_albedo" => d.ground_albedo = num(v)?,
+            "up" => d.up = vec3(v)?,
+            "north" => d.north = vec3(v)?,
+            "sky_width" => d.sky_width = u32_of(v)?,
+            "sky_height" => d.sky_height = u32_of(v)?,
+            "sky_samples" => d.sky_samples = u32_of(v)?,
+            other => return Err(format!("unknown daylight field {other}")),
+        }
+    }
+    Ok(d)
+}
+
+/// |got - value| <= abs + rel * |value| per component (`{"value", "rel", "abs"}`).
+fn expect_close(got: &[f64], e: &Value, key: &str, where_: &str) -> Result<(), Fail> {
+    for k in e.as_object().ok_or_else(|| format!("{where_}: the {key} expectation is not an object"))?.keys() {
+        if !["value", "rel", "abs"].contains(&k.as_str()) {
+            return Err(format!("{where_}: unknown {key} tolerance field {k}"));
+        }
+    }
+    let v = field(e, "value")?;
+    let wants: Vec<f64> = if got.len() > 1 { array(v, key)?.iter().map(num).collect::<Result<_, _>>()? } else { vec![num(v)?] };
+    if wants.len() != got.len() {
+        return Err(format!("{where_}: {key} expects {} numbers", got.len()));
+    }
+    let rel = e.get("rel").map(num).transpose()?.unwrap_or(1e-9);
+    let abs_tol = e.get("abs").map(num).transpose()?.unwrap_or(0.0);
+    for (k, (g, w)) in got.iter().zip(&wants).enumerate() {
+        if !((g - w).abs() <= abs_tol + rel * w.abs()) {
+            return Err(format!("{where_}: {key}[{k}] = {g}, expected {w} (rel {rel}, abs {abs_tol})"));
+        }
+    }
+    Ok(())
+}
+
+fn run_daylight_compute(case: &str, step: &Value, where_: &str) -> Result<Outcome, Fail> {
+    for key in step.as_object().ok_or("a step is not an object")?.keys() {
+        if !["op", "fields", "expect", "record", "expect_status", "expect_message"].contains(&key.as_str()) {
+            return Err(format!("{where_}: unknown daylight_compute field {key}"));
+        }
+    }
+    let desc = daylight_desc_from(field(step, "fields")?)?;
+    let (out, info) = outcome(coray::daylight_compute(&desc));
+    let Some(info) = info else { return Ok(out) };
+    if let Some(expect) = step.get("expect") {
+        for (key, e) in expect.as_object().ok_or("'expect' is not an object")? {
+            let got: Vec<f64> = match key.as_str() {
+                "zenith_degrees" => vec![info.zenith_degrees],
+                "azimuth_degrees" => vec![info.azimuth_degrees],
+                "sun_illuminance_lux" => vec![info.sun_illuminance_lux],
+                "sky_horizontal_lux" => vec![info.sky_horizontal_lux],
+                "to_sun" => info.to_sun.iter().map(|&x| x as f64).collect(),
+                other => return Err(format!("{where_}: unknown daylight info field {other}")),
+            };
+            expect_close(&got, e, key, where_)?;
+        }
+    }
+    if let Some(name) = step.get("record") {
+        // zenith, azimuth (f64), to_sun (3 f32), sun lux, sky lux (f64): 44 bytes.
+        let mut bytes = Vec::with_capacity(44);
+        bytes.extend_from_slice(&info.zenith_degrees.to_le_bytes());
+        bytes.extend_from_slice(&info.azimuth_degrees.to_le_bytes());
+        for v in info.to_sun {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+        bytes.extend_from_slice(&info.sun_illuminance_lux.to_le_bytes());
+        bytes.extend_from_slice(&info.sky_horizontal_lux.to_le_bytes());
         record_bytes(case, name.as_str().ok_or("record is not a string")?, &bytes)?;
     }
     Ok(out)
