@@ -21,23 +21,8 @@ namespace {
 
 constexpr float kPi = 3.14159265358979f;
 
-struct Variant {
-  const char* isa;
-  int width;
-};
-
-std::vector<Variant> variants() {
-  std::vector<Variant> out;
-  for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const RenderKernels* k = render_kernels_for(isa);
-    if (!k) continue;
-    const int widths[4] = {1, 4, 8, 16};
-    for (int i = 0; i < 4; ++i)
-      if (k->tile[i]) out.push_back({isa, widths[i]});
-  }
-  assert_true(out.size() >= 1);  // scalar W = 1 always exists
-  return out;
-}
+// The kernels under test: render_variants() (render_fixtures.h).
+std::vector<Variant> variants() { return render_variants(); }
 
 Framebuffer render(const TestScene& s, const CameraParams& cam, int w, int h, const Variant& v, int spp = 1,
                    uint32_t aovs = kAovNone) {

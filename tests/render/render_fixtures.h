@@ -7,11 +7,31 @@
 
 #include "accel/mesh_build.h"
 #include "accel/scene_build.h"
+#include "render/render_kernels.h"
 #include "render/renderer.h"
 
 namespace coray_test {
 
 using namespace coray;
+
+// An ISA and primary-packet width of the tile kernels.
+struct Variant {
+  const char* isa;
+  int width;
+};
+
+// Every (ISA, width) the CPU runs, scalar W = 1 first (it always exists).
+inline std::vector<Variant> render_variants() {
+  std::vector<Variant> out;
+  for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
+    const RenderKernels* k = render_kernels_for(isa);
+    if (!k) continue;
+    const int widths[4] = {1, 4, 8, 16};
+    for (int i = 0; i < 4; ++i)
+      if (k->tile[i]) out.push_back({isa, widths[i]});
+  }
+  return out;
+}
 
 struct MeshSpec {
   std::vector<float> positions;

@@ -22,23 +22,8 @@ using namespace coray_test;
 
 namespace {
 
-struct Variant {
-  const char* isa;
-  int width;
-};
-
-std::vector<Variant> variants() {
-  std::vector<Variant> out;
-  for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const RenderKernels* k = render_kernels_for(isa);
-    if (!k) continue;
-    const int widths[4] = {1, 4, 8, 16};
-    for (int i = 0; i < 4; ++i)
-      if (k->tile[i]) out.push_back({isa, widths[i]});
-  }
-  assert_true(out.size() >= 1);
-  return out;
-}
+// The kernels under test: render_variants() (render_fixtures.h).
+std::vector<Variant> variants() { return render_variants(); }
 
 Framebuffer render(const TestScene& s, const CameraParams& cam, int w, int h, const Variant& v) {
   Framebuffer fb(w, h, kAovNone);
