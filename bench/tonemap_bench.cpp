@@ -4,12 +4,16 @@
 // 16-byte/pixel input) in the same run. Prints GB/s of input bytes and the ratio to
 // memcpy; writes DIR/tonemap.csv. For the widest ISA it also times the two passes
 // apart: the statistics pass alone (luminance_stats) and the map + encode pass alone
-// (the same L_avg and L_white given, so no statistics are taken).
+// (the same L_avg and L_white given, so no statistics are taken). One-thread lines also
+// give the best CPU time of the calling thread ("cpu ms", and the ratio of the memcpy's
+// CPU time to it): on a machine shared with other work, time spent waiting for a core
+// does not count there, while the wall-clock figures include it.
 //
 //   tonemap_bench [--quick] [--out DIR] [--repeat N]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -26,14 +30,27 @@
 using namespace coray;
 using Clock = std::chrono::steady_clock;
 
+static double thread_cpu_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+struct Timing {
+  double wall = 1e30;  // best wall-clock seconds
+  double cpu = 1e30;   // best CPU seconds of the calling thread (meaningful for one thread)
+};
+
 template <typename Fn>
-static double best_seconds(int repeat, const Fn& fn) {
+static Timing best_seconds(int repeat, const Fn& fn) {
   fn();  // warm up (page faults, caches of the code)
-  double best = 1e30;
+  Timing best;
   for (int r = 0; r < repeat; ++r) {
     const auto t0 = Clock::now();
+    const double c0 = thread_cpu_seconds();
     fn();
-    best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
+    best.cpu = std::min(best.cpu, thread_cpu_seconds() - c0);
+    best.wall = std::min(best.wall, std::chrono::duration<double>(Clock::now() - t0).count());
   }
   return best;
 }
@@ -75,16 +92,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tonemap_bench: cannot write %s\n", csv_path.c_str());
     return 1;
   }
-  std::fprintf(csv, "what,isa,width,threads,pixels,ms,gb_per_s,ratio_to_memcpy\n");
+  std::fprintf(csv, "what,isa,width,threads,pixels,ms,gb_per_s,ratio_to_memcpy,cpu_ms,cpu_ratio_to_memcpy\n");
   std::printf("tone map %dx%d, %.0f MB of float RGBA, best of %d; GB/s of input bytes\n", w, h, bytes / 1e6, repeat);
-  std::printf("%-24s %7s %9s %8s %9s\n", "what", "threads", "ms", "GB/s", "x memcpy");
+  std::printf("%-24s %7s %9s %8s %9s %9s %9s\n", "what", "threads", "ms", "GB/s", "x memcpy", "cpu ms", "x (cpu)");
 
   for (int threads : {1, all_threads}) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     const float* src = fb.rgba();
     float* dst = copy_dst.data();
     const std::size_t n = fb.rgba_stride() * h;
-    const double t_copy = best_seconds(repeat, [&] {
+    const Timing copy = best_seconds(repeat, [&] {
       if (threads == 1) {
         std::memcpy(dst, src, n * sizeof(float));
       } else {
@@ -94,37 +111,39 @@ int main(int argc, char** argv) {
         });
       }
     });
-    const double copy_gbps = bytes / t_copy / 1e9;
-    std::printf("%-24s %7d %9.2f %8.2f %9.2f\n", "memcpy", threads, t_copy * 1e3, copy_gbps, 1.0);
-    std::fprintf(csv, "memcpy,none,0,%d,%d,%.3f,%.3f,1.000\n", threads, w * h, t_copy * 1e3, copy_gbps);
+    // One line of the table and of the CSV; CPU time only where one thread did the work.
+    auto report = [&](const char* what, const char* csv_what, const char* isa, int width, const Timing& t) {
+      const double gbps = bytes / t.wall / 1e9, ratio = copy.wall / t.wall;
+      std::fprintf(csv, "%s,%s,%d,%d,%d,%.3f,%.3f,%.3f", csv_what, isa, width, threads, w * h, t.wall * 1e3, gbps, ratio);
+      if (threads == 1) {
+        std::printf("%-24s %7d %9.2f %8.2f %9.2f %9.2f %9.2f\n", what, threads, t.wall * 1e3, gbps, ratio, t.cpu * 1e3,
+                    copy.cpu / t.cpu);
+        std::fprintf(csv, ",%.3f,%.3f\n", t.cpu * 1e3, copy.cpu / t.cpu);
+      } else {
+        std::printf("%-24s %7d %9.2f %8.2f %9.2f %9s %9s\n", what, threads, t.wall * 1e3, gbps, ratio, "-", "-");
+        std::fprintf(csv, ",,\n");
+      }
+    };
+    report("memcpy", "memcpy", "none", 0, copy);
     for (TonemapIsa isa : isas) {
       TonemapSettings s;
       s.isa = isa;
       s.parallel = threads > 1;
-      const double t = best_seconds(repeat, [&] { tonemap_to_rgba8(view, s, out8.data(), std::size_t(w) * 4); });
-      const double gbps = bytes / t / 1e9;
+      const Timing t = best_seconds(repeat, [&] { tonemap_to_rgba8(view, s, out8.data(), std::size_t(w) * 4); });
       const std::string what = std::string("reinhard_srgb8_") + tonemap_isa_name(isa);
       const int width = isa == TonemapIsa::kScalar ? 1 : isa == TonemapIsa::kSse4 ? 4 : isa == TonemapIsa::kAvx2 ? 8 : 16;
-      std::printf("%-24s %7d %9.2f %8.2f %9.2f\n", what.c_str(), threads, t * 1e3, gbps, gbps / copy_gbps);
-      std::fprintf(csv, "reinhard_srgb8,%s,%d,%d,%d,%.3f,%.3f,%.3f\n", tonemap_isa_name(isa), width, threads, w * h,
-                   t * 1e3, gbps, gbps / copy_gbps);
+      report(what.c_str(), "reinhard_srgb8", tonemap_isa_name(isa), width, t);
       // The two passes apart: statistics alone, then map + encode alone with the
       // parameters the full run derives (L_avg and the auto white point given).
       if (isa == best) {
-        const double ts = best_seconds(repeat, [&] { luminance_stats(view, kDefaultDelta, isa, threads > 1); });
-        const double g = bytes / ts / 1e9;
-        std::printf("%-24s %7d %9.2f %8.2f %9.2f\n", "  stats pass only", threads, ts * 1e3, g, g / copy_gbps);
-        std::fprintf(csv, "stats_only,%s,%d,%d,%d,%.3f,%.3f,%.3f\n", tonemap_isa_name(isa), width, threads, w * h,
-                     ts * 1e3, g, g / copy_gbps);
+        const Timing ts = best_seconds(repeat, [&] { luminance_stats(view, kDefaultDelta, isa, threads > 1); });
+        report("  stats pass only", "stats_only", tonemap_isa_name(isa), width, ts);
         const LuminanceStats st = luminance_stats(view, kDefaultDelta, isa);
         TonemapSettings m = s;
         m.log_average = st.log_average;
         m.white = float(std::max(1.0, double(m.key) / double(st.log_average) * double(st.max_block)));
-        const double tm = best_seconds(repeat, [&] { tonemap_to_rgba8(view, m, out8.data(), std::size_t(w) * 4); });
-        const double gm = bytes / tm / 1e9;
-        std::printf("%-24s %7d %9.2f %8.2f %9.2f\n", "  map+encode pass only", threads, tm * 1e3, gm, gm / copy_gbps);
-        std::fprintf(csv, "map_encode_only,%s,%d,%d,%d,%.3f,%.3f,%.3f\n", tonemap_isa_name(isa), width, threads,
-                     w * h, tm * 1e3, gm, gm / copy_gbps);
+        const Timing tm = best_seconds(repeat, [&] { tonemap_to_rgba8(view, m, out8.data(), std::size_t(w) * 4); });
+        report("  map+encode pass only", "map_encode_only", tonemap_isa_name(isa), width, tm);
       }
     }
   }

@@ -25,11 +25,10 @@
 //                 L_d = L_s (1 + L_s / L_white^2) / (1 + L_s)   (eq. 4, burn-out),
 //                 rgb_out = rgb * L_d / L (colour scaled by the luminance ratio).
 //                 The ratio is computed as scale * (1 + L_s / L_white^2) / (1 + L_s)
-//                 (scale = key / L_avg)
-//                 with the reciprocal from the hardware estimate plus one Newton step
-//                 (relative error <= 2.6e-7; exact division in the scalar kernels):
-//                 the float output is within a relative 1e-6 of the formula in double
-//                 (measured <= 3e-7; tonemap_test.cpp, reinhard_matches_double_reference).
+//                 (scale = key / L_avg) with one division (correctly rounded, every
+//                 ISA): the float output is within a relative 1e-6 of the formula in
+//                 double (measured <= 2.5e-7; tonemap_test.cpp,
+//                 reinhard_matches_double_reference).
 //                 L_white <= 0 selects max(1, the largest L_s of the reduced image)
 //                 (the brightest block maps to 1, Reinhard's suggestion; never below
 //                 1, so a flat image is not pushed to white); +inf gives
@@ -44,14 +43,18 @@
 //      Alpha is clamped to [0, 1] (NaN -> 0) and never encoded.
 //      rgba8 + kSrgb without dithering does not evaluate the curve: it looks the code
 //      up in a table of 8192 exact codes (entry i = the IEC curve at i / 8191, in
-//      double, rounded to nearest), at index trunc(v * 8191 + 0.5). The curve rises by
-//      at most 12.92 * 255 code values per unit of v, so within half a table step it
+//      double, rounded to nearest), at the index nearest to v * 8191 (ties to even;
+//      the kernels round by adding 2^23, see tonemap_impl.h). The curve rises by at
+//      most 12.92 * 255 code values per unit of v, so within half a table step it
 //      changes by <= 0.21 code values and every looked-up code is within 1 of the
-//      exactly rounded curve (none further; measured: 0.63% of every 173rd float in
-//      [0, 1] differ by 1). Tested over every table entry and cell and over that
-//      float sweep in tonemap_test.cpp (srgb8_table_cells_within_one_code,
-//      srgb8_table_path_dense_floats). Dithered sRGB, kGamma and all float output
-//      use fast_pow as above.
+//      exactly rounded curve (none further). Tested over every table entry and cell and
+//      over every 173rd float in [0, 1] plus both sides of every cell boundary in
+//      tonemap_test.cpp (srgb8_table_cells_within_one_code,
+//      srgb8_table_path_dense_floats: 0.63% differ by 1, monotone along the sweep);
+//      checked once over all 1065353217 floats in [0, 1] for the scalar, SSE4 and AVX2
+//      kernels: worst 1, 0.625% differ, monotone. Alpha there is the code nearest to
+//      a * 255 (rounded by adding 2^23 as well). Dithered sRGB, kGamma and all float
+//      output use fast_pow as above.
 //
 // Robustness (documented input handling, applied per channel before anything else):
 //   NaN -> 0, negative (and -inf) -> 0, +inf in any colour channel -> the whole pixel
@@ -62,18 +65,22 @@
 //   non-decreasing in L for a fixed chromaticity.
 //
 // SIMD: the kernels are templates on W (tonemap_impl.h) compiled per ISA
-// (tonemap_<isa>.cpp); TonemapIsa::kAuto picks the widest the CPU has. The mapping
-// pass runs two native packets side by side on SSE4 (W = 8) and AVX2 (W = 16), its
-// dependency chain per packet being long; AVX-512 runs its native W = 16.
+// (tonemap_<isa>.cpp); TonemapIsa::kAuto picks the widest the CPU has. Pixels are split
+// into channel packets in registers (simd/transpose.h). The sRGB rgba8 table path runs
+// 8 lanes on SSE4 and AVX2 (16 on AVX-512): its vector maths leaves rounded table
+// indices and a scalar loop does the lookups, software-pipelined so that the two run
+// at once on the vector and the integer units. The other mapping paths run two native
+// packets side by side on SSE4 (W = 8) and AVX2 (W = 16), their dependency chain per
+// packet being long; AVX-512 runs its native W = 16.
 // Results of different ISAs agree to <= 1 code value in rgba8 and to a relative 1e-5
-// (plus 1e-7 absolute) in float output (the ISAs differ only by FMA contraction, the
-// reciprocal estimate and the lane order of the sums), as tests/image/tonemap_test.cpp
-// checks.
+// (plus 1e-7 absolute) in float output (the ISAs differ only by FMA contraction and
+// the lane order of the sums), as tests/image/tonemap_test.cpp checks.
 //
 // Speed (bench/tonemap_bench, docs/benchmarks.md): both passes stream the image once;
 // on the measured 2-core Zen 1 the statistics pass runs faster than a memcpy of the
-// same bytes and the mapping pass is bound by arithmetic (one thread) rather than by
-// memory.
+// same bytes and the mapping pass is bound by the core's instruction throughput
+// rather than by memory (4K, AVX2: the whole operator at 0.40 of memcpy on one thread
+// and 0.76 on two, the map pass alone at 0.56 and 1.14).
 //
 // Thread-safety: the functions are reentrant; with parallel = true they run over
 // rows with oneTBB in the calling thread's arena (grain: 8 rows for the mapping,

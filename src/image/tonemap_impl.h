@@ -9,12 +9,19 @@
 //   block. Sanitising is max(v, 0) per value (NaN -> 0); a block whose weighted sum
 //   could hide a value above kMaxInput or +inf (sum >= kBlockSafeSum, or NaN from an
 //   infinite alpha) is summed again pixel by pixel with the full sanitise rule.
-//   Mapping: each row is processed in chunks of kChunk pixels that are first split
-//   into four channel arrays in L1 (a fixed-size strided copy that the compiler turns
-//   into vector shuffles), then mapped W lanes at a time, then written back (rgba8:
-//   one packed uint32 per pixel; float: re-interleaved). sRGB rgba8 without dither
-//   looks the code values up in the table of tonemap_kernels.h (scalar loads from an
-//   8 KiB L1-resident table, cheaper than a hardware gather on the CPUs measured).
+//   Mapping: a row is taken W pixels at a time, split into channel packets in
+//   registers (simd/transpose.h: four loads and eight in-lane shuffles; lane j holds
+//   pixel rgba_lane_pixel<W>(j) of the group), mapped, and written back (rgba8: one
+//   packed uint32 per pixel; float: transposed back). sRGB rgba8 without dither ends
+//   in table lookups, which the vector units cannot do cheaply on Zen 1 (a hardware
+//   gather measured 2.6 ns per 8 lanes, about 1 ns a pixel for the three channels;
+//   evaluating the curve in SIMD, with an exponent-indexed scale and a polynomial,
+//   measured 4 ns a pixel for the whole pass): the packets leave each code's table
+//   index in the low bits of a float (round-to-nearest by adding 2^23, no conversion
+//   instruction), and a scalar loop looks the codes up and packs the pixels. The loop
+//   is software-pipelined: group k's vector maths is issued next to group k - 1's
+//   lookups, so the out-of-order core runs the two on its separate vector and
+//   integer/load units at the same time.
 //   The image is read once per pass and written once.
 #pragma once
 
@@ -24,99 +31,19 @@
 #include "image/tonemap_kernels.h"
 #include "simd/fast_math.h"
 #include "simd/simd.h"
+#include "simd/transpose.h"
 
 CORAY_ISA_BEGIN
 
 namespace tonemap_detail {
 
-constexpr int kChunk = 64;  // pixels per chunk; a multiple of every W
-
 // A block's weighted luminance sum below this proves that none of its r, g, b values
 // exceeds kMaxInput (each is <= sum / 0.0722 < 9.7e29), so max(v, 0) alone is the
 // sanitise rule there; larger sums (and NaN, inf) take the exact per-pixel path.
 constexpr float kBlockSafeSum = 7.0e28f;
-
-// The chunk split and merge are out of line and prefer 128-bit vectors under GCC: its
-// 256-bit form of this interleave (vpermd + blends) measured 5x slower on Zen 1 than
-// the 128-bit shufps / unpck form (3.3 against 0.6 ns per pixel).
-#if defined(__GNUC__) && !defined(__clang__)
-#define CORAY_TONEMAP_SHUFFLE __attribute__((noinline, target("prefer-vector-width=128")))
-#else
-#define CORAY_TONEMAP_SHUFFLE __attribute__((noinline))
-#endif
-
-struct alignas(64) ChunkSoa {
-  float r[kChunk], g[kChunk], b[kChunk], a[kChunk];
-};
-
-// A whole chunk into channels: fixed trip count, no aliasing, so it vectorises.
-CORAY_TONEMAP_SHUFFLE inline void split_chunk(const float* __restrict src, ChunkSoa& __restrict c) {
-  for (int i = 0; i < kChunk; ++i) {
-    c.r[i] = src[4 * i + 0];
-    c.g[i] = src[4 * i + 1];
-    c.b[i] = src[4 * i + 2];
-    c.a[i] = src[4 * i + 3];
-  }
-}
-// n < kChunk pixels (the end of a row); the rest of the chunk is zeroed.
-inline void split_partial(const float* src, int n, ChunkSoa& c) {
-  for (int i = 0; i < n; ++i) {
-    c.r[i] = src[4 * i + 0];
-    c.g[i] = src[4 * i + 1];
-    c.b[i] = src[4 * i + 2];
-    c.a[i] = src[4 * i + 3];
-  }
-  for (int i = n; i < kChunk; ++i) c.r[i] = c.g[i] = c.b[i] = c.a[i] = 0.0f;
-}
-inline void split(const float* src, int n, ChunkSoa& c) {
-  if (n == kChunk) split_chunk(src, c);
-  else split_partial(src, n, c);
-}
-// Channels back to interleaved RGBA. dst may be the chunk's source (already split).
-CORAY_TONEMAP_SHUFFLE inline void merge_chunk(const ChunkSoa& __restrict c, float* __restrict dst) {
-  for (int i = 0; i < kChunk; ++i) {
-    dst[4 * i + 0] = c.r[i];
-    dst[4 * i + 1] = c.g[i];
-    dst[4 * i + 2] = c.b[i];
-    dst[4 * i + 3] = c.a[i];
-  }
-}
-inline void merge(const ChunkSoa& c, int n, float* dst) {
-  if (n == kChunk) return merge_chunk(c, dst);
-  for (int i = 0; i < n; ++i) {
-    dst[4 * i + 0] = c.r[i];
-    dst[4 * i + 1] = c.g[i];
-    dst[4 * i + 2] = c.b[i];
-    dst[4 * i + 3] = c.a[i];
-  }
-}
-
-// packed[j] |= the codes of index_rg[j] (r | g << 16) and index_b[j] in bytes 0, 1, 2
-// for j < n: two pixels per step from 64-bit index loads.
-inline void lookup_srgb8(const uint8_t* __restrict table, const int32_t* __restrict index_rg,
-                         const int32_t* __restrict index_b, int n, int32_t* __restrict packed) {
-  if (n & 1) {
-    const uint32_t rg = uint32_t(index_rg[n - 1]);
-    packed[n - 1] |= int32_t(uint32_t(table[rg & 0xffffu]) | (uint32_t(table[rg >> 16]) << 8) |
-                             (uint32_t(table[index_b[n - 1]]) << 16));
-  }
-  for (int j = 0; j + 1 < n; j += 2) {
-    uint64_t rg, b;
-    std::memcpy(&rg, index_rg + j, 8);
-    std::memcpy(&b, index_b + j, 8);
-    packed[j] |= int32_t(uint32_t(table[rg & 0xffffu]) | (uint32_t(table[(rg >> 16) & 0xffffu]) << 8) |
-                         (uint32_t(table[b & 0xffffu]) << 16));
-    packed[j + 1] |= int32_t(uint32_t(table[(rg >> 32) & 0xffffu]) | (uint32_t(table[rg >> 48]) << 8) |
-                             (uint32_t(table[b >> 32]) << 16));
-  }
-}
-
-// n packed pixels (little-endian R, G, B, A) to dst; a whole chunk by a fixed-size
-// copy (vector moves, not a rep movs).
-inline void store_packed(const uint32_t* packed, int n, uint8_t* dst) {
-  if (n == kChunk) std::memcpy(dst, packed, 4 * std::size_t(kChunk));
-  else std::memcpy(dst, packed, 4 * std::size_t(n));
-}
+// The smallest Reinhard scale whose luminance weights are normal floats
+// (0.0722 * scale >= FLT_MIN = 1.18e-38), with room to spare.
+constexpr float kMinTestedScale = 1.0e-36f;
 
 // NaN, negatives -> 0; > kMaxInput -> kMaxInput; +inf in any colour channel -> the
 // pixel becomes kMaxInput grey (white). max(x, 0) returns 0 for NaN x (second operand).
@@ -141,16 +68,6 @@ CORAY_SIMD_INLINE vfloat<W> luminance(const vfloat<W>& r, const vfloat<W>& g, co
   return madd(vfloat<W>(0.2126f), r, madd(vfloat<W>(0.7152f), g, vfloat<W>(0.0722f) * b));
 }
 
-// 1 / d for d >= 1 (finite): the estimate plus one Newton step, relative error
-// <= 2.6e-7 (the estimate's 1.5 * 2^-12 squared plus the roundings; exact division
-// in the scalar kernels, whose estimate is exact). Measured in tests/image/
-// tonemap_test.cpp (reinhard_matches_double_reference).
-template <int W>
-CORAY_SIMD_INLINE vfloat<W> reciprocal(const vfloat<W>& d) {
-  const vfloat<W> e = rcp_fast(d);
-  return madd(e, nmadd(d, e, vfloat<W>::one()), e);
-}
-
 // v in [0, 1] -> encoded value in [0, 1] (fast_pow; the float output and dithering).
 template <int W, TonemapEncoding kEnc>
 CORAY_SIMD_INLINE vfloat<W> encode(const vfloat<W>& v, float inv_gamma) {
@@ -173,17 +90,37 @@ template <int W, TonemapOperator kOp>
 CORAY_SIMD_INLINE vfloat<W> operator_scale(vfloat<W>& r, vfloat<W>& g, vfloat<W>& b, const TonemapMapParams& p,
                                            float unit) {
   using F = vfloat<W>;
-  sanitize(r, g, b);
   if constexpr (kOp == TonemapOperator::kReinhard) {
     // L_d / L = scale * (1 + L_s / L_w^2) / (1 + L_s): no division by L, every factor
-    // finite (scale <= 1e12, inv_white2 <= 1e6, L_s <= kMaxInput, the ratio <= 1e6).
-    // L_s = scale * Y with the scale folded into the luminance weights.
-    const F ls = min(madd(F(p.scale * 0.2126f), r, madd(F(p.scale * 0.7152f), g, F(p.scale * 0.0722f) * b)),
-                     F(kMaxInput));
-    return F(p.scale * unit) * (madd(ls, F(p.inv_white2), F::one()) * reciprocal(ls + F::one()));
+    // finite (scale <= 1e12, inv_white2 <= 1e6, L_s <= kMaxInput, the ratio <= 1e6;
+    // (scale * unit) / (1 + L_s) <= 1e16 is formed first, the numerator <= 1e36 is
+    // multiplied last). L_s = scale * Y with the scale folded into the weights. A true
+    // division, correctly rounded: with the reciprocal estimate plus a Newton step
+    // (three dependent instructions) instead, the sRGB table path was 3% (AVX2) and 14%
+    // (SSE4) slower on Zen 1, where one division per packet is far below the divider's
+    // throughput limit.
+    // Sanitising tests L_s instead of the channels (two instructions fewer, 3% on
+    // AVX2): a channel >= kMaxInput (or +inf) makes L_s >= 0.0722 * kMaxInput * scale,
+    // 3% above kBlockSafeSum * scale (both may round to +inf, which compares equal), so
+    // below that max(v, 0) is the whole rule. The weights must be normal floats for
+    // that margin to hold: a scale below kMinTestedScale (key / L_avg; only an L_avg
+    // given by the caller can be that large) takes the full rule for every packet.
+    r = max(r, F::zero());
+    g = max(g, F::zero());
+    b = max(b, F::zero());
+    const F wr(p.scale * 0.2126f), wg(p.scale * 0.7152f), wb(p.scale * 0.0722f);
+    F ls = madd(wr, r, madd(wg, g, wb * b));
+    if (!(p.scale >= kMinTestedScale) || any(ls >= F(p.scale * kBlockSafeSum))) {
+      sanitize(r, g, b);
+      ls = madd(wr, r, madd(wg, g, wb * b));
+    }
+    ls = min(ls, F(kMaxInput));
+    return madd(ls, F(p.inv_white2), F::one()) * (F(p.scale * unit) / (ls + F::one()));
   } else if constexpr (kOp == TonemapOperator::kExposure) {
+    sanitize(r, g, b);
     return F(p.scale * unit);
   } else {
+    sanitize(r, g, b);
     return F(unit);
   }
 }
@@ -225,41 +162,115 @@ CORAY_SIMD_INLINE vint<W> quantize(const vfloat<W>& v) {
   return toInt(madd(v, vfloat<W>(255.0f), vfloat<W>(0.5f)));
 }
 
-// min(c * s, 1) -> index of the nearest sRGB table entry, with s_index = s * (size - 1):
-// trunc(min(c * s_index + 0.5, size - 0.5)). c * s_index may be +inf, never NaN.
+// Pixel groups: W consecutive pixels of a row, the last group of a row possibly short
+// (n < W pixels; the rest of the packets is zero and never written).
 template <int W>
-CORAY_SIMD_INLINE vint<W> srgb8_index(const vfloat<W>& c, const vfloat<W>& s_index) {
-  return toInt(min(madd(c, s_index, vfloat<W>(0.5f)), vfloat<W>(float(kSrgb8TableSize) - 0.5f)));
+CORAY_SIMD_INLINE void load_group(const float* src, int n, vfloat<W>& r, vfloat<W>& g, vfloat<W>& b,
+                                  vfloat<W>& a) {
+  if (n == W) return load_rgba(src, r, g, b, a);
+  alignas(64) float pad[4 * W] = {};
+  std::memcpy(pad, src, 4 * sizeof(float) * std::size_t(n));
+  load_rgba(pad, r, g, b, a);
+}
+template <int W>
+CORAY_SIMD_INLINE void store_group(float* dst, int n, const vfloat<W>& r, const vfloat<W>& g, const vfloat<W>& b,
+                                   const vfloat<W>& a) {
+  if (n == W) return store_rgba(dst, r, g, b, a);
+  alignas(64) float pad[4 * W];
+  store_rgba(pad, r, g, b, a);
+  std::memcpy(dst, pad, 4 * sizeof(float) * std::size_t(n));
+}
+// n packed pixels (little-endian R, G, B, A) in pixel order to dst.
+template <int W>
+CORAY_SIMD_INLINE void store_packed(const vint<W>& pixels, int n, uint8_t* dst) {
+  if (n == W) return storeu(reinterpret_cast<int32_t*>(dst), pixels);
+  alignas(64) int32_t pad[W];
+  store(pad, pixels);
+  std::memcpy(dst, pad, 4 * std::size_t(n));
 }
 
-// sRGB rgba8 through the table: the packets give a chunk's table indices (r | g << 16
-// and b) and store the alpha code (<< 24) in place; a scalar loop then looks the three
-// codes up and ors them in (measured faster than interleaving the two per packet, and
-// than a hardware gather on Zen 1).
+// x + 2^23 for x in [0, 2^23) is a float whose low mantissa bits are x rounded to the
+// nearest integer (ties to even): the rounding and the float -> int conversion in one
+// add (or in the fused multiply-add that computes x), where a conversion instruction
+// costs twice an add on the CPUs measured.
+constexpr float kRoundMagic = 8388608.0f;
+
+// One group's codes as the sRGB table path leaves them: lanes of r, g and b hold the
+// table index in their low 16 bits, lanes of a the alpha code already in the top byte
+// (one vector shift for W lanes instead of a scalar shift per pixel).
+template <int W>
+struct alignas(64) TableCodes {
+  int32_t r[W], g[W], b[W], a[W];
+};
+
+// Sanitise, operator, index: index = round-to-nearest(min(c * s, 1) * (size - 1)),
+// computed as min(c * s_index + 2^23, 2^23 + size - 1) with s_index = s * (size - 1)
+// (c * s_index may be +inf, never NaN). Alpha: round(clamp(a, 0, 1) * 255) << 24,
+// NaN -> 0; a * 255 is half-way between integers only at a = 0.5, where ties to even
+// and ties up both give 128, so this is the documented rounding.
 template <int W, TonemapOperator kOp>
-void map_rgba8_rows_srgb_table(const RgbaImageView& image, int y0, int y1, const TonemapMapParams& p,
-                               uint8_t* dst, std::size_t dst_stride) {
+CORAY_SIMD_INLINE void table_codes(const float* src, int n, const TonemapMapParams& p, TableCodes<W>& out) {
   using F = vfloat<W>;
+  F r, g, b, a;
+  load_group(src, n, r, g, b, a);
+  const F s_index = operator_scale<W, kOp>(r, g, b, p, float(kSrgb8TableSize - 1));
+  const F magic(kRoundMagic), last(kRoundMagic + float(kSrgb8TableSize - 1));
+  store(out.r, asInt(min(madd(r, s_index, magic), last)));
+  store(out.g, asInt(min(madd(g, s_index, magic), last)));
+  store(out.b, asInt(min(madd(b, s_index, magic), last)));
+  store(out.a, asInt(madd(min(max(a, F::zero()), F::one()), F(255.0f), magic)) << 24);
+}
+
+// Lane j of codes -> the packed pixel rgba_lane_pixel<W>(j) at dst, for the lanes whose
+// pixel is < n. Plain scalar code on purpose: it runs on the integer and load units
+// while the vector units work on the next group.
+template <int W, bool kFull>
+CORAY_SIMD_INLINE void lookup_codes(const uint8_t* __restrict table, const TableCodes<W>& c, int n,
+                                    uint8_t* __restrict dst) {
+  for (int j = 0; j < W; ++j) {
+    const int px = rgba_lane_pixel<W>(j);
+    if (!kFull && px >= n) continue;
+    const uint32_t v = uint32_t(table[uint16_t(c.r[j])]) | (uint32_t(table[uint16_t(c.g[j])]) << 8) |
+                       (uint32_t(table[uint16_t(c.b[j])]) << 16) | uint32_t(c.a[j]);
+    std::memcpy(dst + 4 * std::size_t(px), &v, 4);
+  }
+}
+
+// GCC's SLP vectorizer turns the shifts and ors of lookup_codes back into vector
+// instructions (inserts, zero-extensions, a cross-lane permute), which compete with the
+// vector part and measured slower; the vector part is written with explicit packets
+// and loses nothing without it.
+#if defined(__GNUC__) && !defined(__clang__)
+#define CORAY_TONEMAP_NO_SLP __attribute__((optimize("no-tree-slp-vectorize")))
+#else
+#define CORAY_TONEMAP_NO_SLP
+#endif
+
+// sRGB rgba8 through the table (see the file comment for the pipeline).
+template <int W, TonemapOperator kOp>
+CORAY_TONEMAP_NO_SLP void map_rgba8_rows_srgb_table(const RgbaImageView& image, int y0, int y1,
+                                                    const TonemapMapParams& params, uint8_t* dst,
+                                                    std::size_t dst_stride) {
+  // A local copy: the byte stores to dst could alias the caller's parameters, which
+  // would make the compiler reload them for every group.
+  const TonemapMapParams p = params;
   const uint8_t* __restrict table = p.srgb8_codes;
-  ChunkSoa c;
-  alignas(64) int32_t index_rg[kChunk];
-  alignas(64) int32_t index_b[kChunk];
-  alignas(64) int32_t packed[kChunk];
+  TableCodes<W> codes[2];
+  const int groups = image.width / W, rest = image.width - groups * W;
   for (int y = y0; y < y1; ++y) {
     const float* row = image.pixels + std::size_t(y) * image.row_stride;
     uint8_t* out = dst + std::size_t(y) * dst_stride;
-    for (int x0 = 0; x0 < image.width; x0 += kChunk) {
-      const int n = std::min(kChunk, image.width - x0);
-      split(row + 4 * std::size_t(x0), n, c);
-      for (int i = 0; i < n; i += W) {
-        F r = F::load(c.r + i), g = F::load(c.g + i), b = F::load(c.b + i);
-        const F s_index = operator_scale<W, kOp>(r, g, b, p, float(kSrgb8TableSize - 1));
-        store(index_rg + i, srgb8_index(r, s_index) | (srgb8_index(g, s_index) << 16));
-        store(index_b + i, srgb8_index(b, s_index));
-        store(packed + i, quantize(min(max(F::load(c.a + i), F::zero()), F::one())) << 24);
-      }
-      lookup_srgb8(table, index_rg, index_b, n, packed);
-      store_packed(reinterpret_cast<const uint32_t*>(packed), n, out + 4 * std::size_t(x0));
+    // Group k's vector maths, then group k - 1's lookups (their codes were stored one
+    // step earlier, so they do not wait for the maths in flight): 1.6x faster than
+    // looking each group up right after its maths (measured on Zen 1, in cache).
+    for (int k = 0; k < groups; ++k) {
+      table_codes<W, kOp>(row + 4 * std::size_t(W) * k, W, p, codes[k & 1]);
+      if (k > 0) lookup_codes<W, true>(table, codes[(k - 1) & 1], W, out + 4 * std::size_t(W) * (k - 1));
+    }
+    if (groups > 0) lookup_codes<W, true>(table, codes[(groups - 1) & 1], W, out + 4 * std::size_t(W) * (groups - 1));
+    if (rest > 0) {
+      table_codes<W, kOp>(row + 4 * std::size_t(W) * groups, rest, p, codes[0]);
+      lookup_codes<W, false>(table, codes[0], rest, out + 4 * std::size_t(W) * groups);
     }
   }
 }
@@ -269,27 +280,23 @@ template <int W, TonemapOperator kOp, TonemapEncoding kEnc>
 void map_rgba8_rows(const RgbaImageView& image, int y0, int y1, const TonemapMapParams& p, uint8_t* dst,
                     std::size_t dst_stride) {
   using F = vfloat<W>;
-  ChunkSoa c;
-  alignas(64) int32_t packed[kChunk];
+  const vint<W> lane_x = rgba_lane_pixels<W>();
   for (int y = y0; y < y1; ++y) {
     const float* row = image.pixels + std::size_t(y) * image.row_stride;
     uint8_t* out = dst + std::size_t(y) * dst_stride;
-    for (int x0 = 0; x0 < image.width; x0 += kChunk) {
-      const int n = std::min(kChunk, image.width - x0);
-      split(row + 4 * std::size_t(x0), n, c);
-      for (int i = 0; i < n; i += W) {
-        F r = F::load(c.r + i), g = F::load(c.g + i), b = F::load(c.b + i), a = F::load(c.a + i);
-        map_linear<W, kOp>(r, g, b, a, p);
-        r = encode<W, kEnc>(r, p.inv_gamma);
-        g = encode<W, kEnc>(g, p.inv_gamma);
-        b = encode<W, kEnc>(b, p.inv_gamma);
-        F offset = F::zero();
-        if (p.dither) offset = dither_offset<W>(vint<W>(x0 + i) + vint<W>::step(), y);
-        const vint<W> q = quantize(r, offset) | (quantize(g, offset) << 8) | (quantize(b, offset) << 16) |
-                          (quantize(a) << 24);
-        store(packed + i, q);
-      }
-      store_packed(reinterpret_cast<const uint32_t*>(packed), n, out + 4 * std::size_t(x0));
+    for (int x0 = 0; x0 < image.width; x0 += W) {
+      const int n = std::min(W, image.width - x0);
+      F r, g, b, a;
+      load_group(row + 4 * std::size_t(x0), n, r, g, b, a);
+      map_linear<W, kOp>(r, g, b, a, p);
+      r = encode<W, kEnc>(r, p.inv_gamma);
+      g = encode<W, kEnc>(g, p.inv_gamma);
+      b = encode<W, kEnc>(b, p.inv_gamma);
+      F offset = F::zero();
+      if (p.dither) offset = dither_offset<W>(vint<W>(x0) + lane_x, y);
+      const vint<W> q =
+          quantize(r, offset) | (quantize(g, offset) << 8) | (quantize(b, offset) << 16) | (quantize(a) << 24);
+      store_packed(rgba_pixel_order(q), n, out + 4 * std::size_t(x0));
     }
   }
 }
@@ -298,43 +305,38 @@ template <int W, TonemapOperator kOp, TonemapEncoding kEnc>
 void map_float_rows(const RgbaImageView& image, int y0, int y1, const TonemapMapParams& p, float* dst,
                     std::size_t dst_stride) {
   using F = vfloat<W>;
-  ChunkSoa c;
   for (int y = y0; y < y1; ++y) {
     const float* row = image.pixels + std::size_t(y) * image.row_stride;
     float* out = dst + std::size_t(y) * dst_stride;
-    for (int x0 = 0; x0 < image.width; x0 += kChunk) {
-      const int n = std::min(kChunk, image.width - x0);
-      split(row + 4 * std::size_t(x0), n, c);
-      for (int i = 0; i < n; i += W) {
-        F r = F::load(c.r + i), g = F::load(c.g + i), b = F::load(c.b + i), a = F::load(c.a + i);
-        map_linear<W, kOp>(r, g, b, a, p);
-        store(c.r + i, encode<W, kEnc>(r, p.inv_gamma));
-        store(c.g + i, encode<W, kEnc>(g, p.inv_gamma));
-        store(c.b + i, encode<W, kEnc>(b, p.inv_gamma));
-        store(c.a + i, a);
-      }
-      merge(c, n, out + 4 * std::size_t(x0));
+    for (int x0 = 0; x0 < image.width; x0 += W) {
+      const int n = std::min(W, image.width - x0);
+      F r, g, b, a;
+      load_group(row + 4 * std::size_t(x0), n, r, g, b, a);  // read before the write: dst may be the source
+      map_linear<W, kOp>(r, g, b, a, p);
+      store_group(out + 4 * std::size_t(x0), n, encode<W, kEnc>(r, p.inv_gamma), encode<W, kEnc>(g, p.inv_gamma),
+                  encode<W, kEnc>(b, p.inv_gamma), a);
     }
   }
 }
 
-// Runtime (operator, encoding) -> the specialised row loop.
-template <int W, TonemapOperator kOp>
+// Runtime (operator, encoding) -> the specialised row loop (kTableW: the width of the
+// sRGB table path, W that of the others).
+template <int W, int kTableW, TonemapOperator kOp>
 void map_rgba8_op(const RgbaImageView& im, int y0, int y1, const TonemapMapParams& p, uint8_t* dst, std::size_t s) {
   switch (p.encoding) {
     case TonemapEncoding::kSrgb:
-      if (!p.dither && p.srgb8_codes) return map_rgba8_rows_srgb_table<W, kOp>(im, y0, y1, p, dst, s);
+      if (!p.dither && p.srgb8_codes) return map_rgba8_rows_srgb_table<kTableW, kOp>(im, y0, y1, p, dst, s);
       return map_rgba8_rows<W, kOp, TonemapEncoding::kSrgb>(im, y0, y1, p, dst, s);
     case TonemapEncoding::kGamma: return map_rgba8_rows<W, kOp, TonemapEncoding::kGamma>(im, y0, y1, p, dst, s);
     case TonemapEncoding::kLinear: return map_rgba8_rows<W, kOp, TonemapEncoding::kLinear>(im, y0, y1, p, dst, s);
   }
 }
-template <int W>
+template <int W, int kTableW>
 void map_rgba8(const RgbaImageView& im, int y0, int y1, const TonemapMapParams& p, uint8_t* dst, std::size_t s) {
   switch (p.op) {
-    case TonemapOperator::kReinhard: return map_rgba8_op<W, TonemapOperator::kReinhard>(im, y0, y1, p, dst, s);
-    case TonemapOperator::kExposure: return map_rgba8_op<W, TonemapOperator::kExposure>(im, y0, y1, p, dst, s);
-    case TonemapOperator::kClamp: return map_rgba8_op<W, TonemapOperator::kClamp>(im, y0, y1, p, dst, s);
+    case TonemapOperator::kReinhard: return map_rgba8_op<W, kTableW, TonemapOperator::kReinhard>(im, y0, y1, p, dst, s);
+    case TonemapOperator::kExposure: return map_rgba8_op<W, kTableW, TonemapOperator::kExposure>(im, y0, y1, p, dst, s);
+    case TonemapOperator::kClamp: return map_rgba8_op<W, kTableW, TonemapOperator::kClamp>(im, y0, y1, p, dst, s);
   }
 }
 template <int W, TonemapOperator kOp>
@@ -459,14 +461,20 @@ template <int W>
 TonemapKernels make_tonemap_kernels(const char* name) {
   // The mapping runs two native packets side by side (the pair types of simd.h) where
   // the ISA has them: its dependency chain per packet is long (sanitise, luminance,
-  // reciprocal, encode, pack) and one packet at a time left the core waiting on it.
+  // division, encode, pack) and one packet at a time left the core waiting on it.
+  // The sRGB table path runs 8 lanes on SSE4 (a pair) and AVX2 (native), 16 on
+  // AVX-512 (native; not measured): there the scalar lookups of one group overlap the
+  // vector maths of the next, and a wider group only made each step longer (measured
+  // 3.6 against 2.7 ns per pixel on Zen 1 for 16 lanes on AVX2, 3.4 against 3.0 for 4
+  // lanes on SSE4).
   constexpr int kMapWidth = W == 1 ? 1 : std::min(2 * W, kMaxWidth);
+  constexpr int kTableWidth = W == 1 ? 1 : std::max(W, 8);
   TonemapKernels k;
   k.isa_name = name;
   k.width = W;
   k.reduce_blocks = &tonemap_detail::reduce_blocks<W>;
   k.log_sum = &tonemap_detail::log_sum<W>;
-  k.map_rgba8 = &tonemap_detail::map_rgba8<kMapWidth>;
+  k.map_rgba8 = &tonemap_detail::map_rgba8<kMapWidth, kTableWidth>;
   k.map_float = &tonemap_detail::map_float<kMapWidth>;
   return k;
 }

@@ -12,8 +12,8 @@ namespace coray {
 
 // sRGB rgba8 encoding without dithering (tonemap.h, step 3): entry i is the exact
 // IEC 61966-2-1 code of the linear value i / (kSrgb8TableSize - 1), rounded to
-// nearest (computed in double); a value v in [0, 1] uses entry
-// trunc(v * (kSrgb8TableSize - 1) + 0.5).
+// nearest (computed in double); a value v in [0, 1] uses the entry nearest to
+// v * (kSrgb8TableSize - 1) (ties to even).
 constexpr int kSrgb8TableSize = 8192;
 // The table (built once, thread-safe); monotone, entry 0 = 0, last entry = 255.
 const uint8_t* srgb8_table();

@@ -2,7 +2,8 @@
 // dense sweep of L in [0, 1e30] for every operator and encoding, finite and sane
 // output for black / extreme / Inf / NaN / negative input, every ISA against scalar,
 // the sRGB rgba8 table against the exact curve (every entry and cell, and a dense
-// sweep of floats), the Reinhard factor against double precision.
+// sweep of floats), the Reinhard factor against double precision, and every row width
+// up to 40 (all packet remainders) writing exactly its pixels.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -266,6 +267,34 @@ static void robust_special_inputs(void**) {
   const int g0 = before[1], g1 = after[1];
   printf("one 1e30 pixel in 256x256 of 0.2 cd/m^2: grey code %d -> %d\n", g0, g1);
   assert_true(g1 > 20 && g1 < 235 && std::abs(g1 - g0) <= 12);
+  // A caller's L_avg so large that the Reinhard scale (key / L_avg = 3.3e-45) makes the
+  // luminance weights denormal or zero (0.0722 * scale rounds to 0, so +inf * weight is
+  // NaN): the kernels then apply the full input rule to every packet, so a +inf channel
+  // still turns the whole pixel into kMaxInput grey (r = g = b), in every ISA and on
+  // both table and fast_pow paths.
+  Image tiny(19, 2);
+  for (int y = 0; y < tiny.h; ++y)
+    for (int x = 0; x < tiny.w; ++x) tiny.set(x, y, 1e30f * float(x + 1), 2e29f, 1e28f);
+  tiny.set(3, 0, 0.0f, 0.0f, inf);
+  tiny.set(11, 1, 0.0f, 5.0f, inf);
+  for (TonemapIsa isa : kIsas) {
+    if (!tonemap_isa_supported(isa)) continue;
+    for (bool dither : {false, true}) {
+      TonemapSettings t;
+      t.isa = isa;
+      t.key = 1e-6f;
+      t.log_average = 3e38f;
+      t.white = 1.0f;
+      t.dither = dither;
+      const std::vector<uint8_t> o8 = map8(tiny, t);
+      const std::vector<float> of = mapf(tiny, t);
+      for (int i : {3, 19 + 11}) {
+        assert_int_equal(o8[4 * i + 0], o8[4 * i + 1]);
+        assert_int_equal(o8[4 * i + 1], o8[4 * i + 2]);
+        assert_true(of[4 * i + 0] == of[4 * i + 1] && of[4 * i + 1] == of[4 * i + 2]);
+      }
+    }
+  }
 }
 
 static void black_image_stays_black(void**) {
@@ -496,8 +525,8 @@ static void srgb8_table_path_dense_floats(void**) {
 }
 
 // Reinhard with a given L_avg and L_white, linear float output, against the formula of
-// tonemap.h in double: the reciprocal's estimate + Newton step and the float roundings
-// stay within a relative 1e-6 (printed: the measured worst).
+// tonemap.h in double: the float roundings stay within a relative 1e-6 (printed: the
+// measured worst).
 static void reinhard_matches_double_reference(void**) {
   Image im(203, 31);
   std::mt19937 rng(11);
@@ -611,6 +640,60 @@ static void luminance_stats_special_blocks(void**) {
   }
 }
 
+// Row ends: for every width 1..40 (every remainder of every packet width, short rows
+// below one packet) each ISA writes exactly the image's pixels, none of the padding
+// after a row, in rgba8 (table path, fast_pow path, dithered) and float, and agrees
+// with the scalar kernels there.
+static void every_width_writes_exactly_its_pixels(void**) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const int h = 3, pad8 = 24, padf = 6;
+  for (int w = 1; w <= 40; ++w) {
+    Image im(w, h);
+    for (float& v : im.px) v = 4.0f * u(rng);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) im.at(x, y)[3] = u(rng);
+    const std::size_t s8 = std::size_t(w) * 4 + pad8, sf = std::size_t(w) * 4 + padf;
+    for (TonemapEncoding enc : {TonemapEncoding::kSrgb, TonemapEncoding::kGamma})
+      for (bool dither : {false, true}) {
+        TonemapSettings s;
+        s.encoding = enc;
+        s.dither = dither;
+        std::vector<uint8_t> ref8;
+        std::vector<float> reff;
+        for (TonemapIsa isa : kIsas) {
+          if (!tonemap_isa_supported(isa)) continue;
+          s.isa = isa;
+          std::vector<uint8_t> o8(s8 * h, 0xA5);
+          std::vector<float> of(sf * h, -7.0f);
+          tonemap_to_rgba8(im.view(), s, o8.data(), s8);
+          tonemap_to_float(im.view(), s, of.data(), sf);
+          for (int y = 0; y < h; ++y) {
+            for (int i = 0; i < pad8; ++i) assert_int_equal(o8[y * s8 + 4 * w + i], 0xA5);
+            for (int i = 0; i < padf; ++i) assert_true(of[y * sf + 4 * w + i] == -7.0f);
+            // Every pixel written: alpha is the input's (rounded in rgba8).
+            for (int x = 0; x < w; ++x) {
+              const float a = im.at(x, y)[3];
+              assert_true(std::fabs(double(o8[y * s8 + 4 * x + 3]) - 255.0 * a) <= 0.5001);
+              assert_true(of[y * sf + 4 * x + 3] == a);
+            }
+          }
+          if (isa == TonemapIsa::kScalar) {
+            ref8 = o8;
+            reff = of;
+            continue;
+          }
+          for (int y = 0; y < h; ++y)
+            for (int i = 0; i < 4 * w; ++i) {
+              assert_true(std::abs(int(o8[y * s8 + i]) - int(ref8[y * s8 + i])) <= 1);
+              const float a = of[y * sf + i], b = reff[y * sf + i];
+              assert_true(std::fabs(a - b) <= 1e-5f * b + 1e-7f);
+            }
+        }
+      }
+  }
+}
+
 static void bad_arguments_throw(void**) {
   TonemapSettings s;
   uint8_t out[16];
@@ -642,6 +725,7 @@ int main() {
       cmocka_unit_test(reinhard_matches_double_reference),
       cmocka_unit_test(zero_channel_stays_zero_at_extreme_factors),
       cmocka_unit_test(luminance_stats_special_blocks),
+      cmocka_unit_test(every_width_writes_exactly_its_pixels),
       cmocka_unit_test(bad_arguments_throw),
   };
   return cmocka_run_group_tests_name("Tonemap", tests, nullptr, nullptr);
