@@ -80,7 +80,7 @@
 // on the measured 2-core Zen 1 the statistics pass runs faster than a memcpy of the
 // same bytes and the mapping pass is bound by the core's instruction throughput
 // rather than by memory (4K, AVX2: the whole operator at 0.40 of memcpy on one thread
-// and 0.76 on two, the map pass alone at 0.56 and 1.14).
+// and 0.8 on two, the map pass alone at 0.53 and 1.16).
 //
 // Thread-safety: the functions are reentrant; with parallel = true they run over
 // rows with oneTBB in the calling thread's arena (grain: 8 rows for the mapping,
