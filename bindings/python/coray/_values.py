@@ -101,6 +101,24 @@ def path_bytes(path: Any, name: str = "path") -> bytes:
         invalid_argument(f"{name} = {path!r} is not a str or os.PathLike")
 
 
+def file_data(data: Any, name: Optional[str]) -> tuple[bytes, Optional[bytes]]:
+    """A file's contents given as bytes-like or str (UTF-8), and an optional name for
+    messages, as the C API's (data, size, name) arguments take them: (bytes, the name
+    as NUL-free UTF-8 or None)."""
+    if isinstance(data, str):
+        raw = data.encode("utf-8")
+    elif isinstance(data, (bytes, bytearray, memoryview)):
+        raw = bytes(data)
+    else:
+        invalid_argument(f"data = {data!r} is not bytes or str")
+    if name is not None and not isinstance(name, str):
+        invalid_argument(f"name = {name!r} is not a str or None")
+    raw_name = name.encode("utf-8") if name is not None else None
+    if raw_name is not None and b"\0" in raw_name:
+        invalid_argument(f"name = {name!r} contains a NUL byte")
+    return raw, raw_name
+
+
 def optional_handle(obj: Any, cls: type, name: str) -> Optional[Any]:
     """obj itself if it is None or a cls, else InvalidArgument naming the field."""
     if obj is not None and not isinstance(obj, cls):

@@ -10,7 +10,7 @@ from typing import Any, Optional, Union
 
 from coray._ffi import ffi, lib
 from coray._handle import Handle
-from coray._values import enum_member, enum_or_int, optional_handle, path_bytes, scalar, vector
+from coray._values import enum_member, enum_or_int, file_data, optional_handle, path_bytes, scalar, vector
 from coray.device import Device
 from coray.errors import check, invalid_argument
 from coray.texture import Texture
@@ -252,17 +252,7 @@ class Material(Handle):
                 named, data that is not bytes or str, a name that is not a str.
             TypeError: an unknown keyword.
         """
-        if isinstance(data, str):
-            raw = data.encode("utf-8")
-        elif isinstance(data, (bytes, bytearray, memoryview)):
-            raw = bytes(data)
-        else:
-            invalid_argument(f"data = {data!r} is not bytes or str")
-        if name is not None and not isinstance(name, str):
-            invalid_argument(f"name = {name!r} is not a str or None")
-        raw_name = name.encode("utf-8") if name is not None else None
-        if raw_name is not None and b"\0" in raw_name:
-            invalid_argument(f"name = {name!r} contains a NUL byte")
+        raw, raw_name = file_data(data, name)
         desc = cls._brdf_desc("Material.from_brdf_data()", device, params, fields)
         out = ffi.new("CorayMaterial *")
         # bytes pass as a pointer to their own buffer (no copy here; the library copies).
