@@ -18,6 +18,11 @@ foreach(src IN LISTS CORAY_TEST_SOURCES)
   string(REPLACE "/" "_" layer "${layer}")
   set(target "${layer}_${name}")
   add_executable(${target} ${src})
+  if(name MATCHES "_test_(scalar|sse4|avx2|avx512)$")
+    # The per-ISA suites get a main() built without the ISA's flags (see the file).
+    target_sources(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/isa_suite_main.cpp)
+    target_compile_definitions(${target} PRIVATE CORAY_TEST_SUITE_ISA="${CMAKE_MATCH_1}")
+  endif()
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${target} PRIVATE coray_internal coray_cmocka)
   target_compile_definitions(${target} PRIVATE

@@ -3,10 +3,5 @@
 #define CORAY_TEST_ISA "avx2"
 #include "sampling_packet_cases.h"
 
-int main() {
-  if (!coray_test_cpu_has("avx2")) {
-    printf("AVX2 not available on this CPU: suite not run\n");
-    return CORAY_TEST_EXIT_NOT_RUN;
-  }
-  return sampling_packet_test::run_all();
-}
+// main() is tests/isa_suite_main.cpp: it checks the CPU before any code of this unit runs.
+int coray_isa_suite_main() { return sampling_packet_test::run_all(); }

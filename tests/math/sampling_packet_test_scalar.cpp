@@ -3,4 +3,5 @@
 #define CORAY_TEST_ISA "scalar"
 #include "sampling_packet_cases.h"
 
-int main() { return sampling_packet_test::run_all(); }
+// main() is tests/isa_suite_main.cpp: it checks the CPU before any code of this unit runs.
+int coray_isa_suite_main() { return sampling_packet_test::run_all(); }
