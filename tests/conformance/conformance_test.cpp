@@ -140,6 +140,12 @@ CorayLightType light_type(const json& j) {
 CorayCameraType camera_type(const json& j) {
   return enum_from<CorayCameraType>(j, {{"pinhole", CORAY_CAMERA_PINHOLE}, {"thin_lens", CORAY_CAMERA_THIN_LENS}});
 }
+CorayAaMode aa_mode(const json& j) {
+  return enum_from<CorayAaMode>(j, {{"uniform", CORAY_AA_UNIFORM},
+                                    {"off", CORAY_AA_OFF},
+                                    {"adaptive", CORAY_AA_ADAPTIVE},
+                                    {"adaptive_high", CORAY_AA_ADAPTIVE_HIGH}});
+}
 CorayTextureWrap wrap_mode(const json& j) {
   return enum_from<CorayTextureWrap>(j, {{"repeat", CORAY_TEXTURE_WRAP_REPEAT}, {"clamp", CORAY_TEXTURE_WRAP_CLAMP}});
 }
@@ -449,6 +455,7 @@ CorayRenderSettings render_settings(const json& fields, const std::string& where
     else if (key == "height") s.height = value.get<uint32_t>();
     else if (key == "background") numbers_into(s.background, value, 3, where);
     else if (key == "ambient") numbers_into(s.ambient, value, 3, where);
+    else if (key == "aa_mode") s.aa_mode = uint32_t(aa_mode(value));
     else case_fail(where + ": unknown render settings field " + key);
   }
   return s;
@@ -467,7 +474,10 @@ void check_settings(const CorayRenderSettings& s, const json& expect, const std:
     else if (key == "height") integer(s.height);
     else if (key == "background") expect_floats(s.background, value, 3, key, where);
     else if (key == "ambient") expect_floats(s.ambient, value, 3, key, where);
-    else case_fail(where + ": unknown render settings field " + key);
+    else if (key == "aa_mode") {
+      if (s.aa_mode != uint32_t(aa_mode(value)))
+        case_fail(where + ": settings aa_mode = " + std::to_string(s.aa_mode) + ", expected " + value.dump());
+    } else case_fail(where + ": unknown render settings field " + key);
   }
 }
 
@@ -545,6 +555,8 @@ void check_render(const json& step, CorayFramebuffer fb, const CorayRenderStats&
       if (key == "primary_rays") got = stats.primary_rays;
       else if (key == "shadow_rays") got = stats.shadow_rays;
       else if (key == "secondary_rays") got = stats.secondary_rays;
+      else if (key == "visibility_rays") got = stats.visibility_rays;
+      else if (key == "refined_pixels") got = stats.refined_pixels;
       else case_fail(where + ": unknown stats field " + key);
       const uint64_t lo = value.is_array() ? value[0].get<uint64_t>() : value.get<uint64_t>();
       const uint64_t hi = value.is_array() ? value[1].get<uint64_t>() : lo;

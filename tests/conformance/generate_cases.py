@@ -943,7 +943,7 @@ def case_scene_load():
     steps = [{"op": "device_create", "as": "d"},
              {"op": "scene_load", "device": "d", "path": "data/lit_plane.json", "as": "s", "camera_as": "c",
               "expect_settings": {"width": 33, "height": 33, "samples_per_pixel": 1, "max_depth": 3, "seed": 7,
-                                  "background": [0, 0, 0], "ambient": [0, 0, 0]}},
+                                  "background": [0, 0, 0], "ambient": [0, 0, 0], "aa_mode": "uniform"}},
              {"op": "scene_info", "scene": "s", "expect": {"instance_count": 1, "triangle_count": 2, "committed": 1}},
              {"op": "camera_get", "camera": "c", "expect": {"type": "pinhole", "position": [0, 0, 5],
                                                             "look_at": [0, 0, 0], "vertical_fov_degrees": 45}},
@@ -1751,6 +1751,93 @@ def case_daylight():
            "steps": steps})
 
 
+def pixel_to_world_x(px, width=SIZE, height=SIZE, fov=45.0):
+    """World x on the plane z = 0 seen at continuous pixel column px (0 = the left edge)."""
+    tan_h = math.tan(math.radians(fov) / 2)
+    return EYE * (2 * px / width - 1) * tan_h * width / height
+
+
+def pixel_to_world_y(py, width=SIZE, height=SIZE, fov=45.0):
+    """World y on the plane z = 0 seen at continuous pixel row py (0 = the top edge)."""
+    return EYE * (1 - 2 * py / height) * math.tan(math.radians(fov) / 2)
+
+
+def case_render_adaptive_aa():
+    """An emissive half-plane (x >= the edge, which runs through pixel column 20 a
+    quarter pixel in) and a wire 0.1 pixel thin between pixel centres, on black, in
+    every anti-aliasing mode. One 33 x 33 tile: the visibility map holds S x S samples
+    per pixel plus a one-sample ring, (33 S + 2)^2 id-only rays."""
+    emission = 10.0
+    edge = pixel_to_world_x(20.25)
+    wire_top, wire_bottom = pixel_to_world_y(8.1), pixel_to_world_y(8.2)  # row 8's centre is 8.5: missed
+    wire_left, wire_right = pixel_to_world_x(2.0), pixel_to_world_x(15.0)
+    steps = [{"op": "device_create", "config": "", "as": "d"},
+             {"op": "material_create", "device": "d", "fields": {"diffuse": [0, 0, 0], "specular": [0, 0, 0],
+                                                                 "emission": [emission] * 3}, "as": "glow"},
+             {"op": "geometry_create", "device": "d", "as": "half"},
+             {"op": "geometry_set_vertices", "geometry": "half",
+              "vertices": [[edge, -10, 0], [10, -10, 0], [10, 10, 0], [edge, 10, 0]]},
+             {"op": "geometry_set_indices", "geometry": "half", "indices": [[0, 1, 2], [0, 2, 3]]},
+             {"op": "geometry_set_material", "geometry": "half", "material": "glow"},
+             {"op": "geometry_commit", "geometry": "half"},
+             {"op": "geometry_create", "device": "d", "as": "wire"},
+             {"op": "geometry_set_vertices", "geometry": "wire",
+              "vertices": [[wire_left, wire_bottom, 0], [wire_right, wire_bottom, 0], [wire_right, wire_top, 0],
+                           [wire_left, wire_top, 0]]},
+             {"op": "geometry_set_indices", "geometry": "wire", "indices": [[0, 1, 2], [0, 2, 3]]},
+             {"op": "geometry_set_material", "geometry": "wire", "material": "glow"},
+             {"op": "geometry_commit", "geometry": "wire"},
+             {"op": "instance_create", "device": "d", "geometry": "half", "as": "half_i"},
+             {"op": "instance_create", "device": "d", "geometry": "wire", "as": "wire_i"},
+             {"op": "scene_create", "device": "d", "as": "s"},
+             {"op": "scene_attach_instance", "scene": "s", "instance": "half_i", "expect_id": 0},
+             {"op": "scene_attach_instance", "scene": "s", "instance": "wire_i", "expect_id": 1},
+             {"op": "scene_commit", "scene": "s"},
+             {"op": "camera_create", "device": "d", "fields": {}, "as": "c"},
+             {"op": "framebuffer_create", "device": "d", "width": SIZE, "height": SIZE, "as": "fb"}]
+    n = SIZE * SIZE
+    inside, outside, on_edge, on_wire, below_wire = (25, 16), (19, 16), (20, 16), (5, 8), (5, 20)
+
+    def at(p, value, abs_tol=1e-6, rel=1e-6):  # luminance: a miss has alpha 0
+        return luminance_pixel(p[0], p[1], value, rel, abs_tol)
+
+    # Off: one ray through each pixel centre whatever samples_per_pixel says; the wire
+    # between centres is missed.
+    steps.append(render_step([at(inside, emission), at(outside, 0.0), at(on_edge, emission), at(on_wire, 0.0)],
+                             {"primary_rays": n, "visibility_rays": 0, "refined_pixels": 0},
+                             settings={"aa_mode": "off", "samples_per_pixel": 16}))
+    # Uniform 16: 4 x 4 stratified jitter, N-rooks in x: 4 of 16 samples lie left of the edge.
+    steps.append(render_step([at(inside, emission), at(outside, 0.0), at(on_edge, 0.75 * emission, 0.02 * emission)],
+                             {"primary_rays": 16 * n, "visibility_rays": 0, "refined_pixels": 0},
+                             settings={"aa_mode": "uniform", "samples_per_pixel": 16, "seed": 5}))
+    # Adaptive: flat pixels are exact from their corners; the edge pixel is its coverage;
+    # the wire is caught by the visibility map and refined (its coverage is 0.1).
+    for mode, S in (("adaptive", 4), ("adaptive_high", 6)):
+        corners = (SIZE + 1) * (SIZE + 1)
+        # Refined: the edge column and the wire's row (and neighbours the map may flag).
+        # Each refined pixel adds at most 4 level-2 rays and 30 zigzag points.
+        steps.append(render_step(
+            [at(inside, emission), at(outside, 0.0), at(below_wire, 0.0),
+             at(on_edge, 0.75 * emission, 0.05 * emission), at(on_wire, 0.1 * emission, 0.05 * emission)],
+            {"visibility_rays": (SIZE * S + 2) ** 2, "refined_pixels": [SIZE + 13, 3 * SIZE + 3 * 15],
+             "primary_rays": [corners, corners + (3 * SIZE + 3 * 15) * 34]},
+            settings={"aa_mode": mode, "seed": 5}, record=mode))
+    steps.append(render_step([], settings={"aa_mode": "bogus"}, expect_status="CORAY_ERROR_INVALID_ARGUMENT",
+                             expect_message="aa_mode"))
+    # Scene files choose the mode with render.aa.
+    steps += [{"op": "scene_load", "device": "d", "path": "data/aa_adaptive_high.json", "as": "loaded",
+               "expect_settings": {"aa_mode": "adaptive_high", "samples_per_pixel": 1}},
+              {"op": "scene_load", "device": "d", "path": "data/bad_aa_mode.json", "as": "never",
+               "expect_status": "CORAY_ERROR_PARSE",
+               "expect_message": "/render/aa: expected one of \"uniform\", \"off\", \"adaptive\", "
+                                 "\"adaptive_high\", got \"supersample\""}]
+    write({"name": "render_adaptive_aa", "description": "Anti-aliasing modes on an emissive half-plane edge and a "
+           "0.1-pixel wire: off ignores samples_per_pixel and misses the wire; uniform 16 gives the edge's "
+           "coverage; the adaptive modes give exact flat pixels, the edge's coverage and the wire's, with the "
+           "visibility-map rays and refined pixels counted; an unknown mode is refused; scene files set the mode "
+           "(render.aa) and the loader refuses an unknown one.", "steps": steps})
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     rng = random.Random(20261213)
@@ -1774,6 +1861,7 @@ def main():
     case_render_goniometric()
     case_render_tabulated()
     case_daylight()
+    case_render_adaptive_aa()
 
 
 if __name__ == "__main__":

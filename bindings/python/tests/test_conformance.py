@@ -53,6 +53,9 @@ CAMERA_VECTORS = {"position": 3, "look_at": 3, "up": 3}
 CAMERA_SCALARS = ("vertical_fov_degrees", "aperture_radius", "focus_distance")
 SETTINGS_INTS = ("samples_per_pixel", "max_depth", "seed", "width", "height")
 SETTINGS_VECTORS = ("background", "ambient")
+AA_MODES = {"uniform": coray.AaMode.UNIFORM, "off": coray.AaMode.OFF, "adaptive": coray.AaMode.ADAPTIVE,
+            "adaptive_high": coray.AaMode.ADAPTIVE_HIGH}
+STATS_COUNTS = ("primary_rays", "shadow_rays", "secondary_rays", "visibility_rays", "refined_pixels")
 
 
 class CaseFailure(AssertionError):
@@ -584,6 +587,8 @@ class Runner:
                 values[key] = int(value)
             elif key in SETTINGS_VECTORS:
                 values[key] = numbers(value, 3, where)
+            elif key == "aa_mode":
+                values[key] = AA_MODES.get(value, UNKNOWN_ENUM)
             else:
                 raise CaseFailure(f"{where}: unknown render settings field {key!r}")
         return coray.RenderSettings(**values)
@@ -617,7 +622,7 @@ class Runner:
         for k, pixel in enumerate(step["expect_pixels"]):
             self.check_pixel(pixel, rgba, depth, f"{where} pixel {k}")
         for key, want in step.get("expect_stats", {}).items():
-            if key not in ("primary_rays", "shadow_rays", "secondary_rays"):
+            if key not in STATS_COUNTS:
                 raise CaseFailure(f"{where}: unknown stats field {key!r}")
             got = getattr(stats, key)
             lo, hi = (want, want) if not isinstance(want, list) else want
@@ -778,6 +783,9 @@ class Runner:
                     raise CaseFailure(f"{where}: settings {key} = {getattr(loaded.settings, key)}, expected {want}")
             elif key in SETTINGS_VECTORS:
                 expect_equal(getattr(loaded.settings, key), want, key, where)
+            elif key == "aa_mode":
+                if int(loaded.settings.aa_mode) != int(AA_MODES.get(want, UNKNOWN_ENUM)):
+                    raise CaseFailure(f"{where}: settings aa_mode = {loaded.settings.aa_mode!r}, expected {want}")
             else:
                 raise CaseFailure(f"{where}: unknown render settings field {key!r}")
 

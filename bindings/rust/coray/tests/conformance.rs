@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use coray::sys;
 use coray::{
-    Aovs, Camera, CameraDesc, CameraType, Device, Framebuffer, Geometry, GeometryFlags, Hit, HitPacket, Instance,
+    AaMode, Aovs, Camera, CameraDesc, CameraType, Device, Framebuffer, Geometry, GeometryFlags, Hit, HitPacket, Instance,
     DaylightDesc, EnvironmentDesc, Light, LightDesc, LightType, Material, MaterialDesc, MaterialType, Ray, RayPacket, RenderSettings, Scene,
     SceneFlags, Status, Texture, TextureWrap,
 };
@@ -1371,6 +1371,16 @@ fn camera_type_from(v: &Value) -> Result<CameraType, Fail> {
     })
 }
 
+fn aa_mode_from(v: &Value) -> Result<AaMode, Fail> {
+    Ok(match v.as_str().ok_or("an aa_mode is not a name")? {
+        "uniform" => AaMode::Uniform,
+        "off" => AaMode::Off,
+        "adaptive" => AaMode::Adaptive,
+        "adaptive_high" => AaMode::AdaptiveHigh,
+        _ => AaMode::Unknown(UNKNOWN_ENUM),
+    })
+}
+
 fn wrap_from(v: &Value) -> Result<TextureWrap, Fail> {
     Ok(match v.as_str().ok_or("a wrap mode is not a name")? {
         "repeat" => TextureWrap::Repeat,
@@ -1521,6 +1531,7 @@ fn render_settings_from(fields: &Value) -> Result<RenderSettings, Fail> {
             "height" => s.height = u32_of(v)?,
             "background" => s.background = vec3(v)?,
             "ambient" => s.ambient = vec3(v)?,
+            "aa_mode" => s.aa_mode = aa_mode_from(v)?,
             other => return Err(format!("unknown render settings field {other}")),
         }
     }
@@ -1642,6 +1653,12 @@ fn check_settings(expect: &Value, s: &RenderSettings, where_: &str) -> Result<()
             "height" => integer(s.height)?,
             "background" => expect_floats(&s.background, v, key, where_)?,
             "ambient" => expect_floats(&s.ambient, v, key, where_)?,
+            "aa_mode" => {
+                let want = aa_mode_from(v)?;
+                if s.aa_mode.to_raw() != want.to_raw() {
+                    return Err(format!("{where_}: settings aa_mode = {:?}, expected {want:?}", s.aa_mode));
+                }
+            }
             other => return Err(format!("{where_}: unknown render settings field {other}")),
         }
     }
@@ -1735,6 +1752,8 @@ fn run_render(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result
                 "primary_rays" => stats.primary_rays,
                 "shadow_rays" => stats.shadow_rays,
                 "secondary_rays" => stats.secondary_rays,
+                "visibility_rays" => stats.visibility_rays,
+                "refined_pixels" => stats.refined_pixels,
                 other => return Err(format!("{where_}: unknown stats field {other}")),
             };
             let (lo, hi) = match want {
