@@ -8,6 +8,12 @@
 // give the best CPU time of the calling thread ("cpu ms", and the ratio of the memcpy's
 // CPU time to it): on a machine shared with other work, time spent waiting for a core
 // does not count there, while the wall-clock figures include it.
+// "after a render" is the Reinhard tone mapping of a frame whose reduced luminance copy
+// the renderer made tile by tile (LuminanceBlocks, TonemapSettings::blocks): the
+// statistics pass is gone and the image is read once. "traffic GB/s" counts the bytes
+// each line moves to and from memory: memcpy 32 a pixel (16 read, 16 written), the
+// full tone mapping 36 (16 read twice, 4 written), the statistics pass 16, the mapping
+// pass and "after a render" 20: how close each runs to the copy's bandwidth.
 //
 //   tonemap_bench [--quick] [--out DIR] [--repeat N]
 #include <algorithm>
@@ -92,9 +98,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tonemap_bench: cannot write %s\n", csv_path.c_str());
     return 1;
   }
-  std::fprintf(csv, "what,isa,width,threads,pixels,ms,gb_per_s,ratio_to_memcpy,cpu_ms,cpu_ratio_to_memcpy\n");
+  std::fprintf(csv, "what,isa,width,threads,pixels,ms,gb_per_s,ratio_to_memcpy,traffic_gb_per_s,cpu_ms,cpu_ratio_to_memcpy\n");
   std::printf("tone map %dx%d, %.0f MB of float RGBA, best of %d; GB/s of input bytes\n", w, h, bytes / 1e6, repeat);
-  std::printf("%-24s %7s %9s %8s %9s %9s %9s\n", "what", "threads", "ms", "GB/s", "x memcpy", "cpu ms", "x (cpu)");
+  std::printf("%-30s %7s %9s %8s %9s %9s %9s %9s\n", "what", "threads", "ms", "GB/s", "x memcpy", "traffic", "cpu ms",
+              "x (cpu)");
 
   for (int threads : {1, all_threads}) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
@@ -112,19 +119,23 @@ int main(int argc, char** argv) {
       }
     });
     // One line of the table and of the CSV; CPU time only where one thread did the work.
-    auto report = [&](const char* what, const char* csv_what, const char* isa, int width, const Timing& t) {
+    auto report = [&](const char* what, const char* csv_what, const char* isa, int width, double traffic_per_pixel,
+                      const Timing& t) {
       const double gbps = bytes / t.wall / 1e9, ratio = copy.wall / t.wall;
-      std::fprintf(csv, "%s,%s,%d,%d,%d,%.3f,%.3f,%.3f", csv_what, isa, width, threads, w * h, t.wall * 1e3, gbps, ratio);
+      const double traffic = traffic_per_pixel * double(w) * h / t.wall / 1e9;
+      std::fprintf(csv, "%s,%s,%d,%d,%d,%.3f,%.3f,%.3f,%.3f", csv_what, isa, width, threads, w * h, t.wall * 1e3, gbps,
+                   ratio, traffic);
       if (threads == 1) {
-        std::printf("%-24s %7d %9.2f %8.2f %9.2f %9.2f %9.2f\n", what, threads, t.wall * 1e3, gbps, ratio, t.cpu * 1e3,
-                    copy.cpu / t.cpu);
+        std::printf("%-30s %7d %9.2f %8.2f %9.2f %9.2f %9.2f %9.2f\n", what, threads, t.wall * 1e3, gbps, ratio, traffic,
+                    t.cpu * 1e3, copy.cpu / t.cpu);
         std::fprintf(csv, ",%.3f,%.3f\n", t.cpu * 1e3, copy.cpu / t.cpu);
       } else {
-        std::printf("%-24s %7d %9.2f %8.2f %9.2f %9s %9s\n", what, threads, t.wall * 1e3, gbps, ratio, "-", "-");
+        std::printf("%-30s %7d %9.2f %8.2f %9.2f %9.2f %9s %9s\n", what, threads, t.wall * 1e3, gbps, ratio, traffic, "-",
+                    "-");
         std::fprintf(csv, ",,\n");
       }
     };
-    report("memcpy", "memcpy", "none", 0, copy);
+    report("memcpy", "memcpy", "none", 0, 32.0, copy);
     for (TonemapIsa isa : isas) {
       TonemapSettings s;
       s.isa = isa;
@@ -132,18 +143,30 @@ int main(int argc, char** argv) {
       const Timing t = best_seconds(repeat, [&] { tonemap_to_rgba8(view, s, out8.data(), std::size_t(w) * 4); });
       const std::string what = std::string("reinhard_srgb8_") + tonemap_isa_name(isa);
       const int width = isa == TonemapIsa::kScalar ? 1 : isa == TonemapIsa::kSse4 ? 4 : isa == TonemapIsa::kAvx2 ? 8 : 16;
-      report(what.c_str(), "reinhard_srgb8", tonemap_isa_name(isa), width, t);
+      report(what.c_str(), "reinhard_srgb8", tonemap_isa_name(isa), width, 36.0, t);
       // The two passes apart: statistics alone, then map + encode alone with the
       // parameters the full run derives (L_avg and the auto white point given).
       if (isa == best) {
         const Timing ts = best_seconds(repeat, [&] { luminance_stats(view, kDefaultDelta, isa, threads > 1); });
-        report("  stats pass only", "stats_only", tonemap_isa_name(isa), width, ts);
+        report("  stats pass only", "stats_only", tonemap_isa_name(isa), width, 16.0, ts);
         const LuminanceStats st = luminance_stats(view, kDefaultDelta, isa);
         TonemapSettings m = s;
         m.log_average = st.log_average;
         m.white = float(std::max(1.0, double(m.key) / double(st.log_average) * double(st.max_block)));
         const Timing tm = best_seconds(repeat, [&] { tonemap_to_rgba8(view, m, out8.data(), std::size_t(w) * 4); });
-        report("  map+encode pass only", "map_encode_only", tonemap_isa_name(isa), width, tm);
+        report("  map+encode pass only", "map_encode_only", tonemap_isa_name(isa), width, 20.0, tm);
+        // After a render: the renderer's tile-by-tile reduced copy (made here the way
+        // render_frame makes it), the full operator with the automatic white point.
+        LuminanceBlocks blocks;
+        reset_luminance_blocks(blocks, w, h, isa);
+        for (int t = 0; t < fb.tile_count(); ++t) {
+          const TileRect r = fb.tile(t);
+          reduce_luminance_blocks(view, r.x0, r.y0, r.x1, r.y1, blocks);
+        }
+        TonemapSettings r = s;
+        r.blocks = &blocks;
+        const Timing tr = best_seconds(repeat, [&] { tonemap_to_rgba8(view, r, out8.data(), std::size_t(w) * 4); });
+        report("reinhard_srgb8 after a render", "reinhard_srgb8_after_render", tonemap_isa_name(isa), width, 20.0, tr);
       }
     }
   }

@@ -1005,7 +1005,12 @@ CORAY_API void coray_tonemap_desc_init(CorayTonemapDesc* desc);
 /**
  * coray_framebuffer_tonemap_rgba8 — METHOD: tone map the RGBA plane into 8-bit RGBA
  * (dst row y at dst + y * dst_row_stride_bytes, >= 4 * width; 0 means 4 * width).
- * desc NULL: defaults. Runs on the device's threads.
+ * desc NULL: defaults. Runs on the device's threads. The Reinhard operator's
+ * statistics (log-average, white point) come from the reduced luminance copy the last
+ * coray_render() made tile by tile, so that the image is read once; they are measured
+ * from the pixels instead once the RGBA plane has ever been mapped (the caller may
+ * have written through the pointer), and after a cancelled render. The output is the
+ * same either way, bit for bit.
  * Errors: CORAY_ERROR_INVALID_ARGUMENT (NULL dst, short stride, a bad desc field
  *   named), CORAY_ERROR_INVALID_OPERATION while a render into the framebuffer runs.
  * Thread-safe with other tone mappings and writes of the same framebuffer.

@@ -45,9 +45,10 @@ TonemapSettings tonemap_settings_from_c(const CorayTonemapDesc* desc) {
   return settings;
 }
 
-void tonemap_into(FramebufferObject& object, const TonemapSettings& settings, uint8_t* dst, std::size_t stride) {
+void tonemap_into(FramebufferObject& object, TonemapSettings settings, uint8_t* dst, std::size_t stride) {
   const Framebuffer& fb = object.framebuffer();
   const RgbaImageView view{fb.rgba(), fb.width(), fb.height(), fb.rgba_stride()};
+  settings.blocks = object.reusable_blocks();  // the render's statistics, when still valid
   object.device().arena().execute([&] { tonemap_to_rgba8(view, settings, dst, stride); });
 }
 
@@ -93,14 +94,19 @@ extern "C" CORAY_API CorayStatus coray_framebuffer_get_size(CorayFramebuffer fra
 extern "C" CORAY_API CorayStatus coray_framebuffer_map(CorayFramebuffer framebuffer, CorayFramebufferPlane plane,
                                                        void** out_data, size_t* out_row_stride_bytes) {
   return api_call("coray_framebuffer_map", [&](CallContext& call) {
-    Framebuffer& fb = call.get<FramebufferObject>(framebuffer, "framebuffer").framebuffer();
+    FramebufferObject& object = call.get<FramebufferObject>(framebuffer, "framebuffer");
+    Framebuffer& fb = object.framebuffer();
     require_pointer(out_data, "out_data");
     require_pointer(out_row_stride_bytes, "out_row_stride_bytes");
     void* data = nullptr;
     std::size_t stride = 0;
     const int32_t plane_value = enum_value(plane);
     switch (plane_value) {
-      case CORAY_PLANE_RGBA: data = fb.rgba(); stride = fb.rgba_stride() * sizeof(float); break;
+      case CORAY_PLANE_RGBA:
+        data = fb.rgba();
+        stride = fb.rgba_stride() * sizeof(float);
+        object.rgba_mapped();  // writable from now on: the render's statistics are not trusted
+        break;
       case CORAY_PLANE_DEPTH: data = fb.depth(); stride = fb.depth_stride() * sizeof(float); break;
       case CORAY_PLANE_NORMAL: data = fb.normal(); stride = fb.normal_stride() * sizeof(float); break;
       case CORAY_PLANE_ALBEDO: data = fb.albedo(); stride = fb.albedo_stride() * sizeof(float); break;

@@ -36,9 +36,11 @@ RenderParams render_params_from_c(const CorayRenderSettings* settings) {
 // render on the device), it runs it on one of the arena's workers instead. Then the
 // render is redone here in an arena of its own, which the calling thread always joins.
 RenderStats render_on_device(Device& device, const RenderScene& scene, const CameraParams& camera,
-                             const RenderParams& params, Framebuffer& framebuffer, const RenderProgress& progress) {
+                             const RenderParams& params, Framebuffer& framebuffer, const RenderProgress& progress,
+                             LuminanceBlocks* luminance_blocks) {
   RenderOptions options;
   options.isa = device.kernels().isa_name;
+  options.luminance_blocks = luminance_blocks;
   const std::thread::id caller = std::this_thread::get_id();
   RenderStats stats;
   bool ran = false;
@@ -88,7 +90,9 @@ extern "C" CORAY_API CorayStatus coray_render(CorayScene scene, CorayCamera came
     FramebufferObject::Writer writer(f);
     RenderStats result;
     try {
-      result = render_on_device(s.device(), reader.render_scene(), camera_params, params, f.framebuffer(), relay);
+      result = render_on_device(s.device(), reader.render_scene(), camera_params, params, f.framebuffer(), relay,
+                                f.begin_render());
+      f.end_render(true);
     } catch (const RenderCancelled& e) {
       fail(CORAY_ERROR_CANCELLED, "%s", e.what());
     } catch (const std::invalid_argument& e) {

@@ -52,8 +52,10 @@ int run_info(int argc, char** argv) {
       coray_scene_get_info(scene, &info);
       std::printf("scene %s: %u instances, %llu triangles, top-level build %.3f ms\n", scene_path,
                   info.instance_count, (unsigned long long)info.triangle_count, info.top_build_seconds * 1e3);
-      std::printf("render settings: %ux%u, %u spp, depth %u\n", settings.width, settings.height,
-                  settings.samples_per_pixel, settings.max_depth);
+      static const char* const kAaNames[] = {"uniform", "off", "adaptive", "adaptive_high"};
+      std::printf("render settings: %ux%u, %u spp, aa %s, depth %u\n", settings.width, settings.height,
+                  settings.samples_per_pixel, settings.aa_mode < 4 ? kAaNames[settings.aa_mode] : "?",
+                  settings.max_depth);
     }
     coray_release(scene);
   }

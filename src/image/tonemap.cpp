@@ -83,7 +83,10 @@ TonemapMapParams resolve_params(const RgbaImageView& image, const TonemapSetting
       const bool measure = !(log_average > 0.0f && std::isfinite(log_average));
       const bool auto_white = !(s.white > 0.0f);
       if (measure || auto_white) {
-        const LuminanceStats st = luminance_stats(image, s.delta, s.isa, s.parallel);
+        const bool have_blocks = s.blocks && s.blocks->width == image.width && s.blocks->height == image.height &&
+                                 s.blocks->isa == resolve_tonemap_isa(s.isa);
+        const LuminanceStats st = have_blocks ? luminance_stats_from_blocks(*s.blocks, s.delta)
+                                              : luminance_stats(image, s.delta, s.isa, s.parallel);
         if (measure) log_average = st.log_average;
         max_block = st.max_block;
       }
@@ -142,39 +145,90 @@ const char* tonemap_isa_name(TonemapIsa isa) {
   return "unknown";
 }
 
-LuminanceStats luminance_stats(const RgbaImageView& image, float delta, TonemapIsa isa, bool parallel) {
+void reset_luminance_blocks(LuminanceBlocks& blocks, int width, int height, TonemapIsa isa) {
+  if (width < 1 || height < 1)
+    throw std::invalid_argument("luminance blocks: image size " + std::to_string(width) + "x" +
+                                std::to_string(height) + " is not at least 1x1");
+  blocks.isa = resolve_tonemap_isa(isa);
+  blocks.width = width;
+  blocks.height = height;
+  blocks.blocks_x = (width + kLogAverageBlock - 1) / kLogAverageBlock;
+  blocks.blocks_y = (height + kLogAverageBlock - 1) / kLogAverageBlock;
+  blocks.values.assign(std::size_t(blocks.blocks_x) * std::size_t(blocks.blocks_y), 0.0f);
+}
+
+void reduce_luminance_blocks(const RgbaImageView& image, int x0, int y0, int x1, int y1, LuminanceBlocks& blocks) {
   check_view(image);
-  const TonemapKernels& k = kernels(isa);
+  constexpr int B = kLogAverageBlock;
+  auto bad = [&](const char* what) {
+    throw std::invalid_argument(std::string("luminance blocks: ") + what + " (rectangle [" + std::to_string(x0) +
+                                ", " + std::to_string(x1) + ") x [" + std::to_string(y0) + ", " +
+                                std::to_string(y1) + ") of a " + std::to_string(image.width) + "x" +
+                                std::to_string(image.height) + " image)");
+  };
+  if (image.width != blocks.width || image.height != blocks.height) bad("the blocks were reset for another size");
+  if (x0 < 0 || y0 < 0 || x1 > image.width || y1 > image.height || x0 >= x1 || y0 >= y1) bad("empty or outside");
+  if (x0 % B || y0 % B || (x1 % B && x1 != image.width) || (y1 % B && y1 != image.height))
+    bad("not on block boundaries");
+  // The rectangle as an image of its own: its blocks are the image's blocks.
+  const RgbaImageView sub{image.pixels + std::size_t(y0) * image.row_stride + 4 * std::size_t(x0), x1 - x0, y1 - y0,
+                          image.row_stride};
+  const int bw = (sub.width + B - 1) / B, bh = (sub.height + B - 1) / B;
+  const TonemapKernels& k = *kernels_of(blocks.isa);
+  float* out = blocks.values.data() + std::size_t(y0 / B) * std::size_t(blocks.blocks_x) + std::size_t(x0 / B);
+  if (bw == blocks.blocks_x) {
+    k.reduce_blocks(sub, 0, bh, out);
+    return;
+  }
+  std::vector<float> rows(std::size_t(bw) * std::size_t(bh));
+  k.reduce_blocks(sub, 0, bh, rows.data());
+  for (int by = 0; by < bh; ++by)
+    std::copy_n(rows.data() + std::size_t(by) * std::size_t(bw), bw, out + std::size_t(by) * std::size_t(blocks.blocks_x));
+}
+
+LuminanceStats luminance_stats_from_blocks(const LuminanceBlocks& blocks, float delta) {
+  if (blocks.values.size() != std::size_t(blocks.blocks_x) * std::size_t(blocks.blocks_y) || blocks.values.empty())
+    throw std::invalid_argument("luminance blocks: not reset for an image");
+  const TonemapKernels& k = *kernels_of(blocks.isa);
   if (!(delta > 0.0f) || !std::isfinite(delta)) delta = kDefaultDelta;
   LuminanceStats st;
-  st.blocks_x = (image.width + kLogAverageBlock - 1) / kLogAverageBlock;
-  st.blocks_y = (image.height + kLogAverageBlock - 1) / kLogAverageBlock;
-  std::vector<float> blocks(std::size_t(st.blocks_x) * st.blocks_y);
-  const std::size_t bx = std::size_t(st.blocks_x);
-  // Pass 1: the reduced copy (grain: 4 block rows = 16 image rows).
-  for_rows(st.blocks_y, parallel, 4, [&](int b0, int b1) { k.reduce_blocks(image, b0, b1, blocks.data() + b0 * bx); });
+  st.blocks_x = blocks.blocks_x;
+  st.blocks_y = blocks.blocks_y;
   // Pass 2: log sum over the reduced copy (1/16 of the pixels; one thread is enough).
   // Each block counts by its pixel share: the kernel sums every block with weight 1,
   // then the partial blocks of the right column and bottom row are corrected here
   // (weight = pixels / 16) so that the mean is over area, as at full resolution.
   double sum = 0.0;
   float max_block = 0.0f;
-  k.log_sum(blocks.data(), blocks.size(), delta, &sum, &max_block);
+  k.log_sum(blocks.values.data(), blocks.values.size(), delta, &sum, &max_block);
   const int B = kLogAverageBlock;
-  const int last_w = image.width - (st.blocks_x - 1) * B, last_h = image.height - (st.blocks_y - 1) * B;
+  const std::size_t bx = std::size_t(st.blocks_x);
+  const int last_w = blocks.width - (st.blocks_x - 1) * B, last_h = blocks.height - (st.blocks_y - 1) * B;
   if (last_w != B || last_h != B) {
     for (int by = 0; by < st.blocks_y; ++by)
       for (int bxi = 0; bxi < st.blocks_x; ++bxi) {
         const int bw = bxi == st.blocks_x - 1 ? last_w : B, bh = by == st.blocks_y - 1 ? last_h : B;
         if (bw == B && bh == B) continue;
         const double weight = double(bw * bh) / double(B * B);
-        sum += (weight - 1.0) * std::log2(double(delta) + double(blocks[by * bx + bxi]));
+        sum += (weight - 1.0) * std::log2(double(delta) + double(blocks.values[by * bx + bxi]));
       }
   }
-  const double area_in_blocks = double(image.width) * double(image.height) / double(B * B);
+  const double area_in_blocks = double(blocks.width) * double(blocks.height) / double(B * B);
   st.log_average = float(std::exp2(sum / area_in_blocks));
   st.max_block = max_block;
   return st;
+}
+
+LuminanceStats luminance_stats(const RgbaImageView& image, float delta, TonemapIsa isa, bool parallel) {
+  check_view(image);
+  LuminanceBlocks blocks;
+  reset_luminance_blocks(blocks, image.width, image.height, isa);
+  const TonemapKernels& k = *kernels_of(blocks.isa);
+  const std::size_t bx = std::size_t(blocks.blocks_x);
+  // Pass 1: the reduced copy (grain: 4 block rows = 16 image rows).
+  for_rows(blocks.blocks_y, parallel, 4,
+           [&](int b0, int b1) { k.reduce_blocks(image, b0, b1, blocks.values.data() + b0 * bx); });
+  return luminance_stats_from_blocks(blocks, delta);
 }
 
 void tonemap_to_rgba8(const RgbaImageView& image, const TonemapSettings& settings, uint8_t* dst,

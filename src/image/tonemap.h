@@ -89,6 +89,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace coray {
 
@@ -110,6 +111,8 @@ constexpr int kLogAverageBlock = 4;        // box reduction factor for the log-a
 constexpr float kMaxInput = 1.0e30f;       // larger (and +inf) inputs are clamped to it
 constexpr float kDefaultDelta = 1.0e-4f;   // cd/m^2, the delta of the log-average
 
+struct LuminanceBlocks;  // below
+
 struct TonemapSettings {
   TonemapOperator op = TonemapOperator::kReinhard;
   float key = 0.18f;         // Reinhard key a, > 0 (clamped to [1e-6, 1e6])
@@ -122,6 +125,10 @@ struct TonemapSettings {
   bool dither = false;       // rgba8 only
   bool parallel = false;     // rows in parallel with oneTBB
   TonemapIsa isa = TonemapIsa::kAuto;
+  // The image's reduced copy, when the caller has one (a render made it: see
+  // LuminanceBlocks below). Used only where it matches the image's size and the
+  // kernels' ISA; otherwise, or when null, the statistics are measured.
+  const LuminanceBlocks* blocks = nullptr;
 };
 
 // Luminance statistics from the reduced image (step 1 above).
@@ -134,6 +141,31 @@ struct LuminanceStats {
 // The image must be at least 1x1 with pixels != null (std::invalid_argument).
 LuminanceStats luminance_stats(const RgbaImageView& image, float delta = kDefaultDelta,
                                TonemapIsa isa = TonemapIsa::kAuto, bool parallel = false);
+
+// The reduced copy of step 1 as an object of its own, so that a renderer can make it
+// tile by tile while each finished tile is still in cache: tone mapping that frame
+// afterwards (TonemapSettings::blocks) reads the full image once, in the mapping pass,
+// instead of twice. A block's mean depends on its own pixels only and every tile
+// starts on a block boundary (64 = 16 blocks), so blocks made by rectangles equal, bit
+// for bit, those luminance_stats() makes for the whole image with the same ISA's
+// kernels; the statistics from them are then identical too.
+struct LuminanceBlocks {
+  int width = 0, height = 0;  // the image's size, pixels
+  int blocks_x = 0, blocks_y = 0;
+  TonemapIsa isa = TonemapIsa::kScalar;  // the (resolved) ISA whose kernels made the values
+  std::vector<float> values;             // blocks_y rows of blocks_x block means, cd/m^2
+};
+
+// Sizes `blocks` for a width x height image (>= 1x1) reduced by `isa` (kAuto: the
+// widest the CPU has; std::invalid_argument for sizes below 1 or an ISA it lacks).
+void reset_luminance_blocks(LuminanceBlocks& blocks, int width, int height, TonemapIsa isa = TonemapIsa::kAuto);
+// Reduces pixels [x0, x1) x [y0, y1) of `image` (the size `blocks` was reset for) into
+// their blocks. x0 and y0 are multiples of kLogAverageBlock, x1 and y1 too or the
+// image's edge (std::invalid_argument otherwise). Disjoint rectangles may be reduced
+// from different threads at once.
+void reduce_luminance_blocks(const RgbaImageView& image, int x0, int y0, int x1, int y1, LuminanceBlocks& blocks);
+// Step 1's statistics from blocks that cover the whole image.
+LuminanceStats luminance_stats_from_blocks(const LuminanceBlocks& blocks, float delta = kDefaultDelta);
 
 // Tone maps into 8-bit RGBA (dst_row_stride in bytes, >= 4 * width).
 void tonemap_to_rgba8(const RgbaImageView& image, const TonemapSettings& settings, uint8_t* dst,

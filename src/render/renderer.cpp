@@ -89,6 +89,8 @@ RenderStats render_frame(const RenderScene& scene, const CameraParams& camera, c
   if (params.aa_mode == AaMode::kOff) tile_params.samples_per_pixel = 1;
   const CameraFrame frame = make_camera_frame(camera, framebuffer.width(), framebuffer.height());
   framebuffer.clear();
+  if (options.luminance_blocks) reset_luminance_blocks(*options.luminance_blocks, framebuffer.width(), framebuffer.height());
+  const RgbaImageView rgba_view{framebuffer.rgba(), framebuffer.width(), framebuffer.height(), framebuffer.rgba_stride()};
 
   const int tiles = framebuffer.tile_count();
   std::vector<AdaptiveTileCounters> counters(static_cast<std::size_t>(tiles));
@@ -109,6 +111,10 @@ RenderStats render_frame(const RenderScene& scene, const CameraParams& camera, c
         adaptive_fn(job, counters[std::size_t(t)]);
       else
         tile_fn(job, counters[std::size_t(t)].shading);
+      if (options.luminance_blocks) {
+        const TileRect r = framebuffer.tile(t);
+        reduce_luminance_blocks(rgba_view, r.x0, r.y0, r.x1, r.y1, *options.luminance_blocks);
+      }
       done[std::size_t(t)] = 1;
       const int n = finished.fetch_add(1, std::memory_order_acq_rel) + 1;
       if (progress && std::this_thread::get_id() == caller && n < tiles) {

@@ -11,6 +11,7 @@
 #include <functional>
 #include <stdexcept>
 
+#include "image/tonemap.h"
 #include "render/framebuffer.h"
 #include "render/render_params.h"
 #include "render/render_scene.h"
@@ -45,6 +46,11 @@ struct RenderOptions {
   // features fit (render_kernels.h) unless this asks for the general one (benches and
   // tests compare the two); other widths always run the general one.
   bool general_kernel = false;
+  // When set: tone mapping's reduced luminance copy of the frame (image/tonemap.h),
+  // reset to the framebuffer's size and filled tile by tile as each tile's pixels are
+  // final, while they are still in cache, so that tone mapping the frame reads it once.
+  // Complete only when render_frame returns normally.
+  LuminanceBlocks* luminance_blocks = nullptr;
 };
 
 // Renders every pixel of `framebuffer` (RGBA and its AOV planes). Throws

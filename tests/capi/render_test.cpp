@@ -1,6 +1,7 @@
 // coray_render: the photometric check (a Lambertian plane under an omni light),
 // materials seen through scene commits, textures, progress and cancellation, stats,
-// older settings/stats structs, and every argument error.
+// older settings/stats structs, every argument error, and the luminance statistics a
+// render leaves for tone mapping.
 #include <cstddef>
 #include <thread>
 #include <vector>
@@ -8,6 +9,7 @@
 #include "capi/capi_fixtures.h"
 #include "capi/framebuffer.h"
 #include "capi/handles.h"
+#include "image/tonemap.h"
 
 namespace {
 
@@ -336,6 +338,62 @@ void argument_errors(void** state) {
   }
 }
 
+// Tone mapping after a render reuses the luminance statistics the render gathered tile
+// by tile, with the very output of measuring them; once the RGBA plane is mapped (the
+// caller may write through it) they are measured again, and a cancelled render leaves
+// none.
+void tonemap_reuses_the_renders_statistics(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  const uint32_t w = 200, h = 130;  // partial tiles and blocks at the right and bottom
+  CorayFramebuffer fb = nullptr;
+  CHECK_OK(coray_framebuffer_create(f->device, w, h, 0, &fb));
+  auto& object = static_cast<coray::FramebufferObject&>(*coray::handle_lookup(fb));
+  assert_null(object.reusable_blocks());
+  CHECK_OK(coray_render(f->scene, f->camera, fb, nullptr, nullptr, nullptr, nullptr));
+  assert_non_null(object.reusable_blocks());
+  const coray::Framebuffer& image = object.framebuffer();
+  const coray::RgbaImageView view{image.rgba(), image.width(), image.height(), image.rgba_stride()};
+  auto measured = [&] {  // the same tone mapping with the statistics measured
+    coray::TonemapSettings s;
+    std::vector<uint8_t> out(std::size_t(w) * h * 4);
+    coray::tonemap_to_rgba8(view, s, out.data(), std::size_t(w) * 4);
+    return out;
+  };
+  std::vector<uint8_t> out(std::size_t(w) * h * 4);
+  CHECK_OK(coray_framebuffer_tonemap_rgba8(fb, nullptr, out.data(), 0));
+  assert_true(out == measured());
+  // The plane mapped and brightened 16 times: the statistics follow (Reinhard's output
+  // barely changes), where the render's stale ones would have washed the image out.
+  void* data = nullptr;
+  size_t stride = 0;
+  CHECK_OK(coray_framebuffer_map(fb, CORAY_PLANE_RGBA, &data, &stride));
+  assert_null(object.reusable_blocks());
+  for (uint32_t y = 0; y < h; ++y) {
+    float* row = reinterpret_cast<float*>(static_cast<uint8_t*>(data) + y * stride);
+    for (uint32_t i = 0; i < 4 * w; ++i)
+      if (i % 4 != 3) row[i] *= 16.0f;
+  }
+  std::vector<uint8_t> brighter(out.size());
+  CHECK_OK(coray_framebuffer_tonemap_rgba8(fb, nullptr, brighter.data(), 0));
+  assert_true(brighter == measured());
+  int worst = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) worst = std::max(worst, std::abs(int(out[i]) - int(brighter[i])));
+  assert_true(worst <= 2);
+  // Mapped once, never trusted again: the next render's statistics are not reused.
+  CHECK_OK(coray_render(f->scene, f->camera, fb, nullptr, nullptr, nullptr, nullptr));
+  assert_null(object.reusable_blocks());
+  CHECK_OK(coray_release(fb));
+  // A cancelled render leaves no statistics.
+  CHECK_OK(coray_framebuffer_create(f->device, w, h, 0, &fb));
+  auto& second = static_cast<coray::FramebufferObject&>(*coray::handle_lookup(fb));
+  CHECK_OK(coray_render(f->scene, f->camera, fb, nullptr, nullptr, nullptr, nullptr));
+  assert_non_null(second.reusable_blocks());
+  auto stop = [](void*, float) { return 1; };
+  CHECK_STATUS(CORAY_ERROR_CANCELLED, coray_render(f->scene, f->camera, fb, nullptr, stop, nullptr, nullptr));
+  assert_null(second.reusable_blocks());
+  CHECK_OK(coray_release(fb));
+}
+
 }  // namespace
 
 int main(void) {
@@ -348,6 +406,7 @@ int main(void) {
       cmocka_unit_test_setup_teardown(callbacks_may_query_but_not_commit_the_scene, setup, teardown),
       cmocka_unit_test_setup_teardown(older_settings_and_stats_structs, setup, teardown),
       cmocka_unit_test_setup_teardown(argument_errors, setup, teardown),
+      cmocka_unit_test_setup_teardown(tonemap_reuses_the_renders_statistics, setup, teardown),
   };
   return cmocka_run_group_tests_name("coray_render", tests, nullptr, nullptr);
 }

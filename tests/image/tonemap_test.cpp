@@ -3,8 +3,10 @@
 // output for black / extreme / Inf / NaN / negative input, every ISA against scalar,
 // the sRGB rgba8 table against the exact curve (every entry and cell, and a dense
 // sweep of floats), the Reinhard factor against double precision, and every row width
-// up to 40 (all packet remainders) writing exactly its pixels.
+// up to 40 (all packet remainders) writing exactly its pixels, and the reduced copy
+// made tile by tile (as a render makes it) against the whole image's.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -694,6 +696,84 @@ static void every_width_writes_exactly_its_pixels(void**) {
   }
 }
 
+// Blocks made tile by tile (as a render makes them, LuminanceBlocks) equal the whole
+// image's reduced copy bit for bit, for every ISA, at sizes with partial tiles and
+// partial blocks and with special values, in any tile order; the statistics and the
+// tone-mapped output from them are identical; bad rectangles are refused.
+static void tile_blocks_equal_whole_image(void**) {
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const std::array<int, 2> sizes[] = {{203, 131}, {64, 64}, {1, 1}, {130, 7}};
+  for (const std::array<int, 2>& size : sizes) {
+    Image im(size[0], size[1]);
+    for (int y = 0; y < im.h; ++y)
+      for (int x = 0; x < im.w; ++x) {
+        const float l = std::pow(10.0f, -4.0f + 8.0f * u(rng));
+        im.set(x, y, l * u(rng), l * u(rng), l * u(rng), u(rng));
+      }
+    if (im.w > 70 && im.h > 5) {
+      im.set(3, 2, inf, 1, 1);
+      im.set(66, 5, nan, -2, 1);
+      im.set(im.w - 1, im.h - 1, 2e30f, 0, 0);
+    }
+    for (TonemapIsa isa : kIsas) {
+      if (!tonemap_isa_supported(isa)) continue;
+      LuminanceBlocks whole, tiled;
+      reset_luminance_blocks(whole, im.w, im.h, isa);
+      reduce_luminance_blocks(im.view(), 0, 0, im.w, im.h, whole);
+      reset_luminance_blocks(tiled, im.w, im.h, isa);
+      const int T = Framebuffer::kTileSize, tx = (im.w + T - 1) / T, ty = (im.h + T - 1) / T;
+      for (int t = tx * ty - 1; t >= 0; --t) {  // backwards: the order does not matter
+        const int x0 = (t % tx) * T, y0 = (t / tx) * T;
+        reduce_luminance_blocks(im.view(), x0, y0, std::min(x0 + T, im.w), std::min(y0 + T, im.h), tiled);
+      }
+      assert_int_equal(whole.values.size(), tiled.values.size());
+      assert_memory_equal(whole.values.data(), tiled.values.data(), whole.values.size() * sizeof(float));
+      const LuminanceStats a = luminance_stats(im.view(), kDefaultDelta, isa);
+      const LuminanceStats b = luminance_stats_from_blocks(tiled);
+      assert_memory_equal(&a.log_average, &b.log_average, sizeof(float));
+      assert_memory_equal(&a.max_block, &b.max_block, sizeof(float));
+      TonemapSettings s;
+      s.isa = isa;
+      const std::vector<uint8_t> measured = map8(im, s);
+      s.blocks = &tiled;
+      assert_true(map8(im, s) == measured);
+      // Blocks of another ISA or size are not used: the statistics are measured.
+      LuminanceBlocks other;
+      reset_luminance_blocks(other, im.w, im.h, isa == TonemapIsa::kScalar ? TonemapIsa::kAuto : TonemapIsa::kScalar);
+      if (other.isa != isa) {
+        s.blocks = &other;  // all zero: would give a very different scale if used
+        assert_true(map8(im, s) == measured);
+      }
+    }
+  }
+  // Rectangles off the block grid, outside the image, or for another size.
+  Image im(20, 10);
+  LuminanceBlocks blocks;
+  reset_luminance_blocks(blocks, 20, 10);
+  const int bad[][4] = {{2, 0, 8, 8}, {0, 1, 8, 8}, {0, 0, 6, 8}, {0, 0, 24, 8}, {-4, 0, 8, 8}, {8, 0, 8, 8}};
+  for (const auto& r : bad) {
+    bool threw = false;
+    try {
+      reduce_luminance_blocks(im.view(), r[0], r[1], r[2], r[3], blocks);
+    } catch (const std::invalid_argument&) {
+      threw = true;
+    }
+    assert_true(threw);
+  }
+  reduce_luminance_blocks(im.view(), 16, 8, 20, 10, blocks);  // the image's edge: fine
+  LuminanceBlocks small;
+  reset_luminance_blocks(small, 10, 10);
+  bool threw = false;
+  try {
+    reduce_luminance_blocks(im.view(), 0, 0, 8, 8, small);
+  } catch (const std::invalid_argument&) {
+    threw = true;
+  }
+  assert_true(threw);
+}
+
 static void bad_arguments_throw(void**) {
   TonemapSettings s;
   uint8_t out[16];
@@ -726,6 +806,7 @@ int main() {
       cmocka_unit_test(zero_channel_stays_zero_at_extreme_factors),
       cmocka_unit_test(luminance_stats_special_blocks),
       cmocka_unit_test(every_width_writes_exactly_its_pixels),
+      cmocka_unit_test(tile_blocks_equal_whole_image),
       cmocka_unit_test(bad_arguments_throw),
   };
   return cmocka_run_group_tests_name("Tonemap", tests, nullptr, nullptr);
