@@ -1,13 +1,18 @@
 # coray — the two set-up commands are `make demo` and `make test`; both bootstrap
 # (install what is missing), build, and then render or test.
-.PHONY: all bootstrap build demo test test-native sanitize bench python install clean
+.PHONY: all bootstrap bootstrap-bench build demo test test-native sanitize bench python install clean
 
 JOBS ?= $(shell nproc)
 PREFIX ?= $(CURDIR)/build/install
 
 all: build
 
+# `make demo` and `make test` install what the build and tests need; `make bench` adds
+# the peers it measures against (Embree, POV-Ray, Blender: tools/bootstrap.sh).
 bootstrap:
+	@bash tools/bootstrap.sh --no-bench
+
+bootstrap-bench:
 	@bash tools/bootstrap.sh
 
 build: bootstrap
@@ -39,7 +44,7 @@ python: build
 	  python3 -m pip install --no-build-isolation --no-deps --force-reinstall -q \
 	  --disable-pip-version-check bindings/python
 
-bench: build python
+bench: bootstrap-bench build python
 	@bash bench/run_all.sh build/release build/bench
 
 install: build

@@ -15,3 +15,10 @@ foreach(src IN LISTS CORAY_BENCH_SOURCES)
     target_compile_definitions(${name} PRIVATE CORAY_HAVE_EMBREE=1)
   endif()
 endforeach()
+
+# bench/peers/: the tools of the POV-Ray and Cycles comparison (peer_bench.py), which
+# read coray's scenes and images with the library's own loaders.
+foreach(name scene_flatten image_to_npy)
+  add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/peers/${name}.cpp)
+  target_link_libraries(${name} PRIVATE coray_internal)
+endforeach()

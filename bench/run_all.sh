@@ -6,7 +6,8 @@
 #
 # Environment: BENCH_ARGS is appended to every program's arguments (e.g.
 # BENCH_ARGS=--quick for a smoke run); BENCH_TIMEOUT caps each program (seconds,
-# default 900).
+# default 900); PEER_TIMEOUT caps bench/peers/peer_bench.py (default 2400: about 17
+# minutes on 2 cores, 2 with --quick).
 #
 # To add a benchmark: append its program name to BENCHES (its arguments, if any,
 # after a colon: "name:--flag value"), and its plot script, if any, to PLOTS. Every
@@ -76,6 +77,18 @@ for script in "${SCRIPTS[@]}"; do
     failed+=("$script")
   fi
 done
+
+# The peers (POV-Ray, Cycles) against coray: it skips, with a message, a peer that is not
+# installed, and fails only when coray itself cannot run. BENCH_ARGS=--quick passes on.
+peer_args=()
+[[ " ${BENCH_ARGS:-} " == *" --quick "* ]] && peer_args=(--quick)
+echo "=== bench/peers/peer_bench.py ${peer_args[*]}"
+start=$(date +%s)
+timeout "${PEER_TIMEOUT:-2400}" python3 "$HERE/peers/peer_bench.py" --out "$OUT_DIR" --build "$BUILD_DIR" "${peer_args[@]}" \
+  2>&1 | tee "$OUT_DIR/peer_bench.log"
+rc=${PIPESTATUS[0]}
+echo "=== bench/peers/peer_bench.py: exit $rc after $(( $(date +%s) - start )) s"
+[ "$rc" -ne 0 ] && failed+=("peer_bench.py (exit $rc)")
 
 for plot in "${PLOTS[@]}"; do
   echo "=== $plot"

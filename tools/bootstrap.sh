@@ -13,7 +13,10 @@ APT_PACKAGES=(
   glmark2-data
 )
 # Peers measured by `make bench` only; the library never links them.
-APT_BENCH_PACKAGES=(libembree-dev assimp-testmodels)   # assimp-testmodels: the Wuson of scenes/room.json (20.6 MB)
+# assimp-testmodels: the Wuson of scenes/room.json (20.6 MB); povray, blender: the peers of
+# bench/peers/peer_bench.py, POV-Ray 3.7 and Cycles (on a bare Debian 12 with their
+# libraries: 161 packages, 158 MB to download, 589 MB installed).
+APT_BENCH_PACKAGES=(libembree-dev assimp-testmodels povray blender)
 PYTHON_MODULES=(cffi numpy pytest matplotlib setuptools wheel)   # import names = pip names here
 
 want_bench=1
