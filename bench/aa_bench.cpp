@@ -3,6 +3,9 @@
 // the demo scene (scenes/demo.json) and a synthetic edge scene (white half-planes and
 // thin wires at several angles, and a lit sphere, on black). Writes DIR/aa_error.csv:
 //   scene,mode,spp,shaded_rays_per_pixel,id_rays_per_pixel,refined_share,seconds,rmse,max_error
+// (id_rays_per_pixel: the visibility map's samples per pixel, traced as id-only rays
+// or rasterized, whichever the renderer's default picks; visibility_bench compares
+// the two.)
 // Errors are on the linear RGB in cd/m^2 divided by the reference image's mean
 // luminance-ish level (the mean of its RGB), so the two scenes compare. Time: the wall
 // time of the render on one thread (threads=1), best of `repeat` runs.
@@ -18,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "aa_edge_scene.h"
 #include "c_api/coray.h"
 
 namespace {
@@ -27,40 +31,6 @@ void check(CorayStatus s, const char* what) {
     std::fprintf(stderr, "aa_bench: %s: %s\n", what, coray_last_error());
     std::exit(1);
   }
-}
-
-// The synthetic edge scene: a camera looking down at z = 0; half-planes and wires 0.1
-// pixel wide (at 512 px) at several angles, a sphere under a light; ambient lit, so
-// the edges are black/white steps and the sphere's terminator and shadow are smooth.
-std::string edge_scene_json(int width, int height) {
-  const double pixel = 2.0 * 2.0 * std::tan(20.0 * 3.14159265358979 / 180.0) / height;
-  std::string s = R"({"format": "coray-scene", "version": 1,
-  "camera": {"position": [0, 0, 2], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov": 40},
-  "render": {"width": )" + std::to_string(width) + R"(, "height": )" + std::to_string(height) +
-                  R"(, "ambient": [1, 1, 1], "background": [0, 0, 0]},
-  "materials": [{"name": "white", "diffuse": 1.0}, {"name": "grey", "diffuse": 0.5, "specular": 0.3, "exponent": 40}],
-  "meshes": [)";
-  int strips = 0;
-  auto strip = [&](double cx, double cy, double degrees, double w, double len) {
-    const double a = degrees * 3.14159265358979 / 180.0, t[2] = {std::cos(a), std::sin(a)},
-                 n[2] = {-std::sin(a), std::cos(a)};
-    const double p[4][2] = {{cx - len * t[0], cy - len * t[1]},
-                            {cx + len * t[0], cy + len * t[1]},
-                            {cx + len * t[0] + w * n[0], cy + len * t[1] + w * n[1]},
-                            {cx - len * t[0] + w * n[0], cy - len * t[1] + w * n[1]}};
-    char buf[600];
-    std::snprintf(buf, sizeof buf,
-                  R"({"name": "strip%d", "material": "white", "inline": {"positions": [%.6f, %.6f, 0, %.6f, %.6f, 0, %.6f, %.6f, 0, %.6f, %.6f, 0], "indices": [0, 1, 2, 0, 2, 3]}},)",
-                  strips++, p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1], p[3][0], p[3][1]);
-    s += buf;
-  };
-  // A wedge between two half-plane edges (the region left of each), wires in the rest.
-  strip(-0.2, -0.05, 17.0, 3.0, 3.0);
-  strip(0.35, 0.2, 71.0, 0.3, 0.25);
-  for (int i = 0; i < 5; ++i) strip(-0.55 + 0.1 * i, -0.45, 8.0 + 19.0 * i, 0.1 * pixel, 0.25);
-  s += R"({"name": "ball", "material": "grey", "sphere": {"center": [0.3, -0.35, 0.12], "radius": 0.12}}],
-  "lights": [{"type": "omni", "position": [1, 1, 2], "intensity": 6}]})";
-  return s;
 }
 
 struct Image {
@@ -127,7 +97,7 @@ int main(int argc, char** argv) {
   const int repeat = quick ? 1 : 2;
   const uint32_t reference_spp = quick ? 64 : 256;
   const std::string edge_path = out + "/aa_edge_scene.json";
-  std::ofstream(edge_path) << edge_scene_json(width, height);
+  std::ofstream(edge_path) << coray_bench::edge_scene_json(width, height);
   const std::string demo_path = std::string(CORAY_SOURCE_DIR) + "/scenes/demo.json";
 
   std::FILE* csv = std::fopen((out + "/aa_error.csv").c_str(), "w");
@@ -167,7 +137,7 @@ int main(int argc, char** argv) {
       std::fprintf(csv, "%s,%s,%u,%.4f,%.3f,%.4f,%.4f,%.6f,%.6f\n", name, c.mode, c.spp,
                    double(r.stats.primary_rays) / pixels, double(r.stats.visibility_rays) / pixels,
                    double(r.stats.refined_pixels) / pixels, r.seconds, rmse, worst);
-      std::printf("%-6s %-14s spp %2u: %6.3f shaded + %5.2f id rays/px, %5.1f%% refined, %7.3f s, rmse %.5f, max %.4f\n",
+      std::printf("%-6s %-14s spp %2u: %6.3f shaded + %5.2f map samples/px, %5.1f%% refined, %7.3f s, rmse %.5f, max %.4f\n",
                   name, c.mode, c.spp, double(r.stats.primary_rays) / pixels, double(r.stats.visibility_rays) / pixels,
                   100.0 * double(r.stats.refined_pixels) / pixels, r.seconds, rmse, worst);
     }

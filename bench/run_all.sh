@@ -36,6 +36,7 @@ BENCHES=(
   "seed_scenes_bench"
   "aa_bench"
   "kernel_bench"
+  "visibility_bench"
 )
 PLOTS=(
   "plot_rays.py"

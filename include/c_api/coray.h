@@ -1077,7 +1077,8 @@ typedef struct CorayRenderStats {
   uint64_t secondary_rays;     /* reflection and refraction */
   /* Appended (a shorter struct_size does not receive them). primary_rays counts the
      shaded camera rays of every mode, so primary_rays / pixels is the rays per pixel. */
-  uint64_t visibility_rays;    /* adaptive AA: id-only rays of the visibility maps; else 0 */
+  uint64_t visibility_rays;    /* adaptive AA: samples of the visibility maps (id-only rays, or
+                                  as many rasterized samples); else 0 */
   uint64_t refined_pixels;     /* adaptive AA: pixels that needed more than their corners */
 } CorayRenderStats;
 

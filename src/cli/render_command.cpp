@@ -196,7 +196,7 @@ int run_render(int argc, char** argv) {
                 (unsigned long long)stats.shadow_rays, (unsigned long long)stats.secondary_rays,
                 stats.seconds > 0 ? double(rays) / stats.seconds * 1e-6 : 0.0);
     if (settings.aa_mode == CORAY_AA_ADAPTIVE || settings.aa_mode == CORAY_AA_ADAPTIVE_HIGH)
-      std::printf("adaptive AA: %.3f shaded rays per pixel, %.2f id-only rays per pixel, %.1f%% pixels refined\n",
+      std::printf("adaptive AA: %.3f shaded rays per pixel, %.2f visibility-map samples per pixel, %.1f%% pixels refined\n",
                   double(stats.primary_rays) / (double(settings.width) * settings.height),
                   double(stats.visibility_rays) / (double(settings.width) * settings.height),
                   100.0 * double(stats.refined_pixels) / (double(settings.width) * settings.height));

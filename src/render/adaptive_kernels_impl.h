@@ -3,7 +3,8 @@
 // visibility_map_impl.h. adaptive_kernels_<isa>.cpp instantiates it.
 //
 // Per tile:
-//   1. the discontinuity map (id-only packets through S x S sub-pixel samples);
+//   1. the discontinuity map (S x S sub-pixel samples, traced as id-only packets or
+//      rasterized, visibility_map_impl.h);
 //   2. level 1: shaded packets through the (w+1) x (h+1) pixel corners, kept as a
 //      matrix (a corner serves up to four pixels), then W pixels at a time: the
 //      corners' contrast and average, and the direction of the discontinuity;
@@ -161,7 +162,7 @@ inline void render_tile_adaptive(const TileJob& job, AdaptiveTileCounters& out) 
 
   // 1. Discontinuity map.
   std::vector<PixelMarks> marks;
-  out.visibility_rays += build_discontinuity_map<W>(rs, cam, rect, S, params.seed, marks);
+  out.visibility_rays += build_discontinuity_map<W>(rs, cam, job.visibility_raster, rect, S, params.seed, marks);
 
   // 2. Level 1: the corner matrix, padded by W so that W-wide loads stay inside.
   const int cw = tw + 1, ch = th + 1;
@@ -451,11 +452,17 @@ inline AdaptiveKernels make_adaptive_kernels(const char* name) {
   AdaptiveKernels k{};
   k.isa_name = name;
   k.tile[0] = &render_tile_adaptive<1>;
+  k.visibility_fill[0] = &fill_visibility_grid<1>;
   if constexpr (Native >= 4) {
     k.tile[1] = &render_tile_adaptive<4>;
     k.tile[2] = &render_tile_adaptive<8>;
+    k.visibility_fill[1] = &fill_visibility_grid<4>;
+    k.visibility_fill[2] = &fill_visibility_grid<8>;
   }
-  if constexpr (Native >= 8) k.tile[3] = &render_tile_adaptive<16>;
+  if constexpr (Native >= 8) {
+    k.tile[3] = &render_tile_adaptive<16>;
+    k.visibility_fill[3] = &fill_visibility_grid<16>;
+  }
   return k;
 }
 

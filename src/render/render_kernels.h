@@ -11,12 +11,17 @@
 
 namespace coray {
 
+struct VisibilityRaster;
+
 struct TileJob {
   const RenderScene* scene;
   const CameraFrame* camera;
   const RenderParams* params;
   Framebuffer* framebuffer;
   TileRect rect;
+  // Adaptive AA: the frame's projected triangles when the visibility map is
+  // rasterized (visibility_raster.h); null: the map is traced.
+  const VisibilityRaster* visibility_raster = nullptr;
 };
 
 struct TileCounters {

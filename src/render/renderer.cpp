@@ -11,9 +11,11 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "render/adaptive_aa.h"
 #include "render/adaptive_kernels.h"
 #include "render/camera_frame.h"
 #include "render/render_kernels.h"
+#include "render/visibility_raster.h"
 #include "simd/cpu_isa.h"
 
 namespace coray {
@@ -91,6 +93,14 @@ RenderStats render_frame(const RenderScene& scene, const CameraParams& camera, c
   framebuffer.clear();
   if (options.luminance_blocks) reset_luminance_blocks(*options.luminance_blocks, framebuffer.width(), framebuffer.height());
   const RgbaImageView rgba_view{framebuffer.rgba(), framebuffer.width(), framebuffer.height(), framebuffer.rgba_stride()};
+  // A rasterized visibility map: the triangles projected once, read by every tile.
+  VisibilityRaster raster;
+  const int factor = params.aa_mode == AaMode::kAdaptiveHigh ? adaptive_aa::kVisibilityFactorHigh
+                                                             : adaptive_aa::kVisibilityFactorNormal;
+  const bool rasterize = adaptive_fn && (options.visibility == VisibilityMethod::kRaster ||
+                                         (options.visibility == VisibilityMethod::kAuto &&
+                                          prefer_visibility_raster(*scene.accel, frame, factor)));
+  if (rasterize) raster = build_visibility_raster(*scene.accel, frame);
 
   const int tiles = framebuffer.tile_count();
   std::vector<AdaptiveTileCounters> counters(static_cast<std::size_t>(tiles));
@@ -106,7 +116,7 @@ RenderStats render_frame(const RenderScene& scene, const CameraParams& camera, c
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
     for (int t = range.begin(); t != range.end(); ++t) {
       if (cancel.load(std::memory_order_relaxed)) return;
-      const TileJob job{&scene, &frame, &tile_params, &framebuffer, framebuffer.tile(t)};
+      const TileJob job{&scene, &frame, &tile_params, &framebuffer, framebuffer.tile(t), rasterize ? &raster : nullptr};
       if (adaptive_fn)
         adaptive_fn(job, counters[std::size_t(t)]);
       else
@@ -130,6 +140,7 @@ RenderStats render_frame(const RenderScene& scene, const CameraParams& camera, c
   if (progress) progress(1.0f);  // the image is complete: a "stop" now changes nothing
 
   RenderStats stats;
+  stats.visibility_rasterized = rasterize;
   for (const AdaptiveTileCounters& c : counters) {
     stats.primary_rays += c.shading.primary_rays;
     stats.shadow_rays += c.shading.shadow_rays;

@@ -23,11 +23,13 @@ struct RenderStats {
   uint64_t primary_rays = 0;
   uint64_t shadow_rays = 0;
   uint64_t secondary_rays = 0;
-  // Adaptive anti-aliasing only (0 otherwise): id-only rays of the visibility maps,
-  // and the pixels that needed more than their corners. primary_rays counts shaded
-  // camera rays in every mode, so primary_rays / pixels is the rays per pixel.
+  // Adaptive anti-aliasing only (0 otherwise): samples of the visibility maps (the
+  // id-only rays when traced; as many rasterized otherwise), and the pixels that
+  // needed more than their corners. primary_rays counts shaded camera rays in every
+  // mode, so primary_rays / pixels is the rays per pixel.
   uint64_t visibility_rays = 0;
   uint64_t refined_pixels = 0;
+  bool visibility_rasterized = false;  // the maps were rasterized (RenderOptions::visibility)
 };
 
 // Called from the rendering thread with the fraction of tiles done; returns false to
@@ -39,6 +41,14 @@ class RenderCancelled : public std::runtime_error {
   RenderCancelled() : std::runtime_error("the progress callback cancelled the render") {}
 };
 
+// How adaptive AA fills its visibility maps (visibility_map_impl.h): id-only ray
+// packets, or the frame's triangles rasterized at the same samples
+// (visibility_raster.h). Both give the same map up to samples within float rounding
+// of an edge (and coplanar overlaps, which rounding decides either way). kAuto
+// rasterizes when the maps have enough samples per triangle in view to pay for the
+// projection (prefer_visibility_raster(): at least 2), and traces otherwise.
+enum class VisibilityMethod : uint32_t { kAuto = 0, kTrace = 1, kRaster = 2 };
+
 struct RenderOptions {
   const char* isa = nullptr;  // "scalar", "sse4", "avx2", "avx512"; null: the widest the CPU has
   int packet_width = 0;       // lanes per primary packet: 1, 4, 8, 16; 0: the ISA's native width
@@ -46,6 +56,8 @@ struct RenderOptions {
   // features fit (render_kernels.h) unless this asks for the general one (benches and
   // tests compare the two); other widths always run the general one.
   bool general_kernel = false;
+  // Adaptive AA only: how the visibility maps are made.
+  VisibilityMethod visibility = VisibilityMethod::kAuto;
   // When set: tone mapping's reduced luminance copy of the frame (image/tonemap.h),
   // reset to the framebuffer's size and filled tile by tile as each tile's pixels are
   // final, while they are still in cache, so that tone mapping the frame reads it once.

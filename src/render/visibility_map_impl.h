@@ -1,17 +1,12 @@
 // The visibility map of a tile and its reduction to a per-pixel discontinuity map
-// (adaptive anti-aliasing, see adaptive_aa.h), for packets of W id-only rays.
+// (adaptive anti-aliasing, see adaptive_aa.h), for packets of W lanes.
 //
-// The map holds, for S x S sub-pixel samples per pixel (S = kVisibilityFactor*) plus a
-// ring of one sample round the tile, the visible instance, triangle and distance
-// (trace_closest: no shading at all). Grid sample (i, j) lies in cell
-// (a, b) = ((i - 1) mod S, (j - 1) mod S) of pixel (x0 + (i - 1) div S, y0 + ...), at
-//   x = (a + (pi_a(b) + 1/2) / S) / S,  y = (b + (rho_b(a) + 1/2) / S) / S
-// inside the pixel: stratified on the S x S cells and N-rooks on S^2 rows and columns
-// (pi, rho: permutations hashed from the pixel), so that a wire 0.1 pixel thin close to
-// either axis crosses some sample of every pixel it runs through (sub-sample spacing
-// 1/16 or 1/36 across it), and no fixed lattice direction misses a wire along its
-// whole length. The ring (i or j = 0, or the last) belongs to the neighbouring tiles'
-// pixels: positions depend on the pixel only, so both tiles see a border alike.
+// The map is a VisibilityGrid (visibility_grid.h: S x S jittered sub-pixel samples
+// per pixel plus a one-sample ring round the tile, each with the visible instance,
+// triangle and distance). It is filled one of two ways, from the same sample
+// positions: by tracing id-only packets (trace_visibility_grid: trace_closest, no
+// shading at all), or by rasterizing the frame's projected triangles
+// (visibility_raster.h, raster_visibility_grid); the reduction is the same for both.
 //
 // Two neighbouring samples are discontinuous when they see different instances (a
 // miss is an instance of its own), or different triangles of one instance whose
@@ -27,13 +22,14 @@
 #include <cstdint>
 #include <vector>
 
-#include "math/sampling.h"
 #include "math/vec3_packet.h"
 #include "render/adaptive_aa.h"
 #include "render/camera_frame.h"
 #include "render/framebuffer.h"
 #include "render/packet_trace.h"
 #include "render/render_scene.h"
+#include "render/visibility_grid.h"
+#include "render/visibility_raster_impl.h"
 
 CORAY_ISA_BEGIN
 
@@ -47,13 +43,6 @@ struct PixelMarks {
 };
 
 namespace visibility_detail {
-
-struct VisibilityGrid {
-  int width = 0, height = 0;  // samples, ring included
-  std::vector<int32_t> inst, prim;
-  std::vector<float> t;
-  std::vector<float> x, y;  // tile-relative sample positions, pixels
-};
 
 // Unit world geometric normal of compact triangle `prim` of instance record `inst`.
 inline void world_normal(const SceneAccel& scene, int32_t inst, int32_t prim, float n[3]) {
@@ -73,21 +62,6 @@ inline void world_normal(const SceneAccel& scene, int32_t inst, int32_t prim, fl
   n[0] = o[0] * inv, n[1] = o[1] * inv, n[2] = o[2] * inv;
 }
 
-// Offset inside pixel (px, py) of cell (a, b)'s sample (see the file comment).
-inline void sample_offset(int px, int py, int a, int b, int S, uint32_t seed, float& ox, float& oy) {
-  const uint32_t h = hash_combine(hash_combine(seed ^ 0x7f4a7c15u, uint32_t(px)), uint32_t(py));
-  // A permutation of 0..S-1 for each column and row: i -> (i * m + k) mod S with m
-  // coprime to S (S = 4 or 6: m = 1 or S - 1), k from the hash.
-  auto perm = [&](uint32_t salt, int i) {
-    const uint32_t r = hash32(h ^ salt);
-    const int m = (r & 1u) ? 1 : S - 1;
-    return (i * m + int((r >> 1) % uint32_t(S))) % S;
-  };
-  const int fx = perm(0x100u + uint32_t(a), b), fy = perm(0x200u + uint32_t(b), a);
-  ox = (float(a) + (float(fx) + 0.5f) / float(S)) / float(S);
-  oy = (float(b) + (float(fy) + 0.5f) / float(S)) / float(S);
-}
-
 inline bool discontinuous(const SceneAccel& scene, const VisibilityGrid& g, std::size_t a, std::size_t b) {
   using namespace adaptive_aa;
   if (g.inst[a] != g.inst[b]) return true;
@@ -102,37 +76,15 @@ inline bool discontinuous(const SceneAccel& scene, const VisibilityGrid& g, std:
 
 }  // namespace visibility_detail
 
-// Traces the visibility map of `rect` with S x S samples per pixel and reduces it into
-// marks (rect.width() * rect.height(), row-major). Returns the id-only rays traced.
+// Fills inst, prim and t of `g` (its samples placed for `rect`) by tracing id-only
+// packets of W rays, a grid row at a time. Returns the rays traced.
 template <int W>
-inline uint64_t build_discontinuity_map(const RenderScene& rs, const CameraFrame& cam, const TileRect& rect, int S,
-                                        uint32_t seed, std::vector<PixelMarks>& marks) {
-  using namespace visibility_detail;
+inline uint64_t trace_visibility_grid(const SceneAccel& scene, const CameraFrame& cam, const TileRect& rect,
+                                      VisibilityGrid& g) {
   using V = vfloat<W>;
-  const int tw = rect.width(), th = rect.height();
-  VisibilityGrid g;
-  g.width = tw * S + 2;
-  g.height = th * S + 2;
-  const std::size_t n = std::size_t(g.width) * std::size_t(g.height);
-  g.inst.resize(n);
-  g.prim.resize(n);
-  g.t.resize(n);
   const Vec3P<W> right = Vec3P<W>::broadcast(cam.right), up = Vec3P<W>::broadcast(cam.up),
                  forward = Vec3P<W>::broadcast(cam.forward), origin = Vec3P<W>::broadcast(cam.origin);
   const float sx_scale = 2.0f / float(cam.width), sy_scale = 2.0f / float(cam.height);
-  // Grid index -> tile-relative pixel (-1 or tw/th for the ring) and cell.
-  auto pixel_of = [S](int i) { return i == 0 ? -1 : (i - 1) / S; };
-  auto cell_of = [S](int i) { return i == 0 ? S - 1 : (i - 1) % S; };
-  g.x.resize(n);
-  g.y.resize(n);
-  for (int j = 0; j < g.height; ++j)
-    for (int i = 0; i < g.width; ++i) {
-      const std::size_t k = std::size_t(j) * std::size_t(g.width) + std::size_t(i);
-      float ox, oy;
-      sample_offset(rect.x0 + pixel_of(i), rect.y0 + pixel_of(j), cell_of(i), cell_of(j), S, seed, ox, oy);
-      g.x[k] = float(pixel_of(i)) + ox;
-      g.y[k] = float(pixel_of(j)) + oy;
-    }
   uint64_t rays = 0;
   for (int j = 0; j < g.height; ++j) {
     for (int i0 = 0; i0 < g.width; i0 += W) {
@@ -149,7 +101,7 @@ inline uint64_t build_discontinuity_map(const RenderScene& rs, const CameraFrame
       const V ndc_y = nmadd(V::loadu(ys), V(sy_scale), V(1.0f)) * V(cam.tan_half_height);
       const Vec3P<W> dir = normalize(madd(up, ndc_y, madd(right, ndc_x, forward)));
       PacketHitState<W> hit;
-      trace_closest(*rs.accel, valid, origin, dir, V::pos_inf(), hit);
+      trace_closest(scene, valid, origin, dir, V::pos_inf(), hit);
       rays += uint64_t(popcount(valid));
       alignas(64) int32_t inst[W], prim[W];
       alignas(64) float t[W];
@@ -162,7 +114,27 @@ inline uint64_t build_discontinuity_map(const RenderScene& rs, const CameraFrame
       }
     }
   }
+  return rays;
+}
 
+// Fills `g` for `rect` (samples placed first) the chosen way: from `raster` when it is
+// given (built for this frame and camera), else by tracing. Returns the samples.
+template <int W>
+inline uint64_t fill_visibility_grid(const SceneAccel& scene, const CameraFrame& cam, const VisibilityRaster* raster,
+                                     const TileRect& rect, VisibilityGrid& g) {
+  if (raster) {
+    raster_visibility_grid<W>(*raster, cam, rect, g);
+    return g.size();
+  }
+  return trace_visibility_grid<W>(scene, cam, rect, g);
+}
+
+// Reduces a filled grid of a tile of tw x th pixels into marks (tw * th, row-major).
+inline void reduce_visibility_grid(const SceneAccel& scene, const VisibilityGrid& g, int tw, int th,
+                                   std::vector<PixelMarks>& marks) {
+  using namespace visibility_detail;
+  const int S = g.factor;
+  auto pixel_of = [S](int i) { return visibility_grid_pixel(i, S); };
   marks.assign(std::size_t(tw) * std::size_t(th), PixelMarks{});
   auto mark = [&](int px, int py, float mx, float my, bool along_x, bool inner) {
     if (px < 0 || py < 0 || px >= tw || py >= th) return;
@@ -181,7 +153,6 @@ inline uint64_t build_discontinuity_map(const RenderScene& rs, const CameraFrame
       m.zones[vertical] = uint8_t(m.zones[vertical] | adaptive_aa::zones_containing(p.u, p.v));
     }
   };
-  const SceneAccel& scene = *rs.accel;
   for (int j = 0; j < g.height; ++j)
     for (int i = 0; i < g.width; ++i) {
       const std::size_t a = std::size_t(j) * std::size_t(g.width) + std::size_t(i);
@@ -202,7 +173,19 @@ inline uint64_t build_discontinuity_map(const RenderScene& rs, const CameraFrame
         if (!inner) mark(px, pixel_of(j + 1), mx, my, false, false);
       }
     }
-  return rays;
+}
+
+// The visibility map of `rect` with S x S samples per pixel (filled from `raster`, or
+// traced when it is null), reduced into marks (rect.width() * rect.height(),
+// row-major). Returns the samples of the map (the id-only rays when traced).
+template <int W>
+inline uint64_t build_discontinuity_map(const RenderScene& rs, const CameraFrame& cam, const VisibilityRaster* raster,
+                                        const TileRect& rect, int S, uint32_t seed, std::vector<PixelMarks>& marks) {
+  VisibilityGrid g;
+  place_visibility_samples(rect, S, seed, g);
+  const uint64_t samples = fill_visibility_grid<W>(*rs.accel, cam, raster, rect, g);
+  reduce_visibility_grid(*rs.accel, g, rect.width(), rect.height(), marks);
+  return samples;
 }
 
 CORAY_ISA_END

@@ -232,7 +232,7 @@ void check_edge_scene(const char* name, const TestScene& s, const CameraParams& 
     for (AaMode mode : {AaMode::kAdaptive, AaMode::kAdaptiveHigh}) {
       const Rendered r = render(s, cam, n, n, mode, 1, k.isa, k.width, 2, ambient);
       const ImageError e = error_against(r.fb, ref.fb);
-      std::printf("%s %s W=%d %s: rmse %.4f max %.4f (1 spp: rmse %.4f max %.4f), %.3f shaded + %.1f id rays/px, "
+      std::printf("%s %s W=%d %s: rmse %.4f max %.4f (1 spp: rmse %.4f max %.4f), %.3f shaded + %.1f map samples/px, "
                   "%.1f%% refined\n",
                   name, k.isa, k.width, aa_mode_name(mode), e.rmse, e.max, e1.rmse, e1.max, rays_per_pixel(r),
                   double(r.stats.visibility_rays) / (n * n), 100.0 * double(r.stats.refined_pixels) / (n * n));

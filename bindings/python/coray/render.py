@@ -93,7 +93,7 @@ class RenderStats:
     primary_rays: int
     shadow_rays: int
     secondary_rays: int     #: reflection and refraction
-    visibility_rays: int = 0  #: adaptive AA: id-only rays of the visibility maps; else 0
+    visibility_rays: int = 0  #: adaptive AA: visibility-map samples (id-only rays or rasterized); else 0
     refined_pixels: int = 0   #: adaptive AA: pixels that needed more than their corners
 
     @property

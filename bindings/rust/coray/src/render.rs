@@ -163,7 +163,8 @@ pub struct RenderStats {
     pub shadow_rays: u64,
     /// Reflection and refraction rays.
     pub secondary_rays: u64,
-    /// Adaptive anti-aliasing: the id-only rays of the visibility maps; else 0.
+    /// Adaptive anti-aliasing: the samples of the visibility maps (id-only rays, or as many
+    /// rasterized samples); else 0.
     pub visibility_rays: u64,
     /// Adaptive anti-aliasing: the pixels that needed more than their corners.
     pub refined_pixels: u64,
