@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_scene_file.h"
 #include "c_api/coray.h"
 #include "image/tonemap.h"
 #include "render/camera_frame.h"
@@ -44,29 +45,12 @@ double best_seconds(int repeat, const Fn& fn) {
   return best;
 }
 
-void check(CorayStatus s, const char* what) {
-  if (s != CORAY_OK) {
-    std::fprintf(stderr, "render_bench: %s: %s\n", what, coray_last_error());
-    std::exit(1);
-  }
-}
+void check(CorayStatus s, const char* what) { coray_bench::check_ok("render_bench", s, what); }
 
-struct Loaded {
-  CorayDevice device = nullptr;
-  CorayScene scene = nullptr;
-  CorayCamera camera = nullptr;
-  CorayRenderSettings settings{};
-  ~Loaded() {
-    coray_release(camera);
-    coray_release(scene);
-    coray_release(device);
-  }
-};
+using Loaded = coray_bench::LoadedSceneFile;
 
 void load(Loaded& l, const std::string& config, const std::string& path) {
-  check(coray_device_create(config.c_str(), &l.device), config.c_str());
-  coray_render_settings_init(&l.settings);
-  check(coray_scene_load(l.device, path.c_str(), &l.scene, &l.camera, &l.settings, nullptr), path.c_str());
+  l.load("render_bench", config, path);
   l.settings.width = 1024;
   l.settings.height = 768;
 }

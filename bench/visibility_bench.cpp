@@ -36,6 +36,7 @@
 #include <tbb/task_arena.h>
 
 #include "aa_edge_scene.h"
+#include "bench_scene_file.h"
 #include "bench_util.h"
 #include "c_api/coray.h"
 #include "capi/camera.h"
@@ -51,31 +52,9 @@ namespace {
 using namespace coray;
 using coray_bench::thread_cpu_seconds;
 
-void check(CorayStatus s, const std::string& what) {
-  if (s != CORAY_OK) {
-    std::fprintf(stderr, "visibility_bench: %s: %s\n", what.c_str(), coray_last_error());
-    std::exit(1);
-  }
-}
-
-// A scene file loaded through the C API; the bench reads its committed state.
-struct Loaded {
-  CorayDevice device = nullptr;
-  CorayScene scene = nullptr;
-  CorayCamera camera = nullptr;
-  CorayRenderSettings settings{};
-  Loaded(const std::string& path) {
-    check(coray_device_create("threads=1", &device), "device");
-    coray_render_settings_init(&settings);
-    check(coray_scene_load(device, path.c_str(), &scene, &camera, &settings, nullptr), path);
-  }
-  ~Loaded() {
-    coray_release(camera);
-    coray_release(scene);
-    coray_release(device);
-  }
-  Loaded(const Loaded&) = delete;
-  Loaded& operator=(const Loaded&) = delete;
+// A scene file loaded through the C API (one thread); the bench reads its committed state.
+struct Loaded : coray_bench::LoadedSceneFile {
+  explicit Loaded(const std::string& path) { load("visibility_bench", "threads=1", path); }
 };
 
 struct Row {
