@@ -1,14 +1,20 @@
-// aa_bench [--quick] [--out DIR] — anti-aliasing error against time: uniform 1, 4, 9,
-// 16, 25 spp and the two adaptive modes, against a 256-spp stratified reference, on
-// the demo scene (scenes/demo.json) and a synthetic edge scene (white half-planes and
-// thin wires at several angles, and a lit sphere, on black). Writes DIR/aa_error.csv:
+// aa_bench [--quick] [--out DIR] [--scenes a,b,...] — anti-aliasing error against
+// time: uniform 1, 4, 9, 16, 25 spp and the two adaptive modes, against a 256-spp
+// stratified reference, on a synthetic edge scene ("edges": white half-planes and thin
+// wires at several angles, and a lit sphere, on black), the demo scene
+// (scenes/demo.json) and the seed's three scenes (scenes/car.json, glass.json,
+// room.json). Writes DIR/aa_error.csv:
 //   scene,mode,spp,shaded_rays_per_pixel,id_rays_per_pixel,refined_share,seconds,rmse,max_error
 // (id_rays_per_pixel: the visibility map's samples per pixel, traced as id-only rays
 // or rasterized, whichever the renderer's default picks; visibility_bench compares
 // the two.)
 // Errors are on the linear RGB in cd/m^2 divided by the reference image's mean
-// luminance-ish level (the mean of its RGB), so the two scenes compare. Time: the wall
-// time of the render on one thread (threads=1), best of `repeat` runs.
+// luminance-ish level (the mean of its RGB), so the scenes compare. Time: the wall
+// time of the render on one thread (threads=1), best of `repeat` runs. The reference
+// is rendered on every thread (the image does not depend on the thread count).
+// Sizes: edges and demo 512x384, the seed scenes 256x192 (each pixel of theirs costs
+// several times a demo pixel: area-light shadow rays); --quick: 192x144 and 128x96,
+// a 64-spp reference, one run each.
 // bench/plot_aa.py makes DIR/aa_error.png from it.
 #include <algorithm>
 #include <chrono>
@@ -84,21 +90,35 @@ Run render(Loaded& l, uint32_t mode, uint32_t spp, int repeat) {
 int main(int argc, char** argv) {
   bool quick = false;
   std::string out = ".";
+  std::string only = "edges,demo,car,glass,room";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
+    else if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc) only = std::string(",") + argv[++i] + ",";
     else {
-      std::fprintf(stderr, "usage: aa_bench [--quick] [--out DIR]\n");
+      std::fprintf(stderr, "usage: aa_bench [--quick] [--out DIR] [--scenes edges,demo,car,glass,room]\n");
       return 2;
     }
   }
+  if (only.front() != ',') only = "," + only + ",";
   std::filesystem::create_directories(out);
   const int width = quick ? 192 : 512, height = quick ? 144 : 384;
   const int repeat = quick ? 1 : 2;
   const uint32_t reference_spp = quick ? 64 : 256;
   const std::string edge_path = out + "/aa_edge_scene.json";
   std::ofstream(edge_path) << coray_bench::edge_scene_json(width, height);
-  const std::string demo_path = std::string(CORAY_SOURCE_DIR) + "/scenes/demo.json";
+  const std::string scenes_dir = std::string(CORAY_SOURCE_DIR) + "/scenes/";
+  const int seed_width = quick ? 128 : 256, seed_height = quick ? 96 : 192;
+  struct SceneRun {
+    const char* name;
+    std::string path;
+    int width, height;
+  };
+  const SceneRun scene_runs[] = {{"edges", edge_path, width, height},
+                                 {"demo", scenes_dir + "demo.json", width, height},
+                                 {"car", scenes_dir + "car.json", seed_width, seed_height},
+                                 {"glass", scenes_dir + "glass.json", seed_width, seed_height},
+                                 {"room", scenes_dir + "room.json", seed_width, seed_height}};
 
   std::FILE* csv = std::fopen((out + "/aa_error.csv").c_str(), "w");
   if (!csv) {
@@ -106,13 +126,28 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::fprintf(csv, "scene,mode,spp,shaded_rays_per_pixel,id_rays_per_pixel,refined_share,seconds,rmse,max_error\n");
-  for (const auto& [name, path] : {std::pair<const char*, std::string>{"edges", edge_path}, {"demo", demo_path}}) {
+  for (const SceneRun& run : scene_runs) {
+    if (only.find(std::string(",") + run.name + ",") == std::string::npos) continue;
+    const char* name = run.name;
+    const std::string& path = run.path;
+    const int w = run.width, h = run.height;
+    auto load = [&](Loaded& l, const char* config) {
+      check(coray_device_create(config, &l.device), "device");
+      coray_render_settings_init(&l.settings);
+      check(coray_scene_load(l.device, path.c_str(), &l.scene, &l.camera, &l.settings, nullptr), path.c_str());
+      l.settings.width = uint32_t(w), l.settings.height = uint32_t(h);
+    };
+    Run ref;
+    {
+      Loaded all;
+      load(all, "");
+      ref = render(all, CORAY_AA_UNIFORM, reference_spp, 1);
+      coray_release(all.camera);
+      coray_release(all.scene);
+      coray_release(all.device);
+    }
     Loaded l;
-    check(coray_device_create("threads=1", &l.device), "device");
-    coray_render_settings_init(&l.settings);
-    check(coray_scene_load(l.device, path.c_str(), &l.scene, &l.camera, &l.settings, nullptr), path.c_str());
-    l.settings.width = uint32_t(width), l.settings.height = uint32_t(height);
-    const Run ref = render(l, CORAY_AA_UNIFORM, reference_spp, 1);
+    load(l, "threads=1");
     double level = 0;
     for (float v : ref.image.rgb) level += v;
     level /= double(ref.image.rgb.size());
@@ -132,7 +167,7 @@ int main(int argc, char** argv) {
         sum += d * d;
         worst = std::max(worst, std::fabs(d));
       }
-      const double pixels = double(width) * height;
+      const double pixels = double(w) * h;
       const double rmse = std::sqrt(sum / double(r.image.rgb.size()));
       std::fprintf(csv, "%s,%s,%u,%.4f,%.3f,%.4f,%.4f,%.6f,%.6f\n", name, c.mode, c.spp,
                    double(r.stats.primary_rays) / pixels, double(r.stats.visibility_rays) / pixels,
