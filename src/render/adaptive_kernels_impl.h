@@ -30,6 +30,7 @@
 #include "render/adaptive_aa.h"
 #include "render/adaptive_kernels.h"
 #include "render/integrator_impl.h"
+#include "render/primary_packet.h"
 #include "render/visibility_map_impl.h"
 
 CORAY_ISA_BEGIN
@@ -59,9 +60,7 @@ inline void shade_points(const IntegratorContext& ctx, const CameraFrame& cam, S
   using V = vfloat<W>;
   const std::size_t n = pts.size();
   pts.r.resize(n), pts.g.resize(n), pts.b.resize(n), pts.hit.resize(n);
-  const Vec3P<W> right = Vec3P<W>::broadcast(cam.right), up = Vec3P<W>::broadcast(cam.up),
-                 forward = Vec3P<W>::broadcast(cam.forward), origin = Vec3P<W>::broadcast(cam.origin);
-  const V sx_scale(2.0f / float(cam.width)), sy_scale(2.0f / float(cam.height));
+  const PrimaryRays<W> camera_rays(cam);
   const V cone_spread(0.5f * cam.pixel_spread_angle);
   for (std::size_t i0 = 0; i0 < n; i0 += W) {
     alignas(64) float sx[W], sy[W], lx[W], ly[W];
@@ -73,32 +72,10 @@ inline void shade_points(const IntegratorContext& ctx, const CameraFrame& cam, S
       sx[l] = pts.x[k], sy[l] = pts.y[k];
       pattern[l] = position_seed(ctx.params.seed, sx[l], sy[l]);
       lx[l] = ly[l] = 0.0f;
-      if (cam.thin_lens) {
-        float a, b;
-        cmj_sample(0, 1, hash32(pattern[l] ^ 0x5bd1e995u), a, b);
-        concentric_disk(a, b, lx[l], ly[l]);
-      }
+      if (cam.thin_lens) lens_offset(0, 1, pattern[l], lx[l], ly[l]);
     }
     const vmask<W> valid = vmask<W>::from_bits(valid_bits);
-    const V ndc_x = msub(V::loadu(sx), sx_scale, V(1.0f)) * V(cam.tan_half_width);
-    const V ndc_y = nmadd(V::loadu(sy), sy_scale, V(1.0f)) * V(cam.tan_half_height);
-    Vec3P<W> dir = madd(up, ndc_y, madd(right, ndc_x, forward));
-    Vec3P<W> org = origin;
-    if (cam.thin_lens) {
-      const Vec3P<W> focus = madd(dir, V(cam.focus_distance), origin);
-      const V radius(cam.aperture_radius);
-      org = madd(up, V::loadu(ly) * radius, madd(right, V::loadu(lx) * radius, origin));
-      dir = focus - org;
-    }
-    RayPacketW<W> ray;
-    ray.active = valid;
-    ray.org = org;
-    ray.dir = normalize(dir);
-    ray.weight = Vec3P<W>::splat(1.0f);
-    ray.cone_width = V(0.0f);
-    ray.cone_spread = cone_spread;
-    ray.pattern = vint<W>::loadu(reinterpret_cast<const int32_t*>(pattern));
-    ray.sample = 0;
+    const RayPacketW<W> ray = camera_rays.packet(sx, sy, lx, ly, valid, pattern, 0, cone_spread);
     ctx.counters.primary_rays += uint64_t(popcount(valid));
     PrimaryAov<W> aov;
     aov.attributes = false;
@@ -390,32 +367,22 @@ inline void render_tile_adaptive(const TileJob& job, AdaptiveTileCounters& out) 
     }
 
   if (fb.aovs() != kAovNone) {
-    // AOVs: one ray through each pixel centre, as the uniform kernel's sample 0.
-    const Vec3P<W> right = Vec3P<W>::broadcast(cam.right), up = Vec3P<W>::broadcast(cam.up),
-                   forward = Vec3P<W>::broadcast(cam.forward), origin = Vec3P<W>::broadcast(cam.origin);
-    const V sx_scale(2.0f / float(cam.width)), sy_scale(2.0f / float(cam.height));
+    // AOVs: one ray through each pixel centre, from the lens centre.
+    const PrimaryRays<W> camera_rays(cam);
     const int n = tw * th;
+    alignas(64) const float lens_centre[W] = {};
     for (int i0 = 0; i0 < n; i0 += W) {
       alignas(64) float sx[W], sy[W];
-      alignas(64) int32_t pattern[W];
+      alignas(64) uint32_t pattern[W];
       uint32_t valid_bits = 0;
       for (int l = 0; l < W; ++l) {
         const int i = i0 + l < n ? i0 + l : n - 1;
         if (i0 + l < n) valid_bits |= 1u << l;
         sx[l] = float(rect.x0 + i % tw) + 0.5f, sy[l] = float(rect.y0 + i / tw) + 0.5f;
-        pattern[l] = int32_t(position_seed(params.seed, sx[l], sy[l]));
+        pattern[l] = position_seed(params.seed, sx[l], sy[l]);
       }
-      RayPacketW<W> ray;
-      ray.active = vmask<W>::from_bits(valid_bits);
-      ray.org = origin;
-      const V ndc_x = msub(V::loadu(sx), sx_scale, V(1.0f)) * V(cam.tan_half_width);
-      const V ndc_y = nmadd(V::loadu(sy), sy_scale, V(1.0f)) * V(cam.tan_half_height);
-      ray.dir = normalize(madd(up, ndc_y, madd(right, ndc_x, forward)));
-      ray.weight = Vec3P<W>::splat(1.0f);
-      ray.cone_width = V(0.0f);
-      ray.cone_spread = V(cam.pixel_spread_angle);
-      ray.pattern = vint<W>::loadu(pattern);
-      ray.sample = 0;
+      const RayPacketW<W> ray = camera_rays.packet(sx, sy, lens_centre, lens_centre, vmask<W>::from_bits(valid_bits),
+                                                   pattern, 0, V(cam.pixel_spread_angle));
       counters.primary_rays += uint64_t(popcount(ray.active));
       PrimaryAov<W> aov;
       radiance<W>(ctx, ray, 0, &aov);

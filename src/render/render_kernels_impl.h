@@ -13,6 +13,7 @@
 #include "math/sampling.h"
 #include "render/illuminance_impl.h"
 #include "render/integrator_impl.h"
+#include "render/primary_packet.h"
 #include "render/render_kernels.h"
 
 CORAY_ISA_BEGIN
@@ -35,9 +36,7 @@ inline void render_tile(const TileJob& job, TileCounters& out) {
   IntegratorCounters counters;
   const IntegratorContext ctx{rs, params, counters};
   const int spp = params.samples_per_pixel > 0 ? params.samples_per_pixel : 1;
-  const Vec3P<W> right = Vec3P<W>::broadcast(cam.right), up = Vec3P<W>::broadcast(cam.up),
-                 forward = Vec3P<W>::broadcast(cam.forward), origin = Vec3P<W>::broadcast(cam.origin);
-  const V sx_scale(2.0f / float(cam.width)), sy_scale(2.0f / float(cam.height));
+  const PrimaryRays<W> camera_rays(cam);
   // Each of spp samples stands for 1/spp of the pixel: its cone is 1/sqrt(spp) as wide,
   // so supersampling converges to the box-filtered image of the finest texels.
   const V cone_spread(cam.pixel_spread_angle / std::sqrt(float(spp)));
@@ -66,31 +65,9 @@ inline void render_tile(const TileJob& job, TileCounters& out) {
           sx[i] = float(px[i]) + jx;
           sy[i] = float(py[i]) + jy;
           lx[i] = ly[i] = 0.0f;
-          if (cam.thin_lens) {
-            float a, b;
-            cmj_sample(uint32_t(s), uint32_t(spp), hash32(pattern[i] ^ 0x5bd1e995u), a, b);
-            concentric_disk(a, b, lx[i], ly[i]);
-          }
+          if (cam.thin_lens) lens_offset(uint32_t(s), uint32_t(spp), pattern[i], lx[i], ly[i]);
         }
-        const V ndc_x = msub(V::loadu(sx), sx_scale, V(1.0f)) * V(cam.tan_half_width);
-        const V ndc_y = nmadd(V::loadu(sy), sy_scale, V(1.0f)) * V(cam.tan_half_height);
-        Vec3P<W> dir = madd(up, ndc_y, madd(right, ndc_x, forward));
-        Vec3P<W> org = origin;
-        if (cam.thin_lens) {
-          const Vec3P<W> focus = madd(dir, V(cam.focus_distance), origin);
-          const V r(cam.aperture_radius);
-          org = madd(up, V::loadu(ly) * r, madd(right, V::loadu(lx) * r, origin));
-          dir = focus - org;
-        }
-        RayPacketW<W> ray;
-        ray.active = valid;
-        ray.org = org;
-        ray.dir = normalize(dir);
-        ray.weight = Vec3P<W>::splat(1.0f);
-        ray.cone_width = V(0.0f);
-        ray.cone_spread = cone_spread;
-        ray.pattern = vint<W>::loadu(reinterpret_cast<const int32_t*>(pattern));
-        ray.sample = uint32_t(s);
+        const RayPacketW<W> ray = camera_rays.packet(sx, sy, lx, ly, valid, pattern, uint32_t(s), cone_spread);
         counters.primary_rays += uint64_t(popcount(valid));
         PrimaryAov<W>& a = s == 0 ? aov0 : aov;
         sum += radiance<W, F>(ctx, ray, 0, &a);

@@ -94,11 +94,15 @@ def enum_or_int(value: int, enum_type: Type[_E]) -> Any:
 
 
 def path_bytes(path: Any, name: str = "path") -> bytes:
-    """A str or os.PathLike as the bytes the C library opens."""
+    """A str or os.PathLike as the bytes the C library opens (NUL-free: the C string
+    would end there, naming another file)."""
     try:
-        return os.fsencode(path)
+        raw = os.fsencode(path)
     except TypeError:
         invalid_argument(f"{name} = {path!r} is not a str or os.PathLike")
+    if b"\0" in raw:
+        invalid_argument(f"{name} = {path!r} contains a NUL byte")
+    return raw
 
 
 def file_data(data: Any, name: Optional[str]) -> tuple[bytes, Optional[bytes]]:

@@ -225,8 +225,6 @@ class Light(Handle):
         """
         desc = cls._ies_desc("Light.from_ies()", device, params, fields)
         raw_path = path_bytes(path)
-        if b"\0" in raw_path:
-            invalid_argument(f"path = {path!r} contains a NUL byte")
         out = ffi.new("CorayLight *")
         check(lib.coray_light_create_from_ies(device.handle, raw_path, desc, out))
         return cls._adopted(device, out[0])

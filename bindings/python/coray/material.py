@@ -230,8 +230,6 @@ class Material(Handle):
         """
         desc = cls._brdf_desc("Material.from_brdf()", device, params, fields)
         raw_path = path_bytes(path)
-        if b"\0" in raw_path:
-            invalid_argument(f"path = {path!r} contains a NUL byte")
         out = ffi.new("CorayMaterial *")
         check(lib.coray_material_create_from_brdf(device.handle, raw_path, desc, out))
         return cls._adopted(device, out[0])

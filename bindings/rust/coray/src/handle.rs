@@ -30,6 +30,15 @@ pub(crate) fn path_cstring(path: &Path) -> Result<CString> {
         .map_err(|_| Error::new(Status::InvalidArgument, format!("path {} contains a NUL byte", path.display())))
 }
 
+/// An optional name (of in-memory file data, for parse messages) as NUL-terminated
+/// bytes; `None` stays `None` (passed as NULL).
+pub(crate) fn optional_name_cstring(name: Option<&str>) -> Result<Option<CString>> {
+    name.map(|n| {
+        CString::new(n).map_err(|_| Error::new(Status::InvalidArgument, format!("name {n:?} contains a NUL byte")))
+    })
+    .transpose()
+}
+
 /// Implements `Clone`, `Drop`, `Debug` and `as_raw` for a handle struct with the
 /// fields `raw: NonNull<Impl>`, `state: Arc<_>` and `device: Arc<DeviceShared>`.
 macro_rules! handle_impls {

@@ -1,7 +1,6 @@
 //! `Light`: point sources in photometric units (`CorayLight`), goniometric lights
 //! measured on an IES photometric web, and their parameters, [`LightDesc`].
 
-use std::ffi::CString;
 use std::path::Path;
 use std::ptr::{self, NonNull};
 use std::sync::{Arc, Mutex};
@@ -11,7 +10,7 @@ use coray_sys as sys;
 use crate::daylight::DaylightDesc;
 use crate::device::{Device, DeviceShared};
 use crate::error::{check, Error, Result, Status};
-use crate::handle::{handle_impls, lock, path_cstring};
+use crate::handle::{handle_impls, lock, optional_name_cstring, path_cstring};
 
 /// `CorayLightType`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -362,12 +361,7 @@ impl Light {
     /// folder to read it from. Errors: [`Status::Parse`], [`Status::InvalidArgument`]
     /// (another `kind`, a bad field named, a name with a NUL byte).
     pub fn from_ies_data(device: &Device, data: &[u8], name: Option<&str>, desc: Option<&LightDesc>) -> Result<Light> {
-        let name = name
-            .map(|n| {
-                CString::new(n)
-                    .map_err(|_| Error::new(Status::InvalidArgument, format!("name {n:?} contains a NUL byte")))
-            })
-            .transpose()?;
+        let name = optional_name_cstring(name)?;
         let name_ptr = name.as_ref().map_or(ptr::null(), |n| n.as_ptr());
         let raw_desc = desc.map(LightDesc::to_raw);
         let desc_ptr = raw_desc.as_ref().map_or(ptr::null(), |d| d as *const sys::CorayLightDesc);

@@ -2,7 +2,6 @@
 //! materials whose BRDF is a measured or sampled table, and their parameters,
 //! [`MaterialDesc`].
 
-use std::ffi::CString;
 use std::path::Path;
 use std::ptr::{self, NonNull};
 use std::sync::{Arc, Mutex};
@@ -11,7 +10,7 @@ use coray_sys as sys;
 
 use crate::device::{Device, DeviceShared};
 use crate::error::{check, Error, Result, Status};
-use crate::handle::{handle_impls, lock, path_cstring};
+use crate::handle::{handle_impls, lock, optional_name_cstring, path_cstring};
 use crate::texture::Texture;
 
 /// `CorayMaterialType`.
@@ -320,12 +319,7 @@ impl Material {
         name: Option<&str>,
         desc: Option<&MaterialDesc>,
     ) -> Result<Material> {
-        let name = name
-            .map(|n| {
-                CString::new(n)
-                    .map_err(|_| Error::new(Status::InvalidArgument, format!("name {n:?} contains a NUL byte")))
-            })
-            .transpose()?;
+        let name = optional_name_cstring(name)?;
         let name_ptr = name.as_ref().map_or(ptr::null(), |n| n.as_ptr());
         let raw_desc = desc.map(MaterialDesc::to_raw);
         let desc_ptr = raw_desc.as_ref().map_or(ptr::null(), |d| d as *const sys::CorayMaterialDesc);
