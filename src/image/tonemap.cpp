@@ -180,10 +180,8 @@ void reduce_luminance_blocks(const RgbaImageView& image, int x0, int y0, int x1,
     k.reduce_blocks(sub, 0, bh, out);
     return;
   }
-  std::vector<float> rows(std::size_t(bw) * std::size_t(bh));
-  k.reduce_blocks(sub, 0, bh, rows.data());
-  for (int by = 0; by < bh; ++by)
-    std::copy_n(rows.data() + std::size_t(by) * std::size_t(bw), bw, out + std::size_t(by) * std::size_t(blocks.blocks_x));
+  // Narrower than the image: one block row at a time, each straight into its place.
+  for (int by = 0; by < bh; ++by) k.reduce_blocks(sub, by, by + 1, out + std::size_t(by) * std::size_t(blocks.blocks_x));
 }
 
 LuminanceStats luminance_stats_from_blocks(const LuminanceBlocks& blocks, float delta) {
