@@ -6,6 +6,7 @@ project(coray VERSION 0.1.0 LANGUAGES C CXX)
 option(CORAY_BUILD_STATIC "Also build a static libcoray.a" OFF)
 option(CORAY_BUILD_TESTS "Build the CMocka test suites" ON)
 option(CORAY_BUILD_BENCH "Build the benchmark programs" ON)
+option(CORAY_BUILD_CLI "Build the coray program" ON)
 option(CORAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CORAY_UNITY "Unity build of the library sources" OFF)
 
@@ -85,6 +86,11 @@ file(GLOB_RECURSE CORAY_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/io/*.cpp
   ${PROJECT_SOURCE_DIR}/src/capi/*.cpp)
 coray_apply_isa_flags(${CORAY_SOURCES})
+# The C API's units carry full debug information in every build: the exported
+# functions' DWARF types are what the ABI check (abi/, tests/install/check_abi.sh)
+# compares against the stored baseline. The kernels stay without it.
+file(GLOB CORAY_CAPI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/capi/*.cpp)
+set_property(SOURCE ${CORAY_CAPI_SOURCES} APPEND PROPERTY COMPILE_OPTIONS -g)
 
 configure_file(src/capi/version_config.h.in ${PROJECT_BINARY_DIR}/generated/coray_version_config.h @ONLY)
 
@@ -108,7 +114,7 @@ set(CORAY_SOVERSION 0)
 set(CORAY_MAP ${PROJECT_SOURCE_DIR}/src/capi/coray.map)
 add_library(coray SHARED $<TARGET_OBJECTS:coray_objects>)
 target_include_directories(coray PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include/c_api> $<INSTALL_INTERFACE:include>)
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(coray PRIVATE TBB::tbb Threads::Threads tinyobjloader::tinyobjloader OpenEXR::OpenEXR)
 target_link_options(coray PRIVATE "LINKER:--version-script=${CORAY_MAP}" "LINKER:--no-undefined")
 set_target_properties(coray PROPERTIES
@@ -118,7 +124,7 @@ if(CORAY_BUILD_STATIC)
   add_library(coray_static STATIC $<TARGET_OBJECTS:coray_objects>)
   set_target_properties(coray_static PROPERTIES OUTPUT_NAME coray)
   target_include_directories(coray_static PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include/c_api> $<INSTALL_INTERFACE:include>)
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
   target_link_libraries(coray_static PUBLIC TBB::tbb Threads::Threads)
 endif()
 
@@ -130,31 +136,45 @@ set(CORAY_INSTALL_TARGETS coray)
 if(CORAY_BUILD_STATIC)
   list(APPEND CORAY_INSTALL_TARGETS coray_static)
 endif()
+# Components: runtime (the shared library), development (header, static archive,
+# CMake package, pkg-config file), documentation (docs, licences, C examples).
 install(TARGETS ${CORAY_INSTALL_TARGETS} EXPORT corayTargets
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime NAMELINK_COMPONENT development
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES include/c_api/coray.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT corayTargets NAMESPACE coray:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coray)
+install(FILES include/coray/coray.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/coray COMPONENT development)
+install(EXPORT corayTargets NAMESPACE coray:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coray
+  COMPONENT development)
 configure_package_config_file(cmake/corayConfig.cmake.in
   ${PROJECT_BINARY_DIR}/corayConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coray)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/corayConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/corayConfig.cmake ${PROJECT_BINARY_DIR}/corayConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coray)
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coray COMPONENT development)
+# The pkg-config file finds its prefix from its own place (${pcfiledir}), so an
+# installed tree can be moved and still be found.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  message(FATAL_ERROR "CMAKE_INSTALL_LIBDIR must be relative to the prefix for a relocatable coray.pc")
+endif()
+file(RELATIVE_PATH CORAY_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
 configure_file(cmake/coray.pc.in ${PROJECT_BINARY_DIR}/coray.pc @ONLY)
-install(FILES ${PROJECT_BINARY_DIR}/coray.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(FILES ${PROJECT_BINARY_DIR}/coray.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
+  COMPONENT development)
+install(FILES README.md LICENSE-MIT LICENSE-APACHE DESTINATION ${CMAKE_INSTALL_DOCDIR}
+  COMPONENT documentation)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs COMPONENT documentation)
+install(DIRECTORY examples/c/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples/c COMPONENT documentation)
 # For pkg-config users of the build tree (PKG_CONFIG_PATH=build/release), e.g. coray-sys.
 configure_file(cmake/coray-uninstalled.pc.in ${PROJECT_BINARY_DIR}/coray-uninstalled.pc @ONLY)
 
 # ---------------------------------------------------------------------------
 # Programs, tests, benches
 file(GLOB CORAY_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
-if(CORAY_CLI_SOURCES)
+if(CORAY_BUILD_CLI AND CORAY_CLI_SOURCES)
   add_executable(coray_cli ${CORAY_CLI_SOURCES})
   set_target_properties(coray_cli PROPERTIES OUTPUT_NAME coray)
   target_link_libraries(coray_cli PRIVATE coray_internal)
-  install(TARGETS coray_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS coray_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 endif()
 
 if(CORAY_BUILD_TESTS)

@@ -1,6 +1,7 @@
 # coray — the two set-up commands are `make demo` and `make test`; both bootstrap
 # (install what is missing), build, and then render or test.
-.PHONY: all bootstrap bootstrap-bench build demo test test-native sanitize bench python install clean
+.PHONY: all bootstrap bootstrap-bench bootstrap-library build demo test test-native sanitize bench python \
+  install abi-baseline clean
 
 JOBS ?= $(shell nproc)
 PREFIX ?= $(CURDIR)/build/install
@@ -14,6 +15,9 @@ bootstrap:
 
 bootstrap-bench:
 	@bash tools/bootstrap.sh
+
+bootstrap-library:
+	@bash tools/bootstrap.sh --library
 
 build: bootstrap
 	@cmake --preset release >/dev/null
@@ -40,15 +44,28 @@ sanitize: bootstrap
 # The Python binding, installed into python3 against build/release.
 python: build
 	@rm -rf bindings/python/build
-	@CORAY_LIBRARY_DIR=$(CURDIR)/build/release CORAY_INCLUDE_DIR=$(CURDIR)/include/c_api \
+	@CORAY_LIBRARY_DIR=$(CURDIR)/build/release CORAY_INCLUDE_DIR=$(CURDIR)/include \
 	  python3 -m pip install --no-build-isolation --no-deps --force-reinstall -q \
 	  --disable-pip-version-check bindings/python
 
 bench: bootstrap-bench build python
 	@bash bench/run_all.sh build/release build/bench
 
-install: build
-	@cmake --install build/release --prefix $(PREFIX)
+# The library and the `coray` program (no tests or benches), installed into PREFIX: the header
+# under include/coray/, libcoray.so, the CMake and pkg-config packages, docs, licences
+# and the C examples (share/doc/coray).
+install: bootstrap-library
+	@cmake -S . -B build/install-lib -G Ninja -DCMAKE_BUILD_TYPE=Release -DCORAY_BUILD_TESTS=OFF \
+	  -DCORAY_BUILD_BENCH=OFF >/dev/null
+	@cmake --build build/install-lib -j $(JOBS)
+	@cmake --install build/install-lib --prefix $(PREFIX)
+
+# Refresh the stored ABI baseline (abi/) from build/release, after checking that
+# tests/install/check_abi.sh reports only compatible changes.
+abi-baseline: build
+	@abidw --headers-dir include/coray --suppressions abi/coray.suppr --no-corpus-path --no-show-locs \
+	  --out-file abi/libcoray.so.0.abi build/release/libcoray.so
+	@echo "abi/libcoray.so.0.abi written: commit it with the change that needed it"
 
 clean:
 	rm -rf build

@@ -7,7 +7,7 @@ foreach(src IN LISTS CORAY_BENCH_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE coray_internal)
-  # tests/shared_data_path.h: the shared data folder, found as the test suites find it.
+  # tests/test_data_path.h: the repository's test data (tests/data), as the suites read it.
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE CORAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(embree_FOUND)

@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "aa_edge_scene.h"
-#include "c_api/coray.h"
+#include "coray/coray.h"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "c_api/coray.h"
+#include "coray/coray.h"
 
 namespace coray_bench {
 

@@ -1,5 +1,5 @@
 // ies_bench: goniometric (IES) lookups per second, scalar against each SIMD width, on
-// the 12 real LM-63 files of ../shared/data/ies, for
+// the 12 real LM-63 files of tests/data/ies, for
 //   plane:  the directions from the luminaire, 3 m up and aimed down, to the points of
 //           a 1000 x 1000 grid on a 40 m x 40 m floor, in scan-line order (neighbouring
 //           lanes read neighbouring cells, as a shading packet does);
@@ -73,7 +73,7 @@ double time_best(const GoniometricKernels* k, int entry, const GoniometricView& 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string out = ".", data = std::string(CORAY_SOURCE_DIR) + "/../shared/data/ies";
+  std::string out = ".", data = std::string(CORAY_SOURCE_DIR) + "/tests/data/ies";
   bool quick = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];

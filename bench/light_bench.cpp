@@ -26,7 +26,7 @@
 
 #include "bench_util.h"
 #include "io/ies_file.h"
-#include "shared_data_path.h"
+#include "test_data_path.h"
 
 using namespace coray;
 using namespace coray_bench;
@@ -108,11 +108,7 @@ const LightCase kLightCases[] = {
        l.position[0] = 0.0f, l.position[1] = -1.0f, l.position[2] = 4.0f;
        l.direction[0] = 0.0f, l.direction[1] = 0.2f, l.direction[2] = -1.0f;
        l.edge_u[0] = 1.0f, l.edge_u[1] = 0.0f, l.edge_u[2] = 0.0f;
-       const std::string dir = coray_shared_data_path("ies");
-       if (dir.empty()) {
-         std::fprintf(stderr, "light_bench: shared data folder ies/ not found (set CORAY_SHARED_DATA)\n");
-         std::exit(1);
-       }
+       const std::string dir = coray_test_data_path("ies");
        l.photometry = ies_photometry(read_ies_file(dir + "/erco_lm63-2002_medium_scatter.ies"));
        return l;
      }},

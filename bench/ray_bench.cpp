@@ -58,7 +58,7 @@
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "io/mesh_file.h"
 
 #ifdef CORAY_HAVE_EMBREE

@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "bench_scene_file.h"
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "image/tonemap.h"
 #include "render/camera_frame.h"
 #include "simd/cpu_isa.h"
@@ -62,7 +62,7 @@ double frame_seconds(Loaded& l, CorayFramebuffer fb, int repeat, CorayRenderStat
 // Primary rays of the camera for every pixel centre, in 4x4 blocks (the renderer's
 // packet layout), as CorayRay16 packets.
 std::vector<CorayRay16> primary_packets(Loaded& l) {
-  CorayCameraDesc desc;
+  CorayCameraDesc desc{};
   desc.struct_size = sizeof desc;
   check(coray_camera_get(l.camera, &desc), "camera");
   coray::CameraParams p;

@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "bench_util.h"
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "io/scene_description.h"
 
 namespace {

@@ -38,7 +38,7 @@
 #include "aa_edge_scene.h"
 #include "bench_scene_file.h"
 #include "bench_util.h"
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "capi/camera.h"
 #include "capi/desc_convert.h"
 #include "capi/handles.h"

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "shared_data_path.h"
+#include "test_data_path.h"
 
 #include <setjmp.h>
 #include <stdarg.h>
@@ -32,5 +32,3 @@ inline bool coray_test_cpu_has(const char* isa) {
          __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
 }
 
-// The shared test data folder: shared_data_path.h (also used by the benches).
-inline std::string coray_test_shared_data(const char* sub) { return coray_shared_data_path(sub); }

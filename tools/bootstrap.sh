@@ -4,12 +4,16 @@
 # Run by `make demo`, `make test` and `make bench`; safe to run by hand.
 set -euo pipefail
 
-# Build and test dependencies (Debian package names).
-APT_PACKAGES=(
-  cmake ninja-build pkg-config ccache g++ clang
+# What building the library alone needs (`make install`, `--library`; Debian names).
+APT_LIBRARY_PACKAGES=(
+  cmake ninja-build pkg-config ccache g++
   libtbb-dev libopenexr-dev libstb-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev
-  libcmocka-dev libbenchmark-dev
-  libclang-dev
+)
+# Tests and the rest of the build: CMocka, Google Benchmark, clang and libclang (the
+# Rust bindings' bindgen), libabigail (the ABI check), the demo's optional bunny.
+APT_PACKAGES=(
+  "${APT_LIBRARY_PACKAGES[@]}"
+  clang libcmocka-dev libbenchmark-dev libclang-dev abigail-tools
   glmark2-data
 )
 # Peers measured by `make bench` only; the library never links them.
@@ -20,13 +24,16 @@ APT_BENCH_PACKAGES=(libembree-dev assimp-testmodels povray blender)
 PYTHON_MODULES=(cffi numpy pytest matplotlib setuptools wheel)   # import names = pip names here
 
 want_bench=1
+library_only=0
 for arg in "$@"; do
   case "$arg" in
     --no-bench) want_bench=0 ;;
+    --library) library_only=1; want_bench=0 ;;
   esac
 done
 
 packages=("${APT_PACKAGES[@]}")
+if [[ $library_only == 1 ]]; then packages=("${APT_LIBRARY_PACKAGES[@]}"); fi
 if [[ $want_bench == 1 ]]; then packages+=("${APT_BENCH_PACKAGES[@]}"); fi
 
 missing=()
@@ -43,6 +50,11 @@ if (( ${#missing[@]} )); then
   echo "bootstrap: installing ${missing[*]}"
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+if [[ $library_only == 1 ]]; then
+  echo "bootstrap: the library's build dependencies are present"
+  exit 0
 fi
 
 # Rust toolchain for the Rust bindings: use the one on PATH, else Debian's.

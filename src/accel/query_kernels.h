@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "accel/scene_accel.h"
 
 namespace coray {

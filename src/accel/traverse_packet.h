@@ -24,7 +24,7 @@
 #include "accel/intersect_triangle.h"
 #include "accel/scene_accel.h"
 #include "accel/traverse_ray1.h"
-#include "c_api/coray.h"
+#include "coray/coray.h"
 
 CORAY_ISA_BEGIN
 

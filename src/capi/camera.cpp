@@ -19,9 +19,7 @@ CameraParams camera_params_from_c(const CorayCameraDesc* desc) {
 using namespace coray;
 
 extern "C" CORAY_API void coray_camera_desc_init(CorayCameraDesc* desc) {
-  if (!desc) return;
-  desc->struct_size = sizeof(CorayCameraDesc);
-  camera_desc_from_params(CameraParams{}, desc);
+  init_desc_within_caller_size(desc, [](CorayCameraDesc& d) { camera_desc_from_params(CameraParams{}, &d); });
 }
 
 extern "C" CORAY_API CorayStatus coray_camera_create(CorayDevice device, const CorayCameraDesc* desc,

@@ -18,7 +18,7 @@ namespace {
 DaylightParams daylight_params_from_c(const CorayDaylightDesc* desc) {
   require_pointer(desc, "desc");
   require_struct_size(desc->struct_size, "desc", "CorayDaylightDesc", sizeof(CorayDaylightDesc));
-  CorayDaylightDesc d;
+  CorayDaylightDesc d{};
   coray_daylight_desc_init(&d);
   std::memcpy(&d, desc, std::min<std::size_t>(desc->struct_size, sizeof d));
   DaylightParams p;
@@ -43,21 +43,20 @@ DaylightParams daylight_params_from_c(const CorayDaylightDesc* desc) {
 }  // namespace
 
 extern "C" CORAY_API void coray_daylight_desc_init(CorayDaylightDesc* desc) {
-  if (!desc) return;
-  std::memset(desc, 0, sizeof *desc);
-  desc->struct_size = sizeof(CorayDaylightDesc);
-  const DaylightParams p;
-  desc->year = p.when.year, desc->month = p.when.month, desc->day = p.when.day;
-  desc->hour = p.when.hour, desc->minute = p.when.minute, desc->second = p.when.second;
-  desc->timezone_hours = p.when.timezone_hours;
-  desc->latitude = p.when.latitude, desc->longitude = p.when.longitude, desc->elevation_m = p.when.elevation_m;
-  desc->pressure_mbar = p.when.pressure_mbar, desc->temperature_c = p.when.temperature_c;
-  desc->turbidity = p.turbidity;
-  desc->ground_albedo = p.ground_albedo;
-  std::memcpy(desc->up, p.up, sizeof desc->up);
-  std::memcpy(desc->north, p.north, sizeof desc->north);
-  desc->sky_width = uint32_t(p.sky_width), desc->sky_height = uint32_t(p.sky_height);
-  desc->sky_samples = p.sky_samples;
+  init_desc_within_caller_size(desc, [](CorayDaylightDesc& d) {
+    const DaylightParams p;
+    d.year = p.when.year, d.month = p.when.month, d.day = p.when.day;
+    d.hour = p.when.hour, d.minute = p.when.minute, d.second = p.when.second;
+    d.timezone_hours = p.when.timezone_hours;
+    d.latitude = p.when.latitude, d.longitude = p.when.longitude, d.elevation_m = p.when.elevation_m;
+    d.pressure_mbar = p.when.pressure_mbar, d.temperature_c = p.when.temperature_c;
+    d.turbidity = p.turbidity;
+    d.ground_albedo = p.ground_albedo;
+    std::memcpy(d.up, p.up, sizeof d.up);
+    std::memcpy(d.north, p.north, sizeof d.north);
+    d.sky_width = uint32_t(p.sky_width), d.sky_height = uint32_t(p.sky_height);
+    d.sky_samples = p.sky_samples;
+  });
 }
 
 extern "C" CORAY_API CorayStatus coray_daylight_compute(const CorayDaylightDesc* desc, CorayDaylightInfo* info) {

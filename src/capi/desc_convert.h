@@ -19,7 +19,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "image/tonemap.h"
 #include "light/point_light.h"
 #include "material/material.h"
@@ -41,6 +41,27 @@ int32_t enum_value(const Enum& value) {
 
 // The smallest struct_size accepted: struct_size plus the first field.
 constexpr uint32_t kMinDescSize = 8;
+
+// The number of bytes a *_desc_init() call fills (coray.h, "Descriptors"): the
+// caller's struct_size when it names an older, smaller struct, else the whole struct.
+constexpr uint32_t desc_init_size(uint32_t caller_size, std::size_t full_size) {
+  return caller_size >= kMinDescSize && caller_size < full_size ? caller_size : uint32_t(full_size);
+}
+
+// The body of every *_desc_init(): fill(full) writes the defaults into a whole,
+// zeroed struct; the caller's struct receives its first desc_init_size() bytes, and
+// nothing past them is touched. NULL is a no-op.
+template <class Desc, class Fill>
+void init_desc_within_caller_size(Desc* desc, Fill&& fill) {
+  if (!desc) return;
+  const uint32_t size = desc_init_size(desc->struct_size, sizeof(Desc));
+  Desc full;
+  std::memset(&full, 0, sizeof full);
+  full.struct_size = sizeof(Desc);
+  fill(full);
+  full.struct_size = size;
+  std::memcpy(desc, &full, size);
+}
 
 // Throws ApiFailure(INVALID_ARGUMENT) "<argument>->struct_size = N is too small ..."
 // when size < kMinDescSize.

@@ -2,7 +2,7 @@
 #pragma once
 #include <string>
 
-#include "c_api/coray.h"
+#include "coray/coray.h"
 
 namespace coray {
 

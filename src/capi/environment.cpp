@@ -11,13 +11,12 @@
 using namespace coray;
 
 extern "C" CORAY_API void coray_environment_desc_init(CorayEnvironmentDesc* desc) {
-  if (!desc) return;
-  std::memset(desc, 0, sizeof *desc);
-  desc->struct_size = sizeof(CorayEnvironmentDesc);
-  desc->scale = 1.0f;
-  desc->rotation_degrees = 0.0f;
-  desc->up[1] = 1.0f;
-  desc->samples = 16;
+  init_desc_within_caller_size(desc, [](CorayEnvironmentDesc& d) {
+    d.scale = 1.0f;
+    d.rotation_degrees = 0.0f;
+    d.up[1] = 1.0f;
+    d.samples = 16;
+  });
 }
 
 
@@ -31,7 +30,7 @@ extern "C" CORAY_API CorayStatus coray_scene_set_environment(CorayScene scene, C
     }
     Texture& t = call.get<Texture>(texture, "texture");
     if (&t.device() != &s.device()) fail(CORAY_ERROR_INVALID_ARGUMENT, "texture belongs to another device than the scene");
-    CorayEnvironmentDesc d;
+    CorayEnvironmentDesc d{};
     coray_environment_desc_init(&d);
     if (desc) {
       require_struct_size(desc->struct_size, "desc", "CorayEnvironmentDesc", sizeof(CorayEnvironmentDesc));

@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "c_api/coray.h"
+#include "coray/coray.h"
 
 namespace coray {
 

@@ -128,9 +128,9 @@ extern "C" CORAY_API CorayStatus coray_framebuffer_map(CorayFramebuffer framebuf
 }
 
 extern "C" CORAY_API void coray_tonemap_desc_init(CorayTonemapDesc* desc) {
-  if (!desc) return;
-  desc->struct_size = sizeof(CorayTonemapDesc);
-  tonemap_desc_from_settings(TonemapSettings{}, desc);
+  init_desc_within_caller_size(desc, [](CorayTonemapDesc& d) {
+    tonemap_desc_from_settings(TonemapSettings{}, &d);
+  });
 }
 
 extern "C" CORAY_API CorayStatus coray_framebuffer_tonemap_rgba8(CorayFramebuffer framebuffer,

@@ -2,7 +2,7 @@
 #pragma once
 #include <cstdint>
 
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "accel/query_kernels.h"
 
 namespace coray {

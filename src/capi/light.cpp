@@ -26,13 +26,13 @@ LightParams light_params_from_c(const CorayLightDesc* desc, LightType default_ty
 using namespace coray;
 
 extern "C" CORAY_API void coray_light_desc_init(CorayLightType type, CorayLightDesc* desc) {
-  if (!desc) return;
-  desc->struct_size = sizeof(CorayLightDesc);
-  // A type outside the enum gets the common defaults (create/set report it).
-  const bool known = uint32_t(type) < kLightTypeCount;
-  light_desc_from_params(known ? default_light(LightType(type)) : LightParams{}, desc);
-  // Copied as bytes: an unknown type (even a negative one) is reported by create/set.
-  std::memcpy(&desc->type, &type, sizeof desc->type);
+  init_desc_within_caller_size(desc, [type](CorayLightDesc& d) {
+    // A type outside the enum gets the common defaults (create/set report it).
+    const bool known = uint32_t(type) < kLightTypeCount;
+    light_desc_from_params(known ? default_light(LightType(type)) : LightParams{}, &d);
+    // Copied as bytes: an unknown type (even a negative one) is reported by create/set.
+    std::memcpy(&d.type, &type, sizeof d.type);
+  });
 }
 
 extern "C" CORAY_API CorayStatus coray_light_create(CorayDevice device, const CorayLightDesc* desc,

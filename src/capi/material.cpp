@@ -77,9 +77,9 @@ ResolvedMaterial resolve_material_desc(CallContext& call, const CorayMaterialDes
 }  // namespace
 
 extern "C" CORAY_API void coray_material_desc_init(CorayMaterialDesc* desc) {
-  if (!desc) return;
-  desc->struct_size = sizeof(CorayMaterialDesc);
-  material_desc_from_params(MaterialParams{}, nullptr, desc);
+  init_desc_within_caller_size(desc, [](CorayMaterialDesc& d) {
+    material_desc_from_params(MaterialParams{}, nullptr, &d);
+  });
 }
 
 extern "C" CORAY_API CorayStatus coray_material_create(CorayDevice device, const CorayMaterialDesc* desc,

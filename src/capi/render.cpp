@@ -14,9 +14,9 @@
 using namespace coray;
 
 extern "C" CORAY_API void coray_render_settings_init(CorayRenderSettings* settings) {
-  if (!settings) return;
-  settings->struct_size = sizeof(CorayRenderSettings);
-  render_settings_from_params(RenderParams{}, settings);
+  init_desc_within_caller_size(settings, [](CorayRenderSettings& s) {
+    render_settings_from_params(RenderParams{}, &s);
+  });
 }
 
 namespace {

@@ -1,4 +1,4 @@
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "coray_version_config.h"
 
 static_assert(CORAY_VERSION_MAJOR == CORAY_BUILD_VERSION_MAJOR &&

@@ -2,7 +2,7 @@
 #include <cstring>
 #include <string>
 
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "cli/commands.h"
 
 namespace coray::cli {
@@ -40,7 +40,7 @@ int run_info(int argc, char** argv) {
   int rc = 0;
   if (scene_path) {
     CorayScene scene = nullptr;
-    CorayRenderSettings settings;
+    CorayRenderSettings settings{};
     coray_render_settings_init(&settings);
     if (coray_scene_load(device, scene_path, &scene, nullptr, &settings, nullptr) != CORAY_OK) {
       std::fprintf(stderr, "coray info: %s\n", coray_last_error());

@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "cli/commands.h"
 
 static void usage(FILE* out) {

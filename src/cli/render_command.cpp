@@ -8,7 +8,7 @@
 #include <cstring>
 #include <string>
 
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "cli/commands.h"
 
 namespace coray::cli {
@@ -153,9 +153,9 @@ int run_render(int argc, char** argv) {
 
   CorayScene scene = nullptr;
   CorayCamera camera = nullptr;
-  CorayRenderSettings settings;
+  CorayRenderSettings settings{};
   coray_render_settings_init(&settings);
-  CorayTonemapDesc tonemap;
+  CorayTonemapDesc tonemap{};
   coray_tonemap_desc_init(&tonemap);
   int rc = 0;
   CorayFramebuffer fb = nullptr;

@@ -24,7 +24,7 @@
 #include "accel/mesh_build.h"
 #include "accel/query_kernels.h"
 #include "accel/scene_build.h"
-#include "c_api/coray.h"
+#include "coray/coray.h"
 
 namespace coray_test {
 

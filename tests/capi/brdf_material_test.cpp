@@ -36,10 +36,8 @@ struct World {
   ~World() { coray_release(device); }
 };
 
-std::string shared_brdf(const char* file) {
-  const std::string dir = coray_test_shared_data("brdf");
-  if (dir.empty()) fail_msg("shared data folder brdf/ not found: set CORAY_SHARED_DATA");
-  return dir + "/" + file;
+std::string data_brdf(const char* file) {
+  return coray_test_data_path("brdf") + "/" + file;
 }
 
 void test_create_from_files_and_data(void**) {
@@ -48,17 +46,17 @@ void test_create_from_files_and_data(void**) {
   const std::string bin = test_file("ward.cbrdf"), txt = test_file("ward.txt");
   coray::write_brdf_file(bin, table, coray::BrdfFileFormat::kBinary);
   coray::write_brdf_file(txt, table, coray::BrdfFileFormat::kText);
-  for (const std::string& path : {bin, txt, shared_brdf("pbsdf/spectralon_lowres.pbsdf")}) {
+  for (const std::string& path : {bin, txt, data_brdf("pbsdf/spectralon_lowres.pbsdf")}) {
     CorayMaterial m = nullptr;
     CHECK_OK(coray_material_create_from_brdf(w.device, path.c_str(), nullptr, &m));
-    CorayMaterialDesc d;
+    CorayMaterialDesc d{};
     d.struct_size = sizeof d;
     CHECK_OK(coray_material_get(m, &d));
     assert_int_equal(d.type, CORAY_MATERIAL_TABULATED);
     CHECK_OK(coray_release(m));
   }
   const std::string bytes = coray::brdf_table_to_binary(table);
-  CorayMaterialDesc d;
+  CorayMaterialDesc d{};
   coray_material_desc_init(&d);
   d.type = CORAY_MATERIAL_TABULATED;
   d.emission[0] = 2.0f;
@@ -67,7 +65,7 @@ void test_create_from_files_and_data(void**) {
   // set changes the other fields and keeps the table; the type may change and come back.
   d.opacity = 0.5f;
   CHECK_OK(coray_material_set(m, &d));
-  CorayMaterialDesc got;
+  CorayMaterialDesc got{};
   got.struct_size = sizeof got;
   CHECK_OK(coray_material_get(m, &got));
   assert_float_equal(got.opacity, 0.5f, 0.0f);
@@ -114,7 +112,7 @@ void test_errors_leave_nothing(void**) {
   CHECK_STATUS(CORAY_ERROR_PARSE, coray_material_create_from_brdf_data(w.device, hot.data(), hot.size(), "hot.cbrdf",
                                                                        nullptr, &m));
   CHECK_MESSAGE("albedo");
-  CorayMaterialDesc d;
+  CorayMaterialDesc d{};
   coray_material_desc_init(&d);  // phong
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT,
                coray_material_create_from_brdf_data(w.device, bytes.data(), bytes.size(), nullptr, &d, &m));
@@ -153,13 +151,13 @@ void test_render_and_scene_file(void**) {
                       << bin << R"("},
                   {"name": "paint", "type": "tabulated",
                    "brdf": {"merl_fit": ")"
-                      << shared_brdf("merl_fits/merl_abc_fits.csv") << R"(", "name": "blue-metallic-paint"}}],
+                      << data_brdf("merl_fits/merl_abc_fits.csv") << R"(", "name": "blue-metallic-paint"}}],
     "meshes": [{"name": "floor", "material": "ward", "quad": {"center": [0, 0, 0], "size": 4, "normal": [0, 1, 0]}},
                {"name": "far", "material": "paint", "quad": {"center": [0, -5, 0], "size": 1, "normal": [0, 1, 0]}}],
     "lights": [{"type": "omni", "position": [0.5, 1, 0], "intensity": 10}]})";
   CorayScene scene = nullptr;
   CorayCamera camera = nullptr;
-  CorayRenderSettings settings;
+  CorayRenderSettings settings{};
   settings.struct_size = sizeof settings;
   CHECK_OK(coray_scene_load(w.device, path.c_str(), &scene, &camera, &settings, nullptr));
   CorayFramebuffer fb = nullptr;
@@ -179,7 +177,7 @@ void test_render_and_scene_file(void**) {
   CHECK_OK(coray_release(scene));
   // Errors name the scene pointer: a missing fit, a table on a phong material.
   std::ofstream(path) << R"({"format": "coray-scene", "version": 1, "materials": [{"name": "p", "type": "tabulated",
-    "brdf": {"merl_fit": ")" << shared_brdf("merl_fits/merl_abc_fits.csv")
+    "brdf": {"merl_fit": ")" << data_brdf("merl_fits/merl_abc_fits.csv")
                       << R"(", "name": "unobtainium"}}]})";
   CorayScene none = nullptr;
   CHECK_STATUS(CORAY_ERROR_PARSE, coray_scene_load(w.device, path.c_str(), &none, nullptr, nullptr, nullptr));

@@ -23,7 +23,7 @@ static int teardown(void** state) {
 }
 
 static void desc_init_fills_the_documented_defaults(void** state) {
-  CorayCameraDesc d;
+  CorayCameraDesc d{};
   std::memset(&d, 0xCD, sizeof d);
   coray_camera_desc_init(&d);
   assert_int_equal(d.struct_size, sizeof(CorayCameraDesc));
@@ -41,7 +41,7 @@ static void create_set_get_round_trip(void** state) {
   auto* f = static_cast<Fixture*>(*state);
   CorayCamera c = nullptr;
   CHECK_OK(coray_camera_create(f->device, nullptr, &c));
-  CorayCameraDesc d;
+  CorayCameraDesc d{};
   coray_camera_desc_init(&d);
   d.type = CORAY_CAMERA_THIN_LENS;
   d.position[0] = 1;
@@ -51,7 +51,7 @@ static void create_set_get_round_trip(void** state) {
   d.aperture_radius = 0.05f;
   d.focus_distance = 4;
   CHECK_OK(coray_camera_set(c, &d));
-  CorayCameraDesc got;
+  CorayCameraDesc got{};
   got.struct_size = sizeof got;
   CHECK_OK(coray_camera_get(c, &got));
   assert_memory_equal(&got, &d, sizeof d);
@@ -62,7 +62,7 @@ static void bad_values_are_named(void** state) {
   auto* f = static_cast<Fixture*>(*state);
   CorayCamera c = nullptr;
   CHECK_OK(coray_camera_create(f->device, nullptr, &c));
-  CorayCameraDesc d;
+  CorayCameraDesc d{};
   coray_camera_desc_init(&d);
   d.look_at[2] = 5;  // = position
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_camera_set(c, &d));
@@ -91,7 +91,7 @@ static void bad_values_are_named(void** state) {
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_camera_set(c, &d));
   CHECK_MESSAGE("desc->struct_size = 0 is too small");
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_camera_set(c, nullptr));
-  CorayCameraDesc got;
+  CorayCameraDesc got{};
   got.struct_size = sizeof got;
   CHECK_OK(coray_camera_get(c, &got));
   assert_float_equal(got.position[2], 5.0f, 0.0f);  // unchanged
@@ -116,7 +116,7 @@ static void older_smaller_desc(void** state) {
   // A struct that ends before the thin-lens fields.
   const uint32_t old_size = offsetof(CorayCameraDesc, aperture_radius);
   std::vector<unsigned char> storage(old_size);  // exactly: a read past it is an ASan error
-  CorayCameraDesc full;
+  CorayCameraDesc full{};
   coray_camera_desc_init(&full);
   full.vertical_fov_degrees = 60;
   full.struct_size = old_size;
@@ -127,7 +127,7 @@ static void older_smaller_desc(void** state) {
   std::memcpy(out.data(), &old_size, sizeof old_size);
   CHECK_OK(coray_camera_get(c, reinterpret_cast<CorayCameraDesc*>(out.data())));
   for (std::size_t i = old_size; i < out.size(); ++i) assert_int_equal(out[i], 0xAB);
-  CorayCameraDesc got;
+  CorayCameraDesc got{};
   got.struct_size = sizeof got;
   CHECK_OK(coray_camera_get(c, &got));
   assert_float_equal(got.vertical_fov_degrees, 60.0f, 0.0f);

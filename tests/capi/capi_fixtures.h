@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "test_util.h"
 
 #define CHECK_OK(call)                                                                 \

@@ -14,9 +14,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// NREL SPA's test vector (shared/data/SOURCES.md section 5a).
+// NREL SPA's test vector (tests/data/SOURCES.md section 5a).
 CorayDaylightDesc golden() {
-  CorayDaylightDesc d;
+  CorayDaylightDesc d{};
   coray_daylight_desc_init(&d);
   d.year = 2003, d.month = 10, d.day = 17, d.hour = 12, d.minute = 30, d.second = 30;
   d.timezone_hours = -7;
@@ -72,7 +72,7 @@ void test_sun_light_and_sky_illuminance(void**) {
   const CorayDaylightInfo info = compute(d);
   CorayLight sun = nullptr;
   CHECK_OK(coray_light_create_sun(device, &d, &sun));
-  CorayLightDesc ld;
+  CorayLightDesc ld{};
   ld.struct_size = sizeof ld;
   CHECK_OK(coray_light_get(sun, &ld));
   assert_int_equal(ld.type, CORAY_LIGHT_PARALLEL);

@@ -27,7 +27,7 @@ void test_uniform_and_up_axis(void**) {
   CorayScene scene = nullptr;
   CHECK_OK(coray_scene_create(device, &scene));
   CorayTexture uniform = make_panorama(device, 3.0f, 3.0f);
-  CorayEnvironmentDesc desc;
+  CorayEnvironmentDesc desc{};
   coray_environment_desc_init(&desc);
   desc.samples = 1024;
   CHECK_OK(coray_scene_set_environment(scene, uniform, &desc));
@@ -51,7 +51,7 @@ void test_uniform_and_up_axis(void**) {
   assert_true(lux[1] < 1e-3f);
 
   // Misses see the panorama: a camera looking up (+Z) sees 5 cd/m^2.
-  CorayCameraDesc cd;
+  CorayCameraDesc cd{};
   coray_camera_desc_init(&cd);
   cd.position[2] = 0.0f;
   cd.look_at[0] = 0.0f, cd.look_at[1] = 0.0f, cd.look_at[2] = 1.0f;
@@ -89,7 +89,7 @@ void test_errors(void**) {
   CHECK_OK(coray_scene_create(device, &scene));
   CorayTexture t = make_panorama(device, 1.0f, 1.0f);
   CorayTexture foreign = make_panorama(other, 1.0f, 1.0f);
-  CorayEnvironmentDesc desc;
+  CorayEnvironmentDesc desc{};
   coray_environment_desc_init(&desc);
   desc.up[1] = 0.0f;
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_set_environment(scene, t, &desc));

@@ -116,7 +116,7 @@ static void create_and_map_errors(void** state) {
 }
 
 static void tonemap_desc_defaults_and_older_struct(void** state) {
-  CorayTonemapDesc d;
+  CorayTonemapDesc d{};
   std::memset(&d, 0xCD, sizeof d);
   coray_tonemap_desc_init(&d);
   assert_int_equal(d.struct_size, sizeof(CorayTonemapDesc));
@@ -137,7 +137,7 @@ static void tonemap_desc_defaults_and_older_struct(void** state) {
   // Only op and key given (struct ends before white): exposure, sRGB, no dither.
   const uint32_t old_size = offsetof(CorayTonemapDesc, white);
   std::vector<unsigned char> storage(old_size);  // exactly: a read past it is an ASan error
-  CorayTonemapDesc old;
+  CorayTonemapDesc old{};
   coray_tonemap_desc_init(&old);
   old.op = CORAY_TONEMAP_EXPOSURE;
   old.struct_size = old_size;
@@ -155,7 +155,7 @@ static void tonemap_into_the_callers_buffer(void** state) {
   CorayFramebuffer fb = nullptr;
   CHECK_OK(coray_framebuffer_create(f->device, 3, 2, 0, &fb));
   fill_rgba(fb, 0.25f);
-  CorayTonemapDesc d;
+  CorayTonemapDesc d{};
   coray_tonemap_desc_init(&d);
   d.op = CORAY_TONEMAP_CLAMP;
   d.encoding = CORAY_ENCODING_LINEAR;
@@ -181,7 +181,7 @@ static void tonemap_errors(void** state) {
   CorayFramebuffer fb = nullptr;
   CHECK_OK(coray_framebuffer_create(f->device, 3, 2, 0, &fb));
   uint8_t out[3 * 2 * 4];
-  CorayTonemapDesc d;
+  CorayTonemapDesc d{};
   coray_tonemap_desc_init(&d);
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_framebuffer_tonemap_rgba8(fb, &d, nullptr, 0));
   CHECK_MESSAGE("dst is NULL");
@@ -236,7 +236,7 @@ static void exr_and_png_files(void** state) {
   assert_float_equal(back.rgba[0], 2.0f, 1e-3f);  // half
 
   const std::string png = test_file("framebuffer_test.png");
-  CorayTonemapDesc d;
+  CorayTonemapDesc d{};
   coray_tonemap_desc_init(&d);
   d.op = CORAY_TONEMAP_EXPOSURE;
   d.exposure_ev = -3;

@@ -30,10 +30,8 @@ struct World {
   }
 };
 
-std::string shared_ies(const char* file) {
-  const std::string dir = coray_test_shared_data("ies");
-  if (dir.empty()) fail_msg("shared data folder ies/ not found: set CORAY_SHARED_DATA");
-  return dir + "/" + file;
+std::string data_ies(const char* file) {
+  return coray_test_data_path("ies") + "/" + file;
 }
 
 void test_create_from_file_and_flux(void**) {
@@ -41,8 +39,8 @@ void test_create_from_file_and_flux(void**) {
   CHECK_OK(coray_device_create(nullptr, &w.device));
   CorayLight l = nullptr;
   // NULL desc: the goniometric defaults (multiplier 1, nadir -y).
-  CHECK_OK(coray_light_create_from_ies(w.device, shared_ies("roadway_lm63-1995_os8988_60w.ies").c_str(), nullptr, &l));
-  CorayLightDesc d;
+  CHECK_OK(coray_light_create_from_ies(w.device, data_ies("roadway_lm63-1995_os8988_60w.ies").c_str(), nullptr, &l));
+  CorayLightDesc d{};
   d.struct_size = sizeof d;
   CHECK_OK(coray_light_get(l, &d));
   assert_int_equal(d.type, CORAY_LIGHT_GONIOMETRIC);
@@ -65,7 +63,7 @@ void test_create_from_file_and_flux(void**) {
   d.up[0] = d.up[1] = d.up[2] = 0;
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_light_set(l, &d));
   CHECK_MESSAGE("up = (0, 0, 0) must be non-zero");
-  CorayLightDesc now;
+  CorayLightDesc now{};
   now.struct_size = sizeof now;
   CHECK_OK(coray_light_get(l, &now));
   assert_float_equal(now.intensity, 2.0f, 0.0f);
@@ -85,7 +83,7 @@ void test_create_from_file_and_flux(void**) {
 void test_flux_errors(void**) {
   World w;
   CHECK_OK(coray_device_create(nullptr, &w.device));
-  CorayLightDesc d;
+  CorayLightDesc d{};
   coray_light_desc_init(CORAY_LIGHT_PARALLEL, &d);
   CorayLight l = nullptr;
   CHECK_OK(coray_light_create(w.device, &d, &l));
@@ -125,7 +123,7 @@ void test_create_errors_leave_nothing(void**) {
   CHECK_STATUS(CORAY_ERROR_PARSE,
                coray_light_create_from_ies_data(w.device, tilt_file.data(), tilt_file.size(), "t.ies", nullptr, &l));
   // A desc of another type.
-  CorayLightDesc d;
+  CorayLightDesc d{};
   coray_light_desc_init(CORAY_LIGHT_SPOT, &d);
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT,
                coray_light_create_from_ies_data(w.device, kDownlight, sizeof kDownlight - 1, nullptr, &d, &l));
@@ -160,7 +158,7 @@ void test_illuminance_of_committed_light(void**) {
   World w;
   CHECK_OK(coray_device_create(nullptr, &w.device));
   CHECK_OK(coray_scene_create(w.device, &w.scene));
-  CorayLightDesc d;
+  CorayLightDesc d{};
   coray_light_desc_init(CORAY_LIGHT_GONIOMETRIC, &d);
   d.position[0] = 0, d.position[1] = 2, d.position[2] = 0;  // 2 m above the floor y = 0
   d.intensity = 1.5f;
@@ -187,7 +185,7 @@ void test_illuminance_of_committed_light(void**) {
 }
 
 void test_scene_file_light(void**) {
-  const std::string ies = shared_ies("erco_lm63-2002_medium_scatter.ies");
+  const std::string ies = data_ies("erco_lm63-2002_medium_scatter.ies");
   const std::string path = test_file("ies_light_scene.json");
   std::ofstream(path) << R"({"format": "coray-scene", "version": 1,
     "meshes": [{"name": "floor", "quad": {"center": [0, 0, 0], "size": 10, "normal": [0, 1, 0]}}],

@@ -29,7 +29,7 @@ void make_world(World& w, const char* config, int occluder /* 0 none, 1 opaque, 
   CHECK_OK(coray_scene_create(w.device, &w.scene));
   if (occluder) {
     CorayGeometry g = make_geometry(w.device, make_quad(0.2f), occluder == 2 ? CORAY_GEOMETRY_TRANSPARENT : 0);
-    CorayMaterialDesc md;
+    CorayMaterialDesc md{};
     coray_material_desc_init(&md);
     md.opacity = occluder == 2 ? 0.25f : 1.0f;
     CorayMaterial m = nullptr;
@@ -45,7 +45,7 @@ void make_world(World& w, const char* config, int occluder /* 0 none, 1 opaque, 
     CHECK_OK(coray_scene_attach_instance(w.scene, inst, &id));
     w.owned.insert(w.owned.end(), {g, m, inst});
   }
-  CorayLightDesc ld;
+  CorayLightDesc ld{};
   coray_light_desc_init(CORAY_LIGHT_OMNI, &ld);
   ld.position[0] = 0.0f, ld.position[1] = 0.0f, ld.position[2] = 2.0f;
   ld.intensity = kIntensity;
@@ -116,7 +116,7 @@ void test_area_light_and_threads(void**) {
     CHECK_OK(coray_device_create(config, &device));
     CorayScene scene = nullptr;
     CHECK_OK(coray_scene_create(device, &scene));
-    CorayLightDesc ld;
+    CorayLightDesc ld{};
     coray_light_desc_init(CORAY_LIGHT_RECTANGLE, &ld);
     ld.position[0] = -0.5f, ld.position[1] = 0.5f, ld.position[2] = 1.0f;
     ld.edge_u[0] = 1.0f, ld.edge_u[1] = 0.0f, ld.edge_u[2] = 0.0f;

@@ -38,7 +38,7 @@ static std::vector<coray::LightParams> committed_lights(CorayScene scene) {
 static void desc_init_fills_the_defaults_of_each_type(void** state) {
   const CorayLightType types[] = {CORAY_LIGHT_OMNI, CORAY_LIGHT_SPOT, CORAY_LIGHT_PARALLEL, CORAY_LIGHT_DIRECTED};
   for (CorayLightType type : types) {
-    CorayLightDesc d;
+    CorayLightDesc d{};
     std::memset(&d, 0xCD, sizeof d);
     coray_light_desc_init(type, &d);
     assert_int_equal(d.struct_size, sizeof(CorayLightDesc));
@@ -58,12 +58,12 @@ static void create_set_get_round_trip(void** state) {
   auto* f = static_cast<Fixture*>(*state);
   CorayLight l = nullptr;
   CHECK_OK(coray_light_create(f->device, nullptr, &l));  // NULL: an omni light of 100 cd
-  CorayLightDesc got;
+  CorayLightDesc got{};
   got.struct_size = sizeof got;
   CHECK_OK(coray_light_get(l, &got));
   assert_int_equal(got.type, CORAY_LIGHT_OMNI);
   assert_float_equal(got.intensity, 100.0f, 0.0f);
-  CorayLightDesc d;
+  CorayLightDesc d{};
   coray_light_desc_init(CORAY_LIGHT_SPOT, &d);
   d.position[0] = 1;
   d.direction[1] = -2;
@@ -87,7 +87,7 @@ static void bad_values_are_named(void** state) {
   auto* f = static_cast<Fixture*>(*state);
   CorayLight l = nullptr;
   CHECK_OK(coray_light_create(f->device, nullptr, &l));
-  CorayLightDesc d;
+  CorayLightDesc d{};
   coray_light_desc_init(CORAY_LIGHT_SPOT, &d);
   d.inner_angle = 0.3f;
   d.outer_angle = 0.2f;
@@ -115,7 +115,7 @@ static void bad_values_are_named(void** state) {
   CHECK_MESSAGE("desc->struct_size = 7 is too small");
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_light_set(l, nullptr));
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_light_get(l, nullptr));
-  CorayLightDesc got;
+  CorayLightDesc got{};
   got.struct_size = sizeof got;
   CHECK_OK(coray_light_get(l, &got));
   assert_int_equal(got.type, CORAY_LIGHT_OMNI);  // unchanged by the failures
@@ -135,7 +135,7 @@ static void older_smaller_desc(void** state) {
   // A struct that ends before inner_angle: the spot angles take their defaults.
   const uint32_t old_size = offsetof(CorayLightDesc, inner_angle);
   std::vector<unsigned char> storage(old_size);  // exactly: a read past it is an ASan error
-  CorayLightDesc full;
+  CorayLightDesc full{};
   coray_light_desc_init(CORAY_LIGHT_SPOT, &full);
   full.intensity = 42;
   full.struct_size = old_size;
@@ -146,7 +146,7 @@ static void older_smaller_desc(void** state) {
   std::memcpy(out.data(), &old_size, sizeof old_size);
   CHECK_OK(coray_light_get(l, reinterpret_cast<CorayLightDesc*>(out.data())));
   for (std::size_t i = old_size; i < out.size(); ++i) assert_int_equal(out[i], 0xAB);
-  CorayLightDesc got;
+  CorayLightDesc got{};
   got.struct_size = sizeof got;
   CHECK_OK(coray_light_get(l, &got));
   assert_float_equal(got.intensity, 42.0f, 0.0f);
@@ -156,7 +156,7 @@ static void older_smaller_desc(void** state) {
 
 static void lights_attach_to_scenes_from_their_next_commit(void** state) {
   auto* f = static_cast<Fixture*>(*state);
-  CorayLightDesc d;
+  CorayLightDesc d{};
   coray_light_desc_init(CORAY_LIGHT_DIRECTED, &d);
   d.direction[0] = 3;
   d.direction[1] = 0;

@@ -35,7 +35,7 @@ static int teardown(void** state) {
 }
 
 static void desc_init_fills_the_documented_defaults(void** state) {
-  CorayMaterialDesc d;
+  CorayMaterialDesc d{};
   std::memset(&d, 0xCD, sizeof d);
   coray_material_desc_init(&d);
   assert_int_equal(d.struct_size, sizeof(CorayMaterialDesc));
@@ -61,12 +61,12 @@ static void create_set_get_round_trip(void** state) {
   auto* f = static_cast<Fixture*>(*state);
   CorayMaterial m = nullptr;
   CHECK_OK(coray_material_create(f->device, nullptr, &m));  // NULL: defaults
-  CorayMaterialDesc got;
+  CorayMaterialDesc got{};
   got.struct_size = sizeof got;
   CHECK_OK(coray_material_get(m, &got));
   assert_float_equal(got.diffuse[0], 0.8f, 0.0f);
 
-  CorayMaterialDesc d;
+  CorayMaterialDesc d{};
   coray_material_desc_init(&d);
   d.type = CORAY_MATERIAL_DIELECTRIC;
   d.diffuse[1] = 0.25f;
@@ -104,13 +104,13 @@ static void material_keeps_its_texture_handle_alive(void** state) {
   auto* f = static_cast<Fixture*>(*state);
   const uint64_t live = coray::handle_live_count();
   CorayTexture t = make_texture(f->device);
-  CorayMaterialDesc d;
+  CorayMaterialDesc d{};
   coray_material_desc_init(&d);
   d.diffuse_texture = t;
   CorayMaterial m = nullptr;
   CHECK_OK(coray_material_create(f->device, &d, &m));
   CHECK_OK(coray_release(t));  // the caller is done with it; the material is not
-  CorayMaterialDesc got;
+  CorayMaterialDesc got{};
   got.struct_size = sizeof got;
   CHECK_OK(coray_material_get(m, &got));
   assert_ptr_equal(got.diffuse_texture, t);
@@ -127,14 +127,14 @@ static void older_smaller_desc_takes_defaults(void** state) {
   // A caller whose struct ends before diffuse_texture: the rest takes defaults.
   const uint32_t old_size = offsetof(CorayMaterialDesc, diffuse_texture);
   std::vector<unsigned char> storage(old_size);  // exactly: a read past it is an ASan error
-  CorayMaterialDesc full;
+  CorayMaterialDesc full{};
   coray_material_desc_init(&full);
   full.diffuse[0] = 0.1f;
   full.struct_size = old_size;
   std::memcpy(storage.data(), &full, old_size);
   CorayMaterial m = nullptr;
   CHECK_OK(coray_material_create(f->device, reinterpret_cast<CorayMaterialDesc*>(storage.data()), &m));
-  CorayMaterialDesc got;
+  CorayMaterialDesc got{};
   got.struct_size = sizeof got;
   CHECK_OK(coray_material_get(m, &got));
   assert_float_equal(got.diffuse[0], 0.1f, 0.0f);
@@ -155,7 +155,7 @@ static void bad_values_are_named_and_change_nothing(void** state) {
   auto* f = static_cast<Fixture*>(*state);
   CorayMaterial m = nullptr;
   CHECK_OK(coray_material_create(f->device, nullptr, &m));
-  CorayMaterialDesc d;
+  CorayMaterialDesc d{};
   coray_material_desc_init(&d);
   d.diffuse[1] = 0.8f;
   d.specular[1] = 0.5f;
@@ -184,7 +184,7 @@ static void bad_values_are_named_and_change_nothing(void** state) {
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_material_set(m, nullptr));
   CHECK_MESSAGE("desc is NULL");
   // Nothing changed.
-  CorayMaterialDesc got;
+  CorayMaterialDesc got{};
   got.struct_size = sizeof got;
   CHECK_OK(coray_material_get(m, &got));
   assert_float_equal(got.specular[1], 0.0f, 0.0f);
@@ -197,7 +197,7 @@ static void bad_values_are_named_and_change_nothing(void** state) {
 
 static void handle_errors(void** state) {
   auto* f = static_cast<Fixture*>(*state);
-  CorayMaterialDesc d;
+  CorayMaterialDesc d{};
   coray_material_desc_init(&d);
   CorayMaterial m = nullptr;
   check_handle_errors(f->device, "device", "CorayDevice",
@@ -207,7 +207,7 @@ static void handle_errors(void** state) {
   check_handle_errors(f->device, "material", "CorayMaterial",
                       [&](void* h) { return coray_material_set(static_cast<CorayMaterial>(h), &d); });
   check_handle_errors(f->device, "material", "CorayMaterial", [&](void* h) {
-    CorayMaterialDesc got;
+    CorayMaterialDesc got{};
     got.struct_size = sizeof got;
     return coray_material_get(static_cast<CorayMaterial>(h), &got);
   });

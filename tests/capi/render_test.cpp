@@ -43,14 +43,14 @@ int setup(void** state) {
   CHECK_OK(coray_instance_create(f->device, f->plane, &f->instance));
   uint32_t instance_id;
   CHECK_OK(coray_scene_attach_instance(f->scene, f->instance, &instance_id));
-  CorayLightDesc light;
+  CorayLightDesc light{};
   coray_light_desc_init(CORAY_LIGHT_OMNI, &light);
   light.position[2] = kDistance;
   light.intensity = kIntensity;
   CHECK_OK(coray_light_create(f->device, &light, &f->light));
   CHECK_OK(coray_scene_attach_light(f->scene, f->light, nullptr));
   CHECK_OK(coray_scene_commit(f->scene));
-  CorayCameraDesc camera;
+  CorayCameraDesc camera{};
   coray_camera_desc_init(&camera);  // at (0, 0, 5) looking at the origin
   CHECK_OK(coray_camera_create(f->device, &camera, &f->camera));
   const uint32_t aovs = CORAY_PLANE_DEPTH | CORAY_PLANE_ALBEDO | CORAY_PLANE_PRIMITIVE_ID;
@@ -95,7 +95,7 @@ void check_within_one_percent(float got, float expected) {
 }
 
 CorayMaterial grey_material(CorayDevice device, float reflectance, CorayTexture texture = nullptr) {
-  CorayMaterialDesc d;
+  CorayMaterialDesc d{};
   coray_material_desc_init(&d);
   d.diffuse[0] = d.diffuse[1] = d.diffuse[2] = reflectance;
   d.diffuse_texture = texture;
@@ -132,7 +132,7 @@ void materials_show_after_the_next_scene_commit(void** state) {
   CHECK_OK(coray_render(f->scene, f->camera, f->fb, nullptr, nullptr, nullptr, nullptr));
   check_within_one_percent(centre_luminance(f->fb), expected_luminance(0.2f));
   // A material change, too, waits for the commit.
-  CorayMaterialDesc d;
+  CorayMaterialDesc d{};
   coray_material_desc_init(&d);
   d.diffuse[0] = d.diffuse[1] = d.diffuse[2] = 0.6f;
   CHECK_OK(coray_material_set(dark, &d));
@@ -243,7 +243,7 @@ void callbacks_may_query_but_not_commit_the_scene(void** state) {
 
 void older_settings_and_stats_structs(void** state) {
   auto* f = static_cast<Fixture*>(*state);
-  CorayRenderSettings defaults;
+  CorayRenderSettings defaults{};
   std::memset(&defaults, 0xCD, sizeof defaults);
   coray_render_settings_init(&defaults);
   assert_int_equal(defaults.struct_size, sizeof(CorayRenderSettings));
@@ -286,7 +286,7 @@ void argument_errors(void** state) {
   check_handle_errors(f->device, "framebuffer", "CorayFramebuffer", [&](void* h) {
     return coray_render(f->scene, f->camera, static_cast<CorayFramebuffer>(h), nullptr, nullptr, nullptr, nullptr);
   });
-  CorayRenderSettings settings;
+  CorayRenderSettings settings{};
   coray_render_settings_init(&settings);
   settings.samples_per_pixel = 0;
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_render(f->scene, f->camera, f->fb, &settings, nullptr, nullptr, nullptr));

@@ -63,9 +63,9 @@ void json_scene_loads_everything(void** state) {
   const uint64_t live = coray::handle_live_count();
   CorayScene scene = nullptr;
   CorayCamera camera = nullptr;
-  CorayRenderSettings settings;
+  CorayRenderSettings settings{};
   settings.struct_size = sizeof settings;
-  CorayTonemapDesc tonemap;
+  CorayTonemapDesc tonemap{};
   tonemap.struct_size = sizeof tonemap;
   CHECK_OK(coray_scene_load(f->device, plane_scene_json().c_str(), &scene, &camera, &settings, &tonemap));
   assert_int_equal(coray::handle_live_count(), live + 2);  // the scene and the camera, nothing else
@@ -74,7 +74,7 @@ void json_scene_loads_everything(void** state) {
   assert_int_equal(info.committed, 1);
   assert_int_equal(info.instance_count, 2);
   assert_int_equal(info.triangle_count, 4);
-  CorayCameraDesc cd;
+  CorayCameraDesc cd{};
   cd.struct_size = sizeof cd;
   CHECK_OK(coray_camera_get(camera, &cd));
   assert_float_equal(cd.position[2], 5.0f, 0.0f);
@@ -122,7 +122,7 @@ void missing_camera_frames_the_scene(void** state) {
   CorayScene scene = nullptr;
   CorayCamera camera = nullptr;
   CHECK_OK(coray_scene_load(f->device, path.c_str(), &scene, &camera, nullptr, nullptr));
-  CorayCameraDesc cd;
+  CorayCameraDesc cd{};
   cd.struct_size = sizeof cd;
   CHECK_OK(coray_camera_get(camera, &cd));
   // The bounding sphere (radius sqrt(3)) just fits the vertical 45 degrees (the
@@ -195,7 +195,7 @@ void check_load_fails(CorayDevice device, const char* path, CorayStatus status, 
   const uint64_t live = coray::handle_live_count();
   CorayScene scene = reinterpret_cast<CorayScene>(uintptr_t(0x1234));
   CorayCamera camera = reinterpret_cast<CorayCamera>(uintptr_t(0x5678));
-  CorayRenderSettings settings;
+  CorayRenderSettings settings{};
   coray_render_settings_init(&settings);
   settings.seed = 4242;
   CHECK_STATUS(status, coray_scene_load(device, path, &scene, &camera, &settings, nullptr));
@@ -236,11 +236,11 @@ void errors_are_io_or_parse_and_leave_nothing(void** state) {
   });
   // Output structs too small: refused before anything is read.
   const std::string good = plane_scene_json();
-  CorayRenderSettings settings;
+  CorayRenderSettings settings{};
   settings.struct_size = 4;
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_load(f->device, good.c_str(), &scene, nullptr, &settings, nullptr));
   CHECK_MESSAGE("settings->struct_size = 4 is too small");
-  CorayTonemapDesc tonemap;
+  CorayTonemapDesc tonemap{};
   tonemap.struct_size = 0;
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_load(f->device, good.c_str(), &scene, nullptr, nullptr, &tonemap));
   CHECK_MESSAGE("tonemap->struct_size = 0 is too small");

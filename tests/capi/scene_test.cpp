@@ -315,7 +315,7 @@ static coray::Scene& scene_object(CorayScene s) { return static_cast<coray::Scen
 
 static CorayMaterial make_material(CorayDevice device, float opacity, CorayTexture texture = nullptr,
                                    uint32_t alpha_is_opacity = 0) {
-  CorayMaterialDesc d;
+  CorayMaterialDesc d{};
   coray_material_desc_init(&d);
   d.opacity = opacity;
   d.diffuse_texture = texture;
@@ -365,7 +365,7 @@ static void commit_snapshots_materials_and_textures(void** state) {
   }
   // Wrap and material changes reach the scene at its next commit only.
   CHECK_OK(coray_texture_set_wrap(tex, CORAY_TEXTURE_WRAP_CLAMP, CORAY_TEXTURE_WRAP_CLAMP));
-  CorayMaterialDesc md;
+  CorayMaterialDesc md{};
   coray_material_desc_init(&md);
   md.diffuse[2] = 0.25f;
   CHECK_OK(coray_material_set(on_instance, &md));

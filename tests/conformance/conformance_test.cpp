@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "test_util.h"
 
 using nlohmann::json;
@@ -277,7 +277,7 @@ struct Handles {
 
 CorayMaterialDesc material_desc(const json& fields, Handles& h, const std::string& where,
                                 CorayMaterialType default_type = CORAY_MATERIAL_PHONG) {
-  CorayMaterialDesc d;
+  CorayMaterialDesc d{};
   coray_material_desc_init(&d);
   d.type = default_type;
   for (auto& [key, value] : fields.items()) {
@@ -325,7 +325,7 @@ void check_material(const CorayMaterialDesc& d, const json& expect, Handles& h, 
 double number64(const json& j) { return j.is_string() ? double(number(j)) : j.get<double>(); }
 
 CorayDaylightDesc daylight_desc(const json& fields, const std::string& where) {
-  CorayDaylightDesc d;
+  CorayDaylightDesc d{};
   coray_daylight_desc_init(&d);
   for (auto& [key, value] : fields.items()) {
     if (key == "year") d.year = value.get<int32_t>();
@@ -372,7 +372,7 @@ void expect_close(const double* got, std::size_t n, const json& e, const std::st
 
 CorayLightDesc light_desc(const json& fields, const std::string& where,
                           CorayLightType default_type = CORAY_LIGHT_OMNI) {
-  CorayLightDesc d;
+  CorayLightDesc d{};
   coray_light_desc_init(fields.contains("type") ? light_type(fields["type"]) : default_type, &d);
   for (auto& [key, value] : fields.items()) {
     if (key == "type") continue;
@@ -415,7 +415,7 @@ void check_light(const CorayLightDesc& d, const json& expect, const std::string&
 }
 
 CorayCameraDesc camera_desc(const json& fields, const std::string& where) {
-  CorayCameraDesc d;
+  CorayCameraDesc d{};
   coray_camera_desc_init(&d);
   for (auto& [key, value] : fields.items()) {
     if (key == "type") d.type = camera_type(value);
@@ -445,7 +445,7 @@ void check_camera(const CorayCameraDesc& d, const json& expect, const std::strin
 }
 
 CorayRenderSettings render_settings(const json& fields, const std::string& where) {
-  CorayRenderSettings s;
+  CorayRenderSettings s{};
   coray_render_settings_init(&s);
   for (auto& [key, value] : fields.items()) {
     if (key == "samples_per_pixel") s.samples_per_pixel = value.get<uint32_t>();
@@ -803,7 +803,7 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
   }
   if (op == "material_create_from_brdf" || op == "material_create_from_brdf_data") {
     // fields: coray_material_desc_init, type (default tabulated) and the fields; none: NULL.
-    CorayMaterialDesc d;
+    CorayMaterialDesc d{};
     const bool has_desc = step.contains("fields");
     if (has_desc) d = material_desc(step["fields"], h, where, CORAY_MATERIAL_TABULATED);
     CorayDevice device = static_cast<CorayDevice>(h.get(step, "device"));
@@ -823,7 +823,7 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
     return s;
   }
   if (op == "material_get") {
-    CorayMaterialDesc d;
+    CorayMaterialDesc d{};
     std::memset(&d, 0, sizeof d);
     d.struct_size = sizeof d;
     CorayStatus s = coray_material_get(static_cast<CorayMaterial>(h.get(step, "material")), &d);
@@ -842,7 +842,7 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
     return coray_light_set(static_cast<CorayLight>(h.get(step, "light")), &d);
   }
   if (op == "light_get") {
-    CorayLightDesc d;
+    CorayLightDesc d{};
     std::memset(&d, 0, sizeof d);
     d.struct_size = sizeof d;
     CorayStatus s = coray_light_get(static_cast<CorayLight>(h.get(step, "light")), &d);
@@ -851,7 +851,7 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
   }
   if (op == "light_create_from_ies" || op == "light_create_from_ies_data") {
     // fields: coray_light_desc_init(type, default goniometric) and the fields; none: NULL.
-    CorayLightDesc d;
+    CorayLightDesc d{};
     const bool has_desc = step.contains("fields");
     if (has_desc) d = light_desc(step["fields"], where, CORAY_LIGHT_GONIOMETRIC);
     CorayDevice device = static_cast<CorayDevice>(h.get(step, "device"));
@@ -955,7 +955,7 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
     return coray_camera_set(static_cast<CorayCamera>(h.get(step, "camera")), &d);
   }
   if (op == "camera_get") {
-    CorayCameraDesc d;
+    CorayCameraDesc d{};
     std::memset(&d, 0, sizeof d);
     d.struct_size = sizeof d;
     CorayStatus s = coray_camera_get(static_cast<CorayCamera>(h.get(step, "camera")), &d);
@@ -989,7 +989,7 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
           key != "cancel_at" && key != "expect_progress" && key != "expect_pixels" && key != "expect_stats" &&
           key != "record" && key != "expect_status" && key != "expect_message")
         case_fail(where + ": unknown render field " + key);
-    CorayRenderSettings settings;
+    CorayRenderSettings settings{};
     const bool has_settings = step.contains("settings");
     if (has_settings) settings = render_settings(step["settings"], where);
     ProgressLog log;
@@ -1011,10 +1011,10 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
     const fs::path path = g_conformance_dir / step.at("path").get<std::string>();
     CorayScene loaded = nullptr;
     CorayCamera camera = nullptr;
-    CorayRenderSettings settings;
+    CorayRenderSettings settings{};
     std::memset(&settings, 0, sizeof settings);
     settings.struct_size = sizeof settings;
-    CorayTonemapDesc tonemap;
+    CorayTonemapDesc tonemap{};
     std::memset(&tonemap, 0, sizeof tonemap);
     tonemap.struct_size = sizeof tonemap;
     CorayStatus s = coray_scene_load(static_cast<CorayDevice>(h.get(step, "device")), path.string().c_str(), &loaded,
@@ -1073,7 +1073,7 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
     return s;
   }
   if (op == "scene_set_environment") {
-    CorayEnvironmentDesc d;
+    CorayEnvironmentDesc d{};
     coray_environment_desc_init(&d);
     for (auto& [key, value] : step.items()) {
       if (key == "scale") d.scale = number(value);

@@ -1,5 +1,5 @@
 /* A small C99 program against the installed coray: one triangle, one packet. */
-#include <coray.h>
+#include <coray/coray.h>
 #include <math.h>
 #include <stdio.h>
 

@@ -1,5 +1,5 @@
 /* Compiles coray.h alone, as strict C99 (and as C++11): no C++ types, no extensions. */
-#include <coray.h>
+#include <coray/coray.h>
 
 int coray_header_probe(void);
 int coray_header_probe(void) {

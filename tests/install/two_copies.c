@@ -4,7 +4,7 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "coray.h"
+#include "coray/coray.h"
 
 typedef CorayStatus (*DeviceCreate)(const char*, CorayDevice*);
 typedef CorayStatus (*SceneCreate)(CorayDevice, CorayScene*);

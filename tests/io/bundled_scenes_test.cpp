@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "io/scene_description.h"
 #include "io/scene_json.h"
 #include "test_util.h"
@@ -136,7 +136,7 @@ static void every_scene_loads_through_the_c_api(void**) {
   for (const fs::path& path : scene_files()) {
     CorayScene scene = nullptr;
     CorayCamera camera = nullptr;
-    CorayRenderSettings settings;
+    CorayRenderSettings settings{};
     coray_render_settings_init(&settings);
     if (coray_scene_load(device, path.c_str(), &scene, &camera, &settings, nullptr) != CORAY_OK)
       fail_msg("coray_scene_load(%s): %s", path.c_str(), coray_last_error());

@@ -1,7 +1,7 @@
 // Goniometric distributions (src/light/goniometric.h) and their packet lookup
 // (goniometric_eval.h through the per-ISA tables of goniometric_kernels.h): exact
 // candela at the grid angles, bilinear between them, the symmetry expansion against
-// explicit data, the flux of the 12 real files against ../shared/data/SOURCES.md, the
+// explicit data, the flux of the 12 real files against tests/data/SOURCES.md, the
 // branch-free binary search on irregular grids, every ISA and width against the
 // scalar reference within the bound that fast_acos / fast_atan2 imply, orientation.
 #include <algorithm>
@@ -21,7 +21,7 @@ using namespace coray;
 
 namespace {
 
-const std::string kIesDir = coray_test_shared_data("ies");
+const std::string kIesDir = coray_test_data_path("ies");
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 

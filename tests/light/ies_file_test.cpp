@@ -1,4 +1,4 @@
-// The IES LM-63 parser (src/io/ies_file.h): the 12 real files of ../shared/data/ies
+// The IES LM-63 parser (src/io/ies_file.h): the 12 real files of tests/data/ies
 // with the header values SOURCES.md lists, synthetic files for what no real file has
 // (LM-63-2019, TILT=INCLUDE, TILT=<file>, types A and B), every malformed input the
 // parser must refuse with "<name>:<line>: ..." and a mutation fuzz that gets nothing
@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kIesDir = coray_test_shared_data("ies");
+const std::string kIesDir = coray_test_data_path("ies");
 
 std::string read_text(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

@@ -1,5 +1,5 @@
 // Sun position (NREL SPA): the published SPA example (Reda & Andreas 2004, and the
-// expected output of NREL's spa_tester.c, shared/data/SOURCES.md section 5a), the
+// expected output of NREL's spa_tester.c, tests/data/SOURCES.md section 5a), the
 // Julian day table and the nutation, sidereal time and apparent-sun examples of
 // Meeus, "Astronomical Algorithms" (2nd ed., 1998), on which the SPA is built, an
 // independent cross-check against the PSA algorithm (Blanco-Muriel et al., Solar

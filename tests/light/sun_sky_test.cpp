@@ -6,7 +6,7 @@
 // a high sun against typical clear-sky measurements, the air mass against Kasten and
 // Young's table, the equirectangular bake and its mapping, invalid parameters, and a
 // qualitative comparison with Mitsuba 3's Hosek-Wilkie reference renders
-// (shared/data/sky/mitsuba_sky_renders, read with coray::read_image).
+// (tests/data/sky/mitsuba_sky_renders, read with coray::read_image).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -482,15 +482,7 @@ void Sky_invalid_parameters_are_rejected_with_the_value(void** state) {
 //   4. colour: both skies are blue at the zenith (B > R); at a low sun both turn red
 //      towards the sun at the horizon (B/R < 0.3).
 
-std::string sky_data_dir() {
-  if (const char* env = std::getenv("CORAY_SKY_DATA_DIR")) return env;
-  if (std::string dir = coray_test_shared_data("sky/mitsuba_sky_renders"); !dir.empty()) return dir;
-  for (const char* rel : {"/../shared/data/sky/mitsuba_sky_renders", "/shared/data/sky/mitsuba_sky_renders"}) {
-    const std::string dir = std::string(CORAY_SOURCE_DIR) + rel;
-    if (std::filesystem::is_directory(dir)) return dir;
-  }
-  return "";
-}
+std::string sky_data_dir() { return coray_test_data_path("sky/mitsuba_sky_renders"); }
 
 // Parabolic sub-texel position of the peak at column `best` of a periodic row.
 double sub_texel_peak(const std::vector<double>& row, int best) {
@@ -502,10 +494,6 @@ double sub_texel_peak(const std::vector<double>& row, int best) {
 void Sky_qualitatively_matches_mitsuba_hosek_wilkie_renders(void** state) {
   (void)state;
   const std::string dir = sky_data_dir();
-  if (dir.empty()) {
-    std::printf("Mitsuba sky renders not found (set CORAY_SKY_DATA_DIR): skipped\n");
-    fail_msg("shared test data not found (sky renders)");
-  }
   struct Case {
     const char* file;
     int hour, minute;

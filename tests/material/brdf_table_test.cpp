@@ -2,7 +2,7 @@
 // function falling with resolution), the packet kernels of every ISA and width against
 // the scalar reference within the bound that fast_acos/fast_atan2 imply, the binary
 // search on grid values and beyond the ends, energy (directional albedo <= 1 for
-// generated tables and for every table built from ../shared/data/brdf), the file
+// generated tables and for every table built from tests/data/brdf), the file
 // formats (round trips, malformed files, a mutation fuzz loop) and the data readers.
 #include <algorithm>
 #include <array>
@@ -32,7 +32,7 @@ constexpr double kPi = 3.14159265358979323846;
 const char* const kIsas[] = {"scalar", "sse4", "avx2", "avx512"};
 
 std::string data_dir() {
-  return coray_test_shared_data("brdf");
+  return coray_test_data_path("brdf");
 }
 
 // A random strictly increasing grid of n values on [lo, hi] (both ends included).
@@ -468,15 +468,11 @@ void BrdfTable_generated_tables_conserve_energy(void**) {
   assert_true(worst < 2e-3);
 }
 
-// Every table made from ../shared/data/brdf: the 100 SGD and 100 ABC MERL fits and the
+// Every table made from tests/data/brdf: the 100 SGD and 100 ABC MERL fits and the
 // Spectralon pBSDF. The importers renormalize (brdf_file.h); the result conserves
 // energy at every incident direction.
 void BrdfTable_data_tables_conserve_energy(void**) {
   const std::string dir = data_dir();
-  if (!std::filesystem::exists(dir + "/merl_fits/merl_sgd_fits.csv")) {
-    std::printf("energy: %s not found, data tables not checked\n", dir.c_str());
-    fail_msg("shared test data not found (brdf)");
-  }
   for (const char* csv : {"merl_sgd_fits.csv", "merl_abc_fits.csv"}) {
     const std::vector<ImportedBrdf> tables = load_merl_fit_tables(dir + "/merl_fits/" + csv);
     assert_int_equal(tables.size(), 100);
@@ -692,8 +688,9 @@ void BrdfFile_mutation_fuzz(void**) {
   // The data readers too: CSV and tensor file mutations.
   const std::string dir = data_dir();
   int data_rejected = 0;
-  if (std::filesystem::exists(dir + "/pbsdf/spectralon_lowres.pbsdf")) {
+  {
     std::ifstream in(dir + "/pbsdf/spectralon_lowres.pbsdf", std::ios::binary);
+    if (!in) fail_msg("cannot read %s/pbsdf/spectralon_lowres.pbsdf", dir.c_str());
     const std::string pb((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     for (int iter = 0; iter < 300; ++iter) {
       std::string s = pb;
@@ -717,7 +714,6 @@ void BrdfFile_mutation_fuzz(void**) {
 
 void BrdfFile_merl_fit_csvs(void**) {
   const std::string dir = data_dir() + "/merl_fits/";
-  if (!std::filesystem::exists(dir + "merl_sgd_fits.csv")) fail_msg("shared test data not found (merl fits)");
   const std::vector<SgdFit> sgd = read_merl_sgd_fits(dir + "merl_sgd_fits.csv");
   assert_int_equal(sgd.size(), 100);
   assert_string_equal(sgd[0].name.c_str(), "alum-bronze");
@@ -769,7 +765,6 @@ void BrdfFile_merl_fit_csvs(void**) {
 
 void BrdfFile_pbsdf_reader(void**) {
   const std::string path = data_dir() + "/pbsdf/spectralon_lowres.pbsdf";
-  if (!std::filesystem::exists(path)) fail_msg("shared test data not found (pbsdf)");
   const PbsdfData p = read_pbsdf_file(path);
   assert_int_equal(p.phi_d.size(), 22);
   assert_int_equal(p.theta_d.size(), 9);

@@ -27,11 +27,7 @@ constexpr double kPi = 3.14159265358979323846;
 std::vector<Variant> variants() { return render_variants(); }
 
 std::shared_ptr<const Photometry> load_photometry(const char* file) {
-  const std::string dir = coray_test_shared_data("ies");
-  if (dir.empty()) {
-    std::fprintf(stderr, "shared data folder ies/ not found: set CORAY_SHARED_DATA\n");
-    fail();
-  }
+  const std::string dir = coray_test_data_path("ies");
   return ies_photometry(read_ies_file(dir + "/" + file));
 }
 
@@ -118,7 +114,7 @@ void test_plane_under_aimed_luminaire(void**) {
 // Illuminance at the points where chosen photometric angles (theta, phi) meet the
 // floor equals I(theta, phi) cos / r^2 with I read from the file's grid directly.
 void test_illuminance_at_chosen_angles(void**) {
-  const IesProfile profile = read_ies_file(coray_test_shared_data("ies") + "/roadway_lm63-1995_os8988_60w.ies");
+  const IesProfile profile = read_ies_file(coray_test_data_path("ies") + "/roadway_lm63-1995_os8988_60w.ies");
   const float position[3] = {0.0f, 0.0f, 3.0f}, down[3] = {0, 0, -1}, x[3] = {1, 0, 0};
   LightParams l = luminaire(ies_photometry(profile), position, down, x);
   l.intensity = 1.0f;

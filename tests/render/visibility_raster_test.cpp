@@ -20,7 +20,7 @@
 #include <tuple>
 #include <vector>
 
-#include "c_api/coray.h"
+#include "coray/coray.h"
 #include "capi/camera.h"
 #include "capi/handles.h"
 #include "capi/scene.h"
@@ -298,7 +298,7 @@ void test_grid_demo_scene(void**) {
   assert_int_equal(coray_device_create(nullptr, &device), CORAY_OK);
   CorayScene scene = nullptr;
   CorayCamera cam = nullptr;
-  CorayRenderSettings settings;
+  CorayRenderSettings settings{};
   coray_render_settings_init(&settings);
   const std::string path = std::string(CORAY_SOURCE_DIR) + "/scenes/demo.json";
   assert_int_equal(coray_scene_load(device, path.c_str(), &scene, &cam, &settings, nullptr), CORAY_OK);

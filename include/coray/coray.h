@@ -36,6 +36,28 @@
  *   threads committing one scene at once get the same for one of them. Neither is
  *   ever undefined behaviour. coray_last_error() is per thread.
  *
+ * Descriptors.  Every descriptor and result struct starts with uint32_t struct_size,
+ *   the size of the struct as the caller's program was compiled (sizeof). The
+ *   library reads and writes only fields that lie wholly within struct_size: a field
+ *   beyond it takes its default on input and is not written on output, so a program
+ *   built against an older, smaller struct keeps working with a newer library. The
+ *   coray_*_desc_init() and coray_render_settings_init() functions read struct_size
+ *   first: a value from 8 to the library's sizeof - 1 names an older struct, and only
+ *   that many bytes are filled (struct_size is kept); 0, or any value at least the
+ *   library's sizeof, fills the library's whole struct and sets struct_size to its
+ *   size. So set struct_size (or zero the struct) before an init call:
+ *       CorayCameraDesc camera = {sizeof(CorayCameraDesc)};  or  = {0};
+ *       coray_camera_desc_init(&camera);
+ *   An uninitialised struct_size may be read as a small size. The *_INIT macros do
+ *   this for the result structs.
+ *
+ * Versions.  CORAY_VERSION_MAJOR/MINOR/PATCH and CORAY_VERSION_NUMBER give the
+ *   header's version, coray_version() and coray_version_number() the library's. A
+ *   program runs with any library of the same major version and a minor version at
+ *   least the header's; within a major version, symbols are only added and struct
+ *   fields only appended (checked against a stored ABI baseline, abi/), and the
+ *   shared library's soname (libcoray.so.0) changes only with the major version.
+ *
  * Units and coordinates.  Right-handed world space, any unit of length; t is the
  *   ray parameter: hit point = org + t * dir (dir need not be normalized).
  */
@@ -52,12 +74,16 @@ extern "C" {
 /* ------------------------------------------------------------------------------ */
 /* Version                                                                          */
 
+/** The header's version. A new major version may change the ABI (and the soname); a
+ * new minor version adds symbols, enum values or appended struct fields; a patch
+ * version changes neither. Compare with coray_version_number() at run time. */
 #define CORAY_VERSION_MAJOR 0
 #define CORAY_VERSION_MINOR 1
 #define CORAY_VERSION_PATCH 0
 /** Header version as one number: major * 10000 + minor * 100 + patch. */
 #define CORAY_VERSION_NUMBER \
   (CORAY_VERSION_MAJOR * 10000 + CORAY_VERSION_MINOR * 100 + CORAY_VERSION_PATCH)
+/** Header version as text, as coray_version() returns the library's. */
 #define CORAY_VERSION_STRING "0.1.0"
 
 #if defined(_WIN32) && !defined(CORAY_STATIC)
@@ -710,7 +736,8 @@ typedef struct CorayMaterialDesc {
   float uv_offset[2];              /* default 0, 0 */
 } CorayMaterialDesc;
 
-/** coray_material_desc_init — fill *desc with the defaults (and struct_size). */
+/** coray_material_desc_init — fill *desc with the defaults, within desc->struct_size as
+ * set by the caller (see "Descriptors" above). NULL: no-op. Thread-safe. */
 CORAY_API void coray_material_desc_init(CorayMaterialDesc* desc);
 
 /**
@@ -825,7 +852,9 @@ typedef struct CorayLightDesc {
 
 /** coray_light_desc_init — fill *desc with the defaults of type (100 cd, white,
  * position 0, direction -z, spot 0.3/0.5 rad, exponent 1; goniometric: intensity 1,
- * direction -y, edge_u +x). */
+ * direction -y, edge_u +x).
+ * Filled within desc->struct_size as set by the caller (see "Descriptors" above).
+ * NULL: no-op. Thread-safe. */
 CORAY_API void coray_light_desc_init(CorayLightType type, CorayLightDesc* desc);
 
 /**
@@ -921,7 +950,9 @@ typedef struct CorayCameraDesc {
   float focus_distance;
 } CorayCameraDesc;
 
-/** coray_camera_desc_init — defaults: pinhole at (0,0,5) looking at 0, up +y, 45 deg. */
+/** coray_camera_desc_init — defaults: pinhole at (0,0,5) looking at 0, up +y, 45 deg;
+ * filled within desc->struct_size as set by the caller (see "Descriptors" above).
+ * NULL: no-op. Thread-safe. */
 CORAY_API void coray_camera_desc_init(CorayCameraDesc* desc);
 /** coray_camera_create — CONSTRUCTOR (desc NULL: the defaults). Errors:
  * CORAY_ERROR_INVALID_ARGUMENT naming the bad field ("look_at = (0, 0, 5) equals
@@ -1000,6 +1031,9 @@ typedef struct CorayTonemapDesc {
   uint32_t dither;             /* 0 or 1 */
 } CorayTonemapDesc;
 
+/** coray_tonemap_desc_init — fill *desc with the defaults given at the struct.
+ * Filled within desc->struct_size as set by the caller (see "Descriptors" above).
+ * NULL: no-op. Thread-safe. */
 CORAY_API void coray_tonemap_desc_init(CorayTonemapDesc* desc);
 
 /**
@@ -1066,6 +1100,9 @@ typedef struct CorayRenderSettings {
                                   a shorter struct_size gets the default) */
 } CorayRenderSettings;
 
+/** coray_render_settings_init — fill *settings with the defaults given at the struct.
+ * Filled within settings->struct_size as set by the caller (see "Descriptors" above).
+ * NULL: no-op. Thread-safe. */
 CORAY_API void coray_render_settings_init(CorayRenderSettings* settings);
 
 /** What a render did. */
@@ -1176,6 +1213,9 @@ typedef struct CorayEnvironmentDesc {
   uint32_t samples;         /* importance samples per shading point, 1..4096 */
 } CorayEnvironmentDesc;
 
+/** coray_environment_desc_init — fill *desc with the defaults given at the struct.
+ * Filled within desc->struct_size as set by the caller (see "Descriptors" above).
+ * NULL: no-op. Thread-safe. */
 CORAY_API void coray_environment_desc_init(CorayEnvironmentDesc* desc);
 
 /**
@@ -1230,6 +1270,9 @@ typedef struct CorayDaylightInfo {
   double sky_horizontal_lux;     /* the sky's illuminance on a horizontal surface */
 } CorayDaylightInfo;
 
+/** coray_daylight_desc_init — fill *desc with the defaults given at the struct.
+ * Filled within desc->struct_size as set by the caller (see "Descriptors" above).
+ * NULL: no-op. Thread-safe. */
 CORAY_API void coray_daylight_desc_init(CorayDaylightDesc* desc);
 
 /**
