@@ -21,7 +21,7 @@ APT_PACKAGES=(
 # bench/peers/peer_bench.py, POV-Ray 3.7 and Cycles (on a bare Debian 12 with their
 # libraries: 161 packages, 158 MB to download, 589 MB installed).
 APT_BENCH_PACKAGES=(libembree-dev assimp-testmodels povray blender)
-PYTHON_MODULES=(cffi numpy pytest matplotlib setuptools wheel)   # import names = pip names here
+PYTHON_MODULES=(cffi numpy pytest matplotlib setuptools wheel scikit_build_core auditwheel)   # import names = pip names here
 
 want_bench=1
 library_only=0

@@ -27,6 +27,20 @@ foreach(t IN LISTS binding_tests)
     ENVIRONMENT "CORAY_CONFORMANCE_OUT=${CORAY_CONFORMANCE_OUT}" FIXTURES_REQUIRED conformance_out)
 endforeach()
 
+# The Python wheel as a user gets it (`ctest -L python`, `-L install`): pip builds it
+# (scikit-build-core compiles libcoray into it; incremental in bindings/python/build,
+# else ccache), then it is installed into a fresh venv in /tmp and imported and
+# rendering from another folder. PROCESSORS 2: its compile has the machine alone.
+if(EXISTS ${PROJECT_SOURCE_DIR}/bindings/python/check_wheel.sh)
+  add_test(NAME python_wheel_install
+    COMMAND bash ${PROJECT_SOURCE_DIR}/bindings/python/check_wheel.sh ${PROJECT_BINARY_DIR}/python-dist
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_wheel_install PROPERTIES LABELS "install;python" TIMEOUT 1500 PROCESSORS 2)
+  if(TEST binding_python)
+    set_property(TEST binding_python APPEND PROPERTY LABELS python)
+  endif()
+endif()
+
 add_test(NAME conformance_bit_identical
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_records.py ${CORAY_CONFORMANCE_OUT}
           c ${binding_tests})

@@ -56,9 +56,10 @@ def _check_version() -> tuple[int, int]:
 header_version_number, version_number = _check_version()
 
 from coray.device import ISA_NAMES, Device, Isa  # noqa: E402
-from coray.errors import (Cancelled, CancelledError, Error, InternalError,  # noqa: E402
-                          InvalidArgument, InvalidOperation, IoError, IOError_, OutOfMemory,
-                          ParseError, Status, Unsupported, check, status_name)
+from coray.errors import (Cancelled, CancelledError, Error, FileNotFound,  # noqa: E402
+                          InternalError, InvalidArgument, InvalidOperation, IOError, IoError,
+                          IOError_, IsADirectory, NotADirectory, OutOfMemory, ParseError,
+                          PermissionDenied, Status, Unsupported, check, status_name)
 from coray.texture import Texture, TextureEncoding, TextureWrap  # noqa: E402
 from coray.material import Material, MaterialParams, MaterialType  # noqa: E402
 from coray.daylight import Daylight, DaylightInfo, daylight_compute  # noqa: E402
@@ -91,12 +92,12 @@ __version__ = version()
 
 __all__ = [
     "ALL_AOVS", "AaMode", "Camera", "CameraParams", "CameraType", "Cancelled", "CancelledError",
-    "DEFAULT", "Daylight", "DaylightInfo", "DYNAMIC", "Device", "Error", "Framebuffer", "Geometry", "GeometryInfo",
+    "DEFAULT", "Daylight", "DaylightInfo", "DYNAMIC", "Device", "Error", "FileNotFound", "Framebuffer", "Geometry", "GeometryInfo",
     "HIT_DTYPE", "Hit", "HitList", "IDENTITY", "INVALID_ID", "ISA_AVX2", "ISA_AVX512",
-    "ISA_NAMES", "ISA_SCALAR", "ISA_SSE4", "IOError_", "Instance", "InternalError",
-    "InvalidArgument", "InvalidOperation", "IoError", "Isa", "Light", "LightParams",
+    "ISA_NAMES", "ISA_SCALAR", "ISA_SSE4", "IOError", "IOError_", "Instance", "InternalError",
+    "InvalidArgument", "InvalidOperation", "IoError", "IsADirectory", "Isa", "Light", "LightParams",
     "LightType", "LoadedScene", "MISS_RECORD", "Material", "MaterialParams", "MaterialType",
-    "OPAQUE", "OutOfMemory", "OutputEncoding", "PACKET_WIDTHS", "ParseError", "Plane",
+    "NotADirectory", "OPAQUE", "OutOfMemory", "OutputEncoding", "PACKET_WIDTHS", "ParseError", "PermissionDenied", "Plane",
     "ProgressCallback", "RAY_DTYPE", "ROBUST", "Ray", "RenderSettings", "RenderStats",
     "Scene", "SceneInfo", "Status", "TRANSPARENT", "Texture", "TextureEncoding",
     "TextureWrap", "TonemapOperator", "TonemapSettings", "Unsupported", "check",

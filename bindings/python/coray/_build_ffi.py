@@ -15,12 +15,20 @@ binding sees can never drift from the header:
   alignment (16/32/64 bytes for the packets) from the C compiler instead of
   computing a 4-byte alignment from the fields.
 
-Environment variables:
+Two uses:
 
-* ``CORAY_INCLUDE_DIR`` — the folder holding ``coray.h`` (default: the repository's
-  ``include/c_api``);
-* ``CORAY_LIBRARY_DIR`` — the folder holding ``libcoray.so`` (default: the
-  repository's ``build/release``). It is also written into the extension's run path.
+* the wheel build (``CMakeLists.txt``, run by pip through scikit-build-core) calls
+  ``python coray/_build_ffi.py --emit-c OUT.c --header coray.h``: cffi writes the C
+  source of the extension, which CMake compiles and links against the libcoray it
+  built;
+* the development build of the test suite (``run_tests.sh``) calls
+  ``python coray/_build_ffi.py --inplace --library-dir build/release``: cffi compiles
+  ``coray/_coray_cffi*.so`` in the source tree, linked against that libcoray with its
+  folder as run path.
+
+``--header`` defaults to ``$CORAY_INCLUDE_DIR/coray/coray.h`` (else the repository's
+``include/coray/coray.h``), ``--library-dir`` to ``$CORAY_LIBRARY_DIR`` (else the
+repository's ``build/release``).
 """
 from __future__ import annotations
 
@@ -35,8 +43,8 @@ _REPO = _HERE.parents[2]  # bindings/python/coray -> repository root
 
 
 def include_dir() -> Path:
-    """The folder of coray.h: $CORAY_INCLUDE_DIR or <repo>/include/c_api."""
-    return Path(os.environ.get("CORAY_INCLUDE_DIR") or _REPO / "include" / "c_api").resolve()
+    """The folder of coray.h: $CORAY_INCLUDE_DIR or <repo>/include (the folder holding coray/coray.h)."""
+    return Path(os.environ.get("CORAY_INCLUDE_DIR") or _REPO / "include").resolve()
 
 
 def library_dir() -> Path:
@@ -163,17 +171,19 @@ extern "Python" int _coray_progress_trampoline(void *user_data, float fraction);
 """
 
 
-def make_ffibuilder() -> FFI:
-    """An FFI builder for coray._coray_cffi from the header and library found above."""
-    header = include_dir() / "coray.h"
+def make_ffibuilder(header: Path | None = None, library: Path | None = None) -> FFI:
+    """An FFI builder for coray._coray_cffi from coray.h (header, default
+    include_dir()/coray/coray.h), linked against the libcoray in library (default
+    library_dir()), which is also its run path."""
+    header = (header or include_dir() / "coray" / "coray.h").resolve()
     cdef, _ = cdef_from_header(header.read_text(encoding="utf-8"))
     builder = FFI()
     builder.cdef(cdef + _EXTERN_PYTHON)
-    libdir = str(library_dir())
+    libdir = str((library or library_dir()).resolve())
     builder.set_source(
         "coray._coray_cffi",
-        '#include "coray.h"',
-        include_dirs=[str(include_dir())],
+        '#include "coray/coray.h"',
+        include_dirs=[str(header.parents[1])],
         library_dirs=[libdir],
         libraries=["coray"],
         runtime_library_dirs=[libdir],
@@ -181,7 +191,29 @@ def make_ffibuilder() -> FFI:
     return builder
 
 
-ffibuilder = make_ffibuilder()
+def main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    mode = parser.add_mutually_exclusive_group(required=True)
+    mode.add_argument("--emit-c", type=Path, metavar="OUT.c",
+                      help="write the C source of the extension (the wheel build)")
+    mode.add_argument("--inplace", action="store_true",
+                      help="compile coray/_coray_cffi*.so in the source tree (development)")
+    parser.add_argument("--header", type=Path, help="coray.h (default: %(default)s)",
+                        default=include_dir() / "coray" / "coray.h")
+    parser.add_argument("--library-dir", type=Path, default=library_dir(),
+                        help="the folder of libcoray.so for --inplace (default: %(default)s)")
+    args = parser.parse_args(argv)
+    builder = make_ffibuilder(args.header, args.library_dir)
+    if args.emit_c:
+        builder.emit_c_code(str(args.emit_c))
+    else:
+        if not any(args.library_dir.glob("libcoray.so*")):
+            parser.error(f"no libcoray.so in {args.library_dir} (build the library first)")
+        builder.compile(tmpdir=str(_HERE.parent), verbose=False)
+    return 0
+
 
 if __name__ == "__main__":
-    ffibuilder.compile(tmpdir=str(_HERE.parent), verbose=True)
+    raise SystemExit(main())

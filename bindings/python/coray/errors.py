@@ -8,7 +8,10 @@ into an exception carrying the status, its enumerator name and the calling threa
 from __future__ import annotations
 
 import enum
-from typing import ClassVar, NoReturn
+import errno
+import os
+import stat
+from typing import Any, ClassVar, NoReturn
 
 from coray._ffi import ffi, lib
 
@@ -90,13 +93,90 @@ class Unsupported(Error, NotImplementedError):
     default_status = lib.CORAY_ERROR_UNSUPPORTED
 
 
-class IOError_(Error, OSError):  # noqa: N801 - the name the style guide gives
-    """CORAY_ERROR_IO (also exported as ``coray.IoError``)."""
+class IOError(Error, OSError):  # noqa: A001 - coray.IOError, as the C status says
+    """CORAY_ERROR_IO: a file cannot be opened, read or written (also exported as
+    ``coray.IOError_`` and ``coray.IoError``).
+
+    Also an :class:`OSError`: ``filename`` is the path the call was given, ``errno``
+    and ``strerror`` say what is wrong with it where that can be told from the file
+    system (``ENOENT``, ``EACCES``, ``EISDIR``, ``ENOTDIR``; None otherwise, e.g. when
+    the file named is there but a file it refers to is not, or its bytes are bad).
+    A missing file (or a missing folder to write into) raises :class:`FileNotFound`,
+    which is also a :class:`FileNotFoundError`; an unreadable or unwritable one
+    :class:`PermissionDenied` (a :class:`PermissionError`), a folder given for a file
+    :class:`IsADirectory` (an :class:`IsADirectoryError`).
+    """
 
     default_status = lib.CORAY_ERROR_IO
 
+    def __init__(self, message: str = "", status: int | None = None, filename: Any = None,
+                 errno_value: int | None = None) -> None:
+        super().__init__(message, status)
+        self.filename = filename
+        self.errno = errno_value
+        self.strerror = os.strerror(errno_value) if errno_value is not None else None
 
-IoError = IOError_
+
+class FileNotFound(IOError, FileNotFoundError):
+    """CORAY_ERROR_IO for a file (or the folder to write a file into) that does not
+    exist: ``errno`` is ``ENOENT``."""
+
+
+class PermissionDenied(IOError, PermissionError):
+    """CORAY_ERROR_IO for a file that cannot be read (or written): ``errno`` is
+    ``EACCES``."""
+
+
+class IsADirectory(IOError, IsADirectoryError):
+    """CORAY_ERROR_IO for a folder given where a file was expected: ``errno`` is
+    ``EISDIR``."""
+
+
+class NotADirectory(IOError, NotADirectoryError):
+    """CORAY_ERROR_IO for a path through something that is not a folder: ``errno`` is
+    ``ENOTDIR``."""
+
+
+IOError_ = IOError
+IoError = IOError
+
+_IO_BY_ERRNO: dict[int, type[IOError]] = {
+    errno.ENOENT: FileNotFound, errno.EACCES: PermissionDenied, errno.EPERM: PermissionDenied,
+    errno.EISDIR: IsADirectory, errno.ENOTDIR: NotADirectory,
+}
+
+
+def _path_errno(path: Any, writing: bool) -> int | None:
+    """What the file system says is wrong with path for reading (or writing), or
+    None when nothing is (the file is there and readable)."""
+    try:
+        name = os.fsdecode(path)
+    except TypeError:
+        return None
+    try:
+        info = os.stat(name)
+    except OSError as error:
+        if error.errno == errno.ENOENT and writing:
+            parent = os.path.dirname(os.path.abspath(name))
+            return errno.ENOENT if not os.path.isdir(parent) else (
+                None if os.access(parent, os.W_OK) else errno.EACCES)
+        return error.errno
+    if stat.S_ISDIR(info.st_mode):
+        return errno.EISDIR
+    if not os.access(name, os.W_OK if writing else os.R_OK):
+        return errno.EACCES
+    return None
+
+
+def io_error(message: str, filename: Any, writing: bool = False,
+             status: int | None = None) -> IOError:
+    """The :class:`IOError` (or its errno subclass) for a failed read of filename
+    (or write, if writing), its ``filename`` the path as given (str or bytes)."""
+    code = _path_errno(filename, writing)
+    cls = _IO_BY_ERRNO.get(code, IOError) if code is not None else IOError
+    if isinstance(filename, os.PathLike):
+        filename = os.fspath(filename)
+    return cls(message, status, filename=filename, errno_value=code)
 
 
 class ParseError(Error, ValueError):
@@ -123,21 +203,26 @@ class InternalError(Error, RuntimeError):
 
 _BY_STATUS: dict[int, type[Error]] = {
     cls.default_status: cls
-    for cls in (InvalidArgument, InvalidOperation, OutOfMemory, Unsupported, IOError_,
+    for cls in (InvalidArgument, InvalidOperation, OutOfMemory, Unsupported, IOError,
                 ParseError, Cancelled, InternalError)
 }
 
 
-def error_for(status: int, message: str) -> Error:
-    """The exception for a non-OK status (base :class:`Error` for an unknown one)."""
+def error_for(status: int, message: str, filename: Any = None, writing: bool = False) -> Error:
+    """The exception for a non-OK status (base :class:`Error` for an unknown one). For
+    CORAY_ERROR_IO with the path the call was given, an :class:`IOError` subclass
+    that says what is wrong with that path (see :func:`io_error`)."""
+    if int(status) == lib.CORAY_ERROR_IO and filename is not None:
+        return io_error(message, filename, writing, status)
     return _BY_STATUS.get(int(status), Error)(message, status)
 
 
-def check(status: int) -> None:
+def check(status: int, filename: Any = None, writing: bool = False) -> None:
     """Return if status is CORAY_OK, else raise its :class:`Error` subclass with the
-    calling thread's coray_last_error() message."""
+    calling thread's coray_last_error() message. filename: the path a call that reads
+    (or, if writing, writes) a file was given, for :class:`IOError`."""
     if status != 0:
-        raise error_for(status, last_error())
+        raise error_for(status, last_error(), filename, writing)
 
 
 def invalid_argument(message: str) -> NoReturn:

@@ -229,16 +229,20 @@ class Framebuffer(Handle):
     def write_exr(self, path: Any, half: bool = True, aovs: bool = False) -> None:
         """coray_framebuffer_write_exr(): an OpenEXR file of linear cd/m^2, in 16-bit
         half (half=True) or 32-bit float channels, with every AOV plane as a layer when
-        aovs is true. Raises IOError_ naming the path when it cannot be written."""
+        aovs is true. Raises :class:`coray.IOError` (``filename``: path) naming the path
+        when it cannot be written (:class:`coray.FileNotFound` if its folder is missing)."""
         flags = (0 if half else lib.CORAY_EXR_FLOAT) | (lib.CORAY_EXR_AOVS if aovs else 0)
-        check(lib.coray_framebuffer_write_exr(self._ptr, path_bytes(path), flags))
+        check(lib.coray_framebuffer_write_exr(self._ptr, path_bytes(path), flags),
+              filename=path, writing=True)
 
     def write_png(self, path: Any, tonemap: Optional[TonemapSettings] = None, **fields: Any) -> None:
         """coray_framebuffer_write_png(): tone map (tonemap None: defaults; keyword
-        fields replace some settings) and write an 8-bit PNG. Raises IOError_ naming
-        the path when it cannot be written."""
+        fields replace some settings) and write an 8-bit PNG. Raises
+        :class:`coray.IOError` (``filename``: path) naming the path when it cannot be
+        written."""
         desc = tonemap_desc(tonemap, fields)
-        check(lib.coray_framebuffer_write_png(self._ptr, path_bytes(path), desc))
+        check(lib.coray_framebuffer_write_png(self._ptr, path_bytes(path), desc),
+              filename=path, writing=True)
 
 
 def aovs_from(items: Iterable[Any]) -> int:

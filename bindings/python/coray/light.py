@@ -215,7 +215,7 @@ class Light(Handle):
         and come back.
 
         Raises:
-            IOError_: the file cannot be read (the message names the path).
+            IOError: the file cannot be read (the message names the path).
             ParseError: not a readable IES file ("<path>:<line>: <problem>", e.g.
                 photometric type A or B).
             InvalidArgument: a type other than GONIOMETRIC ("desc->type = 1: an IES
@@ -226,7 +226,7 @@ class Light(Handle):
         desc = cls._ies_desc("Light.from_ies()", device, params, fields)
         raw_path = path_bytes(path)
         out = ffi.new("CorayLight *")
-        check(lib.coray_light_create_from_ies(device.handle, raw_path, desc, out))
+        check(lib.coray_light_create_from_ies(device.handle, raw_path, desc, out), filename=path)
         return cls._adopted(device, out[0])
 
     @classmethod

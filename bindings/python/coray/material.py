@@ -218,7 +218,7 @@ class Material(Handle):
         back.
 
         Raises:
-            IOError_: the file cannot be read (the message names the path).
+            IOError: the file cannot be read (the message names the path).
             ParseError: not a readable table ("<path>: byte 24: ...",
                 "<path>:7:12: ..."), or a coray table whose directional albedo exceeds
                 1 + 1e-3 ("... reflects more energy than it receives ...").
@@ -231,7 +231,7 @@ class Material(Handle):
         desc = cls._brdf_desc("Material.from_brdf()", device, params, fields)
         raw_path = path_bytes(path)
         out = ffi.new("CorayMaterial *")
-        check(lib.coray_material_create_from_brdf(device.handle, raw_path, desc, out))
+        check(lib.coray_material_create_from_brdf(device.handle, raw_path, desc, out), filename=path)
         return cls._adopted(device, out[0])
 
     @classmethod

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import threading
 from dataclasses import dataclass
 from typing import Any, Callable, Optional
 
@@ -109,24 +110,57 @@ ProgressCallback = Callable[[float], Optional[bool]]
 
 class _ProgressRelay:
     """What the C progress trampoline reaches through user_data: the Python callable
-    and the exception it raised, kept to be re-raised after coray_render returns."""
+    (None: none was given) and the exception raised while the render ran (by the
+    callable, or a KeyboardInterrupt from Ctrl-C), kept to be re-raised after
+    coray_render returns."""
 
     __slots__ = ("callback", "error", "cancelled", "calls")
 
-    def __init__(self, callback: ProgressCallback) -> None:
+    def __init__(self, callback: Optional[ProgressCallback]) -> None:
         self.callback = callback
         self.error: Optional[BaseException] = None
         self.cancelled = False
         self.calls = 0
 
 
-@ffi.def_extern()
+# The relays of the renders running on each thread, innermost last (a progress
+# callback may render too): where the trampoline's onerror puts an exception that
+# was raised before the trampoline could catch it.
+_running = threading.local()
+
+
+def _relays() -> list[_ProgressRelay]:
+    stack: Optional[list[_ProgressRelay]] = getattr(_running, "relays", None)
+    if stack is None:
+        stack = _running.relays = []
+    return stack
+
+
+def _trampoline_error(exc_type: type, exc_value: Optional[BaseException], traceback: Any) -> int:
+    """onerror of the trampoline: an exception raised in the trampoline outside its
+    try, typically the KeyboardInterrupt of a SIGINT that arrived while the GIL was
+    released and that Python raises as the trampoline starts. It is kept like one from
+    the callable, and the render is cancelled (1) instead of cffi printing it and
+    going on."""
+    stack = _relays()
+    if stack and stack[-1].error is None:
+        stack[-1].error = exc_value if exc_value is not None else exc_type()
+    return 1
+
+
+@ffi.def_extern(onerror=_trampoline_error)
 def _coray_progress_trampoline(user_data: Any, fraction: float) -> int:
-    """The C progress callback of every render: 0 to go on, 1 to cancel. No exception
-    crosses into C: one raised by the callable cancels the render and is kept."""
+    """The C progress callback of every render, with or without a Python callable: 0
+    to go on, 1 to cancel. It runs on the thread that called coray_render, holding
+    the GIL, after each tile that thread finishes; so Python handles a pending signal
+    there (Ctrl-C: KeyboardInterrupt), which cancels the render within about one
+    tile. No exception crosses into C: one raised by the callable (or by Python as
+    the trampoline runs) cancels the render and is kept."""
     relay: _ProgressRelay = ffi.from_handle(user_data)
     if relay.error is not None or relay.cancelled:
         return 1
+    if relay.callback is None:
+        return 0
     try:
         relay.calls += 1
         result = relay.callback(float(fraction))
@@ -154,6 +188,9 @@ def render(scene: Scene, camera: Camera, framebuffer: Optional[Framebuffer] = No
             once per finished batch of tiles and last with 1.0. Returning False (any
             false value but None) cancels the render. An exception it raises cancels
             the render too, and is re-raised here once coray_render has returned.
+            With or without it, Ctrl-C (SIGINT) during the render cancels it within
+            about one tile and raises KeyboardInterrupt here, when the render runs on
+            the main thread (where Python handles signals).
 
     Returns:
         (framebuffer, stats): the framebuffer and a :class:`RenderStats`.
@@ -164,6 +201,7 @@ def render(scene: Scene, camera: Camera, framebuffer: Optional[Framebuffer] = No
         InvalidArgument: dead handles, objects of another device, a bad setting named.
         Cancelled: the callback asked to stop (the framebuffer then holds the finished
             tiles, the others are cleared).
+        KeyboardInterrupt: Ctrl-C during the render (the framebuffer as for Cancelled).
     """
     if not isinstance(scene, Scene):
         invalid_argument(f"scene = {scene!r} is not a coray.Scene")
@@ -181,17 +219,20 @@ def render(scene: Scene, camera: Camera, framebuffer: Optional[Framebuffer] = No
         invalid_argument(f"framebuffer = {framebuffer!r} is not a coray.Framebuffer or None")
     stats = ffi.new("CorayRenderStats *")
     stats.struct_size = ffi.sizeof("CorayRenderStats")
-    if progress is None:
-        status = lib.coray_render(scene.handle, camera.handle, framebuffer.handle, c_settings,
-                                  ffi.NULL, ffi.NULL, stats)
-    else:
-        relay = _ProgressRelay(progress)
-        handle = ffi.new_handle(relay)  # alive until coray_render returns
+    # Every render goes through the trampoline, so that Ctrl-C cancels it (see
+    # _coray_progress_trampoline) even without a progress callable.
+    relay = _ProgressRelay(progress)
+    handle = ffi.new_handle(relay)  # alive until coray_render returns
+    stack = _relays()
+    stack.append(relay)
+    try:
         status = lib.coray_render(scene.handle, camera.handle, framebuffer.handle, c_settings,
                                   lib._coray_progress_trampoline, handle, stats)
-        if relay.error is not None:
-            error, relay.error = relay.error, None
-            raise error
+    finally:
+        stack.pop()
+    if relay.error is not None:
+        error, relay.error = relay.error, None
+        raise error
     check(status)
     return framebuffer, RenderStats(stats.seconds, stats.primary_rays, stats.shadow_rays,
                                     stats.secondary_rays, stats.visibility_rays,
@@ -260,7 +301,9 @@ def load_scene(path: Any, device: Optional[Device] = None) -> LoadedScene:
         a :class:`LoadedScene` (scene, camera, settings, tonemap).
 
     Raises:
-        IOError_: a file (the scene, or a mesh or texture it names) cannot be read.
+        IOError: a file (the scene, or a mesh or texture it names) cannot be read;
+            ``filename`` is path, and a missing scene file raises
+            :class:`coray.FileNotFound` (a FileNotFoundError).
         ParseError: bad syntax or values; the message names the file, the position and
             the problem. On any error nothing is created.
     """
@@ -277,7 +320,8 @@ def load_scene(path: Any, device: Optional[Device] = None) -> LoadedScene:
         settings.struct_size = ffi.sizeof("CorayRenderSettings")
         tonemap = ffi.new("CorayTonemapDesc *")
         tonemap.struct_size = ffi.sizeof("CorayTonemapDesc")
-        check(lib.coray_scene_load(device.handle, name, out_scene, out_camera, settings, tonemap))
+        check(lib.coray_scene_load(device.handle, name, out_scene, out_camera, settings, tonemap),
+              filename=path)
     except BaseException:
         if owns_device:
             device.release()

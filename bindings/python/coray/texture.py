@@ -77,7 +77,7 @@ class Texture(Handle):
         if isinstance(source, (str, bytes, os.PathLike)):
             name = path_bytes(source)
             value = enum_member(encoding, TextureEncoding, "encoding")
-            check(lib.coray_texture_create_from_file(device.handle, name, value, out))
+            check(lib.coray_texture_create_from_file(device.handle, name, value, out), filename=source)
         else:
             texels, stride = _texel_array(source)
             height, width = texels.shape[:2]
@@ -104,7 +104,7 @@ class Texture(Handle):
             encoding: :class:`TextureEncoding` (or "srgb" / "linear") for 8/16-bit files.
 
         Raises:
-            IOError_: the file cannot be opened or read (the message names the path).
+            IOError: the file cannot be opened or read (the message names the path).
             ParseError: it is not a decodable image.
             InvalidArgument: a bad encoding, a dead device.
         """

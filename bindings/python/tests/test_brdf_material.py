@@ -42,16 +42,11 @@ def binary_table(rgb: tuple[float, float, float], name: bytes = b"binary lambert
     return head + axes + struct.pack("<3f", *rgb) * 12
 
 
-def shared_brdf(name: str) -> Path:
-    """A file of the shared test data: $CORAY_SHARED_DATA, else the first shared/data
-    in a folder above the repository (as tests/test_util.h looks). Missing data fails
-    the test: a skip would hide it."""
-    roots = [Path(os.environ["CORAY_SHARED_DATA"])] if os.environ.get("CORAY_SHARED_DATA") else []
-    roots += [parent / "shared" / "data" for parent in REPO.parents]
-    for root in roots:
-        if (root / "brdf").is_dir():
-            return root / "brdf" / name
-    pytest.fail("shared data folder brdf/ not found: set CORAY_SHARED_DATA")
+def data_brdf(name: str) -> Path:
+    """A file of the repository's test data (tests/data/brdf, see tests/data/SOURCES.md)."""
+    path = REPO / "tests" / "data" / "brdf" / name
+    assert path.is_file(), f"test data file {path} is missing from the repository"
+    return path
 
 
 TABULATED = coray.MaterialParams(type=coray.MaterialType.TABULATED)
@@ -89,7 +84,7 @@ def test_from_brdf_reads_coray_files_and_a_pbsdf(device, tmp_path):
     text.write_text(lambert_table(0.8))
     binary = tmp_path / "lambert.cbrdf"
     binary.write_bytes(binary_table((0.2, 0.2, 0.2)))
-    for given in (text, str(text), os.fsencode(text), binary, shared_brdf("pbsdf/spectralon_lowres.pbsdf")):
+    for given in (text, str(text), os.fsencode(text), binary, data_brdf("pbsdf/spectralon_lowres.pbsdf")):
         material = coray.Material.from_brdf(device, given)
         assert material.params == TABULATED
     assert coray.Material.from_brdf(device, binary, opacity=0.5).opacity == 0.5
@@ -107,6 +102,7 @@ def test_io_and_parse_errors(device, tmp_path):
     with pytest.raises(coray.IoError, match="table.cbrdf") as caught:
         coray.Material.from_brdf(device, missing)
     assert isinstance(caught.value, OSError) and caught.value.status is coray.Status.ERROR_IO
+    assert isinstance(caught.value, FileNotFoundError) and caught.value.filename == str(missing)
     table = lambert_table(0.5)
     with pytest.raises(coray.ParseError, match=r"cut\.txt:") as caught:
         coray.Material.from_brdf_data(device, table[:-4], "cut.txt")

@@ -138,7 +138,8 @@ def test_write_exr_and_png(device, tmp_path):
     missing = tmp_path / "no" / "such" / "dir" / "image.png"
     with pytest.raises(coray.IOError_, match="no/such/dir") as caught:
         fb.write_png(missing)
-    assert isinstance(caught.value, OSError)
+    assert isinstance(caught.value, FileNotFoundError)  # as open(missing, "wb") would
+    assert caught.value.filename == str(missing) and caught.value.status is coray.Status.ERROR_IO
     with pytest.raises(coray.IOError_, match="no/such/dir"):
         fb.write_exr(missing.with_suffix(".exr"))
     with pytest.raises(coray.InvalidArgument, match="path"):

@@ -51,16 +51,11 @@ DOWNLIGHT_FLUX = (linear_cell_flux(0.0, math.pi / 4, 100.0, 80.0)
                   + linear_cell_flux(math.pi / 4, math.pi / 2, 80.0, 0.0))
 
 
-def shared_ies(name: str) -> Path:
-    """A file of the shared test data: $CORAY_SHARED_DATA, else the first shared/data
-    in a folder above the repository (as tests/test_util.h looks). Missing data fails
-    the test: a skip would hide it."""
-    roots = [Path(os.environ["CORAY_SHARED_DATA"])] if os.environ.get("CORAY_SHARED_DATA") else []
-    roots += [parent / "shared" / "data" for parent in REPO.parents]
-    for root in roots:
-        if (root / "ies").is_dir():
-            return root / "ies" / name
-    pytest.fail("shared data folder ies/ not found: set CORAY_SHARED_DATA")
+def data_ies(name: str) -> Path:
+    """A file of the repository's test data (tests/data/ies, see tests/data/SOURCES.md)."""
+    path = REPO / "tests" / "data" / "ies" / name
+    assert path.is_file(), f"test data file {path} is missing from the repository"
+    return path
 
 
 # -- construction ------------------------------------------------------------------
@@ -116,7 +111,7 @@ def test_from_ies_reads_a_file_and_its_tilt_file(device, tmp_path):
 
 
 def test_the_shared_roadway_file(device):
-    light = coray.Light.from_ies(device, shared_ies("roadway_lm63-1995_os8988_60w.ies"))
+    light = coray.Light.from_ies(device, data_ies("roadway_lm63-1995_os8988_60w.ies"))
     assert light.flux == pytest.approx(9155.4, rel=0.002)  # SOURCES.md: stated 9155.7 lm
     light.intensity = 2
     assert light.flux == pytest.approx(2 * 9155.4, rel=0.002)
@@ -129,6 +124,7 @@ def test_io_and_parse_errors(device, tmp_path):
     with pytest.raises(coray.IoError, match="luminaire.ies") as caught:
         coray.Light.from_ies(device, missing)
     assert isinstance(caught.value, OSError) and caught.value.status is coray.Status.ERROR_IO
+    assert isinstance(caught.value, FileNotFoundError) and caught.value.filename == str(missing)
     type_a = DOWNLIGHT.replace("1 1000 1 3 1 1 2", "1 1000 1 3 1 3 2")
     with pytest.raises(coray.ParseError, match=r"type_a\.ies:.*photometric type") as caught:
         coray.Light.from_ies_data(device, type_a, "type_a.ies")

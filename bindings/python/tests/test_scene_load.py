@@ -2,6 +2,7 @@
 from the file, errors for bad and missing files; the example script."""
 from __future__ import annotations
 
+import errno
 import os
 import subprocess
 import sys
@@ -62,7 +63,16 @@ def test_bad_files(tmp_path, device):
         coray.load_scene(bad_value, device)
     with pytest.raises(coray.IOError_, match="missing.json") as caught:
         coray.load_scene(tmp_path / "missing.json", device)
-    assert isinstance(caught.value, OSError)
+    assert isinstance(caught.value, FileNotFoundError) and isinstance(caught.value, coray.Error)
+    assert caught.value.filename == str(tmp_path / "missing.json")
+    assert caught.value.errno == errno.ENOENT and caught.value.status is coray.Status.ERROR_IO
+    with pytest.raises(FileNotFoundError):  # as open() would
+        coray.load_scene(str(tmp_path / "missing.json"), device)
+    folder = tmp_path / "folder.json"
+    folder.mkdir()
+    with pytest.raises(IsADirectoryError) as caught:
+        coray.load_scene(folder, device)
+    assert caught.value.filename == str(folder) and isinstance(caught.value, coray.IOError)
     with pytest.raises(coray.ParseError):
         coray.load_scene(tmp_path / "scene.txt", device)
     with pytest.raises(coray.InvalidArgument, match="path"):

@@ -62,7 +62,8 @@ def test_from_file_reads_a_png(device):
 def test_from_file_errors(device, tmp_path):
     with pytest.raises(coray.IOError_, match="no_such.png") as caught:
         coray.Texture.from_file(device, tmp_path / "no_such.png")
-    assert isinstance(caught.value, OSError)
+    assert isinstance(caught.value, FileNotFoundError)
+    assert caught.value.filename == str(tmp_path / "no_such.png")
     garbage = tmp_path / "garbage.png"
     garbage.write_bytes(b"this is not an image at all")
     with pytest.raises(coray.ParseError):

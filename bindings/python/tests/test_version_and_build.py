@@ -11,7 +11,7 @@ import coray
 from coray._ffi import ffi, lib
 
 REPO = Path(__file__).resolve().parents[3]
-HEADER = REPO / "include" / "c_api" / "coray.h"
+HEADER = REPO / "include" / "coray" / "coray.h"
 
 
 def _load_build_module():
