@@ -1,7 +1,7 @@
 # coray — the two set-up commands are `make demo` and `make test`; both bootstrap
 # (install what is missing), build, and then render or test.
 .PHONY: all bootstrap bootstrap-bench bootstrap-library build demo test test-native sanitize bench python \
-  install abi-baseline clean
+  install abi-baseline rust-bundled-check clean
 
 JOBS ?= $(shell nproc)
 PREFIX ?= $(CURDIR)/build/install
@@ -47,6 +47,12 @@ python: build
 	@CORAY_LIBRARY_DIR=$(CURDIR)/build/release CORAY_INCLUDE_DIR=$(CURDIR)/include \
 	  python3 -m pip install --no-build-isolation --no-deps --force-reinstall -q \
 	  --disable-pip-version-check bindings/python
+
+# The Rust crates' `bundled` path end to end (bindings/rust/bundled_check.sh): both crates
+# packaged and built from the packages, and a new project's binary run with no variables.
+# Builds libcoray from source twice: minutes (bindings/rust/README.md).
+rust-bundled-check: bootstrap
+	@bash bindings/rust/bundled_check.sh
 
 bench: bootstrap-bench build python
 	@bash bench/run_all.sh build/release build/bench

@@ -60,19 +60,11 @@ fn temp_dir(name: &str) -> PathBuf {
     dir
 }
 
-/// The shared test data folder `brdf/`: $CORAY_SHARED_DATA, else the first shared/data
-/// above the repository (as tests/test_util.h looks). Missing data fails the test.
-fn shared_brdf(file: &str) -> PathBuf {
-    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../..");
-    let repo = repo.canonicalize().unwrap_or(repo);
-    let env = std::env::var_os("CORAY_SHARED_DATA").filter(|v| !v.is_empty()).map(PathBuf::from);
-    let above = repo.ancestors().skip(1).map(|p| p.join("shared").join("data"));
-    let root = env
-        .into_iter()
-        .chain(above)
-        .find(|r| r.join("brdf").is_dir())
-        .expect("shared data folder brdf/ not found: set CORAY_SHARED_DATA");
-    root.join("brdf").join(file)
+/// A file of the repository's test data (tests/data/brdf, see tests/data/SOURCES.md).
+fn data_brdf(file: &str) -> PathBuf {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../tests/data/brdf").join(file);
+    assert!(path.is_file(), "test data file {} is missing from the repository", path.display());
+    path
 }
 
 fn expect_error<T>(r: Result<T>, status: Status, words: &str) {
@@ -115,7 +107,7 @@ fn from_brdf_reads_coray_files_and_a_pbsdf() {
         Material::from_brdf(&device, &text, None),
         Material::from_brdf(&device, text.to_str().unwrap(), None),
         Material::from_brdf(&device, &binary, Some(&desc)),
-        Material::from_brdf(&device, shared_brdf("pbsdf/spectralon_lowres.pbsdf"), None),
+        Material::from_brdf(&device, data_brdf("pbsdf/spectralon_lowres.pbsdf"), None),
     ] {
         assert_eq!(made.unwrap().get().unwrap().kind, MaterialType::Tabulated);
     }

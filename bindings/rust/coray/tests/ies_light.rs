@@ -54,19 +54,11 @@ fn temp_dir(name: &str) -> PathBuf {
     dir
 }
 
-/// The shared test data folder `ies/`: $CORAY_SHARED_DATA, else the first shared/data
-/// above the repository (as tests/test_util.h looks). Missing data fails the test.
-fn shared_ies(file: &str) -> PathBuf {
-    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../..");
-    let repo = repo.canonicalize().unwrap_or(repo);
-    let env = std::env::var_os("CORAY_SHARED_DATA").filter(|v| !v.is_empty()).map(PathBuf::from);
-    let above = repo.ancestors().skip(1).map(|p| p.join("shared").join("data"));
-    let root = env
-        .into_iter()
-        .chain(above)
-        .find(|r| r.join("ies").is_dir())
-        .expect("shared data folder ies/ not found: set CORAY_SHARED_DATA");
-    root.join("ies").join(file)
+/// A file of the repository's test data (tests/data/ies, see tests/data/SOURCES.md).
+fn data_ies(file: &str) -> PathBuf {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../tests/data/ies").join(file);
+    assert!(path.is_file(), "test data file {} is missing from the repository", path.display());
+    path
 }
 
 #[test]
@@ -126,7 +118,7 @@ fn from_ies_reads_files_and_tilt_files() {
 #[test]
 fn the_shared_roadway_file() {
     let device = device();
-    let mut light = Light::from_ies(&device, shared_ies("roadway_lm63-1995_os8988_60w.ies"), None).unwrap();
+    let mut light = Light::from_ies(&device, data_ies("roadway_lm63-1995_os8988_60w.ies"), None).unwrap();
     assert!(close(light.flux().unwrap(), 9155.4, 0.002)); // SOURCES.md: stated 9155.7 lm
     light.set(&light.get().unwrap().intensity(2.0)).unwrap();
     assert!(close(light.flux().unwrap(), 2.0 * 9155.4, 0.002));
