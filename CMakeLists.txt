@@ -46,9 +46,10 @@ set(CORAY_ISA_FLAGS_avx2 -mavx2 -mfma -mbmi -mbmi2 -mlzcnt -mf16c -mpopcnt)
 set(CORAY_ISA_FLAGS_avx512 -mavx512f -mavx512dq -mavx512bw -mavx512vl -mavx512cd
     -mavx2 -mfma -mbmi -mbmi2 -mlzcnt -mf16c -mpopcnt)
 
-# coray_isa_sources(<files>): a file named *_<isa>.cpp is compiled for that ISA,
-# inside the inline namespace coray::isa_<isa> (see src/simd/isa_namespace.h) so that
-# inline code compiled for different ISAs never merges at link time.
+# coray_apply_isa_flags(<files>): a test file named *_<isa>.cpp is compiled for that
+# ISA, inside the inline namespace coray::isa_<isa> (see src/simd/isa_namespace.h) so
+# that inline code compiled for different ISAs never merges at link time. (The
+# library's kernels are compiled once per ISA instead: coray_kernels_<isa> below.)
 function(coray_apply_isa_flags)
   foreach(f IN LISTS ARGN)
     foreach(isa scalar sse4 avx2 avx512)
@@ -85,7 +86,13 @@ file(GLOB_RECURSE CORAY_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/render/*.cpp
   ${PROJECT_SOURCE_DIR}/src/io/*.cpp
   ${PROJECT_SOURCE_DIR}/src/capi/*.cpp)
-coray_apply_isa_flags(${CORAY_SOURCES})
+# Kernel families: each <family>_kernels_isa.cpp is one source, compiled once per ISA with that
+# ISA's flags, inline namespace and entry-point suffix (src/simd/isa_unit.h), as
+# Embree's build compiles its kernels; the device's table collects the entry points
+# (src/render/isa_kernels.h).
+set(CORAY_ISA_KERNEL_SOURCES ${CORAY_SOURCES})
+list(FILTER CORAY_ISA_KERNEL_SOURCES INCLUDE REGEX "_kernels_isa\\.cpp$")
+list(FILTER CORAY_SOURCES EXCLUDE REGEX "_kernels_isa\\.cpp$")
 # The C API's units carry full debug information in every build: the exported
 # functions' DWARF types are what the ABI check (abi/, tests/install/check_abi.sh)
 # compares against the stored baseline. The kernels stay without it.
@@ -103,16 +110,27 @@ target_link_libraries(coray_objects PRIVATE tinyobjloader::tinyobjloader OpenEXR
 if(CORAY_UNITY)
   set_target_properties(coray_objects PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
 endif()
+set(CORAY_LIBRARY_OBJECTS $<TARGET_OBJECTS:coray_objects>)
+foreach(isa scalar sse4 avx2 avx512)
+  add_library(coray_kernels_${isa} OBJECT ${CORAY_ISA_KERNEL_SOURCES})
+  target_include_directories(coray_kernels_${isa} PRIVATE
+    ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/generated)
+  target_compile_options(coray_kernels_${isa} PRIVATE ${CORAY_ISA_FLAGS_${isa}})
+  target_compile_definitions(coray_kernels_${isa} PRIVATE CORAY_BUILDING_LIBRARY=1
+    CORAY_ISA_NS=isa_${isa} CORAY_ISA_${isa}=1 CORAY_ISA_SUFFIX=_${isa})
+  target_link_libraries(coray_kernels_${isa} PRIVATE TBB::tbb Threads::Threads)
+  list(APPEND CORAY_LIBRARY_OBJECTS $<TARGET_OBJECTS:coray_kernels_${isa}>)
+endforeach()
 
 # Internal static archive: every symbol, for the white-box test suites and benches.
-add_library(coray_internal STATIC $<TARGET_OBJECTS:coray_objects>)
+add_library(coray_internal STATIC ${CORAY_LIBRARY_OBJECTS})
 target_link_libraries(coray_internal PUBLIC coray_objects tinyobjloader::tinyobjloader OpenEXR::OpenEXR
   nlohmann_json::nlohmann_json)
 
 # The shared library exports only coray_* symbols, versioned (see src/capi/coray.map).
 set(CORAY_SOVERSION 0)
 set(CORAY_MAP ${PROJECT_SOURCE_DIR}/src/capi/coray.map)
-add_library(coray SHARED $<TARGET_OBJECTS:coray_objects>)
+add_library(coray SHARED ${CORAY_LIBRARY_OBJECTS})
 target_include_directories(coray PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(coray PRIVATE TBB::tbb Threads::Threads tinyobjloader::tinyobjloader OpenEXR::OpenEXR)
@@ -121,7 +139,7 @@ set_target_properties(coray PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${CORAY_SOVERSION} LINK_DEPENDS ${CORAY_MAP})
 
 if(CORAY_BUILD_STATIC)
-  add_library(coray_static STATIC $<TARGET_OBJECTS:coray_objects>)
+  add_library(coray_static STATIC ${CORAY_LIBRARY_OBJECTS})
   set_target_properties(coray_static PROPERTIES OUTPUT_NAME coray)
   target_include_directories(coray_static PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -26,6 +26,7 @@
 #include <tbb/task_arena.h>
 
 #include "accel/mesh_build.h"
+#include "isa_kernel_lookup.h"
 #include "accel/scene_build.h"
 #include "render/camera_frame.h"
 #include "render/render_kernels.h"
@@ -197,7 +198,7 @@ struct KernelChoice {
 inline std::vector<KernelChoice> available_kernels() {
   std::vector<KernelChoice> out;
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const coray::RenderKernels* k = coray::render_kernels_for(isa);
+    const coray::RenderKernels* k = family_kernels(isa, &coray::IsaKernels::render);
     if (!k) continue;
     const int widths[4] = {1, 4, 8, 16};
     for (int i = 0; i < 4; ++i)
@@ -208,8 +209,8 @@ inline std::vector<KernelChoice> available_kernels() {
 
 // The widest ISA the CPU runs, at its native width (what a device picks by default).
 inline KernelChoice best_native_kernel() {
-  const char* isa = coray::cpu_best_isa();
-  return {isa, coray::render_kernels_for(isa)->native_width};
+  const char* isa = coray::isa_name(coray::cpu_best_isa());
+  return {isa, family_kernels(isa, &coray::IsaKernels::render)->native_width};
 }
 
 // One frame on the calling thread only (an arena of one slot), with the given kernel.
@@ -218,7 +219,7 @@ inline coray::RenderStats render_one_thread(const coray::RenderScene& rs, const 
                                             const KernelChoice& kernel) {
   static tbb::task_arena arena(1, 1);
   coray::RenderOptions options;
-  options.isa = kernel.isa.c_str();
+  options.kernels = isa_kernels_named(kernel.isa.c_str());
   options.packet_width = kernel.width;
   options.general_kernel = kernel.general;
   coray::RenderStats stats;

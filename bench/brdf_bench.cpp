@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "material/brdf_generate.h"
+#include "isa_kernel_lookup.h"
 #include "material/brdf_kernels.h"
 
 using namespace coray;
@@ -158,7 +159,7 @@ int main(int argc, char** argv) {
   };
   std::vector<Entry> entries;
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const BrdfKernels* k = brdf_kernels_for(isa);
+    const BrdfKernels* k = family_kernels(isa, &IsaKernels::brdf);
     if (!k) continue;
     for (int e = 0; e < 4; ++e) {
       if (e > 0 && k->width[e] == k->width[e - 1]) continue;

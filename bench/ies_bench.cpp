@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "io/ies_file.h"
+#include "isa_kernel_lookup.h"
 #include "light/goniometric_kernels.h"
 
 using namespace coray;
@@ -116,7 +117,7 @@ int main(int argc, char** argv) {
   };
   std::vector<Config> configs;
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const GoniometricKernels* k = goniometric_kernels_for(isa);
+    const GoniometricKernels* k = family_kernels(isa, &IsaKernels::goniometric);
     if (!k) continue;
     for (int e = 0; e < 4; ++e) {
       if (e > 0 && k->width[e] == k->width[e - 1]) continue;  // the same kernel

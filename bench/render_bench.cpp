@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "bench_scene_file.h"
+#include "isa_kernel_lookup.h"
 #include "coray/coray.h"
 #include "image/tonemap.h"
 #include "render/camera_frame.h"
@@ -126,7 +127,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const std::string best = coray::cpu_best_isa();
+  const std::string best = coray::isa_name(coray::cpu_best_isa());
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   std::printf("render_bench: %s at 1024x768, best ISA %s, %u cores, best of %d\n", scene.c_str(), best.c_str(), cores,
               repeat);
@@ -160,7 +161,7 @@ int main(int argc, char** argv) {
   const coray::MipPyramid pyramid = coray::MipPyramid::build_linear(512, 512, texels.data());
   const coray::TextureLookups lookups{u.data(), v.data(), fp.data(), r.data(), g.data(), b.data(), a.data(), n};
   const coray::TextureKernels* tex_w1 = coray::texture_kernels_scalar();
-  const coray::TextureKernels* tex_best = coray::texture_kernels_best();
+  const coray::TextureKernels* tex_best = (&best_isa_kernels())->texture;
   const double texture_w1 = best_seconds(repeat, [&] {
     tex_w1->sample_native(pyramid.view(), coray::WrapMode::kRepeat, coray::WrapMode::kRepeat, lookups);
   });
@@ -174,13 +175,13 @@ int main(int argc, char** argv) {
   check(coray_framebuffer_map(fb, CORAY_PLANE_RGBA, &pixels, &stride), "map");
   const coray::RgbaImageView view{static_cast<const float*>(pixels), 1024, 768, stride / sizeof(float)};
   std::vector<uint8_t> out8(1024 * 768 * 4);
-  auto tonemap_with = [&](coray::TonemapIsa isa) {
+  auto tonemap_with = [&](const coray::TonemapKernels* kernels) {
     coray::TonemapSettings ts;
-    ts.isa = isa;
+    ts.kernels = kernels;
     return best_seconds(repeat, [&] { coray::tonemap_to_rgba8(view, ts, out8.data(), 1024 * 4); });
   };
-  const double tonemap_w1 = tonemap_with(coray::TonemapIsa::kScalar);
-  const double tonemap_best = tonemap_with(coray::TonemapIsa::kAuto);
+  const double tonemap_w1 = tonemap_with(family_kernels("scalar", &coray::IsaKernels::tonemap));
+  const double tonemap_best = tonemap_with(best_isa_kernels().tonemap);
 
   // The frame on all cores.
   Loaded best_all;

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "bench_util.h"
+#include "isa_kernel_lookup.h"
 #include "coray/coray.h"
 #include "io/scene_description.h"
 
@@ -150,7 +151,7 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> isas;
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"})
-    if (coray::cpu_runs_isa(isa)) isas.push_back(isa);
+    if ((isa_kernels_named(isa) != nullptr)) isas.push_back(isa);
 
   std::printf("seed_scenes_bench: ISAs %s; %u cores; best of %d round%s; %s\n", [&] {
     std::string s;

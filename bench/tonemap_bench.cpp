@@ -31,6 +31,8 @@
 #include <tbb/parallel_for.h>
 
 #include "render/framebuffer.h"
+#include "isa_kernel_lookup.h"
+#include "image/tonemap_kernels.h"
 #include "image/tonemap.h"
 
 using namespace coray;
@@ -88,9 +90,10 @@ int main(int argc, char** argv) {
   std::vector<float> copy_dst(fb.rgba_stride() * h);
   const int all_threads = tbb::info::default_concurrency();
 
-  const TonemapIsa best = resolve_tonemap_isa(TonemapIsa::kAuto);
-  std::vector<TonemapIsa> isas = {TonemapIsa::kScalar};
-  if (best != TonemapIsa::kScalar) isas.push_back(best);
+  const TonemapKernels* const scalar = family_kernels("scalar", &IsaKernels::tonemap);
+  const TonemapKernels* const best = best_isa_kernels().tonemap;
+  std::vector<const TonemapKernels*> isas = {scalar};
+  if (best != scalar) isas.push_back(best);
 
   const std::string csv_path = out_dir + "/tonemap.csv";
   FILE* csv = std::fopen(csv_path.c_str(), "w");
@@ -136,25 +139,25 @@ int main(int argc, char** argv) {
       }
     };
     report("memcpy", "memcpy", "none", 0, 32.0, copy);
-    for (TonemapIsa isa : isas) {
+    for (const TonemapKernels* isa : isas) {
       TonemapSettings s;
-      s.isa = isa;
+      s.kernels = isa;
       s.parallel = threads > 1;
       const Timing t = best_seconds(repeat, [&] { tonemap_to_rgba8(view, s, out8.data(), std::size_t(w) * 4); });
-      const std::string what = std::string("reinhard_srgb8_") + tonemap_isa_name(isa);
-      const int width = isa == TonemapIsa::kScalar ? 1 : isa == TonemapIsa::kSse4 ? 4 : isa == TonemapIsa::kAvx2 ? 8 : 16;
-      report(what.c_str(), "reinhard_srgb8", tonemap_isa_name(isa), width, 36.0, t);
+      const std::string what = std::string("reinhard_srgb8_") + isa->isa_name;
+      const int width = isa->width;
+      report(what.c_str(), "reinhard_srgb8", isa->isa_name, width, 36.0, t);
       // The two passes apart: statistics alone, then map + encode alone with the
       // parameters the full run derives (L_avg and the auto white point given).
       if (isa == best) {
         const Timing ts = best_seconds(repeat, [&] { luminance_stats(view, kDefaultDelta, isa, threads > 1); });
-        report("  stats pass only", "stats_only", tonemap_isa_name(isa), width, 16.0, ts);
+        report("  stats pass only", "stats_only", isa->isa_name, width, 16.0, ts);
         const LuminanceStats st = luminance_stats(view, kDefaultDelta, isa);
         TonemapSettings m = s;
         m.log_average = st.log_average;
         m.white = float(std::max(1.0, double(m.key) / double(st.log_average) * double(st.max_block)));
         const Timing tm = best_seconds(repeat, [&] { tonemap_to_rgba8(view, m, out8.data(), std::size_t(w) * 4); });
-        report("  map+encode pass only", "map_encode_only", tonemap_isa_name(isa), width, 20.0, tm);
+        report("  map+encode pass only", "map_encode_only", isa->isa_name, width, 20.0, tm);
         // After a render: the renderer's tile-by-tile reduced copy (made here the way
         // render_frame makes it), the full operator with the automatic white point.
         LuminanceBlocks blocks;
@@ -166,7 +169,7 @@ int main(int argc, char** argv) {
         TonemapSettings r = s;
         r.blocks = &blocks;
         const Timing tr = best_seconds(repeat, [&] { tonemap_to_rgba8(view, r, out8.data(), std::size_t(w) * 4); });
-        report("reinhard_srgb8 after a render", "reinhard_srgb8_after_render", tonemap_isa_name(isa), width, 20.0, tr);
+        report("reinhard_srgb8 after a render", "reinhard_srgb8_after_render", isa->isa_name, width, 20.0, tr);
       }
     }
   }

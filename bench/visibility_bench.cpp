@@ -36,6 +36,7 @@
 #include <tbb/task_arena.h>
 
 #include "aa_edge_scene.h"
+#include "isa_kernel_lookup.h"
 #include "bench_scene_file.h"
 #include "bench_util.h"
 #include "coray/coray.h"
@@ -132,9 +133,9 @@ int main(int argc, char** argv) {
                                                                 {"car", scenes_dir + "car.json"},
                                                                 {"glass", scenes_dir + "glass.json"},
                                                                 {"room", scenes_dir + "room.json"}};
-  const char* isa = cpu_best_isa();
-  const AdaptiveKernels* kernels = adaptive_kernels_for(isa);
-  const int native = render_kernels_for(isa)->native_width;
+  const char* isa = isa_name(cpu_best_isa());
+  const AdaptiveKernels* kernels = family_kernels(isa, &IsaKernels::adaptive);
+  const int native = family_kernels(isa, &IsaKernels::render)->native_width;
   const VisibilityFillFn fill = kernels->visibility_fill[native == 1 ? 0 : native == 4 ? 1 : native == 8 ? 2 : 3];
   std::printf("visibility maps, %dx%d, one thread, %s W=%d, best of %d rounds (ms per frame)\n", width, height, isa,
               native, rounds);

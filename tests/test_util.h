@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "simd/cpu_isa.h"
 #include "test_data_path.h"
 
 #include <setjmp.h>
@@ -23,12 +24,9 @@ extern "C" {
 // without that ISA is reported as not run, never as passed.
 #define CORAY_TEST_EXIT_NOT_RUN 77
 
+// The library's one CPU-feature rule (simd/cpu_isa.h), by ISA name.
 inline bool coray_test_cpu_has(const char* isa) {
-  __builtin_cpu_init();
-  if (isa[0] == 's' && isa[1] == 'c') return true;  // scalar
-  if (isa[0] == 's') return __builtin_cpu_supports("sse4.2");
-  if (isa[0] == 'a' && isa[3] == '2') return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-         __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+  CorayIsa value;
+  return coray::isa_from_name(isa, &value) && coray::cpu_runs(value);
 }
 

@@ -6,14 +6,9 @@
 
 #include "accel/aligned_vector.h"
 #include "accel/bsp_node.h"
+#include "math/box3.h"
 
 namespace coray {
-
-// Axis-aligned box as plain data (shared between ISAs).
-struct Box3 {
-  float lo[3];
-  float hi[3];
-};
 
 struct BspTree {
   AlignedVector<BspNode> nodes;    // nodes[0] is the root (a leaf for an empty tree)

@@ -1,6 +1,6 @@
 // The table of query kernels of one ISA. Each ISA's kernels live in
-// src/accel/query_kernels_<isa>.cpp (instantiations only, compiled with that ISA's
-// flags); the device picks one table at creation (src/capi/isa_dispatch.cpp).
+// src/accel/query_kernels_isa.cpp (instantiations only, compiled with that ISA's
+// flags); the device's kernel table (render/isa_kernels.h) holds one.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -34,7 +34,8 @@ struct QueryKernels {
   uint32_t (*intersect_all1)(const SceneAccel&, const CorayRay& ray, CorayHit* hits, uint32_t capacity);
 };
 
-// Defined in query_kernels_<isa>.cpp. A build may lack avx512 (then it returns null).
+// Defined in query_kernels_isa.cpp, once per ISA; the device's table
+// (render/isa_kernels.h) holds the one the CPU runs.
 const QueryKernels* query_kernels_scalar();
 const QueryKernels* query_kernels_sse4();
 const QueryKernels* query_kernels_avx2();

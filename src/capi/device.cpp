@@ -4,12 +4,12 @@
 #include <thread>
 
 #include "capi/api_call.h"
-#include "capi/isa_dispatch.h"
+#include "simd/cpu_isa.h"
 
 namespace coray {
 
-Device::Device(const DeviceConfig& config, CorayIsa isa, const QueryKernels* kernels, int threads)
-    : Object(kType), isa_(isa), kernels_(kernels), threads_(threads), verbose_(config.verbose),
+Device::Device(const DeviceConfig& config, const IsaKernels* kernels, int threads)
+    : Object(kType), kernels_(kernels), threads_(threads), verbose_(config.verbose),
       arena_(threads) {}
 
 void Device::set_error_callback(CorayErrorCallback callback, void* user_data) {
@@ -41,11 +41,11 @@ CorayStatus report_failure(CallContext& context, CorayStatus status, const std::
   return status;
 }
 
-static std::string isa_list(uint32_t bits) {
+// The ISAs this CPU runs, as a list of names.
+static std::string cpu_isa_list() {
   std::string s;
-  const CorayIsa all[] = {CORAY_ISA_SCALAR, CORAY_ISA_SSE4, CORAY_ISA_AVX2, CORAY_ISA_AVX512};
-  for (CorayIsa isa : all)
-    if (cpu_supports(isa) && kernels_for(isa)) s += std::string(s.empty() ? "" : ", ") + isa_name(isa);
+  for (CorayIsa isa : kAllIsas)
+    if (cpu_runs(isa)) s += std::string(s.empty() ? "" : ", ") + isa_name(isa);
   return s;
 }
 
@@ -57,24 +57,20 @@ extern "C" CORAY_API CorayStatus coray_device_create(const char* config, CorayDe
   return api_call("coray_device_create", [&](CallContext&) {
     require_pointer(out_device, "out_device");
     DeviceConfig parsed = parse_device_config(config);
-    CorayIsa isa = parsed.isa;
-    if (isa == CORAY_ISA_FORCE32) {
-      isa = widest_cpu_isa();
-    } else if (!cpu_supports(isa)) {
+    const CorayIsa isa = parsed.isa == CORAY_ISA_FORCE32 ? cpu_best_isa() : parsed.isa;
+    const IsaKernels* kernels = isa_kernels(isa);
+    if (!kernels)
       fail(CORAY_ERROR_UNSUPPORTED, "isa=%s: this CPU lacks %s (it has %s)", isa_name(isa),
-           isa == CORAY_ISA_AVX512 ? "AVX-512 F/DQ/BW/VL" : isa == CORAY_ISA_AVX2 ? "AVX2+FMA" : "SSE4.2",
-           isa_list(cpu_isa_bits()).c_str());
-    } else if (!kernels_for(isa)) {
-      fail(CORAY_ERROR_UNSUPPORTED, "isa=%s: this build of coray has no %s kernels", isa_name(isa),
-           isa_name(isa));
-    }
+           isa == CORAY_ISA_AVX512 ? "AVX-512 F/DQ/BW/VL/CD"
+           : isa == CORAY_ISA_AVX2 ? "AVX2 with FMA, BMI1/2, LZCNT and F16C"
+                                   : "SSE4.2 with POPCNT",
+           cpu_isa_list().c_str());
     int threads = parsed.threads;
     if (threads <= 0) threads = tbb::this_task_arena::max_concurrency();
-    auto device = std::make_shared<Device>(parsed, isa, kernels_for(isa), threads);
+    auto device = std::make_shared<Device>(parsed, kernels, threads);
     if (parsed.verbose >= 1)
       std::fprintf(stderr, "coray %s: isa=%s (%d lanes), threads=%d, cpu has %s\n", coray_version(),
-                   isa_name(isa), device->kernels().native_width, threads,
-                   isa_list(cpu_isa_bits()).c_str());
+                   isa_name(isa), kernels->native_width, threads, cpu_isa_list().c_str());
     *out_device = static_cast<CorayDevice>(handle_create(std::move(device)));
   });
 }

@@ -1,4 +1,4 @@
-// CorayDevice: the chosen ISA and its kernel table, worker threads, the error
+// CorayDevice: the kernel table of its ISA (chosen once, at creation), worker threads, the error
 // callback, and the counter that gives geometries their ids.
 #pragma once
 #include <atomic>
@@ -7,7 +7,7 @@
 
 #include <tbb/task_arena.h>
 
-#include "accel/query_kernels.h"
+#include "render/isa_kernels.h"
 #include "capi/device_config.h"
 #include "capi/handles.h"
 
@@ -17,10 +17,12 @@ class Device final : public Object {
  public:
   static constexpr ObjectType kType = ObjectType::kDevice;
 
-  Device(const DeviceConfig& config, CorayIsa isa, const QueryKernels* kernels, int threads);
+  // kernels: the table of the device's ISA (isa_kernels(isa), non-null).
+  Device(const DeviceConfig& config, const IsaKernels* kernels, int threads);
 
-  CorayIsa isa() const { return isa_; }
-  const QueryKernels& kernels() const { return *kernels_; }
+  CorayIsa isa() const { return kernels_->isa; }
+  // The one kernel table every call on this device's objects runs.
+  const IsaKernels& kernels() const { return *kernels_; }
   int threads() const { return threads_; }
   int verbose() const { return verbose_; }
   // Builds run inside this arena, so they use at most threads() workers.
@@ -32,8 +34,7 @@ class Device final : public Object {
   void report_error(CorayStatus status, const char* message);
 
  private:
-  CorayIsa isa_;
-  const QueryKernels* kernels_;
+  const IsaKernels* kernels_;
   int threads_;
   int verbose_;
   tbb::task_arena arena_;

@@ -5,18 +5,9 @@
 #include <string_view>
 
 #include "capi/errors.h"
+#include "simd/cpu_isa.h"
 
 namespace coray {
-
-const char* isa_name(CorayIsa isa) {
-  switch (isa) {
-    case CORAY_ISA_SCALAR: return "scalar";
-    case CORAY_ISA_SSE4: return "sse4";
-    case CORAY_ISA_AVX2: return "avx2";
-    case CORAY_ISA_AVX512: return "avx512";
-    default: return "auto";
-  }
-}
 
 namespace {
 
@@ -55,12 +46,9 @@ DeviceConfig parse_device_config(const char* config) {
     std::string_view key = trim(item.substr(0, eq));
     std::string_view value = trim(item.substr(eq + 1));
     if (key == "isa") {
+      const std::string name(value);
       if (value == "auto") result.isa = CORAY_ISA_FORCE32;
-      else if (value == "scalar") result.isa = CORAY_ISA_SCALAR;
-      else if (value == "sse4" || value == "sse4.2") result.isa = CORAY_ISA_SSE4;
-      else if (value == "avx2") result.isa = CORAY_ISA_AVX2;
-      else if (value == "avx512") result.isa = CORAY_ISA_AVX512;
-      else
+      else if (!isa_from_name(name.c_str(), &result.isa))
         fail(CORAY_ERROR_INVALID_ARGUMENT,
              "config isa=%.*s: unknown ISA (expected auto, scalar, sse4, avx2 or avx512)",
              int(value.size()), value.data());

@@ -15,6 +15,4 @@ struct DeviceConfig {
 // Throws ApiFailure(CORAY_ERROR_INVALID_ARGUMENT) naming the bad key or value.
 DeviceConfig parse_device_config(const char* config);
 
-const char* isa_name(CorayIsa isa);
-
 }  // namespace coray

@@ -48,6 +48,7 @@ TonemapSettings tonemap_settings_from_c(const CorayTonemapDesc* desc) {
 void tonemap_into(FramebufferObject& object, TonemapSettings settings, uint8_t* dst, std::size_t stride) {
   const Framebuffer& fb = object.framebuffer();
   const RgbaImageView view{fb.rgba(), fb.width(), fb.height(), fb.rgba_stride()};
+  settings.kernels = object.device().kernels().tonemap;  // the device's ISA, as every call
   settings.blocks = object.reusable_blocks();  // the render's statistics, when still valid
   object.device().arena().execute([&] { tonemap_to_rgba8(view, settings, dst, stride); });
 }

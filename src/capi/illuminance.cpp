@@ -27,7 +27,7 @@ extern "C" CORAY_API CorayStatus coray_illuminance(CorayScene scene, const float
     }
     Scene::Reader reader(*owner);
     RenderOptions options;
-    options.isa = owner->device().kernels().isa_name;
+    options.kernels = &owner->device().kernels();
     try {
       owner->device().arena().execute(
           [&] { illuminance_at(reader.render_scene(), points, normals, count, seed, out_lux, options); });

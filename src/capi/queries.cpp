@@ -32,7 +32,7 @@ extern "C" CORAY_API CorayStatus coray_intersect1(CorayScene scene, const CorayR
     require_pointer(ray, "ray");
     require_pointer(hit, "hit");
     Scene::Reader reader(s);
-    s.device().kernels().intersect1(reader.accel(), *ray, *hit);
+    s.device().kernels().query->intersect1(reader.accel(), *ray, *hit);
   });
 }
 
@@ -41,7 +41,7 @@ extern "C" CORAY_API CorayStatus coray_occluded1(CorayScene scene, const CorayRa
     require_pointer(ray, "ray");
     require_pointer(occluded, "occluded");
     Scene::Reader reader(s);
-    *occluded = s.device().kernels().occluded1(reader.accel(), *ray) ? 1 : 0;
+    *occluded = s.device().kernels().query->occluded1(reader.accel(), *ray) ? 1 : 0;
   });
 }
 
@@ -53,7 +53,7 @@ extern "C" CORAY_API CorayStatus coray_occluded1(CorayScene scene, const CorayRa
       require_aligned<ALIGN>(rays, "rays");                                                       \
       require_aligned<ALIGN>(hits, "hits");                                                       \
       Scene::Reader reader(s);                                                                    \
-      s.device().kernels().intersect##W(reader.accel(), valid, *rays, *hits);                     \
+      s.device().kernels().query->intersect##W(reader.accel(), valid, *rays, *hits);                     \
     });                                                                                           \
   }                                                                                               \
   extern "C" CORAY_API CorayStatus coray_occluded##W(const int32_t* valid, CorayScene scene,      \
@@ -63,7 +63,7 @@ extern "C" CORAY_API CorayStatus coray_occluded1(CorayScene scene, const CorayRa
       require_aligned<ALIGN>(rays, "rays");                                                       \
       require_pointer(occluded, "occluded");                                                      \
       Scene::Reader reader(s);                                                                    \
-      s.device().kernels().occluded##W(reader.accel(), valid, *rays, occluded);                   \
+      s.device().kernels().query->occluded##W(reader.accel(), valid, *rays, occluded);                   \
     });                                                                                           \
   }
 
@@ -79,7 +79,7 @@ extern "C" CORAY_API CorayStatus coray_intersect_stream(CorayScene scene, const 
       require_pointer(hits, "hits");
     }
     Scene::Reader reader(s);
-    if (count > 0) s.device().kernels().intersect_stream(reader.accel(), rays, hits, count);
+    if (count > 0) s.device().kernels().query->intersect_stream(reader.accel(), rays, hits, count);
   });
 }
 
@@ -91,7 +91,7 @@ extern "C" CORAY_API CorayStatus coray_occluded_stream(CorayScene scene, const C
       require_pointer(occluded, "occluded");
     }
     Scene::Reader reader(s);
-    if (count > 0) s.device().kernels().occluded_stream(reader.accel(), rays, occluded, count);
+    if (count > 0) s.device().kernels().query->occluded_stream(reader.accel(), rays, occluded, count);
   });
 }
 
@@ -102,6 +102,6 @@ extern "C" CORAY_API CorayStatus coray_intersect_all1(CorayScene scene, const Co
     require_pointer(out_count, "out_count");
     if (capacity > 0) require_pointer(hits, "hits");
     Scene::Reader reader(s);
-    *out_count = s.device().kernels().intersect_all1(reader.accel(), *ray, hits, capacity);
+    *out_count = s.device().kernels().query->intersect_all1(reader.accel(), *ray, hits, capacity);
   });
 }

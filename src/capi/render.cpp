@@ -39,7 +39,7 @@ RenderStats render_on_device(Device& device, const RenderScene& scene, const Cam
                              const RenderParams& params, Framebuffer& framebuffer, const RenderProgress& progress,
                              LuminanceBlocks* luminance_blocks) {
   RenderOptions options;
-  options.isa = device.kernels().isa_name;
+  options.kernels = &device.kernels();
   options.luminance_blocks = luminance_blocks;
   const std::thread::id caller = std::this_thread::get_id();
   RenderStats stats;

@@ -1,5 +1,5 @@
-// Tone mapping: ISA dispatch, statistics and parameter resolution (see tonemap.h).
-// Baseline x86-64 code; the kernels are in tonemap_<isa>.cpp.
+// Tone mapping: statistics and parameter resolution (see tonemap.h). Baseline x86-64
+// code; the kernels are in tonemap_kernels_isa.cpp (one table per ISA).
 #include "image/tonemap.h"
 
 #include <algorithm>
@@ -13,27 +13,15 @@
 #include <tbb/parallel_for.h>
 
 #include "image/tonemap_kernels.h"
-#include "simd/cpu_isa.h"
 
 namespace coray {
 
 namespace {
 
-// The one definition of what each ISA needs (src/simd/cpu_isa.h), shared by every
-// kernel family.
-bool cpu_has(TonemapIsa isa) { return cpu_runs_isa(tonemap_isa_name(isa)); }
-
-const TonemapKernels* kernels_of(TonemapIsa isa) {
-  switch (isa) {
-    case TonemapIsa::kScalar: return tonemap_kernels_scalar();
-    case TonemapIsa::kSse4: return tonemap_kernels_sse4();
-    case TonemapIsa::kAvx2: return tonemap_kernels_avx2();
-    case TonemapIsa::kAvx512: return tonemap_kernels_avx512();
-    default: return nullptr;
-  }
+// The kernels a call runs: the caller's table (a device's), else the scalar reference.
+const TonemapKernels& kernels_or_scalar(const TonemapKernels* kernels) {
+  return kernels ? *kernels : *tonemap_kernels_scalar();
 }
-
-const TonemapKernels& kernels(TonemapIsa isa) { return *kernels_of(resolve_tonemap_isa(isa)); }
 
 void check_view(const RgbaImageView& image) {
   if (!image.pixels) throw std::invalid_argument("tone mapping: image pixels are null");
@@ -83,10 +71,11 @@ TonemapMapParams resolve_params(const RgbaImageView& image, const TonemapSetting
       const bool measure = !(log_average > 0.0f && std::isfinite(log_average));
       const bool auto_white = !(s.white > 0.0f);
       if (measure || auto_white) {
+        const TonemapKernels& k = kernels_or_scalar(s.kernels);
         const bool have_blocks = s.blocks && s.blocks->width == image.width && s.blocks->height == image.height &&
-                                 s.blocks->isa == resolve_tonemap_isa(s.isa);
+                                 s.blocks->kernels == &k;
         const LuminanceStats st = have_blocks ? luminance_stats_from_blocks(*s.blocks, s.delta)
-                                              : luminance_stats(image, s.delta, s.isa, s.parallel);
+                                              : luminance_stats(image, s.delta, &k, s.parallel);
         if (measure) log_average = st.log_average;
         max_block = st.max_block;
       }
@@ -117,39 +106,11 @@ const uint8_t* srgb8_table() {
   return table.data();
 }
 
-bool tonemap_isa_supported(TonemapIsa isa) {
-  if (isa == TonemapIsa::kAuto) return true;
-  return cpu_has(isa) && kernels_of(isa) != nullptr;
-}
-
-TonemapIsa resolve_tonemap_isa(TonemapIsa isa) {
-  if (isa == TonemapIsa::kAuto) {
-    for (TonemapIsa i : {TonemapIsa::kAvx512, TonemapIsa::kAvx2, TonemapIsa::kSse4})
-      if (tonemap_isa_supported(i)) return i;
-    return TonemapIsa::kScalar;
-  }
-  if (!tonemap_isa_supported(isa))
-    throw std::invalid_argument(std::string("tone mapping: ISA ") + tonemap_isa_name(isa) +
-                                " is not supported by this CPU or build");
-  return isa;
-}
-
-const char* tonemap_isa_name(TonemapIsa isa) {
-  switch (isa) {
-    case TonemapIsa::kAuto: return "auto";
-    case TonemapIsa::kScalar: return "scalar";
-    case TonemapIsa::kSse4: return "sse4";
-    case TonemapIsa::kAvx2: return "avx2";
-    case TonemapIsa::kAvx512: return "avx512";
-  }
-  return "unknown";
-}
-
-void reset_luminance_blocks(LuminanceBlocks& blocks, int width, int height, TonemapIsa isa) {
+void reset_luminance_blocks(LuminanceBlocks& blocks, int width, int height, const TonemapKernels* kernels) {
   if (width < 1 || height < 1)
     throw std::invalid_argument("luminance blocks: image size " + std::to_string(width) + "x" +
                                 std::to_string(height) + " is not at least 1x1");
-  blocks.isa = resolve_tonemap_isa(isa);
+  blocks.kernels = &kernels_or_scalar(kernels);
   blocks.width = width;
   blocks.height = height;
   blocks.blocks_x = (width + kLogAverageBlock - 1) / kLogAverageBlock;
@@ -174,7 +135,7 @@ void reduce_luminance_blocks(const RgbaImageView& image, int x0, int y0, int x1,
   const RgbaImageView sub{image.pixels + std::size_t(y0) * image.row_stride + 4 * std::size_t(x0), x1 - x0, y1 - y0,
                           image.row_stride};
   const int bw = (sub.width + B - 1) / B, bh = (sub.height + B - 1) / B;
-  const TonemapKernels& k = *kernels_of(blocks.isa);
+  const TonemapKernels& k = *blocks.kernels;
   float* out = blocks.values.data() + std::size_t(y0 / B) * std::size_t(blocks.blocks_x) + std::size_t(x0 / B);
   if (bw == blocks.blocks_x) {
     k.reduce_blocks(sub, 0, bh, out);
@@ -187,7 +148,7 @@ void reduce_luminance_blocks(const RgbaImageView& image, int x0, int y0, int x1,
 LuminanceStats luminance_stats_from_blocks(const LuminanceBlocks& blocks, float delta) {
   if (blocks.values.size() != std::size_t(blocks.blocks_x) * std::size_t(blocks.blocks_y) || blocks.values.empty())
     throw std::invalid_argument("luminance blocks: not reset for an image");
-  const TonemapKernels& k = *kernels_of(blocks.isa);
+  const TonemapKernels& k = *blocks.kernels;
   if (!(delta > 0.0f) || !std::isfinite(delta)) delta = kDefaultDelta;
   LuminanceStats st;
   st.blocks_x = blocks.blocks_x;
@@ -217,11 +178,11 @@ LuminanceStats luminance_stats_from_blocks(const LuminanceBlocks& blocks, float 
   return st;
 }
 
-LuminanceStats luminance_stats(const RgbaImageView& image, float delta, TonemapIsa isa, bool parallel) {
+LuminanceStats luminance_stats(const RgbaImageView& image, float delta, const TonemapKernels* kernels, bool parallel) {
   check_view(image);
   LuminanceBlocks blocks;
-  reset_luminance_blocks(blocks, image.width, image.height, isa);
-  const TonemapKernels& k = *kernels_of(blocks.isa);
+  reset_luminance_blocks(blocks, image.width, image.height, kernels);
+  const TonemapKernels& k = *blocks.kernels;
   const std::size_t bx = std::size_t(blocks.blocks_x);
   // Pass 1: the reduced copy (grain: 4 block rows = 16 image rows).
   for_rows(blocks.blocks_y, parallel, 4,
@@ -236,7 +197,7 @@ void tonemap_to_rgba8(const RgbaImageView& image, const TonemapSettings& setting
   if (dst_row_stride < 4 * std::size_t(image.width))
     throw std::invalid_argument("tone mapping: destination row stride " + std::to_string(dst_row_stride) +
                                 " bytes < 4 * width");
-  const TonemapKernels& k = kernels(settings.isa);
+  const TonemapKernels& k = kernels_or_scalar(settings.kernels);
   const TonemapMapParams p = resolve_params(image, settings);
   for_rows(image.height, settings.parallel, 8, [&](int y0, int y1) { k.map_rgba8(image, y0, y1, p, dst, dst_row_stride); });
 }
@@ -248,7 +209,7 @@ void tonemap_to_float(const RgbaImageView& image, const TonemapSettings& setting
   if (dst_row_stride < 4 * std::size_t(image.width))
     throw std::invalid_argument("tone mapping: destination row stride " + std::to_string(dst_row_stride) +
                                 " floats < 4 * width");
-  const TonemapKernels& k = kernels(settings.isa);
+  const TonemapKernels& k = kernels_or_scalar(settings.kernels);
   const TonemapMapParams p = resolve_params(image, settings);
   for_rows(image.height, settings.parallel, 8, [&](int y0, int y1) { k.map_float(image, y0, y1, p, dst, dst_row_stride); });
 }

@@ -65,7 +65,8 @@
 //   non-decreasing in L for a fixed chromaticity.
 //
 // SIMD: the kernels are templates on W (tonemap_impl.h) compiled per ISA
-// (tonemap_<isa>.cpp); TonemapIsa::kAuto picks the widest the CPU has. Pixels are split
+// (tonemap_kernels_isa.cpp); the caller passes the table of the ISA to run (a
+// device's, TonemapSettings::kernels). Pixels are split
 // into channel packets in registers (simd/transpose.h). The sRGB rgba8 table path runs
 // 8 lanes on SSE4 and AVX2 (16 on AVX-512): its vector maths leaves rounded table
 // indices and a scalar loop does the lookups, software-pipelined so that the two run
@@ -104,14 +105,13 @@ struct RgbaImageView {
 
 enum class TonemapOperator : uint32_t { kReinhard = 0, kExposure = 1, kClamp = 2 };
 enum class TonemapEncoding : uint32_t { kSrgb = 0, kGamma = 1, kLinear = 2 };
-// Which kernels run: kAuto = the widest ISA the CPU supports.
-enum class TonemapIsa : uint32_t { kAuto = 0, kScalar = 1, kSse4 = 2, kAvx2 = 3, kAvx512 = 4 };
 
 constexpr int kLogAverageBlock = 4;        // box reduction factor for the log-average
 constexpr float kMaxInput = 1.0e30f;       // larger (and +inf) inputs are clamped to it
 constexpr float kDefaultDelta = 1.0e-4f;   // cd/m^2, the delta of the log-average
 
 struct LuminanceBlocks;  // below
+struct TonemapKernels;   // tonemap_kernels.h: one ISA's kernels
 
 struct TonemapSettings {
   TonemapOperator op = TonemapOperator::kReinhard;
@@ -124,7 +124,9 @@ struct TonemapSettings {
   float gamma = 2.2f;        // kGamma: v^(1/gamma), gamma clamped to [0.1, 10]
   bool dither = false;       // rgba8 only
   bool parallel = false;     // rows in parallel with oneTBB
-  TonemapIsa isa = TonemapIsa::kAuto;
+  // The kernels that run: a device's table (render/isa_kernels.h); null: the scalar
+  // reference kernels.
+  const TonemapKernels* kernels = nullptr;
   // The image's reduced copy, when the caller has one (a render made it: see
   // LuminanceBlocks below). Used only where it matches the image's size and the
   // kernels' ISA; otherwise, or when null, the statistics are measured.
@@ -139,8 +141,9 @@ struct LuminanceStats {
 };
 
 // The image must be at least 1x1 with pixels != null (std::invalid_argument).
+// kernels null: the scalar reference kernels.
 LuminanceStats luminance_stats(const RgbaImageView& image, float delta = kDefaultDelta,
-                               TonemapIsa isa = TonemapIsa::kAuto, bool parallel = false);
+                               const TonemapKernels* kernels = nullptr, bool parallel = false);
 
 // The reduced copy of step 1 as an object of its own, so that a renderer can make it
 // tile by tile while each finished tile is still in cache: tone mapping that frame
@@ -152,13 +155,13 @@ LuminanceStats luminance_stats(const RgbaImageView& image, float delta = kDefaul
 struct LuminanceBlocks {
   int width = 0, height = 0;  // the image's size, pixels
   int blocks_x = 0, blocks_y = 0;
-  TonemapIsa isa = TonemapIsa::kScalar;  // the (resolved) ISA whose kernels made the values
+  const TonemapKernels* kernels = nullptr;  // the kernels that made the values
   std::vector<float> values;             // blocks_y rows of blocks_x block means, cd/m^2
 };
 
-// Sizes `blocks` for a width x height image (>= 1x1) reduced by `isa` (kAuto: the
-// widest the CPU has; std::invalid_argument for sizes below 1 or an ISA it lacks).
-void reset_luminance_blocks(LuminanceBlocks& blocks, int width, int height, TonemapIsa isa = TonemapIsa::kAuto);
+// Sizes `blocks` for a width x height image (>= 1x1; std::invalid_argument below) to
+// be reduced by `kernels` (null: the scalar reference kernels).
+void reset_luminance_blocks(LuminanceBlocks& blocks, int width, int height, const TonemapKernels* kernels = nullptr);
 // Reduces pixels [x0, x1) x [y0, y1) of `image` (the size `blocks` was reset for) into
 // their blocks. x0 and y0 are multiples of kLogAverageBlock, x1 and y1 too or the
 // image's edge (std::invalid_argument otherwise). Disjoint rectangles may be reduced
@@ -174,11 +177,5 @@ void tonemap_to_rgba8(const RgbaImageView& image, const TonemapSettings& setting
 // may equal image.pixels (in place) when the strides match.
 void tonemap_to_float(const RgbaImageView& image, const TonemapSettings& settings, float* dst,
                       std::size_t dst_row_stride);
-
-// The ISA that `isa` resolves to on this CPU (kAuto -> the widest supported; an ISA
-// the CPU or build lacks -> std::invalid_argument naming it).
-TonemapIsa resolve_tonemap_isa(TonemapIsa isa);
-const char* tonemap_isa_name(TonemapIsa isa);  // "auto", "scalar", "sse4", "avx2", "avx512"
-bool tonemap_isa_supported(TonemapIsa isa);
 
 }  // namespace coray

@@ -1,5 +1,5 @@
 // Tone-mapping kernels, templates on the packet width W (see tonemap.h for the maths
-// and tonemap_kernels.h for the table). Included only by tonemap_<isa>.cpp, each of
+// and tonemap_kernels.h for the table). Included only by tonemap_kernels_isa.cpp, each of
 // which instantiates make_tonemap_kernels<W> inside its ISA namespace.
 //
 // Layout: pixels are interleaved RGBA.

@@ -1,4 +1,4 @@
-// Internal: the table of tone-mapping kernels of one ISA (tonemap_<isa>.cpp,
+// Internal: the table of tone-mapping kernels of one ISA (tonemap_kernels_isa.cpp,
 // instantiations of tonemap_impl.h) and the resolved per-pixel constants. Plain data,
 // shared by every ISA; see tonemap.h for the maths.
 #pragma once

@@ -75,8 +75,6 @@ std::string check_tonemap_settings(const TonemapSettings& t) {
            " is not an encoding (0 srgb, 1 gamma, 2 linear)";
   if (!(std::isfinite(t.gamma) && t.gamma > 0.0f))
     return prefix + "gamma = " + validate_value_text(t.gamma) + " must be finite and > 0";
-  if (uint32_t(t.isa) > uint32_t(TonemapIsa::kAvx512))
-    return prefix + "isa = " + std::to_string(uint32_t(t.isa)) + " is not a tone-mapping ISA";
   return "";
 }
 

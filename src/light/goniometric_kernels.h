@@ -1,6 +1,5 @@
-// The table of goniometric lookup kernels of one ISA (goniometric_kernels_<isa>.cpp,
-// only instantiations of goniometric_eval.h), and the pick of the best one for this
-// CPU. Each entry evaluates a stream of lookups in packets of width[k] lanes.
+// The table of goniometric lookup kernels of one ISA (goniometric_kernels_isa.cpp,
+// only instantiations of goniometric_eval.h). Each entry evaluates a stream of lookups in packets of width[k] lanes.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -54,15 +53,11 @@ struct GoniometricKernels {
   GoniometricIntensityFn intensity_native;
 };
 
-// Defined in goniometric_kernels_<isa>.cpp. Call only those the CPU supports.
+// Defined in goniometric_kernels_isa.cpp, once per ISA; the device's table
+// (render/isa_kernels.h) holds the one the CPU runs.
 const GoniometricKernels* goniometric_kernels_scalar();
 const GoniometricKernels* goniometric_kernels_sse4();
 const GoniometricKernels* goniometric_kernels_avx2();
 const GoniometricKernels* goniometric_kernels_avx512();
-
-// The table for an ISA name if the CPU runs it, else null.
-const GoniometricKernels* goniometric_kernels_for(const char* isa_name);
-// The widest table the CPU runs (chosen once).
-const GoniometricKernels* goniometric_kernels_best();
 
 }  // namespace coray

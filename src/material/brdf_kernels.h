@@ -1,5 +1,5 @@
-// The table of tabulated-BRDF kernels of one ISA (brdf_kernels_<isa>.cpp, only
-// instantiations of brdf_table_eval.h), and the pick of the best one for this CPU.
+// The table of tabulated-BRDF kernels of one ISA (brdf_kernels_isa.cpp, only
+// instantiations of brdf_table_eval.h).
 // Code outside the ISA translation units evaluates tables through these.
 #pragma once
 #include <cstddef>
@@ -50,15 +50,11 @@ struct BrdfKernels {
   BrdfEvalFn eval_native;
 };
 
-// Defined in brdf_kernels_<isa>.cpp. Call only those the CPU supports.
+// Defined in brdf_kernels_isa.cpp, once per ISA; the device's table
+// (render/isa_kernels.h) holds the one the CPU runs.
 const BrdfKernels* brdf_kernels_scalar();
 const BrdfKernels* brdf_kernels_sse4();
 const BrdfKernels* brdf_kernels_avx2();
 const BrdfKernels* brdf_kernels_avx512();
-
-// The table for an ISA name if the CPU runs it, else null.
-const BrdfKernels* brdf_kernels_for(const char* isa_name);
-// The widest table the CPU runs (chosen once).
-const BrdfKernels* brdf_kernels_best();
 
 }  // namespace coray

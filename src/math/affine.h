@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "accel/bsp_tree.h"
+#include "math/box3.h"
 #include "simd/isa_namespace.h"
 
 CORAY_ISA_BEGIN

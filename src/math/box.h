@@ -1,10 +1,10 @@
-// Helpers over coray::Box3 (plain data in accel/bsp_tree.h): empty box, union,
+// Helpers over coray::Box3 (plain data in math/box3.h): empty box, union,
 // intersection, surface area. Inline, inside the ISA namespace.
 #pragma once
 #include <cmath>
 #include <limits>
 
-#include "accel/bsp_tree.h"
+#include "math/box3.h"
 #include "simd/isa_namespace.h"
 
 CORAY_ISA_BEGIN

@@ -1,6 +1,5 @@
 // The table of adaptive anti-aliasing tile kernels of one ISA
-// (adaptive_kernels_<isa>.cpp, only instantiations of adaptive_kernels_impl.h), and
-// the pick for an ISA name. The renderer sends the tiles of an adaptive AA mode here.
+// (adaptive_kernels_isa.cpp, only instantiations of adaptive_kernels_impl.h). The renderer sends the tiles of an adaptive AA mode here.
 #pragma once
 #include <cstdint>
 
@@ -37,6 +36,4 @@ const AdaptiveKernels* adaptive_kernels_avx2();
 const AdaptiveKernels* adaptive_kernels_avx512();
 
 // The table for an ISA the CPU runs, else null.
-const AdaptiveKernels* adaptive_kernels_for(const char* isa_name);
-
 }  // namespace coray

@@ -7,7 +7,7 @@
 
 #include "render/render_kernels.h"
 #include "render/renderer.h"
-#include "simd/cpu_isa.h"
+#include "render/isa_kernels.h"
 
 namespace coray {
 
@@ -30,9 +30,8 @@ uint64_t illuminance_at(const RenderScene& scene, const float* points, const flo
     if (n[0] == 0.0f && n[1] == 0.0f && n[2] == 0.0f)
       throw std::invalid_argument("normal " + std::to_string(i) + " is (0, 0, 0)");
   }
-  const char* isa = options.isa ? options.isa : cpu_best_isa();
-  const RenderKernels* kernels = render_kernels_for(isa);
-  if (!kernels) throw std::invalid_argument(std::string("illuminance: isa ") + isa + " is not available on this CPU");
+  if (!options.kernels) throw std::invalid_argument("illuminance: no kernel table (RenderOptions::kernels is null)");
+  const RenderKernels* kernels = options.kernels->render;
   // Chunks of whole packets, so that each sensor is in the same packet lanes whatever
   // the split (results are lane-wise anyway).
   constexpr std::size_t kChunk = 256;

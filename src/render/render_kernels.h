@@ -1,5 +1,5 @@
-// The table of tile-rendering kernels of one ISA (render_kernels_<isa>.cpp, only
-// instantiations of render_kernels_impl.h), and the pick for an ISA name.
+// The table of tile-rendering kernels of one ISA (render_kernels_isa.cpp, only
+// instantiations of render_kernels_impl.h).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -88,6 +88,4 @@ const RenderKernels* render_kernels_avx2();
 const RenderKernels* render_kernels_avx512();
 
 // The table for an ISA the CPU runs, else null.
-const RenderKernels* render_kernels_for(const char* isa_name);
-
 }  // namespace coray

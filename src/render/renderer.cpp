@@ -16,24 +16,20 @@
 #include "render/camera_frame.h"
 #include "render/render_kernels.h"
 #include "render/visibility_raster.h"
-#include "simd/cpu_isa.h"
+#include "render/isa_kernels.h"
 
 namespace coray {
 
-const RenderKernels* render_kernels_for(const char* isa_name) {
-  if (!cpu_runs_isa(isa_name)) return nullptr;
-  if (std::strcmp(isa_name, "scalar") == 0) return render_kernels_scalar();
-  if (std::strcmp(isa_name, "sse4") == 0) return render_kernels_sse4();
-  if (std::strcmp(isa_name, "avx2") == 0) return render_kernels_avx2();
-  return render_kernels_avx512();
-}
-
 namespace {
 
+// The device's table (RenderOptions::kernels); std::invalid_argument without one.
+const IsaKernels& kernel_table(const RenderOptions& options) {
+  if (!options.kernels) throw std::invalid_argument("render: no kernel table (RenderOptions::kernels is null)");
+  return *options.kernels;
+}
+
 RenderTileFn pick_tile_kernel(const RenderOptions& options, uint32_t scene_features) {
-  const char* isa = options.isa ? options.isa : cpu_best_isa();
-  const RenderKernels* kernels = render_kernels_for(isa);
-  if (!kernels) throw std::invalid_argument(std::string("render: isa ") + isa + " is not available on this CPU");
+  const RenderKernels* kernels = kernel_table(options).render;
   const int width = options.packet_width ? options.packet_width : kernels->native_width;
   int slot = -1;
   switch (width) {
@@ -54,10 +50,8 @@ RenderTileFn pick_tile_kernel(const RenderOptions& options, uint32_t scene_featu
 
 // The adaptive AA kernel of the same ISA and width as the tile kernel would use.
 AdaptiveTileFn pick_adaptive_kernel(const RenderOptions& options) {
-  const char* isa = options.isa ? options.isa : cpu_best_isa();
-  const AdaptiveKernels* kernels = adaptive_kernels_for(isa);
-  const RenderKernels* shading = render_kernels_for(isa);
-  if (!kernels || !shading) throw std::invalid_argument(std::string("render: isa ") + isa + " is not available on this CPU");
+  const AdaptiveKernels* kernels = kernel_table(options).adaptive;
+  const RenderKernels* shading = kernel_table(options).render;
   const int width = options.packet_width ? options.packet_width : shading->native_width;
   const int slot = width == 1 ? 0 : width == 4 ? 1 : width == 8 ? 2 : width == 16 ? 3 : -1;
   if (slot < 0 || !kernels->tile[slot])
@@ -91,7 +85,8 @@ RenderStats render_frame(const RenderScene& scene, const CameraParams& camera, c
   if (params.aa_mode == AaMode::kOff) tile_params.samples_per_pixel = 1;
   const CameraFrame frame = make_camera_frame(camera, framebuffer.width(), framebuffer.height());
   framebuffer.clear();
-  if (options.luminance_blocks) reset_luminance_blocks(*options.luminance_blocks, framebuffer.width(), framebuffer.height());
+  if (options.luminance_blocks) reset_luminance_blocks(*options.luminance_blocks, framebuffer.width(), framebuffer.height(),
+                           kernel_table(options).tonemap);
   const RgbaImageView rgba_view{framebuffer.rgba(), framebuffer.width(), framebuffer.height(), framebuffer.rgba_stride()};
   // A rasterized visibility map: the triangles projected once, read by every tile.
   VisibilityRaster raster;

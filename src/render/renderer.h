@@ -18,6 +18,8 @@
 
 namespace coray {
 
+struct IsaKernels;  // render/isa_kernels.h
+
 struct RenderStats {
   double seconds = 0.0;
   uint64_t primary_rays = 0;
@@ -50,7 +52,8 @@ class RenderCancelled : public std::runtime_error {
 enum class VisibilityMethod : uint32_t { kAuto = 0, kTrace = 1, kRaster = 2 };
 
 struct RenderOptions {
-  const char* isa = nullptr;  // "scalar", "sse4", "avx2", "avx512"; null: the widest the CPU has
+  // The kernel table of the device's ISA (isa_kernels.h); required.
+  const IsaKernels* kernels = nullptr;
   int packet_width = 0;       // lanes per primary packet: 1, 4, 8, 16; 0: the ISA's native width
   // Shading kernel: at the native width a scene runs the specialised kernel its
   // features fit (render_kernels.h) unless this asks for the general one (benches and

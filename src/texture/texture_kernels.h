@@ -1,5 +1,5 @@
-// The table of trilinear texture kernels of one ISA (texture_sample_<isa>.cpp, only
-// instantiations of texture_sample.h), and the pick of the best one for this CPU.
+// The table of trilinear texture kernels of one ISA (texture_kernels_isa.cpp, only
+// instantiations of texture_sample.h).
 #pragma once
 #include <cstddef>
 
@@ -31,15 +31,11 @@ struct TextureKernels {
   TextureSampleFn sample_native;
 };
 
-// Defined in texture_sample_<isa>.cpp. Call only those the CPU supports.
+// Defined in texture_kernels_isa.cpp, once per ISA; the device's table
+// (render/isa_kernels.h) holds the one the CPU runs.
 const TextureKernels* texture_kernels_scalar();
 const TextureKernels* texture_kernels_sse4();
 const TextureKernels* texture_kernels_avx2();
 const TextureKernels* texture_kernels_avx512();
-
-// The table for an ISA name if the CPU runs it, else null.
-const TextureKernels* texture_kernels_for(const char* isa_name);
-// The widest table the CPU runs (chosen once).
-const TextureKernels* texture_kernels_best();
 
 }  // namespace coray

@@ -18,13 +18,18 @@
 #include "image/tonemap_kernels.h"
 
 // CMocka last: its macros (fail, ...) clash with standard headers.
+#include "isa_kernel_lookup.h"
 #include "test_util.h"
 
 using namespace coray;
 
 namespace {
 
-const TonemapIsa kIsas[] = {TonemapIsa::kScalar, TonemapIsa::kSse4, TonemapIsa::kAvx2, TonemapIsa::kAvx512};
+// Each ISA's tone-mapping kernels from the device tables; null where the CPU lacks it.
+const TonemapKernels* const kIsas[] = {
+    family_kernels("scalar", &IsaKernels::tonemap), family_kernels("sse4", &IsaKernels::tonemap),
+    family_kernels("avx2", &IsaKernels::tonemap), family_kernels("avx512", &IsaKernels::tonemap)};
+const TonemapKernels* const kScalar = kIsas[0];
 const TonemapOperator kOps[] = {TonemapOperator::kReinhard, TonemapOperator::kExposure, TonemapOperator::kClamp};
 const TonemapEncoding kEncs[] = {TonemapEncoding::kSrgb, TonemapEncoding::kGamma, TonemapEncoding::kLinear};
 
@@ -109,8 +114,8 @@ static void log_average_constant_image_exact(void**) {
     Image im(61, 37);
     for (int y = 0; y < im.h; ++y)
       for (int x = 0; x < im.w; ++x) im.set(x, y, v, v, v);
-    for (TonemapIsa isa : kIsas) {
-      if (!tonemap_isa_supported(isa)) continue;
+    for (const TonemapKernels* isa : kIsas) {
+      if (!isa) continue;
       const LuminanceStats st = luminance_stats(im.view(), kDefaultDelta, isa);
       const double expect = double(kDefaultDelta) + double(v);  // exact for a constant image
       assert_true(std::fabs(st.log_average - expect) <= 2e-5 * expect);
@@ -134,8 +139,8 @@ static void log_average_two_value_closed_form(void**) {
   const double reduced = d + (l1 + l2) / 2, full = std::sqrt((d + l1) * (d + l2));
   assert_true(std::fabs(reduced_log_average(im, d) - reduced) <= 1e-9 * reduced);
   assert_true(std::fabs(full_log_average(im, d) - full) <= 1e-9 * full);
-  for (TonemapIsa isa : kIsas) {
-    if (!tonemap_isa_supported(isa)) continue;
+  for (const TonemapKernels* isa : kIsas) {
+    if (!isa) continue;
     const LuminanceStats st = luminance_stats(im.view(), float(d), isa);
     assert_true(std::fabs(st.log_average - reduced) <= 2e-5 * reduced);
     assert_true(std::fabs(st.max_block - 5.0f) <= 1e-5f);
@@ -180,15 +185,15 @@ static void operator_monotone_over_sweep(void**) {
   const float colours[][3] = {{1, 1, 1}, {1.0f, 0.5f, 0.1f}, {0.05f, 0.2f, 1.0f}};
   for (const auto& col : colours) {
     const Image im = sweep(20000, col[0], col[1], col[2]);
-    for (TonemapIsa isa : kIsas) {
-      if (!tonemap_isa_supported(isa)) continue;
+    for (const TonemapKernels* isa : kIsas) {
+      if (!isa) continue;
       for (TonemapOperator op : kOps)
         for (TonemapEncoding enc : kEncs)
           for (float log_average : {0.0f, 1.0f, 1e-3f}) {
             TonemapSettings s;
             s.op = op;
             s.encoding = enc;
-            s.isa = isa;
+            s.kernels = isa;
             s.log_average = log_average;
             s.exposure_ev = -3.0f;
             const std::vector<uint8_t> o8 = map8(im, s);
@@ -197,13 +202,13 @@ static void operator_monotone_over_sweep(void**) {
               for (int c = 0; c < 3; ++c) {
                 if (o8[4 * i + c] < o8[4 * (i - 1) + c]) {
                   fprintf(stderr, "rgba8 not monotone: isa %s op %d enc %d at L %g channel %d\n",
-                          tonemap_isa_name(isa), int(op), int(enc), im.px[4 * i + 1], c);
+                          isa->isa_name, int(op), int(enc), im.px[4 * i + 1], c);
                   fail();
                 }
                 const float a = of[4 * (i - 1) + c], b = of[4 * i + c];
                 if (!(b >= a * (1.0f - 1e-6f))) {
                   fprintf(stderr, "float not monotone: isa %s op %d enc %d at %d: %.9g < %.9g\n",
-                          tonemap_isa_name(isa), int(op), int(enc), i, b, a);
+                          isa->isa_name, int(op), int(enc), i, b, a);
                   fail();
                 }
               }
@@ -230,14 +235,14 @@ static void robust_special_inputs(void**) {
   im.set(4, 0, nan, 0.3f, -0.0f);          // NaN red -> 0
   im.set(5, 0, 1e30f, 1e30f, 1e30f);       // extreme
   im.set(6, 0, 3e38f, 3e38f, 3e38f, 2.0f); // beyond kMaxInput
-  for (TonemapIsa isa : kIsas) {
-    if (!tonemap_isa_supported(isa)) continue;
+  for (const TonemapKernels* isa : kIsas) {
+    if (!isa) continue;
     for (TonemapOperator op : kOps)
       for (TonemapEncoding enc : kEncs) {
         TonemapSettings s;
         s.op = op;
         s.encoding = enc;
-        s.isa = isa;
+        s.kernels = isa;
         const std::vector<float> of = mapf(im, s);
         for (float v : of) assert_true(std::isfinite(v) && v >= 0.0f && v <= 1.0f);
         const std::vector<uint8_t> o8 = map8(im, s);
@@ -279,11 +284,11 @@ static void robust_special_inputs(void**) {
     for (int x = 0; x < tiny.w; ++x) tiny.set(x, y, 1e30f * float(x + 1), 2e29f, 1e28f);
   tiny.set(3, 0, 0.0f, 0.0f, inf);
   tiny.set(11, 1, 0.0f, 5.0f, inf);
-  for (TonemapIsa isa : kIsas) {
-    if (!tonemap_isa_supported(isa)) continue;
+  for (const TonemapKernels* isa : kIsas) {
+    if (!isa) continue;
     for (bool dither : {false, true}) {
       TonemapSettings t;
-      t.isa = isa;
+      t.kernels = isa;
       t.key = 1e-6f;
       t.log_average = 3e38f;
       t.white = 1.0f;
@@ -301,12 +306,12 @@ static void robust_special_inputs(void**) {
 
 static void black_image_stays_black(void**) {
   Image im(33, 17);
-  for (TonemapIsa isa : kIsas) {
-    if (!tonemap_isa_supported(isa)) continue;
+  for (const TonemapKernels* isa : kIsas) {
+    if (!isa) continue;
     for (TonemapOperator op : kOps) {
       TonemapSettings s;
       s.op = op;
-      s.isa = isa;
+      s.kernels = isa;
       const LuminanceStats st = luminance_stats(im.view(), kDefaultDelta, isa);
       assert_true(std::fabs(st.log_average - kDefaultDelta) <= 1e-5f * kDefaultDelta);
       for (float v : mapf(im, s)) assert_true(v == 0.0f);
@@ -328,8 +333,8 @@ static void simd_matches_scalar(void**) {
     }
   im.set(5, 5, std::numeric_limits<float>::infinity(), 1, 1);
   im.set(6, 5, std::numeric_limits<float>::quiet_NaN(), 1, 1);
-  for (TonemapIsa isa : kIsas) {
-    if (isa == TonemapIsa::kScalar || !tonemap_isa_supported(isa)) continue;
+  for (const TonemapKernels* isa : kIsas) {
+    if (isa == kScalar || !isa) continue;
     int max8 = 0;
     double maxrel = 0;
     std::size_t differ8 = 0;
@@ -341,10 +346,10 @@ static void simd_matches_scalar(void**) {
           s.encoding = enc;
           s.dither = dither;
           s.exposure_ev = 2.5f;
-          s.isa = TonemapIsa::kScalar;
+          s.kernels = kScalar;
           const std::vector<uint8_t> r8 = map8(im, s);
           const std::vector<float> rf = mapf(im, s);
-          s.isa = isa;
+          s.kernels = isa;
           const std::vector<uint8_t> o8 = map8(im, s);
           const std::vector<float> of = mapf(im, s);
           for (std::size_t i = 0; i < r8.size(); ++i) {
@@ -357,10 +362,10 @@ static void simd_matches_scalar(void**) {
           }
         }
     printf("%s vs scalar: rgba8 max diff %d code values (%zu of %zu values differ), float max rel %.2e\n",
-           tonemap_isa_name(isa), max8, differ8, std::size_t(im.w) * im.h * 4 * 18, maxrel);
+           isa->isa_name, max8, differ8, std::size_t(im.w) * im.h * 4 * 18, maxrel);
     assert_true(max8 <= 1);
     // The statistics agree too.
-    const float a = luminance_stats(im.view(), kDefaultDelta, TonemapIsa::kScalar).log_average;
+    const float a = luminance_stats(im.view(), kDefaultDelta, kScalar).log_average;
     const float b = luminance_stats(im.view(), kDefaultDelta, isa).log_average;
     assert_true(std::fabs(a - b) <= 1e-5f * a);
   }
@@ -376,9 +381,9 @@ static void srgb_encode_matches_exact_curve(void**) {
   }
   TonemapSettings s;
   s.op = TonemapOperator::kClamp;
-  for (TonemapIsa isa : kIsas) {
-    if (!tonemap_isa_supported(isa)) continue;
-    s.isa = isa;
+  for (const TonemapKernels* isa : kIsas) {
+    if (!isa) continue;
+    s.kernels = isa;
     const std::vector<uint8_t> o8 = map8(im, s);
     int worst = 0, mismatches = 0;
     for (int i = 0; i < n; ++i) {
@@ -390,7 +395,7 @@ static void srgb_encode_matches_exact_curve(void**) {
       mismatches += d != 0;
       assert_int_equal(o8[4 * i + 3], int(std::floor(v * 255.0 + 0.5)));  // alpha linear
     }
-    printf("%s sRGB vs exact: %d of %d codes differ, worst %d\n", tonemap_isa_name(isa), mismatches, n, worst);
+    printf("%s sRGB vs exact: %d of %d codes differ, worst %d\n", isa->isa_name, mismatches, n, worst);
     assert_true(worst <= 1);
   }
 }
@@ -506,9 +511,9 @@ static void srgb8_table_path_dense_floats(void**) {
   for (std::size_t k = 0; k < v.size(); ++k) exact[k] = srgb_code_exact(double(v[k]));
   TonemapSettings s;
   s.op = TonemapOperator::kClamp;
-  for (TonemapIsa isa : kIsas) {
-    if (!tonemap_isa_supported(isa)) continue;
-    s.isa = isa;
+  for (const TonemapKernels* isa : kIsas) {
+    if (!isa) continue;
+    s.kernels = isa;
     const std::vector<uint8_t> o8 = map8(im, s);
     int worst = 0, prev = 0;
     std::size_t differ = 0;
@@ -521,7 +526,7 @@ static void srgb8_table_path_dense_floats(void**) {
       prev = code;
     }
     printf("%s sRGB table path: %zu floats in [0, 1], %zu (%.2f%%) differ from the exact code, worst %d\n",
-           tonemap_isa_name(isa), v.size(), differ, 100.0 * double(differ) / double(v.size()), worst);
+           isa->isa_name, v.size(), differ, 100.0 * double(differ) / double(v.size()), worst);
     assert_true(worst <= 1);
   }
 }
@@ -543,9 +548,9 @@ static void reinhard_matches_double_reference(void**) {
   s.log_average = 3.0f;
   s.white = 7.5f;
   const double scale = double(s.key) / double(s.log_average), w2 = double(s.white) * s.white;
-  for (TonemapIsa isa : kIsas) {
-    if (!tonemap_isa_supported(isa)) continue;
-    s.isa = isa;
+  for (const TonemapKernels* isa : kIsas) {
+    if (!isa) continue;
+    s.kernels = isa;
     const std::vector<float> of = mapf(im, s);
     double worst = 0;
     for (int i = 0; i < im.w * im.h; ++i) {
@@ -558,7 +563,7 @@ static void reinhard_matches_double_reference(void**) {
         assert_true(err <= 1e-6 * e + 1e-30);
       }
     }
-    printf("%s Reinhard float vs double: worst relative error %.2e\n", tonemap_isa_name(isa), worst);
+    printf("%s Reinhard float vs double: worst relative error %.2e\n", isa->isa_name, worst);
   }
 }
 
@@ -571,14 +576,14 @@ static void zero_channel_stays_zero_at_extreme_factors(void**) {
   im.set(1, 0, 0.0f, 0.0f, 3e38f);
   im.set(2, 0, 0.0f, std::numeric_limits<float>::infinity(), 0.0f);  // +inf: white
   for (int x = 3; x < 9; ++x) im.set(x, 0, 0.0f, 1e-30f * float(x), 0.0f);
-  for (TonemapIsa isa : kIsas) {
-    if (!tonemap_isa_supported(isa)) continue;
+  for (const TonemapKernels* isa : kIsas) {
+    if (!isa) continue;
     for (TonemapOperator op : kOps)
       for (TonemapEncoding enc : kEncs) {
         TonemapSettings s;
         s.op = op;
         s.encoding = enc;
-        s.isa = isa;
+        s.kernels = isa;
         s.key = 1e6f;
         s.log_average = 1e-30f;
         s.white = 1e-3f;
@@ -633,8 +638,8 @@ static void luminance_stats_special_blocks(void**) {
       sum += n * std::log(double(kDefaultDelta) + m);
     }
   const double log_average = std::exp(sum / (double(im.w) * im.h));
-  for (TonemapIsa isa : kIsas) {
-    if (!tonemap_isa_supported(isa)) continue;
+  for (const TonemapKernels* isa : kIsas) {
+    if (!isa) continue;
     const LuminanceStats st = luminance_stats(im.view(), kDefaultDelta, isa);
     assert_true(std::isfinite(st.log_average) && std::isfinite(st.max_block));
     assert_true(std::fabs(st.log_average - log_average) <= 2e-5 * log_average);
@@ -663,9 +668,9 @@ static void every_width_writes_exactly_its_pixels(void**) {
         s.dither = dither;
         std::vector<uint8_t> ref8;
         std::vector<float> reff;
-        for (TonemapIsa isa : kIsas) {
-          if (!tonemap_isa_supported(isa)) continue;
-          s.isa = isa;
+        for (const TonemapKernels* isa : kIsas) {
+          if (!isa) continue;
+          s.kernels = isa;
           std::vector<uint8_t> o8(s8 * h, 0xA5);
           std::vector<float> of(sf * h, -7.0f);
           tonemap_to_rgba8(im.view(), s, o8.data(), s8);
@@ -680,7 +685,7 @@ static void every_width_writes_exactly_its_pixels(void**) {
               assert_true(of[y * sf + 4 * x + 3] == a);
             }
           }
-          if (isa == TonemapIsa::kScalar) {
+          if (isa == kScalar) {
             ref8 = o8;
             reff = of;
             continue;
@@ -717,8 +722,8 @@ static void tile_blocks_equal_whole_image(void**) {
       im.set(66, 5, nan, -2, 1);
       im.set(im.w - 1, im.h - 1, 2e30f, 0, 0);
     }
-    for (TonemapIsa isa : kIsas) {
-      if (!tonemap_isa_supported(isa)) continue;
+    for (const TonemapKernels* isa : kIsas) {
+      if (!isa) continue;
       LuminanceBlocks whole, tiled;
       reset_luminance_blocks(whole, im.w, im.h, isa);
       reduce_luminance_blocks(im.view(), 0, 0, im.w, im.h, whole);
@@ -735,14 +740,14 @@ static void tile_blocks_equal_whole_image(void**) {
       assert_memory_equal(&a.log_average, &b.log_average, sizeof(float));
       assert_memory_equal(&a.max_block, &b.max_block, sizeof(float));
       TonemapSettings s;
-      s.isa = isa;
+      s.kernels = isa;
       const std::vector<uint8_t> measured = map8(im, s);
       s.blocks = &tiled;
       assert_true(map8(im, s) == measured);
       // Blocks of another ISA or size are not used: the statistics are measured.
       LuminanceBlocks other;
-      reset_luminance_blocks(other, im.w, im.h, isa == TonemapIsa::kScalar ? TonemapIsa::kAuto : TonemapIsa::kScalar);
-      if (other.isa != isa) {
+      reset_luminance_blocks(other, im.w, im.h, isa == kScalar ? best_isa_kernels().tonemap : kScalar);
+      if (other.kernels != isa) {
         s.blocks = &other;  // all zero: would give a very different scale if used
         assert_true(map8(im, s) == measured);
       }
@@ -784,8 +789,6 @@ static void bad_arguments_throw(void**) {
     threw = true;
   }
   assert_true(threw);
-  assert_int_equal(int(resolve_tonemap_isa(TonemapIsa::kScalar)), int(TonemapIsa::kScalar));
-  assert_true(resolve_tonemap_isa(TonemapIsa::kAuto) != TonemapIsa::kAuto);
 }
 
 int main() {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "test_util.h"
+#include "isa_kernel_lookup.h"
 
 #include "io/ies_file.h"
 #include "light/goniometric_kernels.h"
@@ -154,7 +155,7 @@ void Goniometric_exact_values_at_the_grid_angles(void**) {
       }
     // The same grid angles through every ISA and width: exact too.
     for (const char* isa : kIsas) {
-      const GoniometricKernels* k = goniometric_kernels_for(isa);
+      const GoniometricKernels* k = family_kernels(isa, &IsaKernels::goniometric);
       if (!k) continue;
       for (int e = 0; e < 4; ++e) {
         std::vector<float> got(theta.size(), -1.0f);
@@ -197,7 +198,7 @@ void Goniometric_bilinear_between_grid_angles(void**) {
     }
     assert_true(worst <= tol);
     for (const char* isa : kIsas) {
-      const GoniometricKernels* k = goniometric_kernels_for(isa);
+      const GoniometricKernels* k = family_kernels(isa, &IsaKernels::goniometric);
       if (!k) continue;
       for (int e = 0; e < 4; ++e) {
         std::vector<float> got(theta.size());
@@ -398,7 +399,7 @@ void Goniometric_binary_search_on_irregular_grids(void**) {
     std::uniform_real_distribution<float> any(g.front(), g.back());
     for (int i = 0; i < 300; ++i) x.push_back(any(rng));
     for (const char* isa : kIsas) {
-      const GoniometricKernels* k = goniometric_kernels_for(isa);
+      const GoniometricKernels* k = family_kernels(isa, &IsaKernels::goniometric);
       if (!k) continue;
       for (int e = 0; e < 4; ++e) {
         std::vector<int32_t> index(x.size(), -7);
@@ -486,7 +487,7 @@ void Goniometric_every_isa_and_width_matches_the_reference(void**) {
   const std::size_t n = 20011;  // not a multiple of 16: the masked tail runs too
   int tables = 0;
   for (const char* isa : kIsas) {
-    const GoniometricKernels* k = goniometric_kernels_for(isa);
+    const GoniometricKernels* k = family_kernels(isa, &IsaKernels::goniometric);
     if (!k) {
       std::printf("goniometric: %s not run (CPU lacks it)\n", isa);
       continue;
@@ -554,7 +555,7 @@ void Goniometric_non_finite_directions_give_zero(void**) {
   const float nan = NAN, inf = INFINITY;
   std::vector<float> x = {nan, 0, 0, inf, 0, 1}, y = {0, nan, 0, 0, -inf, 0}, z = {-1, -1, nan, 0, 0, 0};
   for (const char* isa : kIsas) {
-    const GoniometricKernels* k = goniometric_kernels_for(isa);
+    const GoniometricKernels* k = family_kernels(isa, &IsaKernels::goniometric);
     if (!k) continue;
     for (int e = 0; e < 4; ++e) {
       std::vector<float> got(x.size(), -1.0f);
@@ -571,7 +572,7 @@ void Goniometric_non_finite_directions_give_zero(void**) {
   // A default distribution is dark everywhere, and its view is safe to look up.
   const GoniometricDistribution dark;
   assert_true(dark.total_flux_lumens() == 0.0 && dark.intensity_max() == 0.0);
-  const GoniometricKernels* best = goniometric_kernels_best();
+  const GoniometricKernels* best = (&best_isa_kernels())->goniometric;
   std::vector<float> got(x.size(), -1.0f);
   best->intensity_native(dark.view(), LuminaireFrame{}, GoniometricQueries{x.data(), y.data(), z.data(), got.data(), got.size()});
   for (float g : got) assert_true(g == 0.0f);
@@ -636,7 +637,7 @@ void Goniometric_luminaire_frames(void**) {
   // angles by < 2e-4 degrees.
   const double bound = (s.theta + s.phi) * 2e-4 + 1e-6 * d.intensity_max();
   for (const char* isa : kIsas) {
-    const GoniometricKernels* k = goniometric_kernels_for(isa);
+    const GoniometricKernels* k = family_kernels(isa, &IsaKernels::goniometric);
     if (!k) continue;
     for (int e = 0; e < 4; ++e) {
       std::vector<float> got(wx.size());
@@ -668,7 +669,7 @@ void Goniometric_plane_illuminance_at_chosen_angles(void**) {
       want.push_back(file_bilinear(p, theta, mirrored_phi(p.symmetry, phi)) * std::cos(theta * kDeg) / (r * r));
       r2.push_back(r * r);
     }
-  const GoniometricKernels* k = goniometric_kernels_best();
+  const GoniometricKernels* k = (&best_isa_kernels())->goniometric;
   std::vector<float> candela(x.size());
   k->intensity_native(d.view(), f, GoniometricQueries{x.data(), y.data(), z.data(), candela.data(), candela.size()});
   const Slopes s = grid_slopes(d);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "render/adaptive_aa.h"
+#include "isa_kernel_lookup.h"
 #include "render/adaptive_kernels.h"
 #include "render/render_kernels.h"
 #include "simd/cpu_isa.h"
@@ -38,7 +39,7 @@ struct IsaWidth {
 std::vector<IsaWidth> all_kernels() {
   std::vector<IsaWidth> out;
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const AdaptiveKernels* k = adaptive_kernels_for(isa);
+    const AdaptiveKernels* k = family_kernels(isa, &IsaKernels::adaptive);
     if (!k) continue;
     const int widths[4] = {1, 4, 8, 16};
     for (int i = 0; i < 4; ++i)
@@ -103,7 +104,7 @@ Rendered render(const TestScene& s, const CameraParams& cam, int w, int h, AaMod
   params.seed = 3;
   params.ambient[0] = params.ambient[1] = params.ambient[2] = ambient;
   RenderOptions options;
-  options.isa = isa;
+  options.kernels = isa_kernels_named(isa);
   options.packet_width = width;
   tbb::task_arena arena(threads);
   arena.execute([&] { r.stats = render_frame(s.rs, cam, params, r.fb, options); });

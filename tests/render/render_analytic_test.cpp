@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "light/area_light_reference.h"
+#include "isa_kernel_lookup.h"
 #include "render/render_kernels.h"
 #include "render_fixtures.h"
 // After the C++ headers: cmocka defines a fail() macro that <ios> would collide with.
@@ -30,7 +31,7 @@ Framebuffer render(const TestScene& s, const CameraParams& cam, int w, int h, co
   RenderParams params;
   params.samples_per_pixel = spp;
   RenderOptions options;
-  options.isa = v.isa;
+  options.kernels = isa_kernels_named(v.isa);
   options.packet_width = v.width;
   render_frame(s.rs, cam, params, fb, options);
   return fb;

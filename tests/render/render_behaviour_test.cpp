@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "render/render_kernels.h"
+#include "isa_kernel_lookup.h"
 #include "simd/cpu_isa.h"
 #include "render_fixtures.h"
 // After the C++ headers: cmocka defines a fail() macro that <ios> would collide with.
@@ -82,7 +83,7 @@ Framebuffer render_with(const TestScene& s, const CameraParams& cam, int w, int 
   params.samples_per_pixel = spp;
   params.seed = 7;
   RenderOptions options;
-  options.isa = isa;
+  options.kernels = isa_kernels_named(isa);
   options.packet_width = width;
   tbb::task_arena arena(threads);
   arena.execute([&] { render_frame(s.rs, cam, params, fb, options); });
@@ -98,7 +99,7 @@ bool same_rgba(const Framebuffer& a, const Framebuffer& b) {
 void test_same_image_any_thread_count(void**) {
   const TestScene s = feature_scene();
   const CameraParams cam = oblique_camera();
-  const char* isa = cpu_best_isa();
+  const char* isa = isa_name(cpu_best_isa());
   // 150x100: several tiles, a partial one at the right and bottom edges.
   const Framebuffer one = render_with(s, cam, 150, 100, 1, isa, 0, 4);
   const Framebuffer two = render_with(s, cam, 150, 100, 2, isa, 0, 4);
@@ -119,7 +120,7 @@ void test_widths_agree(void**) {
   const CameraParams cam = oblique_camera();
   const Framebuffer ref = render_with(s, cam, 96, 64, 2, "scalar", 1);
   for (const char* isa : {"sse4", "avx2", "avx512"}) {
-    const RenderKernels* k = render_kernels_for(isa);
+    const RenderKernels* k = family_kernels(isa, &IsaKernels::render);
     if (!k) continue;
     for (int wi = 0; wi < 4; ++wi) {
       if (!k->tile[wi]) continue;
@@ -152,7 +153,7 @@ void test_progress_and_cancel(void**) {
   bool other_thread = false;
   tbb::task_arena arena(2);
   arena.execute([&] {
-    render_frame(s.rs, cam, params, fb, {}, [&](float f) {
+    render_frame(s.rs, cam, params, fb, best_render_options(), [&](float f) {
       if (std::this_thread::get_id() != me) other_thread = true;
       seen.push_back(f);
       return true;
@@ -168,7 +169,7 @@ void test_progress_and_cancel(void**) {
   bool cancelled = false;
   try {
     arena.execute([&] {
-      render_frame(s.rs, cam, params, fb, {}, [&](float) {
+      render_frame(s.rs, cam, params, fb, best_render_options(), [&](float) {
         ++calls;
         return false;
       });
@@ -195,7 +196,7 @@ void test_aov_planes(void**) {
   s.add(quad_z(1.0f), 1);  // a square of side 2 in the middle; the rest is background
   s.commit();
   const CameraParams cam = camera_looking_down(2.0f, 90.0f);  // sees |x|, |y| <= 2
-  const Framebuffer fb = render_with(s, cam, 16, 16, 2, cpu_best_isa(), 0, 1, kAovAll);
+  const Framebuffer fb = render_with(s, cam, 16, 16, 2, isa_name(cpu_best_isa()), 0, 1, kAovAll);
   // Centre pixel: on the square at depth 2, normal +z, albedo 0.25, primitive 0 or 1.
   const float depth = fb.depth()[8 * fb.depth_stride() + 8];
   assert_true(std::fabs(depth - 2.0f) < 0.05f);
@@ -236,7 +237,7 @@ void test_hostile_scenes_stay_finite(void**) {
   cam.position[0] = 0.0f, cam.position[1] = 0.0f, cam.position[2] = 0.2f;
   cam.look_at[0] = 0.0f, cam.look_at[1] = 0.0f, cam.look_at[2] = -1.0f;
   cam.vertical_fov_degrees = 170.0f;
-  for (const char* isa : {"scalar", cpu_best_isa()}) {
+  for (const char* isa : {"scalar", isa_name(cpu_best_isa())}) {
     const Framebuffer fb = render_with(s, cam, 40, 30, 2, isa, 0, 2);
     for (int y = 0; y < 30; ++y)
       for (int x = 0; x < 40; ++x)
@@ -256,10 +257,10 @@ void test_thin_lens_focus(void**) {
   lens.type = CameraType::kThinLens;
   lens.aperture_radius = 0.2f;
   lens.focus_distance = 4.0f;  // the floor
-  const Framebuffer a = render_with(s, pin, 64, 64, 2, cpu_best_isa(), 0, 16);
-  const Framebuffer b = render_with(s, lens, 64, 64, 2, cpu_best_isa(), 0, 16);
+  const Framebuffer a = render_with(s, pin, 64, 64, 2, isa_name(cpu_best_isa()), 0, 16);
+  const Framebuffer b = render_with(s, lens, 64, 64, 2, isa_name(cpu_best_isa()), 0, 16);
   lens.focus_distance = 1.0f;
-  const Framebuffer c = render_with(s, lens, 64, 64, 2, cpu_best_isa(), 0, 16);
+  const Framebuffer c = render_with(s, lens, 64, 64, 2, isa_name(cpu_best_isa()), 0, 16);
   auto diff = [](const Framebuffer& x, const Framebuffer& y) {
     double d = 0.0, m = 0.0;
     for (int j = 0; j < 64; ++j)
@@ -304,7 +305,7 @@ void test_texture_horizon_against_supersampled(void**) {
   auto run = [&](int spp) {
     Framebuffer fb(w, h);
     params.samples_per_pixel = spp;
-    render_frame(s.rs, cam, params, fb, {});
+    render_frame(s.rs, cam, params, fb, best_render_options());
     return fb;
   };
   const Framebuffer ref = run(256), one = run(1);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "accel/mesh_build.h"
+#include "isa_kernel_lookup.h"
 #include "accel/scene_build.h"
 #include "render/render_kernels.h"
 #include "render/renderer.h"
@@ -24,7 +25,7 @@ struct Variant {
 inline std::vector<Variant> render_variants() {
   std::vector<Variant> out;
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const RenderKernels* k = render_kernels_for(isa);
+    const RenderKernels* k = family_kernels(isa, &IsaKernels::render);
     if (!k) continue;
     const int widths[4] = {1, 4, 8, 16};
     for (int i = 0; i < 4; ++i)

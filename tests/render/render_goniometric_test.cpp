@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "io/ies_file.h"
+#include "isa_kernel_lookup.h"
 #include "render/render_kernels.h"
 #include "render_fixtures.h"
 // After the C++ headers: cmocka defines a fail() macro that <ios> would collide with.
@@ -72,7 +73,7 @@ void check_plane(const LightParams& light, const char* what) {
     Framebuffer fb(w, h, kAovNone);
     RenderParams params;
     RenderOptions options;
-    options.isa = v.isa;
+    options.kernels = isa_kernels_named(v.isa);
     options.packet_width = v.width;
     render_frame(s.rs, cam, params, fb, options);
     int checked = 0, lit = 0;
@@ -137,10 +138,10 @@ void test_illuminance_at_chosen_angles(void**) {
     }
   }
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    if (!render_kernels_for(isa)) continue;
+    if (!family_kernels(isa, &IsaKernels::render)) continue;
     std::vector<float> lux(want.size(), -1.0f);
     RenderOptions options;
-    options.isa = isa;
+    options.kernels = isa_kernels_named(isa);
     illuminance_at(s.rs, points.data(), normals.data(), want.size(), 0, lux.data(), options);
     for (std::size_t i = 0; i < want.size(); ++i) {
       // Float rounding of the point (the angles come back within ~1e-5 degrees).
@@ -170,7 +171,7 @@ void test_dark_directions_cast_nothing(void**) {
   CameraParams cam = camera_looking_down(-3.0f);  // below, looking up at the plane
   cam.look_at[2] = 0.0f;
   Framebuffer fb(16, 16, kAovNone);
-  const RenderStats stats = render_frame(s.rs, cam, RenderParams{}, fb);
+  const RenderStats stats = render_frame(s.rs, cam, RenderParams{}, fb, best_render_options());
   for (int y = 0; y < 16; ++y)
     for (int x2 = 0; x2 < 16; ++x2) assert_true(fb.pixel(x2, y)[1] == 0.0f);
   assert_int_equal(stats.shadow_rays, 0);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "material/brdf_generate.h"
+#include "isa_kernel_lookup.h"
 #include "render/render_kernels.h"
 #include "render_fixtures.h"
 // After the C++ headers: cmocka defines a fail() macro that <ios> would collide with.
@@ -38,11 +39,11 @@ void expect_same_image(const TestScene& s, const char* what, int expected_kernel
   params.samples_per_pixel = 2;
   params.max_depth = 3;
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const RenderKernels* k = render_kernels_for(isa);
+    const RenderKernels* k = family_kernels(isa, &IsaKernels::render);
     if (!k) continue;
     Framebuffer a(40, 30, kAovNone), b(40, 30, kAovNone);
     RenderOptions options;
-    options.isa = isa;
+    options.kernels = isa_kernels_named(isa);
     render_frame(s.rs, cam, params, a, options);
     options.general_kernel = true;
     render_frame(s.rs, cam, params, b, options);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "material/brdf_generate.h"
+#include "isa_kernel_lookup.h"
 #include "render/render_kernels.h"
 #include "render_fixtures.h"
 // After the C++ headers: cmocka defines a fail() macro that <ios> would collide with.
@@ -28,7 +29,7 @@ std::vector<Variant> variants() { return render_variants(); }
 Framebuffer render(const TestScene& s, const CameraParams& cam, int w, int h, const Variant& v) {
   Framebuffer fb(w, h, kAovNone);
   RenderOptions options;
-  options.isa = v.isa;
+  options.kernels = isa_kernels_named(v.isa);
   options.packet_width = v.width;
   render_frame(s.rs, cam, RenderParams{}, fb, options);
   return fb;

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "coray/coray.h"
+#include "isa_kernel_lookup.h"
 #include "capi/camera.h"
 #include "capi/handles.h"
 #include "capi/scene.h"
@@ -51,7 +52,7 @@ struct Kernel {
 std::vector<Kernel> all_kernels() {
   std::vector<Kernel> out;
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const AdaptiveKernels* k = adaptive_kernels_for(isa);
+    const AdaptiveKernels* k = family_kernels(isa, &IsaKernels::adaptive);
     if (!k) continue;
     const int widths[4] = {1, 4, 8, 16};
     for (int i = 0; i < 4; ++i)
@@ -378,7 +379,7 @@ void check_render(const char* name, const TestScene& s, const CameraParams& cam,
     params.seed = 11;
     params.ambient[0] = params.ambient[1] = params.ambient[2] = 0.2f;
     Framebuffer traced(w, h), drawn(w, h);
-    RenderOptions options;
+    RenderOptions options = best_render_options();
     options.visibility = VisibilityMethod::kTrace;
     tbb::task_arena arena(2);
     RenderStats st, sd;
@@ -441,7 +442,7 @@ void test_auto_rule(void**) {
     RenderParams params;
     params.aa_mode = AaMode::kAdaptive;
     Framebuffer automatic(w, h), chosen(w, h);
-    RenderOptions options;
+    RenderOptions options = best_render_options();
     RenderStats sa, sc;
     sa = render_frame(dense.rs, cam, params, automatic, options);
     options.visibility = raster ? VisibilityMethod::kRaster : VisibilityMethod::kTrace;

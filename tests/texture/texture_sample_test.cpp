@@ -3,6 +3,7 @@
 // footprint, and accuracy against a supersampled reference on a checkerboard plane
 // running to the horizon.
 #include "test_util.h"
+#include "isa_kernel_lookup.h"
 
 #include <algorithm>
 #include <cmath>
@@ -47,7 +48,7 @@ void TextureSample_every_width_matches_scalar(void** state) {
   const std::size_t n = 4099;  // not a multiple of 16: the masked tail runs too
   int tables = 0;
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const TextureKernels* k = texture_kernels_for(isa);
+    const TextureKernels* k = family_kernels(isa, &IsaKernels::texture);
     if (!k) {
       std::printf("texture sample: %s not run (CPU lacks it)\n", isa);
       continue;
@@ -102,7 +103,7 @@ MipPyramid numbered_4x4() {
 void TextureSample_wrap_and_clamp_at_the_borders(void** state) {
   const MipPyramid p = numbered_4x4();
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const TextureKernels* k = texture_kernels_for(isa);
+    const TextureKernels* k = family_kernels(isa, &IsaKernels::texture);
     if (!k) continue;
     for (int e = 0; e < 4; ++e) {
       // u at a texel centre, on the left border, on the right border, one period over.
@@ -160,7 +161,7 @@ void TextureSample_level_from_footprint(void** state) {
   const float expect[] = {0, 1, 2, 3, 4, 5, 6, 0, 0, 0, 0, 6, 6, 1.5f, float(std::log2(3.0)), float(std::log2(1.0 + 1e-6))};
   const int n = int(std::size(fps));
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const TextureKernels* k = texture_kernels_for(isa);
+    const TextureKernels* k = family_kernels(isa, &IsaKernels::texture);
     if (!k) continue;
     for (int e = 0; e < 4; ++e) {
       Batch q{std::size_t(n)};
@@ -247,7 +248,7 @@ void TextureSample_checkerboard_to_the_horizon_against_supersampling(void** stat
   q.g.resize(n);
   q.b.resize(n);
   q.a.resize(n);
-  texture_kernels_best()->sample_native(pyramid.view(), WrapMode::kRepeat, WrapMode::kRepeat, q.lookups());
+  (&best_isa_kernels())->texture->sample_native(pyramid.view(), WrapMode::kRepeat, WrapMode::kRepeat, q.lookups());
 
   // Bands by footprint (texels per pixel), near to far. Bounds: measured x ~1.5
   // (measured, AVX2 on Zen 1: RMSE 0.042 / 0.052 / 0.122 / 0.157 / 0.063, max 0.24 /
@@ -275,7 +276,7 @@ void TextureSample_checkerboard_to_the_horizon_against_supersampling(void** stat
         ++b.count;
       }
   std::printf("checkerboard plane %dx%d, trilinear (%s) vs 16x16 supersampled box reference:\n", cam.width, cam.height,
-              texture_kernels_best()->isa_name);
+              (&best_isa_kernels())->texture->isa_name);
   for (Band& b : bands) {
     assert_true(b.count > 0);
     const double rmse = std::sqrt(b.sq / b.count);
