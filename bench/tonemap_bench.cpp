@@ -30,7 +30,7 @@
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 
-#include "render/framebuffer.h"
+#include "texture/framebuffer.h"
 #include "isa_kernel_lookup.h"
 #include "image/tonemap_kernels.h"
 #include "image/tonemap.h"

@@ -41,3 +41,9 @@ foreach(sub install capi conformance)
     add_subdirectory(${sub})
   endif()
 endforeach()
+
+# No #include runs up the layers of src/ (docs/architecture.md gives the order).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME layers_include_only_downwards
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers_include_only_downwards PROPERTIES LABELS "native;layers")

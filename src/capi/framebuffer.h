@@ -10,7 +10,7 @@
 
 #include "capi/device.h"
 #include "image/tonemap.h"
-#include "render/framebuffer.h"
+#include "texture/framebuffer.h"
 
 namespace coray {
 

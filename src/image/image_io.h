@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "render/framebuffer.h"
+#include "texture/framebuffer.h"
 
 namespace coray {
 

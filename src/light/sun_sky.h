@@ -27,7 +27,7 @@
 #include <limits>
 #include <string>
 
-#include "image/image_read.h"
+#include "texture/image_rgba.h"
 #include "light/point_light.h"
 
 namespace coray {

@@ -5,7 +5,7 @@
 #include <cstdint>
 
 #include "render/camera_frame.h"
-#include "render/framebuffer.h"
+#include "texture/framebuffer.h"
 #include "render/render_params.h"
 #include "render/render_scene.h"
 

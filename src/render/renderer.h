@@ -12,7 +12,7 @@
 #include <stdexcept>
 
 #include "image/tonemap.h"
-#include "render/framebuffer.h"
+#include "texture/framebuffer.h"
 #include "render/render_params.h"
 #include "render/render_scene.h"
 

@@ -22,7 +22,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "render/framebuffer.h"
+#include "texture/framebuffer.h"
 
 namespace coray {
 

@@ -25,7 +25,7 @@
 #include "math/vec3_packet.h"
 #include "render/adaptive_aa.h"
 #include "render/camera_frame.h"
-#include "render/framebuffer.h"
+#include "texture/framebuffer.h"
 #include "render/packet_trace.h"
 #include "render/render_scene.h"
 #include "render/visibility_grid.h"

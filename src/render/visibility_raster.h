@@ -77,7 +77,7 @@
 
 #include "accel/scene_accel.h"
 #include "render/camera_frame.h"
-#include "render/framebuffer.h"
+#include "texture/framebuffer.h"
 
 namespace coray {
 

@@ -26,7 +26,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "image/image_read.h"
+#include "texture/image_rgba.h"
 
 namespace coray {
 

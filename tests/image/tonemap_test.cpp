@@ -13,7 +13,7 @@
 #include <random>
 #include <vector>
 
-#include "render/framebuffer.h"
+#include "texture/framebuffer.h"
 #include "image/tonemap.h"
 #include "image/tonemap_kernels.h"
 

@@ -1,4 +1,4 @@
-#include "render/framebuffer.h"
+#include "texture/framebuffer.h"
 
 #include <algorithm>
 #include <cstdlib>

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "render/framebuffer.h"
+#include "texture/framebuffer.h"
 
 // CMocka last: its macros (fail, ...) clash with standard headers.
 #include "test_util.h"
