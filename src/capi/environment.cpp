@@ -19,7 +19,6 @@ extern "C" CORAY_API void coray_environment_desc_init(CorayEnvironmentDesc* desc
   });
 }
 
-
 extern "C" CORAY_API CorayStatus coray_scene_set_environment(CorayScene scene, CorayTexture texture,
                                                              const CorayEnvironmentDesc* desc) {
   return api_call("coray_scene_set_environment", [&](CallContext& call) {

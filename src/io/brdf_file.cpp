@@ -1,4 +1,6 @@
 #include "io/brdf_file.h"
+#include "math/constants.h"
+#include "math/number_text.h"
 
 #include <algorithm>
 #include <bit>
@@ -13,7 +15,6 @@ namespace coray {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr uint32_t kMaxNameBytes = 4096;
 constexpr const char* kTextMagic = "coray_brdf_text";
 
@@ -28,12 +29,6 @@ std::string read_whole_file(const std::string& path) {
   s << in.rdbuf();
   if (in.bad()) throw SceneFileError(SceneFileError::Kind::kIo, path + ": read error");
   return s.str();
-}
-
-std::string float_text(float v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
 }
 
 std::string degrees_text(double rad) {
@@ -110,9 +105,9 @@ void check_axis_value(BrdfTableKind kind, int k, const std::vector<float>& a, st
   const bool increasing = i == 0 || a[i] > a[i - 1];
   if (in_domain && increasing) return;
   const std::string what = std::string("axis ") + std::to_string(k) + " (" + brdf_axis_name(kind, k) + ") value " +
-                           std::to_string(i) + " = " + float_text(a[i]);
-  if (!in_domain) parse_error(where(), what + " is outside [0, " + float_text(hi) + "]");
-  parse_error(where(), what + " is not greater than value " + std::to_string(i - 1) + " = " + float_text(a[i - 1]));
+                           std::to_string(i) + " = " + number_text(a[i]);
+  if (!in_domain) parse_error(where(), what + " is outside [0, " + number_text(hi) + "]");
+  parse_error(where(), what + " is not greater than value " + std::to_string(i - 1) + " = " + number_text(a[i - 1]));
 }
 
 template <class Where>
@@ -120,7 +115,7 @@ void check_rgb_value(float v, std::size_t i, const Where& where) {
   if (std::isfinite(v) && v >= 0.0f) return;
   static const char* const kChannel[3] = {"r", "g", "b"};
   const std::string what = "rgb value " + std::to_string(i) + " (node " + std::to_string(i / 3) + ", " +
-                           kChannel[i % 3] + ") = " + float_text(v);
+                           kChannel[i % 3] + ") = " + number_text(v);
   parse_error(where(), what + (std::isfinite(v) ? " is negative" : " is not finite"));
 }
 
@@ -594,7 +589,7 @@ std::vector<float> grid_field(const std::string& bytes, const std::vector<Tensor
     g[i] = load_f32(bytes.data() + f.offset + 4 * i);
     if (!std::isfinite(g[i]) || (i > 0 && !(g[i] > g[i - 1])))
       parse_error(name + ": byte " + std::to_string(f.offset + 4 * i),
-                  std::string("field '") + field + "' value " + std::to_string(i) + " = " + float_text(g[i]) +
+                  std::string("field '") + field + "' value " + std::to_string(i) + " = " + number_text(g[i]) +
                       " is not finite and increasing");
   }
   return g;
@@ -685,12 +680,12 @@ std::string brdf_table_to_text(const BrdfTable& table) {
   for (int k = 0; k < table.axis_count(); ++k) {
     out += std::string("axis ") + brdf_axis_name(table.kind(), k) + " " + std::to_string(table.axis(k).size()) + "\n";
     for (std::size_t i = 0; i < table.axis(k).size(); ++i)
-      out += float_text(table.axis(k)[i]) + ((i + 1) % 8 == 0 || i + 1 == table.axis(k).size() ? "\n" : " ");
+      out += number_text(table.axis(k)[i]) + ((i + 1) % 8 == 0 || i + 1 == table.axis(k).size() ? "\n" : " ");
   }
   out += "data\n";
   const std::vector<float> rgb = table.rgb();
   for (std::size_t i = 0; i < rgb.size(); i += 3)
-    out += float_text(rgb[i]) + " " + float_text(rgb[i + 1]) + " " + float_text(rgb[i + 2]) + "\n";
+    out += number_text(rgb[i]) + " " + number_text(rgb[i + 1]) + " " + number_text(rgb[i + 2]) + "\n";
   out += "end\n";
   return out;
 }
@@ -758,7 +753,7 @@ PbsdfData parse_pbsdf(const std::string& bytes, const std::string& name) {
     const float v = load_f32(bytes.data() + m.offset + 64 * c);  // element [.., 0, 0]
     data.m00[std::size_t(c)] = std::isnan(v) ? 0.0f : v;
     if (std::isinf(v))
-      parse_error(name + ": byte " + std::to_string(m.offset + 64 * c), "M00 value " + float_text(v) + " is infinite");
+      parse_error(name + ": byte " + std::to_string(m.offset + 64 * c), "M00 value " + number_text(v) + " is infinite");
   }
   return data;
 }

@@ -1,4 +1,5 @@
 #include "io/ies_file.h"
+#include "math/number_text.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -20,12 +21,6 @@ constexpr std::size_t kMaxFileBytes = std::size_t(256) << 20;
 
 [[noreturn]] void fail(const std::string& name, int line, const std::string& problem) {
   throw SceneFileError(SceneFileError::Kind::kParse, name + ":" + std::to_string(line) + ": " + problem);
-}
-
-std::string format_number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
 }
 
 // A token for a message: at most 40 bytes, non-printable bytes as \xHH.
@@ -184,7 +179,7 @@ class NumberStream {
     const double v = number(what);
     if (!(v >= lo && v <= hi) || v != std::floor(v))
       fail(name_, token_line_,
-           std::string(what) + " = " + format_number(v) + " is not an integer in [" + std::to_string(lo) + ", " +
+           std::string(what) + " = " + number_text(v) + " is not an integer in [" + std::to_string(lo) + ", " +
                std::to_string(hi) + "]");
     return int(v);
   }
@@ -263,17 +258,17 @@ IesTilt read_tilt(NumberStream& in) {
   for (int i = 0; i < n; ++i) {
     const double a = in.number([&] { return "TILT angle " + std::to_string(i + 1) + " of " + std::to_string(n); });
     const float af = float(a);
-    if (!(a >= 0.0 && a <= 180.0)) fail(in.name(), in.token_line(), "TILT angle " + format_number(a) + " is outside [0, 180]");
+    if (!(a >= 0.0 && a <= 180.0)) fail(in.name(), in.token_line(), "TILT angle " + number_text(a) + " is outside [0, 180]");
     if (i > 0 && !(af > t.angles_deg[i - 1]))
       fail(in.name(), in.token_line(),
-           "TILT angle " + std::to_string(i + 1) + " = " + format_number(a) + " is not above the previous one (" +
-               format_number(t.angles_deg[i - 1]) + ")");
+           "TILT angle " + std::to_string(i + 1) + " = " + number_text(a) + " is not above the previous one (" +
+               number_text(t.angles_deg[i - 1]) + ")");
     t.angles_deg[i] = af;
   }
   for (int i = 0; i < n; ++i) {
     const double f = in.number([&] { return "TILT multiplying factor " + std::to_string(i + 1) + " of " + std::to_string(n); });
     if (!(f >= 0.0 && f <= 1e6))
-      fail(in.name(), in.token_line(), "TILT multiplying factor " + format_number(f) + " is outside [0, 1e6]");
+      fail(in.name(), in.token_line(), "TILT multiplying factor " + number_text(f) + " is outside [0, 1e6]");
     t.factors[i] = float(f);
   }
   return t;
@@ -365,9 +360,9 @@ IesProfile parse_impl(const std::string& text, const std::string& name, const Ti
   p.lamp_count = in.integer("the number of lamps", 1, 1000000);
   p.lumens_per_lamp = in.number("the lumens per lamp");
   if (!(p.lumens_per_lamp > 0.0 || p.lumens_per_lamp == -1.0))
-    fail(name, in.token_line(), "lumens per lamp = " + format_number(p.lumens_per_lamp) + " is neither positive nor -1 (absolute photometry)");
+    fail(name, in.token_line(), "lumens per lamp = " + number_text(p.lumens_per_lamp) + " is neither positive nor -1 (absolute photometry)");
   p.candela_multiplier = in.number("the candela multiplier");
-  if (!(p.candela_multiplier > 0.0)) fail(name, in.token_line(), "candela multiplier = " + format_number(p.candela_multiplier) + " is not positive");
+  if (!(p.candela_multiplier > 0.0)) fail(name, in.token_line(), "candela multiplier = " + number_text(p.candela_multiplier) + " is not positive");
   const int nv = in.integer("the number of vertical angles", 2, 1000000);
   const int nh = in.integer("the number of horizontal angles", 1, 1000000);
   const int count_line = in.token_line();
@@ -376,7 +371,7 @@ IesProfile parse_impl(const std::string& text, const std::string& name, const Ti
     fail(name, in.token_line(),
          std::string("photometric type ") + (type == 2.0 ? "2 (type B, floodlights: polar axis horizontal)" : "3 (type A, polar axis along the length)") +
              " is not supported: coray reads type C (1) files only; convert the file to type C");
-  if (type != 1.0) fail(name, in.token_line(), "photometric type " + format_number(type) + " is not 1 (C), 2 (B) or 3 (A)");
+  if (type != 1.0) fail(name, in.token_line(), "photometric type " + number_text(type) + " is not 1 (C), 2 (B) or 3 (A)");
   p.photometric_type = IesPhotometricType::kC;
   p.units = IesUnits(in.integer("the units type (1 feet, 2 metres)", 1, 2));
   p.opening.width = in.number("the luminous opening width");
@@ -388,22 +383,22 @@ IesProfile parse_impl(const std::string& text, const std::string& name, const Ti
   p.opening.length_m = std::fabs(p.opening.length) * to_m;
   p.opening.height_m = std::fabs(p.opening.height) * to_m;
   if (p.opening.shape == IesOpeningShape::kOther)
-    warn(in.token_line(), "luminous opening " + format_number(p.opening.width) + " x " + format_number(p.opening.length) + " x " +
-                              format_number(p.opening.height) + " has a sign pattern LM-63 does not define");
+    warn(in.token_line(), "luminous opening " + number_text(p.opening.width) + " x " + number_text(p.opening.length) + " x " +
+                              number_text(p.opening.height) + " has a sign pattern LM-63 does not define");
   p.ballast_factor = in.number("the ballast factor");
-  if (!(p.ballast_factor > 0.0)) fail(name, in.token_line(), "ballast factor = " + format_number(p.ballast_factor) + " is not positive");
+  if (!(p.ballast_factor > 0.0)) fail(name, in.token_line(), "ballast factor = " + number_text(p.ballast_factor) + " is not positive");
   p.ballast_lamp_field = in.number(p.version <= IesVersion::kLm63_1995 ? "the ballast-lamp photometric factor"
                                    : p.version == IesVersion::kLm63_2002 ? "the future-use field (ballast-lamp factor)"
                                                                           : "the file generation type");
   if (p.version <= IesVersion::kLm63_1995 && !(p.ballast_lamp_field > 0.0))
-    fail(name, in.token_line(), "ballast-lamp photometric factor = " + format_number(p.ballast_lamp_field) + " is not positive");
+    fail(name, in.token_line(), "ballast-lamp photometric factor = " + number_text(p.ballast_lamp_field) + " is not positive");
   if (p.version == IesVersion::kLm63_2002 && p.ballast_lamp_field != 1.0)
-    warn(in.token_line(), "the future-use field after the ballast factor is " + format_number(p.ballast_lamp_field) +
+    warn(in.token_line(), "the future-use field after the ballast factor is " + number_text(p.ballast_lamp_field) +
                               ", not 1; LM-63-2002 gives it no meaning, it is not applied");
   p.input_watts = in.number("the input watts");
   const double scale = p.candela_scale();
   if (!(scale > 0.0 && scale * tilt_factor_max < 1e30))
-    fail(name, in.token_line(), "candela multiplier x ballast factors = " + format_number(scale) + " is not in (0, 1e30)");
+    fail(name, in.token_line(), "candela multiplier x ballast factors = " + number_text(scale) + " is not in (0, 1e30)");
 
   const uint64_t needed = uint64_t(nv) + uint64_t(nh) + uint64_t(nv) * uint64_t(nh);
   if (needed > in.max_numbers_left())
@@ -416,16 +411,16 @@ IesProfile parse_impl(const std::string& text, const std::string& name, const Ti
     const double a = in.number([&] { return "vertical angle " + std::to_string(i + 1) + " of " + std::to_string(nv); });
     const float af = float(a);
     if (!(a >= 0.0 && a <= 180.0))
-      fail(name, in.token_line(), "vertical angle " + std::to_string(i + 1) + " = " + format_number(a) + " is outside [0, 180] (type C)");
+      fail(name, in.token_line(), "vertical angle " + std::to_string(i + 1) + " = " + number_text(a) + " is outside [0, 180] (type C)");
     if (i > 0 && !(af > p.vertical_deg[i - 1]))
       fail(name, in.token_line(),
-           "vertical angle " + std::to_string(i + 1) + " = " + format_number(a) + " is not above the previous one (" +
-               format_number(p.vertical_deg[i - 1]) + ")");
+           "vertical angle " + std::to_string(i + 1) + " = " + number_text(a) + " is not above the previous one (" +
+               number_text(p.vertical_deg[i - 1]) + ")");
     p.vertical_deg[i] = af;
   }
   if ((p.vertical_deg.front() != 0.0f && p.vertical_deg.front() != 90.0f) ||
       (p.vertical_deg.back() != 90.0f && p.vertical_deg.back() != 180.0f))
-    warn(in.token_line(), "vertical angles " + format_number(p.vertical_deg.front()) + ".." + format_number(p.vertical_deg.back()) +
+    warn(in.token_line(), "vertical angles " + number_text(p.vertical_deg.front()) + ".." + number_text(p.vertical_deg.back()) +
                               " do not start at 0 or 90 and end at 90 or 180; 0 candela is used outside them");
 
   p.horizontal_deg.resize(std::size_t(nh));
@@ -433,11 +428,11 @@ IesProfile parse_impl(const std::string& text, const std::string& name, const Ti
     const double a = in.number([&] { return "horizontal angle " + std::to_string(i + 1) + " of " + std::to_string(nh); });
     const float af = float(a);
     if (!(a >= 0.0 && a <= 360.0))
-      fail(name, in.token_line(), "horizontal angle " + std::to_string(i + 1) + " = " + format_number(a) + " is outside [0, 360]");
+      fail(name, in.token_line(), "horizontal angle " + std::to_string(i + 1) + " = " + number_text(a) + " is outside [0, 360]");
     if (i > 0 && !(af > p.horizontal_deg[i - 1]))
       fail(name, in.token_line(),
-           "horizontal angle " + std::to_string(i + 1) + " = " + format_number(a) + " is not above the previous one (" +
-               format_number(p.horizontal_deg[i - 1]) + ")");
+           "horizontal angle " + std::to_string(i + 1) + " = " + number_text(a) + " is not above the previous one (" +
+               number_text(p.horizontal_deg[i - 1]) + ")");
     p.horizontal_deg[i] = af;
   }
   std::string message;
@@ -449,14 +444,14 @@ IesProfile parse_impl(const std::string& text, const std::string& name, const Ti
     for (int v = 0; v < nv; ++v) {
       const double c = in.number([&] {
         return "candela value " + std::to_string(v + 1) + " of " + std::to_string(nv) + " at horizontal angle " +
-               format_number(p.horizontal_deg[h]);
+               number_text(p.horizontal_deg[h]);
       });
       if (!(c >= 0.0))
         fail(name, in.token_line(),
-             "candela value " + format_number(c) + " at horizontal angle " + format_number(p.horizontal_deg[h]) +
-                 ", vertical angle " + format_number(p.vertical_deg[v]) + " is negative");
+             "candela value " + number_text(c) + " at horizontal angle " + number_text(p.horizontal_deg[h]) +
+                 ", vertical angle " + number_text(p.vertical_deg[v]) + " is negative");
       if (!(c <= limit))
-        fail(name, in.token_line(), "candela value " + format_number(c) + " times the multiplier and ballast factors overflows a float");
+        fail(name, in.token_line(), "candela value " + number_text(c) + " times the multiplier and ballast factors overflows a float");
       p.candela[std::size_t(h) * nv + v] = c;
     }
 
@@ -523,7 +518,6 @@ const char* ies_opening_shape_name(IesOpeningShape shape) {
   }
   return "?";
 }
-
 
 double IesProfile::ballast_lamp_factor() const {
   return version <= IesVersion::kLm63_1995 ? ballast_lamp_field : 1.0;

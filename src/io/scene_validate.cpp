@@ -1,4 +1,5 @@
 #include "io/scene_validate.h"
+#include "math/number_text.h"
 
 #include <charconv>
 #include <cmath>
@@ -6,16 +7,10 @@
 namespace coray {
 namespace {
 
-std::string validate_value_text(float v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
 std::string check_finite_floats(const char* field, const std::vector<float>& values) {
   for (std::size_t i = 0; i < values.size(); ++i)
     if (!std::isfinite(values[i]))
-      return std::string(field) + "[" + std::to_string(i) + "] = " + validate_value_text(values[i]) + " is not finite";
+      return std::string(field) + "[" + std::to_string(i) + "] = " + number_text(values[i]) + " is not finite";
   return "";
 }
 
@@ -60,21 +55,21 @@ std::string check_tonemap_settings(const TonemapSettings& t) {
   const std::string prefix = "tonemap.";
   if (t.op != TonemapOperator::kReinhard && t.op != TonemapOperator::kExposure && t.op != TonemapOperator::kClamp)
     return prefix + "op = " + std::to_string(uint32_t(t.op)) + " is not an operator (0 reinhard, 1 exposure, 2 clamp)";
-  if (!(std::isfinite(t.key) && t.key > 0.0f)) return prefix + "key = " + validate_value_text(t.key) + " must be finite and > 0";
+  if (!(std::isfinite(t.key) && t.key > 0.0f)) return prefix + "key = " + number_text(t.key) + " must be finite and > 0";
   // white <= 0 selects the automatic white point and +inf disables burn-out
   // (tonemap.h): only NaN is meaningless.
-  if (std::isnan(t.white)) return prefix + "white = " + validate_value_text(t.white) + " is not a number";
+  if (std::isnan(t.white)) return prefix + "white = " + number_text(t.white) + " is not a number";
   if (!(std::isfinite(t.log_average) && t.log_average >= 0.0f))
-    return prefix + "log_average = " + validate_value_text(t.log_average) + " must be finite and >= 0 (0: measure it)";
+    return prefix + "log_average = " + number_text(t.log_average) + " must be finite and >= 0 (0: measure it)";
   if (!(std::isfinite(t.delta) && t.delta > 0.0f))
-    return prefix + "delta = " + validate_value_text(t.delta) + " must be finite and > 0";
-  if (!std::isfinite(t.exposure_ev)) return prefix + "exposure_ev = " + validate_value_text(t.exposure_ev) + " is not finite";
+    return prefix + "delta = " + number_text(t.delta) + " must be finite and > 0";
+  if (!std::isfinite(t.exposure_ev)) return prefix + "exposure_ev = " + number_text(t.exposure_ev) + " is not finite";
   if (t.encoding != TonemapEncoding::kSrgb && t.encoding != TonemapEncoding::kGamma &&
       t.encoding != TonemapEncoding::kLinear)
     return prefix + "encoding = " + std::to_string(uint32_t(t.encoding)) +
            " is not an encoding (0 srgb, 1 gamma, 2 linear)";
   if (!(std::isfinite(t.gamma) && t.gamma > 0.0f))
-    return prefix + "gamma = " + validate_value_text(t.gamma) + " must be finite and > 0";
+    return prefix + "gamma = " + number_text(t.gamma) + " must be finite and > 0";
   return "";
 }
 
@@ -107,7 +102,7 @@ void validate_scene_description(const SceneDescription& scene, const std::string
     for (int k = 0; k < 12; ++k)
       if (!std::isfinite(instance.world_from_object[k]))
         fail_validation(file_name, described_object("instances", i, ""),
-             "world_from_object[" + std::to_string(k) + "] = " + validate_value_text(instance.world_from_object[k]) + " is not finite");
+             "world_from_object[" + std::to_string(k) + "] = " + number_text(instance.world_from_object[k]) + " is not finite");
   }
   for (std::size_t i = 0; i < scene.lights.size(); ++i)
     if (!(problem = check_light(scene.lights[i])).empty()) fail_validation(file_name, described_object("lights", i, ""), problem);

@@ -1,4 +1,5 @@
 #include "light/daylight.h"
+#include "math/number_text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,12 +9,6 @@
 
 namespace coray {
 namespace {
-
-std::string vector_text(const float v[3]) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "(%g, %g, %g)", double(v[0]), double(v[1]), double(v[2]));
-  return buffer;
-}
 
 std::array<double, 3> unit(const float v[3]) {
   const double len = std::sqrt(double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2]);

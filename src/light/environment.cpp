@@ -1,4 +1,5 @@
 #include "light/environment.h"
+#include "math/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +8,6 @@
 
 namespace coray {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Index of the interval of `cdf` (n + 1 increasing entries from 0 to 1) holding u.
 int find_interval(const float* cdf, int n, float u) {

@@ -1,4 +1,6 @@
 #include "light/goniometric.h"
+#include "math/constants.h"
+#include "math/number_text.h"
 
 #include <algorithm>
 #include <cfloat>
@@ -11,15 +13,6 @@
 namespace coray {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadPerDeg = kPi / 180.0;
-
-std::string format_number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
 
 int round_up_pow2(int n) {
   int p = 1;
@@ -69,12 +62,12 @@ bool classify_horizontal_angles(const std::vector<float>& h, HorizontalSymmetry&
   }
   for (std::size_t i = 0; i < h.size(); ++i) {
     if (!(h[i] >= 0.0f && h[i] <= 360.0f)) {
-      message = "horizontal angle " + std::to_string(i + 1) + " = " + format_number(h[i]) + " is outside [0, 360]";
+      message = "horizontal angle " + std::to_string(i + 1) + " = " + number_text(h[i]) + " is outside [0, 360]";
       return false;
     }
     if (i > 0 && !(h[i] > h[i - 1])) {
-      message = "horizontal angle " + std::to_string(i + 1) + " = " + format_number(h[i]) +
-                " is not above the previous one (" + format_number(h[i - 1]) + ")";
+      message = "horizontal angle " + std::to_string(i + 1) + " = " + number_text(h[i]) +
+                " is not above the previous one (" + number_text(h[i - 1]) + ")";
       return false;
     }
   }
@@ -97,7 +90,7 @@ bool classify_horizontal_angles(const std::vector<float>& h, HorizontalSymmetry&
     symmetry = HorizontalSymmetry::kNone;
     return true;
   }
-  message = "horizontal angles " + format_number(first) + ".." + format_number(last) +
+  message = "horizontal angles " + number_text(first) + ".." + number_text(last) +
             " match no LM-63 symmetry (one angle 0, 0..90, 0..180, 90..270, or 0..360)";
   return false;
 }
@@ -161,10 +154,10 @@ GoniometricDistribution::GoniometricDistribution(const PhotometricWeb& web) {
   for (std::size_t i = 0; i < nv; ++i) {
     const float v = web.vertical_deg[i];
     if (!(v >= 0.0f && v <= 180.0f))
-      throw std::invalid_argument("photometric web: vertical angle " + std::to_string(i + 1) + " = " + format_number(v) +
+      throw std::invalid_argument("photometric web: vertical angle " + std::to_string(i + 1) + " = " + number_text(v) +
                                   " is outside [0, 180]");
     if (i > 0 && !(v > web.vertical_deg[i - 1]))
-      throw std::invalid_argument("photometric web: vertical angle " + std::to_string(i + 1) + " = " + format_number(v) +
+      throw std::invalid_argument("photometric web: vertical angle " + std::to_string(i + 1) + " = " + number_text(v) +
                                   " is not above the previous one");
   }
   std::string message;
@@ -174,11 +167,11 @@ GoniometricDistribution::GoniometricDistribution(const PhotometricWeb& web) {
     throw std::invalid_argument("photometric web: " + std::to_string(web.candela.size()) + " candela values for " +
                                 std::to_string(nv) + " x " + std::to_string(nh_in) + " angles");
   if (!(web.scale >= 0.0) || !std::isfinite(web.scale))
-    throw std::invalid_argument("photometric web: scale = " + format_number(web.scale) + " is negative or not finite");
+    throw std::invalid_argument("photometric web: scale = " + number_text(web.scale) + " is negative or not finite");
   for (std::size_t k = 0; k < web.candela.size(); ++k) {
     const double c = web.candela[k];
     if (!(c >= 0.0) || !(c * web.scale <= double(FLT_MAX)))
-      throw std::invalid_argument("photometric web: candela value " + std::to_string(k + 1) + " = " + format_number(c) +
+      throw std::invalid_argument("photometric web: candela value " + std::to_string(k + 1) + " = " + number_text(c) +
                                   (c >= 0.0 ? " times the scale is not a finite float" : " is negative or not a number"));
   }
 

@@ -1,4 +1,5 @@
 #include "light/point_light.h"
+#include "math/number_text.h"
 
 #include <charconv>
 #include <cmath>
@@ -9,28 +10,10 @@ namespace coray {
 namespace {
 
 // Shortest decimal that reads back as the same float ("1.5", "nan", "inf").
-std::string light_value_text(float v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
-std::string light_vector_text(const float v[3]) {
-  // Appended piece by piece: "(" + std::string&& trips GCC 12's false -Wrestrict.
-  std::string text = "(";
-  text += light_value_text(v[0]);
-  text += ", ";
-  text += light_value_text(v[1]);
-  text += ", ";
-  text += light_value_text(v[2]);
-  text += ")";
-  return text;
-}
-
 // Angles are radians in LightParams but usually written in degrees (scene files,
 // the C API's users): the message gives both.
 std::string light_angle_text(float radians) {
-  return light_value_text(radians) + " rad (" + light_value_text(float(double(radians) * 180.0 / std::numbers::pi)) + " deg)";
+  return number_text(radians) + " rad (" + number_text(float(double(radians) * 180.0 / std::numbers::pi)) + " deg)";
 }
 
 bool light_vector_finite(const float v[3]) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
@@ -60,24 +43,24 @@ std::string check_light(const LightParams& light) {
            " is not a light type (0 omni, 1 spot, 2 parallel, 3 directed, 4 linear, 5 disk, 6 rectangle, "
            "7 goniometric)";
   if (!std::isfinite(light.intensity) || light.intensity < 0.0f)
-    return "intensity = " + light_value_text(light.intensity) + " must be finite and >= 0";
+    return "intensity = " + number_text(light.intensity) + " must be finite and >= 0";
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(light.color[i]) || light.color[i] < 0.0f)
-      return "color[" + std::to_string(i) + "] = " + light_value_text(light.color[i]) + " must be finite and >= 0";
+      return "color[" + std::to_string(i) + "] = " + number_text(light.color[i]) + " must be finite and >= 0";
   // The colour is normalized to luminance 1, which needs a positive luminance.
   if (!(rec709_luminance(light.color) > 0.0f))
-    return "color = " + light_vector_text(light.color) + " has luminance 0 and cannot be normalized";
+    return "color = " + vector_text(light.color) + " has luminance 0 and cannot be normalized";
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(light.position[i]))
-      return "position[" + std::to_string(i) + "] = " + light_value_text(light.position[i]) + " is not finite";
+      return "position[" + std::to_string(i) + "] = " + number_text(light.position[i]) + " is not finite";
   if (light.type != LightType::kOmni && light.type != LightType::kLinear && light.type != LightType::kRectangle) {
     for (int i = 0; i < 3; ++i)
       if (!std::isfinite(light.direction[i]))
-        return "direction[" + std::to_string(i) + "] = " + light_value_text(light.direction[i]) + " is not finite";
+        return "direction[" + std::to_string(i) + "] = " + number_text(light.direction[i]) + " is not finite";
     if (light.direction[0] == 0.0f && light.direction[1] == 0.0f && light.direction[2] == 0.0f)
-      return "direction = " + light_vector_text(light.direction) + " must be non-zero";
+      return "direction = " + vector_text(light.direction) + " must be non-zero";
   } else if (!light_vector_finite(light.direction)) {
-    return "direction = " + light_vector_text(light.direction) + " is not finite";
+    return "direction = " + vector_text(light.direction) + " is not finite";
   }
   if (light.type == LightType::kSpot) {
     const float half_pi = float(std::numbers::pi / 2);
@@ -88,37 +71,37 @@ std::string check_light(const LightParams& light) {
              light_angle_text(light.outer_angle) + "]";
   }
   if (!(light.exponent >= 0.0f && light.exponent <= 1.0e4f))
-    return "exponent = " + light_value_text(light.exponent) + " is outside [0, 10000]";
+    return "exponent = " + number_text(light.exponent) + " is outside [0, 10000]";
   if (light_is_area(light.type)) {
     if (!(light.samples >= 1 && light.samples <= 4096))
       return "samples = " + std::to_string(light.samples) + " is outside [1, 4096]";
-    if (!light_vector_finite(light.edge_u)) return "edge_u = " + light_vector_text(light.edge_u) + " is not finite";
-    if (!light_vector_finite(light.edge_v)) return "edge_v = " + light_vector_text(light.edge_v) + " is not finite";
+    if (!light_vector_finite(light.edge_u)) return "edge_u = " + vector_text(light.edge_u) + " is not finite";
+    if (!light_vector_finite(light.edge_v)) return "edge_v = " + vector_text(light.edge_v) + " is not finite";
     const float* u = light.edge_u;
     const float* v = light.edge_v;
     if (light.type == LightType::kLinear && !(u[0] * u[0] + u[1] * u[1] + u[2] * u[2] > 0.0f))
-      return "edge_u = " + light_vector_text(u) + " must be non-zero (the segment)";
+      return "edge_u = " + vector_text(u) + " must be non-zero (the segment)";
     if (light.type == LightType::kRectangle) {
       const float c[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
       if (!(c[0] * c[0] + c[1] * c[1] + c[2] * c[2] > 0.0f))
-        return "edge_u = " + light_vector_text(u) + " and edge_v = " + light_vector_text(v) +
+        return "edge_u = " + vector_text(u) + " and edge_v = " + vector_text(v) +
                " span no area (parallel or zero)";
     }
     if (light.type == LightType::kDisk && !(std::isfinite(light.radius) && light.radius > 0.0f))
-      return "radius = " + light_value_text(light.radius) + " must be finite and > 0";
+      return "radius = " + number_text(light.radius) + " must be finite and > 0";
   }
   if (light.type == LightType::kGoniometric) {
     if (!light.photometry)
       return "a goniometric light needs its photometry (coray_light_create_from_ies(), or \"ies\" in a scene file)";
-    if (!light_vector_finite(light.edge_u)) return "edge_u = " + light_vector_text(light.edge_u) + " is not finite";
-    if (!light_vector_finite(light.up)) return "up = " + light_vector_text(light.up) + " is not finite";
+    if (!light_vector_finite(light.edge_u)) return "edge_u = " + vector_text(light.edge_u) + " is not finite";
+    if (!light_vector_finite(light.up)) return "up = " + vector_text(light.up) + " is not finite";
     if (light.up[0] == 0.0f && light.up[1] == 0.0f && light.up[2] == 0.0f)
-      return "up = " + light_vector_text(light.up) + " must be non-zero";
+      return "up = " + vector_text(light.up) + " must be non-zero";
     try {
       (void)luminaire_frame_aimed(light.direction, light.edge_u);
     } catch (const std::invalid_argument&) {
-      return "edge_u = " + light_vector_text(light.edge_u) + " is parallel to direction = " +
-             light_vector_text(light.direction) + ": it must give the luminaire's horizontal angle 0";
+      return "edge_u = " + vector_text(light.edge_u) + " is parallel to direction = " +
+             vector_text(light.direction) + ": it must give the luminaire's horizontal angle 0";
     }
   }
   return "";

@@ -1,4 +1,6 @@
 #include "light/sun_position.h"
+#include "math/constants.h"
+#include "math/number_text.h"
 
 #include <charconv>
 #include <cmath>
@@ -8,9 +10,7 @@
 namespace coray {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kDegPerRad = 180.0 / kPi;
-constexpr double kRadPerDeg = kPi / 180.0;
 constexpr double kSunRadiusDeg = 0.26667;  // the SPA's apparent solar radius
 
 double deg(double rad) { return rad * kDegPerRad; }
@@ -25,12 +25,6 @@ double limit_degrees(double x) {
 }
 
 // Shortest text that reads back as the same double ("91", "nan", "1e+300").
-std::string value_text(double v) {
-  char buffer[40];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
 // ---------------------------------------------------------------------------
 // Periodic terms, Reda & Andreas (2004) Table A4.2: each row (A, B, C) contributes
 // A cos(B + C * JME). Units: 1e-8 rad (L, B) and 1e-8 AU (R).
@@ -222,7 +216,7 @@ int days_in_month(int year, int month) {
 }
 
 std::string range_message(const char* field, double value, const char* range) {
-  return std::string(field) + " = " + value_text(value) + " must be " + range;
+  return std::string(field) + " = " + number_text(value) + " must be " + range;
 }
 
 bool in_range(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
@@ -248,7 +242,7 @@ std::string check_sun_position_input(const SunPositionInput& in) {
     return range_message("second", in.second, "finite and in [0, 60)");
   if (in.hour == 24 && (in.minute != 0 || in.second != 0))
     return "hour = 24 is allowed only as 24:00:00 (minute = " + std::to_string(in.minute) +
-           ", second = " + value_text(in.second) + ")";
+           ", second = " + number_text(in.second) + ")";
   if (!in_range(in.timezone_hours, -18, 18)) return range_message("timezone_hours", in.timezone_hours, "in [-18, 18]");
   if (!in_range(in.latitude, -90, 90)) return range_message("latitude", in.latitude, "in [-90, 90]");
   if (!in_range(in.longitude, -180, 180)) return range_message("longitude", in.longitude, "in [-180, 180]");
@@ -440,11 +434,11 @@ std::array<double, 3> sun_frame_to_scene(const std::array<double, 3>& v, const s
   // Appended piece by piece: "(" + std::string&& trips GCC 12's false -Wrestrict.
   auto text = [](const std::array<double, 3>& a) {
     std::string t = "(";
-    t += value_text(a[0]);
+    t += number_text(a[0]);
     t += ", ";
-    t += value_text(a[1]);
+    t += number_text(a[1]);
     t += ", ";
-    t += value_text(a[2]);
+    t += number_text(a[2]);
     t += ")";
     return t;
   };

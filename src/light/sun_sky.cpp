@@ -1,4 +1,6 @@
 #include "light/sun_sky.h"
+#include "math/constants.h"
+#include "math/number_text.h"
 
 #include <algorithm>
 #include <charconv>
@@ -12,26 +14,7 @@
 namespace coray {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kRadPerDeg = kPi / 180.0;
-
-std::string value_text(double v) {
-  char buffer[40];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
-// Appended piece by piece: "(" + std::string&& trips GCC 12's false -Wrestrict.
-std::string vector_text(const std::array<double, 3>& v) {
-  std::string text = "(";
-  text += value_text(v[0]);
-  text += ", ";
-  text += value_text(v[1]);
-  text += ", ";
-  text += value_text(v[2]);
-  text += ")";
-  return text;
-}
+std::string vector_text(const std::array<double, 3>& v) { return coray::vector_text(v.data()); }
 
 bool finite3(const std::array<double, 3>& v) {
   return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
@@ -64,26 +47,26 @@ double disc_fraction_above_horizon(double e, double r) {
 
 double sun_angular_radius_rad(double earth_sun_distance_au) {
   if (!(std::isfinite(earth_sun_distance_au) && earth_sun_distance_au > 0))
-    throw std::invalid_argument("earth_sun_distance_au = " + value_text(earth_sun_distance_au) +
+    throw std::invalid_argument("earth_sun_distance_au = " + number_text(earth_sun_distance_au) +
                                 " must be finite and > 0");
   return kSunAngularRadiusRad / earth_sun_distance_au;
 }
 
 double kasten_young_air_mass(double zenith_deg) {
   if (!(zenith_deg >= 0 && zenith_deg < 96))
-    throw std::invalid_argument("zenith_deg = " + value_text(zenith_deg) + " must be in [0, 96)");
+    throw std::invalid_argument("zenith_deg = " + number_text(zenith_deg) + " must be in [0, 96)");
   return 1.0 / (std::cos(zenith_deg * kRadPerDeg) + 0.50572 * std::pow(96.07995 - zenith_deg, -1.6364));
 }
 
 std::string check_sun_illuminance_params(const SunIlluminanceParams& p) {
   if (!(std::isfinite(p.extinction_coefficient) && p.extinction_coefficient > 0 && p.extinction_coefficient <= 10))
-    return "extinction_coefficient = " + value_text(p.extinction_coefficient) + " must be in (0, 10]";
+    return "extinction_coefficient = " + number_text(p.extinction_coefficient) + " must be in (0, 10]";
   if (!(std::isfinite(p.pressure_mbar) && p.pressure_mbar > 0 && p.pressure_mbar <= 1200))
-    return "pressure_mbar = " + value_text(p.pressure_mbar) + " must be in (0, 1200]";
+    return "pressure_mbar = " + number_text(p.pressure_mbar) + " must be in (0, 1200]";
   if (!(std::isfinite(p.earth_sun_distance_au) && p.earth_sun_distance_au > 0.9 && p.earth_sun_distance_au < 1.1))
-    return "earth_sun_distance_au = " + value_text(p.earth_sun_distance_au) + " must be in (0.9, 1.1)";
+    return "earth_sun_distance_au = " + number_text(p.earth_sun_distance_au) + " must be in (0.9, 1.1)";
   if (!(std::isfinite(p.extraterrestrial_lux) && p.extraterrestrial_lux > 0))
-    return "extraterrestrial_lux = " + value_text(p.extraterrestrial_lux) + " must be finite and > 0";
+    return "extraterrestrial_lux = " + number_text(p.extraterrestrial_lux) + " must be finite and > 0";
   return "";
 }
 
@@ -91,7 +74,7 @@ double sun_normal_illuminance_lux(double elevation_deg, const SunIlluminancePara
   const std::string error = check_sun_illuminance_params(p);
   if (!error.empty()) throw std::invalid_argument(error);
   if (!(elevation_deg >= -90 && elevation_deg <= 90))
-    throw std::invalid_argument("elevation_deg = " + value_text(elevation_deg) + " must be in [-90, 90]");
+    throw std::invalid_argument("elevation_deg = " + number_text(elevation_deg) + " must be in [-90, 90]");
   const double radius_deg = sun_angular_radius_rad(p.earth_sun_distance_au) / kRadPerDeg;
   const double visible = disc_fraction_above_horizon(elevation_deg, radius_deg);
   if (visible <= 0) return 0;
@@ -105,7 +88,7 @@ LightParams sun_parallel_light(const std::array<double, 3>& to_sun, double illum
   if (!normalized(to_sun, d))
     throw std::invalid_argument("to_sun = " + vector_text(to_sun) + " must be finite and non-zero");
   if (!(std::isfinite(illuminance_lux) && illuminance_lux >= 0))
-    throw std::invalid_argument("illuminance_lux = " + value_text(illuminance_lux) + " must be finite and >= 0");
+    throw std::invalid_argument("illuminance_lux = " + number_text(illuminance_lux) + " must be finite and >= 0");
   LightParams light;
   light.type = LightType::kParallel;
   for (int i = 0; i < 3; ++i) {
@@ -148,14 +131,14 @@ std::string check_sky_params(const SkyParams& p) {
     return "sun_direction = " + vector_text(p.sun_direction) + " must be finite and non-zero";
   if (d[2] < 0)
     return "sun_direction = " + vector_text(p.sun_direction) + " is below the horizon (elevation " +
-           value_text(std::asin(d[2]) / kRadPerDeg) +
+           number_text(std::asin(d[2]) / kRadPerDeg) +
            " deg); the Preetham model is a daylight model valid for elevation >= 0";
   if (!(std::isfinite(p.turbidity) && p.turbidity >= 1.7 && p.turbidity <= 10))
-    return "turbidity = " + value_text(p.turbidity) + " must be in [1.7, 10]";
+    return "turbidity = " + number_text(p.turbidity) + " must be in [1.7, 10]";
   if (!(std::isfinite(p.ground_albedo) && p.ground_albedo >= 0 && p.ground_albedo <= 1))
-    return "ground_albedo = " + value_text(p.ground_albedo) + " must be in [0, 1]";
+    return "ground_albedo = " + number_text(p.ground_albedo) + " must be in [0, 1]";
   if (!std::isnan(p.sun_illuminance_lux) && !(std::isfinite(p.sun_illuminance_lux) && p.sun_illuminance_lux >= 0))
-    return "sun_illuminance_lux = " + value_text(p.sun_illuminance_lux) + " must be finite and >= 0 (or NaN)";
+    return "sun_illuminance_lux = " + number_text(p.sun_illuminance_lux) + " must be finite and >= 0 (or NaN)";
   return "";
 }
 

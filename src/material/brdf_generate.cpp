@@ -1,4 +1,5 @@
 #include "material/brdf_generate.h"
+#include "math/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,6 @@ namespace coray {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInvPi = 1.0 / kPi;
 
 bool below_horizon(const double wi[3], const double wo[3]) { return !(wi[2] > 0.0) || !(wo[2] > 0.0); }

@@ -1,4 +1,5 @@
 #include "material/brdf_table.h"
+#include "math/constants.h"
 
 #include <algorithm>
 #include <bit>
@@ -11,7 +12,6 @@ namespace coray {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
 
 const char* const kIsotropicAxes[3] = {"theta_in", "theta_out", "phi_diff"};

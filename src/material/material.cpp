@@ -1,4 +1,5 @@
 #include "material/material.h"
+#include "math/number_text.h"
 
 #include <array>
 #include <charconv>
@@ -9,18 +10,12 @@ namespace {
 
 // Shortest decimal that reads back as the same float ("1.5", "nan", "inf"), so a
 // message shows the value the caller actually passed.
-std::string material_value_text(float v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
 std::string material_field(const char* field, int i) { return std::string(field) + "[" + std::to_string(i) + "]"; }
 
 // "" when lo <= v <= hi (false for NaN, so NaN is always rejected).
 std::string check_material_range(const std::string& field, float v, float lo, float hi) {
   if (v >= lo && v <= hi) return "";
-  return field + " = " + material_value_text(v) + " is outside [" + material_value_text(lo) + ", " + material_value_text(hi) + "]";
+  return field + " = " + number_text(v) + " is outside [" + number_text(lo) + ", " + number_text(hi) + "]";
 }
 
 std::string check_material_rgb(const char* field, const float rgb[3], float lo, float hi) {
@@ -31,7 +26,7 @@ std::string check_material_rgb(const char* field, const float rgb[3], float lo, 
 
 std::string check_material_finite(const std::string& field, float v) {
   if (std::isfinite(v)) return "";
-  return field + " = " + material_value_text(v) + " is not finite";
+  return field + " = " + number_text(v) + " is not finite";
 }
 
 }  // namespace
@@ -50,7 +45,7 @@ std::string check_material(const MaterialParams& m, int64_t texture_count) {
   if (!(problem = check_material_range("opacity", m.opacity, 0.0f, 1.0f)).empty()) return problem;
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(m.emission[i]) || m.emission[i] < 0.0f)
-      return material_field("emission", i) + " = " + material_value_text(m.emission[i]) + " must be finite and >= 0";
+      return material_field("emission", i) + " = " + number_text(m.emission[i]) + " must be finite and >= 0";
   for (int i = 0; i < 2; ++i) {
     if (!(problem = check_material_finite(material_field("uv_scale", i), m.uv_scale[i])).empty()) return problem;
     if (!(problem = check_material_finite(material_field("uv_offset", i), m.uv_offset[i])).empty()) return problem;
@@ -67,7 +62,7 @@ std::string check_material(const MaterialParams& m, int64_t texture_count) {
     for (int i = 0; i < 3; ++i) {
       const float sum = m.diffuse[i] + m.specular[i];
       if (sum > 1.0f + 1.0e-6f)
-        return material_field("diffuse", i) + " + " + material_field("specular", i) + " = " + material_value_text(sum) +
+        return material_field("diffuse", i) + " + " + material_field("specular", i) + " = " + number_text(sum) +
                " > 1: the material would create energy";
     }
   }
@@ -79,7 +74,7 @@ std::string check_material(const MaterialParams& m, int64_t texture_count) {
       return "diffuse_texture is set: a tabulated material takes no texture (its BRDF is the table)";
     const BrdfTable::MaxAlbedo a = m.brdf->max_albedo();
     if (a.value > 1.0 + kBrdfAlbedoTolerance)
-      return "the BRDF table \"" + m.brdf->name() + "\" reflects " + material_value_text(float(a.value)) +
+      return "the BRDF table \"" + m.brdf->name() + "\" reflects " + number_text(float(a.value)) +
              " of the light it receives (channel " + std::to_string(a.channel) + "): more than 1 would create energy";
   }
   return "";

@@ -1,4 +1,5 @@
 #include "render/camera_frame.h"
+#include "math/constants.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -37,7 +38,6 @@ CameraFrame make_camera_frame(const CameraParams& camera, int width, int height)
   normalize(f.right);
   cross(f.right, f.forward, f.up);
   normalize(f.up);
-  constexpr double kPi = 3.14159265358979323846;
   const double half = 0.5 * double(camera.vertical_fov_degrees) * kPi / 180.0;
   f.tan_half_height = float(std::tan(half));
   f.tan_half_width = f.tan_half_height * float(width) / float(height);

@@ -1,4 +1,5 @@
 #include "render/render_params.h"
+#include "math/number_text.h"
 
 #include <charconv>
 #include <cmath>
@@ -8,35 +9,17 @@ namespace coray {
 namespace {
 
 // Shortest decimal that reads back as the same float ("1.5", "nan", "inf").
-std::string camera_value_text(float v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
-std::string camera_vector_text(const float v[3]) {
-  // Appended piece by piece: "(" + std::string&& trips GCC 12's false -Wrestrict.
-  std::string text = "(";
-  text += camera_value_text(v[0]);
-  text += ", ";
-  text += camera_value_text(v[1]);
-  text += ", ";
-  text += camera_value_text(v[2]);
-  text += ")";
-  return text;
-}
-
 std::string check_camera_vector(const char* field, const float v[3]) {
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(v[i]))
-      return std::string(field) + "[" + std::to_string(i) + "] = " + camera_value_text(v[i]) + " is not finite";
+      return std::string(field) + "[" + std::to_string(i) + "] = " + number_text(v[i]) + " is not finite";
   return "";
 }
 
 std::string check_render_colour(const char* field, const float v[3]) {
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(v[i]) || v[i] < 0.0f)
-      return std::string(field) + "[" + std::to_string(i) + "] = " + camera_value_text(v[i]) + " must be finite and >= 0";
+      return std::string(field) + "[" + std::to_string(i) + "] = " + number_text(v[i]) + " must be finite and >= 0";
   return "";
 }
 
@@ -63,21 +46,21 @@ std::string check_camera(const CameraParams& camera) {
   }
   const double view_length = std::sqrt(view[0] * view[0] + view[1] * view[1] + view[2] * view[2]);
   if (!(view_length > 0.0))
-    return "look_at = " + camera_vector_text(camera.look_at) + " equals position: the view direction is undefined";
+    return "look_at = " + vector_text(camera.look_at) + " equals position: the view direction is undefined";
   const double up_length = std::sqrt(up[0] * up[0] + up[1] * up[1] + up[2] * up[2]);
-  if (!(up_length > 0.0)) return "up = " + camera_vector_text(camera.up) + " must be non-zero";
+  if (!(up_length > 0.0)) return "up = " + vector_text(camera.up) + " must be non-zero";
   const double cross[3] = {view[1] * up[2] - view[2] * up[1], view[2] * up[0] - view[0] * up[2],
                            view[0] * up[1] - view[1] * up[0]};
   const double sine = std::sqrt(cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]) /
                       (view_length * up_length);
   if (!(sine > 1.0e-6))
-    return "up = " + camera_vector_text(camera.up) + " is parallel to the view direction: the roll is undefined";
+    return "up = " + vector_text(camera.up) + " is parallel to the view direction: the roll is undefined";
   if (!(camera.vertical_fov_degrees > 0.0f && camera.vertical_fov_degrees < 180.0f))
-    return "vertical_fov_degrees = " + camera_value_text(camera.vertical_fov_degrees) + " is outside (0, 180)";
+    return "vertical_fov_degrees = " + number_text(camera.vertical_fov_degrees) + " is outside (0, 180)";
   if (!(std::isfinite(camera.aperture_radius) && camera.aperture_radius >= 0.0f))
-    return "aperture_radius = " + camera_value_text(camera.aperture_radius) + " must be finite and >= 0";
+    return "aperture_radius = " + number_text(camera.aperture_radius) + " must be finite and >= 0";
   if (!std::isfinite(camera.focus_distance))
-    return "focus_distance = " + camera_value_text(camera.focus_distance) + " is not finite";
+    return "focus_distance = " + number_text(camera.focus_distance) + " is not finite";
   return "";
 }
 

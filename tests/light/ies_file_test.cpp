@@ -365,7 +365,7 @@ void IesFile_malformed_inputs_are_refused_with_their_line(void**) {
   expect_parse_error("IESNA:LM-63-2002\nTILT=\n", {"bad.ies:2: TILT= names neither NONE, INCLUDE nor a file"});
   expect_parse_error("IESNA:LM-63-2002\nTILT=INCLUDE\n4 2 0 90 1 1\n", {"bad.ies:3: the lamp-to-luminaire geometry (TILT) = 4"});
   expect_parse_error("IESNA:LM-63-2002\nTILT=INCLUDE\n1 2 90 0 1 1\n", {"TILT angle 2 = 0 is not above the previous one"});
-  expect_parse_error("IESNA:LM-63-2002\nTILT=INCLUDE\n1 100000000 0 90\n", {"the number of TILT angles = 100000000 is not an integer in [1, 100000]"});
+  expect_parse_error("IESNA:LM-63-2002\nTILT=INCLUDE\n1 100000000 0 90\n", {"the number of TILT angles = 1e+08 is not an integer in [1, 100000]"});
   expect_parse_error("IESNA:LM-63-2002\nTILT=INCLUDE\n1 50000 0 90\n", {"50000 TILT angles need 100000 more numbers"});
   expect_parse_error(std::string("IESNA:LM-63-2002\nTILT=NONE\n1 1000 1 3 2 1 2 0 0 0\n1 1 10\n0 45 90\n0 90\n100 50 0\n\x1A"),
                      {"bad.ies:8: expected candela value 1 of 3 at horizontal angle 90, found the DOS end-of-file byte 0x1A"});
