@@ -1,7 +1,7 @@
 # coray — the two set-up commands are `make demo` and `make test`; both bootstrap
 # (install what is missing), build, and then render or test.
 .PHONY: all bootstrap bootstrap-bench bootstrap-library build demo test test-native sanitize bench python \
-  install abi-baseline rust-bundled-check clean
+  install wheel abi-baseline rust-bundled-check clean
 
 JOBS ?= $(shell nproc)
 PREFIX ?= $(CURDIR)/build/install
@@ -41,12 +41,18 @@ sanitize: bootstrap
 	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --preset sanitize
 
-# The Python binding, installed into python3 against build/release.
-python: build
-	@rm -rf bindings/python/build
-	@CORAY_LIBRARY_DIR=$(CURDIR)/build/release CORAY_INCLUDE_DIR=$(CURDIR)/include \
-	  python3 -m pip install --no-build-isolation --no-deps --force-reinstall -q \
-	  --disable-pip-version-check bindings/python
+# The Python binding installed into python3 as a user installs it (the wheel compiles
+# libcoray into the package; ccache makes it quick after a build).
+python: bootstrap
+	@python3 -m pip install --no-deps --force-reinstall -q --disable-pip-version-check ./bindings/python
+
+# A wheel and an sdist under build/python-dist, each installed into a fresh venv and
+# checked from another folder; then the wheel repaired to manylinux (auditwheel; needs
+# patchelf >= 0.14.5, from pip).
+wheel: bootstrap
+	@patchelf --version 2>/dev/null | awk '{split($$2, v, "."); exit !(v[1] > 0 || v[2] > 14 || (v[2] == 14 && v[3] >= 5))}' || \
+	  python3 -m pip install -q --disable-pip-version-check 'patchelf>=0.14.5'
+	@bash bindings/python/check_wheel.sh --repair --sdist build/python-dist
 
 # The Rust crates' `bundled` path end to end (bindings/rust/bundled_check.sh): both crates
 # packaged and built from the packages, and a new project's binary run with no variables.

@@ -44,8 +44,12 @@ if(CCACHE_PROGRAM AND TARGET coray_objects)
   endif()
   set(CORAY_PYTHON_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CORAY_CCACHE_BASEDIR} CCACHE_NOHASHDIR=1
       ${CCACHE_PROGRAM})
-  set_target_properties(coray_objects PROPERTIES C_COMPILER_LAUNCHER "${CORAY_PYTHON_LAUNCHER}"
+  foreach(target coray_objects coray_kernels_scalar coray_kernels_sse4 coray_kernels_avx2 coray_kernels_avx512)
+    if(TARGET ${target})
+      set_target_properties(${target} PROPERTIES C_COMPILER_LAUNCHER "${CORAY_PYTHON_LAUNCHER}"
                                                  CXX_COMPILER_LAUNCHER "${CORAY_PYTHON_LAUNCHER}")
+    endif()
+  endforeach()
   set(CMAKE_C_COMPILER_LAUNCHER ${CORAY_PYTHON_LAUNCHER})
 endif()
 
