@@ -21,7 +21,7 @@
 
 #include "coray/coray.h"
 #include "image/tonemap.h"
-#include "light/point_light.h"
+#include "light/lights.h"
 #include "material/material.h"
 #include "render/render_params.h"
 #include "render/renderer.h"

@@ -50,7 +50,6 @@ class DeviceChild : public Object {
   DeviceChild(ObjectType type, std::shared_ptr<Device> device)
       : Object(type), device_(std::move(device)) {}
   Device& device() const { return *device_; }
-  const std::shared_ptr<Device>& device_ptr() const { return device_; }
 
  private:
   std::shared_ptr<Device> device_;

@@ -6,7 +6,7 @@
 #include <mutex>
 
 #include "capi/device.h"
-#include "light/point_light.h"
+#include "light/lights.h"
 
 namespace coray {
 

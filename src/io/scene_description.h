@@ -13,7 +13,7 @@
 #include "image/image_read.h"
 #include "image/tonemap.h"
 #include "light/environment.h"
-#include "light/point_light.h"
+#include "light/lights.h"
 #include "material/material.h"
 #include "render/render_params.h"
 #include "texture/mip_pyramid.h"

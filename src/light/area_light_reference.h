@@ -3,7 +3,7 @@
 // checked against by tests/render/render_analytic_test.cpp and measured against by
 // bench/area_light_bench.cpp. Not used by any kernel.
 //
-// Units as in point_light.h: luminance L in cd/m^2, intensity in cd, illuminance E in
+// Units as in lights.h: luminance L in cd/m^2, intensity in cd, illuminance E in
 // lux. A Lambertian plane of reflectance rho under illuminance E has luminance
 // rho * E / pi.
 //

@@ -21,7 +21,7 @@
 #include <string>
 
 #include "light/environment.h"
-#include "light/point_light.h"
+#include "light/lights.h"
 #include "light/sun_position.h"
 #include "light/sun_sky.h"
 

@@ -1,4 +1,4 @@
-// Point lights for a packet of shading points (see point_light.h for the models and
+// Point lights for a packet of shading points (see lights.h for the models and
 // units). sample_point_light() gives, per lane, the unit direction to the light, the
 // distance to it (+inf for parallel) and the illuminance factor I(direction) / r^2
 // (parallel: E), before the cosine at the surface and before shadows. Goniometric
@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "light/goniometric_eval.h"
-#include "light/point_light.h"
+#include "light/lights.h"
 #include "math/vec3_packet.h"
 #include "simd/fast_math.h"
 

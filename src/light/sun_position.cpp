@@ -431,17 +431,7 @@ std::array<double, 3> sun_frame_to_scene(const std::array<double, 3>& v, const s
   auto finite = [](const std::array<double, 3>& a) {
     return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]);
   };
-  // Appended piece by piece: "(" + std::string&& trips GCC 12's false -Wrestrict.
-  auto text = [](const std::array<double, 3>& a) {
-    std::string t = "(";
-    t += number_text(a[0]);
-    t += ", ";
-    t += number_text(a[1]);
-    t += ", ";
-    t += number_text(a[2]);
-    t += ")";
-    return t;
-  };
+  auto text = [](const std::array<double, 3>& a) { return vector_text(a.data()); };
   auto dot = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
   };

@@ -28,7 +28,7 @@
 #include <string>
 
 #include "texture/image_rgba.h"
-#include "light/point_light.h"
+#include "light/lights.h"
 
 namespace coray {
 

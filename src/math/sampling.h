@@ -27,9 +27,6 @@ inline uint32_t hash32(uint32_t x) {
 
 inline uint32_t hash_combine(uint32_t seed, uint32_t value) { return hash32(seed ^ (value + 0x9e3779b9u + (seed << 6) + (seed >> 2))); }
 
-// Uniform float in [0, 1) from the top 24 bits.
-inline float uniform_float(uint32_t bits) { return float(bits >> 8) * (1.0f / 16777216.0f); }
-
 namespace sampling_detail {
 // Kensler's permute(): a bijection of [0, l) selected by p (cycle-walking hash).
 inline uint32_t permute(uint32_t i, uint32_t l, uint32_t p) {

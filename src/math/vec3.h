@@ -34,14 +34,11 @@ inline float dot(Vec3f a, Vec3f b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline Vec3f cross(Vec3f a, Vec3f b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-inline float length_squared(Vec3f a) { return dot(a, a); }
 inline float length(Vec3f a) { return std::sqrt(dot(a, a)); }
 inline Vec3f normalize(Vec3f a) { return a / length(a); }
 inline Vec3f min(Vec3f a, Vec3f b) { return {std::fmin(a.x, b.x), std::fmin(a.y, b.y), std::fmin(a.z, b.z)}; }
 inline Vec3f max(Vec3f a, Vec3f b) { return {std::fmax(a.x, b.x), std::fmax(a.y, b.y), std::fmax(a.z, b.z)}; }
 inline Vec3f abs(Vec3f a) { return {std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)}; }
-inline float max_component(Vec3f a) { return std::fmax(a.x, std::fmax(a.y, a.z)); }
-inline float min_component(Vec3f a) { return std::fmin(a.x, std::fmin(a.y, a.z)); }
 // Index of the component with the largest magnitude (the lowest index on ties).
 inline int dominant_axis(Vec3f a) {
   Vec3f m = abs(a);

@@ -1,6 +1,7 @@
 // The adaptive anti-aliasing tile kernel for packets of W rays; the design (levels,
 // zones, tables, weights, thresholds) is in adaptive_aa.h, the visibility map in
-// visibility_map_impl.h. adaptive_kernels_<isa>.cpp instantiates it.
+// visibility_map_impl.h. adaptive_kernels_isa.cpp instantiates it (AdaptiveTile below
+// runs the steps).
 //
 // Per tile:
 //   1. the discontinuity map (S x S sub-pixel samples, traced as id-only packets or
@@ -120,256 +121,271 @@ constexpr int zigzag_slot(int zone, int k) { return zone * 5 + k; }
 
 }  // namespace adaptive_detail
 
+namespace adaptive_detail {
+
+using namespace adaptive_aa;
+
+// One tile of an adaptive AA render, in the named steps of the header comment. The
+// steps share the tile's state: the corner matrix, each pixel's level-1 estimate, the
+// pixels past level 1 and their zigzag samples.
 template <int W>
-inline void render_tile_adaptive(const TileJob& job, AdaptiveTileCounters& out) {
-  using namespace adaptive_aa;
-  using namespace adaptive_detail;
+class AdaptiveTile {
+ public:
   using V = vfloat<W>;
-  const RenderScene& rs = *job.scene;
-  const CameraFrame& cam = *job.camera;
-  Framebuffer& fb = *job.framebuffer;
-  const TileRect& rect = job.rect;
-  // One sample of one: area lights and the environment draw sample 0 of their own sets.
-  RenderParams params = *job.params;
-  params.samples_per_pixel = 1;
-  IntegratorCounters counters;
-  const IntegratorContext ctx{rs, params, counters};
-  const int S = params.aa_mode == AaMode::kAdaptiveHigh ? kVisibilityFactorHigh : kVisibilityFactorNormal;
-  const int tw = rect.width(), th = rect.height();
 
-  // 1. Discontinuity map.
-  std::vector<PixelMarks> marks;
-  out.visibility_rays += build_discontinuity_map<W>(rs, cam, job.visibility_raster, rect, S, params.seed, marks);
+  AdaptiveTile(const TileJob& job)
+      : rs_(*job.scene),
+        cam_(*job.camera),
+        fb_(*job.framebuffer),
+        rect_(job.rect),
+        visibility_raster_(job.visibility_raster),
+        params_(one_sample(*job.params)),
+        ctx_{rs_, params_, counters_},
+        tile_width_(rect_.width()),
+        tile_height_(rect_.height()),
+        corner_width_(tile_width_ + 1),
+        pixel_count_(std::size_t(tile_width_) * std::size_t(tile_height_)) {}
 
-  // 2. Level 1: the corner matrix, padded by W so that W-wide loads stay inside.
-  const int cw = tw + 1, ch = th + 1;
-  ShadedPoints corners;
-  for (int j = 0; j < ch; ++j)
-    for (int i = 0; i < cw; ++i) corners.add(float(rect.x0 + i), float(rect.y0 + j));
-  shade_points<W>(ctx, cam, corners);
-  for (std::vector<float>* c : {&corners.r, &corners.g, &corners.b, &corners.hit}) c->resize(c->size() + W, 0.0f);
-  const float* plane[4] = {corners.r.data(), corners.g.data(), corners.b.data(), corners.hit.data()};
+  // 1. The discontinuity map (S x S samples a pixel); returns its sample count.
+  uint64_t map_discontinuities() {
+    const int factor = params_.aa_mode == AaMode::kAdaptiveHigh ? kVisibilityFactorHigh : kVisibilityFactorNormal;
+    return build_discontinuity_map<W>(rs_, cam_, visibility_raster_, rect_, factor, params_.seed, marks_);
+  }
 
-  std::vector<float> result(std::size_t(tw) * std::size_t(th) * 4);
-  std::vector<uint8_t> corner_contrast(std::size_t(tw) * std::size_t(th));
-  std::vector<float> grad_x(corner_contrast.size()), grad_y(corner_contrast.size());
-  for (int py = 0; py < th; ++py) {
-    for (int px0 = 0; px0 < tw; px0 += W) {
-      const std::size_t top = std::size_t(py) * std::size_t(cw) + std::size_t(px0);
-      const std::size_t bottom = top + std::size_t(cw);
-      vmask<W> any_contrast(false);
-      V du(0.0f), dv(0.0f);
-      alignas(64) float avg[4][W];
-      for (int c = 0; c < 4; ++c) {
-        const V a = V::loadu(plane[c] + top), b = V::loadu(plane[c] + top + 1);
-        const V cc = V::loadu(plane[c] + bottom), d = V::loadu(plane[c] + bottom + 1);
-        // (A + B) + (C + D): exactly the value of a constant region.
-        storeu(avg[c], ((a + b) + (cc + d)) * V(0.25f));
-        if (c == 3) break;
-        const V lo = min(min(a, b), min(cc, d)), hi = max(max(a, b), max(cc, d));
-        any_contrast |= contrast(lo, hi);
-        du += abs(a - b) + abs(cc - d);
-        dv += abs(a - cc) + abs(b - d);
-      }
-      alignas(64) float du_s[W], dv_s[W];
-      storeu(du_s, du), storeu(dv_s, dv);
-      const uint32_t contrast_bits = movemask(any_contrast);
-      for (int l = 0; l < W && px0 + l < tw; ++l) {
-        const std::size_t i = std::size_t(py) * std::size_t(tw) + std::size_t(px0 + l);
-        for (int c = 0; c < 4; ++c) result[i * 4 + std::size_t(c)] = avg[c][l];
-        corner_contrast[i] = uint8_t((contrast_bits >> l) & 1u);
-        grad_x[i] = du_s[l], grad_y[i] = dv_s[l];
+  // 2a. Level 1: the shaded corner matrix, padded by W so that W-wide loads stay inside.
+  void shade_corners() {
+    const int corner_height = tile_height_ + 1;
+    for (int j = 0; j < corner_height; ++j)
+      for (int i = 0; i < corner_width_; ++i) corners_.add(float(rect_.x0 + i), float(rect_.y0 + j));
+    shade_points<W>(ctx_, cam_, corners_);
+    for (std::vector<float>* c : {&corners_.r, &corners_.g, &corners_.b, &corners_.hit}) c->resize(c->size() + W, 0.0f);
+    plane_[0] = corners_.r.data(), plane_[1] = corners_.g.data();
+    plane_[2] = corners_.b.data(), plane_[3] = corners_.hit.data();
+  }
+
+  // 2b. W pixels at a time: the average of each pixel's corners (its level-1 value),
+  // whether they contrast, and the colour gradients along x and y.
+  void average_corners() {
+    result_.assign(pixel_count_ * 4, 0.0f);
+    corner_contrast_.assign(pixel_count_, 0);
+    gradient_x_.assign(pixel_count_, 0.0f);
+    gradient_y_.assign(pixel_count_, 0.0f);
+    for (int py = 0; py < tile_height_; ++py) {
+      for (int px0 = 0; px0 < tile_width_; px0 += W) {
+        const std::size_t top = std::size_t(py) * std::size_t(corner_width_) + std::size_t(px0);
+        const std::size_t bottom = top + std::size_t(corner_width_);
+        vmask<W> any_contrast(false);
+        V du(0.0f), dv(0.0f);
+        alignas(64) float average[4][W];
+        for (int c = 0; c < 4; ++c) {
+          const V a = V::loadu(plane_[c] + top), b = V::loadu(plane_[c] + top + 1);
+          const V cc = V::loadu(plane_[c] + bottom), d = V::loadu(plane_[c] + bottom + 1);
+          // (A + B) + (C + D): exactly the value of a constant region.
+          storeu(average[c], ((a + b) + (cc + d)) * V(0.25f));
+          if (c == 3) break;
+          const V lo = min(min(a, b), min(cc, d)), hi = max(max(a, b), max(cc, d));
+          any_contrast |= contrast(lo, hi);
+          du += abs(a - b) + abs(cc - d);
+          dv += abs(a - cc) + abs(b - d);
+        }
+        alignas(64) float du_lanes[W], dv_lanes[W];
+        storeu(du_lanes, du), storeu(dv_lanes, dv);
+        const uint32_t contrast_bits = movemask(any_contrast);
+        for (int l = 0; l < W && px0 + l < tile_width_; ++l) {
+          const std::size_t i = pixel_index(px0 + l, py);
+          for (int c = 0; c < 4; ++c) result_[i * 4 + std::size_t(c)] = average[c][l];
+          corner_contrast_[i] = uint8_t((contrast_bits >> l) & 1u);
+          gradient_x_[i] = du_lanes[l], gradient_y_[i] = dv_lanes[l];
+        }
       }
     }
   }
-  // Thin features: a pixel with a discontinuity inside it whose corners agree holds
+
+  // 2c. The pixels past level 1: marked by the map, with contrasting corners, or next
+  // to a thin feature. A pixel with a discontinuity inside it whose corners agree holds
   // something the corners missed (a wire, a small object; a straight edge through a
-  // pixel always separates a corner), which likely goes on into
-  // the neighbours where the map may have missed it too: those are refined with every
-  // zigzag point traced, and take the pixel's direction votes.
-  std::vector<uint8_t> dilated(corner_contrast.size(), 0);
-  std::vector<PixelMarks> votes = marks;
-  for (int py = 0; py < th; ++py)
-    for (int px = 0; px < tw; ++px) {
-      const std::size_t i = std::size_t(py) * std::size_t(tw) + std::size_t(px);
-      if (!marks[i].inner || corner_contrast[i]) continue;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int qx = px + dx, qy = py + dy;
-          if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= tw || qy >= th) continue;
-          const std::size_t q = std::size_t(qy) * std::size_t(tw) + std::size_t(qx);
-          dilated[q] = 1;
-          votes[q].votes_x = uint16_t(std::min(0xffff, votes[q].votes_x + marks[i].votes_x));
-          votes[q].votes_y = uint16_t(std::min(0xffff, votes[q].votes_y + marks[i].votes_y));
+  // pixel always separates a corner), which likely goes on into the neighbours where
+  // the map may have missed it too: those are refined with every zigzag point traced,
+  // and take the pixel's direction votes.
+  void select_pixels_to_refine() {
+    std::vector<uint8_t> near_thin_feature(pixel_count_, 0);
+    std::vector<PixelMarks> votes = marks_;
+    for (int py = 0; py < tile_height_; ++py)
+      for (int px = 0; px < tile_width_; ++px) {
+        const std::size_t i = pixel_index(px, py);
+        if (!marks_[i].inner || corner_contrast_[i]) continue;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int qx = px + dx, qy = py + dy;
+            if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= tile_width_ || qy >= tile_height_) continue;
+            const std::size_t q = pixel_index(qx, qy);
+            near_thin_feature[q] = 1;
+            votes[q].votes_x = uint16_t(std::min(0xffff, votes[q].votes_x + marks_[i].votes_x));
+            votes[q].votes_y = uint16_t(std::min(0xffff, votes[q].votes_y + marks_[i].votes_y));
+          }
+      }
+    for (int py = 0; py < tile_height_; ++py)
+      for (int px = 0; px < tile_width_; ++px) {
+        const std::size_t i = pixel_index(px, py);
+        const PixelMarks& m = marks_[i];
+        if (!m.marked && !corner_contrast_[i] && !near_thin_feature[i]) continue;
+        RefinePixel pixel{};
+        pixel.px = px, pixel.py = py;
+        // Colour changing more along x than along y: a vertical discontinuity. Equal
+        // (e.g. a thin wire all corners miss): the visibility map's votes decide.
+        pixel.vertical = gradient_x_[i] > gradient_y_[i] ||
+                         (gradient_x_[i] == gradient_y_[i] && votes[i].votes_x > votes[i].votes_y);
+        pixel.vis_zones = m.zones[pixel.vertical ? 1 : 0] | (near_thin_feature[i] ? kAllZones : 0u);
+        for (int k = 0; k < 4; ++k) {
+          const Point2 o = local_corner(pixel.vertical, k);
+          const std::size_t ci =
+              std::size_t(py + int(o.v)) * std::size_t(corner_width_) + std::size_t(px + int(o.u));
+          for (int c = 0; c < 4; ++c) pixel.sample[k][c] = plane_[c][ci];
         }
-    }
-  std::vector<RefinePixel> refine;
-  for (int py = 0; py < th; ++py)
-    for (int px = 0; px < tw; ++px) {
-      const std::size_t i = std::size_t(py) * std::size_t(tw) + std::size_t(px);
-      const PixelMarks& m = marks[i];
-      if (!m.marked && !corner_contrast[i] && !dilated[i]) continue;
-      RefinePixel rp{};
-      rp.px = px, rp.py = py;
-      // Colour changing more along x than along y: a vertical discontinuity. Equal
-      // (e.g. a thin wire all corners miss): the visibility map's votes decide.
-      rp.vertical = grad_x[i] > grad_y[i] || (grad_x[i] == grad_y[i] && votes[i].votes_x > votes[i].votes_y);
-      rp.vis_zones = m.zones[rp.vertical ? 1 : 0] | (dilated[i] ? kAllZones : 0u);
+        refine_.push_back(pixel);
+      }
+  }
+
+  std::size_t refined_pixels() const { return refine_.size(); }
+
+  // 3a. Level 2: E, F, G, H of every pixel left.
+  void shade_level2() {
+    ShadedPoints level2;
+    for (const RefinePixel& pixel : refine_)
       for (int k = 0; k < 4; ++k) {
-        const Point2 o = local_corner(rp.vertical, k);
-        const std::size_t ci = std::size_t(py + int(o.v)) * std::size_t(cw) + std::size_t(px + int(o.u));
-        for (int c = 0; c < 4; ++c) rp.sample[k][c] = plane[c][ci];
+        const Point2 o = local_to_pixel(pixel.vertical, kLevel2Points[std::size_t(k)]);
+        level2.add(float(rect_.x0 + pixel.px) + o.u, float(rect_.y0 + pixel.py) + o.v);
       }
-      refine.push_back(rp);
-    }
-  out.refined_pixels += refine.size();
-
-  // 3. Level 2: E, F, G, H.
-  ShadedPoints level2;
-  for (const RefinePixel& rp : refine)
-    for (int k = 0; k < 4; ++k) {
-      const Point2 o = local_to_pixel(rp.vertical, kLevel2Points[std::size_t(k)]);
-      level2.add(float(rect.x0 + rp.px) + o.u, float(rect.y0 + rp.py) + o.v);
-    }
-  shade_points<W>(ctx, cam, level2);
-  for (std::size_t p = 0; p < refine.size(); ++p) {
-    RefinePixel& rp = refine[p];
-    for (int k = 0; k < 4; ++k) {
-      const std::size_t i = 4 * p + std::size_t(k);
-      rp.sample[kE + k][0] = level2.r[i], rp.sample[kE + k][1] = level2.g[i];
-      rp.sample[kE + k][2] = level2.b[i], rp.sample[kE + k][3] = level2.hit[i];
-    }
-  }
-  // Three quads of comparisons (R, G, B) for W pixels at once; each lane's 4-bit
-  // mask and column case index the discontinuity tables.
-  for (std::size_t p0 = 0; p0 < refine.size(); p0 += W) {
-    uint32_t zones[W] = {};
-    for (int c = 0; c < 3; ++c) {
-      alignas(64) float s[kFixedSamples][W];
-      for (int l = 0; l < W; ++l) {
-        const std::size_t p = p0 + std::size_t(l) < refine.size() ? p0 + std::size_t(l) : p0;
-        for (int k = 0; k < kFixedSamples; ++k) s[k][l] = refine[p].sample[k][c];
+    shade_points<W>(ctx_, cam_, level2);
+    for (std::size_t p = 0; p < refine_.size(); ++p) {
+      RefinePixel& pixel = refine_[p];
+      for (int k = 0; k < 4; ++k) {
+        const std::size_t i = 4 * p + std::size_t(k);
+        pixel.sample[kE + k][0] = level2.r[i], pixel.sample[kE + k][1] = level2.g[i];
+        pixel.sample[kE + k][2] = level2.b[i], pixel.sample[kE + k][3] = level2.hit[i];
       }
-      uint32_t bit[4], column[2];
-      for (int k = 0; k < 4; ++k) bit[k] = movemask(contrast(V::loadu(s[k]), V::loadu(s[kE + k])));
-      column[0] = movemask(contrast(V::loadu(s[kA]), V::loadu(s[kC])));
-      column[1] = movemask(contrast(V::loadu(s[kB]), V::loadu(s[kD])));
-      for (int l = 0; l < W; ++l) {
-        const uint32_t mask = ((bit[0] >> l) & 1u) | (((bit[1] >> l) & 1u) << 1) | (((bit[2] >> l) & 1u) << 2) |
-                              (((bit[3] >> l) & 1u) << 3);
-        const uint32_t column_case = ((column[0] >> l) & 1u) | (((column[1] >> l) & 1u) << 1);
-        zones[l] |= kDiscontinuityTables[column_case][mask];
-      }
-    }
-    for (int l = 0; l < W && p0 + std::size_t(l) < refine.size(); ++l) {
-      RefinePixel& rp = refine[p0 + std::size_t(l)];
-      rp.zones = zones[l] | rp.vis_zones;
-      if (rp.zones == 0) rp.zones = 1u << 4;
     }
   }
 
-  // 4. Level 3: zigzags. state: 0 not needed, 1 traced, 2 interpolated.
-  constexpr int kSlots = kMaxZigzagPoints;
-  std::vector<float> zz(refine.size() * kSlots * 4, 0.0f);
-  std::vector<uint8_t> state(refine.size() * kSlots, 0);
-  auto zone_point = [&](const RefinePixel& rp, int z, int k, ShadedPoints& pts) {
-    const Point2 o = local_to_pixel(rp.vertical, zigzag_point(z, k));
-    pts.add(float(rect.x0 + rp.px) + o.u, float(rect.y0 + rp.py) + o.v);
-  };
-  std::vector<std::size_t> slot_of;
-  auto trace_pass = [&](ShadedPoints& pts) {
-    shade_points<W>(ctx, cam, pts);
-    for (std::size_t i = 0; i < slot_of.size(); ++i) {
-      float* v = &zz[slot_of[i] * 4];
-      v[0] = pts.r[i], v[1] = pts.g[i], v[2] = pts.b[i], v[3] = pts.hit[i];
-      state[slot_of[i]] = 1;
-    }
-  };
-  {  // pass A: even points, and every point of a zone the visibility map marked
-    ShadedPoints pts;
-    slot_of.clear();
-    for (std::size_t p = 0; p < refine.size(); ++p) {
-      const RefinePixel& rp = refine[p];
-      for (int z = 0; z < kZoneCount; ++z) {
-        if (!((rp.zones >> z) & 1u)) continue;
-        const bool all = (rp.vis_zones >> z) & 1u;
-        for (int k = 0; k < kZigzagCount[std::size_t(z)]; ++k)
-          if (k % 2 == 0 || all) {
-            zone_point(rp, z, k, pts);
-            slot_of.push_back(p * kSlots + std::size_t(zigzag_slot(z, k)));
-          }
-      }
-    }
-    trace_pass(pts);
-  }
-  {  // pass B: odd points between contrasting neighbours; the rest interpolated
-    ShadedPoints pts;
-    slot_of.clear();
-    for (std::size_t p = 0; p < refine.size(); ++p) {
-      const RefinePixel& rp = refine[p];
-      for (int z = 0; z < kZoneCount; ++z) {
-        if (!((rp.zones >> z) & 1u)) continue;
-        const int count = kZigzagCount[std::size_t(z)];
-        for (int k = 1; k < count; k += 2) {
-          const std::size_t slot = p * kSlots + std::size_t(zigzag_slot(z, k));
-          if (state[slot]) continue;
-          const float* prev = &zz[(p * kSlots + std::size_t(zigzag_slot(z, k - 1))) * 4];
-          const float* next = k + 1 < count ? &zz[(p * kSlots + std::size_t(zigzag_slot(z, k + 1))) * 4]
-                                            : rp.sample[kZigzagEndSample[std::size_t(z)]];
-          if (contrast1(prev[0], next[0]) || contrast1(prev[1], next[1]) || contrast1(prev[2], next[2]) ||
-              prev[3] != next[3]) {
-            zone_point(rp, z, k, pts);
-            slot_of.push_back(slot);
-          } else {
-            float* v = &zz[slot * 4];
-            for (int c = 0; c < 4; ++c) v[c] = 0.5f * (prev[c] + next[c]);
-            state[slot] = 2;
-          }
-        }
-      }
-    }
-    trace_pass(pts);
-  }
-  // Box filter: each zone by its area.
-  for (std::size_t p = 0; p < refine.size(); ++p) {
-    const RefinePixel& rp = refine[p];
-    float acc[4] = {0, 0, 0, 0};
-    for (int z = 0; z < kZoneCount; ++z) {
-      float zone[4] = {0, 0, 0, 0};
-      if ((rp.zones >> z) & 1u) {
-        const int count = kZigzagCount[std::size_t(z)];
-        for (int k = 0; k < count; ++k) {
-          const float* v = &zz[(p * kSlots + std::size_t(zigzag_slot(z, k))) * 4];
-          for (int c = 0; c < 4; ++c) zone[c] += v[c];
-        }
-        for (int c = 0; c < 4; ++c) zone[c] /= float(count);
-      } else {
-        for (int s = 0; s < kFixedSamples; ++s)
-          for (int c = 0; c < 4; ++c) zone[c] += kZoneSampleWeights[z][s] * rp.sample[s][c];
-      }
-      for (int c = 0; c < 4; ++c) acc[c] += kZoneArea[std::size_t(z)] * zone[c];
-    }
-    float* res = &result[(std::size_t(rp.py) * std::size_t(tw) + std::size_t(rp.px)) * 4];
-    for (int c = 0; c < 4; ++c) res[c] = acc[c];
-  }
-
-  // Write the tile.
-  for (int py = 0; py < th; ++py)
-    for (int px = 0; px < tw; ++px) {
-      const float* res = &result[(std::size_t(py) * std::size_t(tw) + std::size_t(px)) * 4];
-      float* dst = fb.pixel(rect.x0 + px, rect.y0 + py);
+  // 3b. The zones to refine: three quads of comparisons (R, G, B) for W pixels at
+  // once; each lane's 4-bit mask and column case index the discontinuity tables.
+  void flag_zones() {
+    for (std::size_t p0 = 0; p0 < refine_.size(); p0 += W) {
+      uint32_t zones[W] = {};
       for (int c = 0; c < 3; ++c) {
-        const bool ok = std::isfinite(res[c]);
-        dst[c] = ok ? res[c] : 0.0f;
-        out.shading.nonfinite += ok ? 0 : 1;
+        alignas(64) float s[kFixedSamples][W];
+        for (int l = 0; l < W; ++l) {
+          const std::size_t p = p0 + std::size_t(l) < refine_.size() ? p0 + std::size_t(l) : p0;
+          for (int k = 0; k < kFixedSamples; ++k) s[k][l] = refine_[p].sample[k][c];
+        }
+        uint32_t bit[4], column[2];
+        for (int k = 0; k < 4; ++k) bit[k] = movemask(contrast(V::loadu(s[k]), V::loadu(s[kE + k])));
+        column[0] = movemask(contrast(V::loadu(s[kA]), V::loadu(s[kC])));
+        column[1] = movemask(contrast(V::loadu(s[kB]), V::loadu(s[kD])));
+        for (int l = 0; l < W; ++l) {
+          const uint32_t mask = ((bit[0] >> l) & 1u) | (((bit[1] >> l) & 1u) << 1) | (((bit[2] >> l) & 1u) << 2) |
+                                (((bit[3] >> l) & 1u) << 3);
+          const uint32_t column_case = ((column[0] >> l) & 1u) | (((column[1] >> l) & 1u) << 1);
+          zones[l] |= kDiscontinuityTables[column_case][mask];
+        }
       }
-      dst[3] = res[3];
+      for (int l = 0; l < W && p0 + std::size_t(l) < refine_.size(); ++l) {
+        RefinePixel& pixel = refine_[p0 + std::size_t(l)];
+        pixel.zones = zones[l] | pixel.vis_zones;
+        if (pixel.zones == 0) pixel.zones = 1u << 4;
+      }
     }
+  }
 
-  if (fb.aovs() != kAovNone) {
-    // AOVs: one ray through each pixel centre, from the lens centre.
-    const PrimaryRays<W> camera_rays(cam);
-    const int n = tw * th;
+  // 4a. Level 3: the zigzag points of the flagged zones. Pass A traces the even points
+  // and every point of a zone the visibility map marked; pass B the odd points between
+  // contrasting neighbours; the rest are interpolated.
+  void trace_zigzags() {
+    zigzag_.assign(refine_.size() * kSlots * 4, 0.0f);
+    zigzag_state_.assign(refine_.size() * kSlots, kNotNeeded);
+    {
+      Pass pass;
+      for (std::size_t p = 0; p < refine_.size(); ++p) {
+        const RefinePixel& pixel = refine_[p];
+        for (int z = 0; z < kZoneCount; ++z) {
+          if (!((pixel.zones >> z) & 1u)) continue;
+          const bool all = (pixel.vis_zones >> z) & 1u;
+          for (int k = 0; k < kZigzagCount[std::size_t(z)]; ++k)
+            if (k % 2 == 0 || all) add_zigzag_point(pass, p, z, k);
+        }
+      }
+      trace(pass);
+    }
+    {
+      Pass pass;
+      for (std::size_t p = 0; p < refine_.size(); ++p) {
+        const RefinePixel& pixel = refine_[p];
+        for (int z = 0; z < kZoneCount; ++z) {
+          if (!((pixel.zones >> z) & 1u)) continue;
+          const int count = kZigzagCount[std::size_t(z)];
+          for (int k = 1; k < count; k += 2) {
+            const std::size_t slot = zigzag_slot_of(p, z, k);
+            if (zigzag_state_[slot] != kNotNeeded) continue;
+            const float* prev = &zigzag_[zigzag_slot_of(p, z, k - 1) * 4];
+            const float* next = k + 1 < count ? &zigzag_[zigzag_slot_of(p, z, k + 1) * 4]
+                                              : pixel.sample[kZigzagEndSample[std::size_t(z)]];
+            if (contrast1(prev[0], next[0]) || contrast1(prev[1], next[1]) || contrast1(prev[2], next[2]) ||
+                prev[3] != next[3]) {
+              add_zigzag_point(pass, p, z, k);
+            } else {
+              float* v = &zigzag_[slot * 4];
+              for (int c = 0; c < 4; ++c) v[c] = 0.5f * (prev[c] + next[c]);
+              zigzag_state_[slot] = kInterpolated;
+            }
+          }
+        }
+      }
+      trace(pass);
+    }
+  }
+
+  // 4b. The box filter of every refined pixel: each zone by its area.
+  void box_filter_refined() {
+    for (std::size_t p = 0; p < refine_.size(); ++p) {
+      const RefinePixel& pixel = refine_[p];
+      float acc[4] = {0, 0, 0, 0};
+      for (int z = 0; z < kZoneCount; ++z) {
+        float zone[4] = {0, 0, 0, 0};
+        if ((pixel.zones >> z) & 1u) {
+          const int count = kZigzagCount[std::size_t(z)];
+          for (int k = 0; k < count; ++k) {
+            const float* v = &zigzag_[zigzag_slot_of(p, z, k) * 4];
+            for (int c = 0; c < 4; ++c) zone[c] += v[c];
+          }
+          for (int c = 0; c < 4; ++c) zone[c] /= float(count);
+        } else {
+          for (int s = 0; s < kFixedSamples; ++s)
+            for (int c = 0; c < 4; ++c) zone[c] += kZoneSampleWeights[z][s] * pixel.sample[s][c];
+        }
+        for (int c = 0; c < 4; ++c) acc[c] += kZoneArea[std::size_t(z)] * zone[c];
+      }
+      float* res = &result_[pixel_index(pixel.px, pixel.py) * 4];
+      for (int c = 0; c < 4; ++c) res[c] = acc[c];
+    }
+  }
+
+  // Every pixel of the tile into the framebuffer (non-finite colour as 0).
+  void write_pixels() {
+    for (int py = 0; py < tile_height_; ++py)
+      for (int px = 0; px < tile_width_; ++px) {
+        const float* res = &result_[pixel_index(px, py) * 4];
+        float* dst = fb_.pixel(rect_.x0 + px, rect_.y0 + py);
+        for (int c = 0; c < 3; ++c) dst[c] = std::isfinite(res[c]) ? res[c] : 0.0f;
+        dst[3] = res[3];
+      }
+  }
+
+  // The AOV planes, when the framebuffer has any: one ray through each pixel centre,
+  // from the lens centre.
+  void write_aovs() {
+    if (fb_.aovs() == kAovNone) return;
+    const PrimaryRays<W> camera_rays(cam_);
+    const int n = tile_width_ * tile_height_;
     alignas(64) const float lens_centre[W] = {};
     for (int i0 = 0; i0 < n; i0 += W) {
       alignas(64) float sx[W], sy[W];
@@ -378,14 +394,14 @@ inline void render_tile_adaptive(const TileJob& job, AdaptiveTileCounters& out) 
       for (int l = 0; l < W; ++l) {
         const int i = i0 + l < n ? i0 + l : n - 1;
         if (i0 + l < n) valid_bits |= 1u << l;
-        sx[l] = float(rect.x0 + i % tw) + 0.5f, sy[l] = float(rect.y0 + i / tw) + 0.5f;
-        pattern[l] = position_seed(params.seed, sx[l], sy[l]);
+        sx[l] = float(rect_.x0 + i % tile_width_) + 0.5f, sy[l] = float(rect_.y0 + i / tile_width_) + 0.5f;
+        pattern[l] = position_seed(params_.seed, sx[l], sy[l]);
       }
       const RayPacketW<W> ray = camera_rays.packet(sx, sy, lens_centre, lens_centre, vmask<W>::from_bits(valid_bits),
-                                                   pattern, 0, V(cam.pixel_spread_angle));
-      counters.primary_rays += uint64_t(popcount(ray.active));
+                                                   pattern, 0, V(cam_.pixel_spread_angle));
+      counters_.primary_rays += uint64_t(popcount(ray.active));
       PrimaryAov<W> aov;
-      radiance<W>(ctx, ray, 0, &aov);
+      radiance<W>(ctx_, ray, 0, &aov);
       alignas(64) float depth[W], nx[W], ny[W], nz[W], ax[W], ay[W], az[W];
       alignas(64) int32_t prim[W];
       storeu(depth, aov.depth);
@@ -393,25 +409,102 @@ inline void render_tile_adaptive(const TileJob& job, AdaptiveTileCounters& out) 
       storeu(ax, aov.albedo.x), storeu(ay, aov.albedo.y), storeu(az, aov.albedo.z);
       storeu(prim, aov.primitive_id);
       for (int l = 0; l < W && i0 + l < n; ++l) {
-        const int x = rect.x0 + (i0 + l) % tw, y = rect.y0 + (i0 + l) / tw;
-        if (float* d = fb.depth()) d[std::size_t(y) * fb.depth_stride() + std::size_t(x)] = depth[l];
-        if (float* nm = fb.normal()) {
-          float* q = nm + std::size_t(y) * fb.normal_stride() + 3 * std::size_t(x);
+        const int x = rect_.x0 + (i0 + l) % tile_width_, y = rect_.y0 + (i0 + l) / tile_width_;
+        if (float* d = fb_.depth()) d[std::size_t(y) * fb_.depth_stride() + std::size_t(x)] = depth[l];
+        if (float* nm = fb_.normal()) {
+          float* q = nm + std::size_t(y) * fb_.normal_stride() + 3 * std::size_t(x);
           q[0] = nx[l], q[1] = ny[l], q[2] = nz[l];
         }
-        if (float* al = fb.albedo()) {
-          float* q = al + std::size_t(y) * fb.albedo_stride() + 3 * std::size_t(x);
+        if (float* al = fb_.albedo()) {
+          float* q = al + std::size_t(y) * fb_.albedo_stride() + 3 * std::size_t(x);
           q[0] = ax[l], q[1] = ay[l], q[2] = az[l];
         }
-        if (uint32_t* id = fb.primitive_id())
-          id[std::size_t(y) * fb.primitive_id_stride() + std::size_t(x)] = uint32_t(prim[l]);
+        if (uint32_t* id = fb_.primitive_id())
+          id[std::size_t(y) * fb_.primitive_id_stride() + std::size_t(x)] = uint32_t(prim[l]);
       }
     }
   }
-  out.shading.primary_rays += counters.primary_rays;
-  out.shading.shadow_rays += counters.shadow_rays;
-  out.shading.secondary_rays += counters.secondary_rays;
-  out.shading.nonfinite += counters.nonfinite;
+
+  const IntegratorCounters& counters() const { return counters_; }
+
+ private:
+  static constexpr int kSlots = kMaxZigzagPoints;
+  enum ZigzagState : uint8_t { kNotNeeded = 0, kTraced = 1, kInterpolated = 2 };
+
+  // The zigzag points one pass traces, and the slots their samples go to.
+  struct Pass {
+    ShadedPoints points;
+    std::vector<std::size_t> slots;
+  };
+
+  // One sample of one: area lights and the environment draw sample 0 of their own sets.
+  static RenderParams one_sample(RenderParams params) {
+    params.samples_per_pixel = 1;
+    return params;
+  }
+
+  std::size_t pixel_index(int px, int py) const { return std::size_t(py) * std::size_t(tile_width_) + std::size_t(px); }
+  static std::size_t zigzag_slot_of(std::size_t pixel, int zone, int k) {
+    return pixel * kSlots + std::size_t(zigzag_slot(zone, k));
+  }
+
+  void add_zigzag_point(Pass& pass, std::size_t p, int zone, int k) const {
+    const RefinePixel& pixel = refine_[p];
+    const Point2 o = local_to_pixel(pixel.vertical, zigzag_point(zone, k));
+    pass.points.add(float(rect_.x0 + pixel.px) + o.u, float(rect_.y0 + pixel.py) + o.v);
+    pass.slots.push_back(zigzag_slot_of(p, zone, k));
+  }
+
+  void trace(Pass& pass) {
+    shade_points<W>(ctx_, cam_, pass.points);
+    for (std::size_t i = 0; i < pass.slots.size(); ++i) {
+      float* v = &zigzag_[pass.slots[i] * 4];
+      v[0] = pass.points.r[i], v[1] = pass.points.g[i], v[2] = pass.points.b[i], v[3] = pass.points.hit[i];
+      zigzag_state_[pass.slots[i]] = kTraced;
+    }
+  }
+
+  const RenderScene& rs_;
+  const CameraFrame& cam_;
+  Framebuffer& fb_;
+  const TileRect& rect_;
+  const VisibilityRaster* visibility_raster_;
+  const RenderParams params_;
+  IntegratorCounters counters_;
+  const IntegratorContext ctx_;
+  const int tile_width_, tile_height_, corner_width_;
+  const std::size_t pixel_count_;
+
+  std::vector<PixelMarks> marks_;              // the discontinuity map, per pixel
+  ShadedPoints corners_;                       // level 1, (w + 1) x (h + 1) + W padding
+  const float* plane_[4] = {};                 // corners_' r, g, b, hit
+  std::vector<float> result_;                  // each pixel's RGBA: level 1, then the box filter
+  std::vector<uint8_t> corner_contrast_;       // level 1: the corners contrast
+  std::vector<float> gradient_x_, gradient_y_;  // level 1: colour change along x, y
+  std::vector<RefinePixel> refine_;            // the pixels past level 1
+  std::vector<float> zigzag_;                  // level 3 samples, kSlots a pixel, RGBA
+  std::vector<uint8_t> zigzag_state_;          // a ZigzagState per slot
+};
+
+}  // namespace adaptive_detail
+
+template <int W>
+inline void render_tile_adaptive(const TileJob& job, AdaptiveTileCounters& out) {
+  adaptive_detail::AdaptiveTile<W> tile(job);
+  out.visibility_rays += tile.map_discontinuities();
+  tile.shade_corners();
+  tile.average_corners();
+  tile.select_pixels_to_refine();
+  out.refined_pixels += tile.refined_pixels();
+  tile.shade_level2();
+  tile.flag_zones();
+  tile.trace_zigzags();
+  tile.box_filter_refined();
+  tile.write_pixels();
+  tile.write_aovs();
+  out.shading.primary_rays += tile.counters().primary_rays;
+  out.shading.shadow_rays += tile.counters().shadow_rays;
+  out.shading.secondary_rays += tile.counters().secondary_rays;
 }
 
 template <int Native>

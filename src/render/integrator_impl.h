@@ -64,7 +64,6 @@ struct IntegratorCounters {
   uint64_t primary_rays = 0;
   uint64_t shadow_rays = 0;
   uint64_t secondary_rays = 0;
-  uint64_t nonfinite = 0;
 };
 
 struct IntegratorContext {

@@ -28,7 +28,6 @@ struct TileCounters {
   uint64_t primary_rays = 0;
   uint64_t shadow_rays = 0;
   uint64_t secondary_rays = 0;
-  uint64_t nonfinite = 0;  // lanes whose radiance was not finite (replaced by 0)
 };
 
 using RenderTileFn = void (*)(const TileJob& job, TileCounters& counters);

@@ -89,7 +89,6 @@ inline void render_tile(const TileJob& job, TileCounters& out) {
         for (int c = 0; c < 3; ++c) {
           const bool ok = std::isfinite(rgb[c]);
           p[c] = ok ? rgb[c] : 0.0f;
-          out.nonfinite += ok ? 0 : 1;
         }
         p[3] = alpha[i];
         if (float* d = fb.depth()) d[std::size_t(py[i]) * fb.depth_stride() + px[i]] = depth[i];

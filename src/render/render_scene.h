@@ -17,7 +17,7 @@
 
 #include "accel/scene_accel.h"
 #include "light/environment.h"
-#include "light/point_light.h"
+#include "light/lights.h"
 #include "material/material.h"
 #include "texture/mip_pyramid.h"
 

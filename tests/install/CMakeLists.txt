@@ -19,8 +19,7 @@ add_test(NAME install_two_copies_in_one_process
 
 add_test(NAME install_tree_builds_a_c99_program
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh ${PROJECT_BINARY_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/tree ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_C_COMPILER}
-          ${PROJECT_SOURCE_DIR})
+          ${CMAKE_CURRENT_BINARY_DIR}/tree ${CMAKE_C_COMPILER} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_header_is_strict_c99 install_header_is_cxx
   install_symbols_are_coray_only_and_versioned install_two_copies_in_one_process
   install_tree_builds_a_c99_program PROPERTIES LABELS "install")

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Installs the build into a fresh prefix, moves the tree (coray.pc and the CMake
-# package must find their prefix from where they are), then builds the C examples and
-# a C99 consumer against it twice, through pkg-config (examples/c/Makefile) and
+# package must find their prefix from where they are), then builds the C examples
+# (strict C99, warnings as errors) against it twice, through pkg-config (examples/c/Makefile) and
 # through find_package (examples/c/CMakeLists.txt), and runs them from another folder
 # with no environment variables: first_program traces a packet, render_scene loads,
 # renders and writes a bundled scene.
-#   check_install.sh BUILD_DIR WORK_DIR TESTS_INSTALL_DIR C_COMPILER REPO
+#   check_install.sh BUILD_DIR WORK_DIR C_COMPILER REPO
 set -euo pipefail
-build="$1"; work="$2"; src="$3"; cc="$4"; repo="$5"
+build="$1"; work="$2"; cc="$3"; repo="$4"
 rm -rf "$work"; mkdir -p "$work"
 cmake --install "$build" --prefix "$work/staged" >/dev/null
 mv "$work/staged" "$work/prefix"   # relocated: nothing may remember the staged path
@@ -33,30 +33,14 @@ run_examples() {  # $1: folder with first_program and render_scene
 # pkg-config, no --define-variable: the .pc file finds its own prefix.
 export PKG_CONFIG_PATH="$libdir/pkgconfig"
 test "$(pkg-config --variable=includedir coray)" -ef "$prefix/include"
-cflags=$(pkg-config --cflags coray)
-libs=$(pkg-config --libs coray)
-"$cc" -std=c99 -pedantic-errors -Wall -Wextra -Werror $cflags "$src/consumer.c" $libs -o "$work/consumer_pc" -lm
-LD_LIBRARY_PATH="$libdir" "$work/consumer_pc"
 cp -r "$doc/examples/c" "$work/examples_pc"
 make -s -C "$work/examples_pc" CC="$cc" CFLAGS="-O2 -Werror -pedantic-errors" >/dev/null
 run_examples "$work/examples_pc"
 unset PKG_CONFIG_PATH
 
 # CMake package.
-mkdir -p "$work/cmake_project"
-cat > "$work/cmake_project/CMakeLists.txt" <<CMAKE
-cmake_minimum_required(VERSION 3.16)
-project(coray_consumer C)
-set(CMAKE_C_STANDARD 99)
-find_package(coray 0.1 REQUIRED)
-add_executable(consumer "$src/consumer.c")
-target_link_libraries(consumer PRIVATE coray::coray m)
-CMAKE
-cmake -S "$work/cmake_project" -B "$work/cmake_build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_C_COMPILER="$cc" >/dev/null
-cmake --build "$work/cmake_build" >/dev/null
-LD_LIBRARY_PATH="$libdir" "$work/cmake_build/consumer"
 cmake -S "$doc/examples/c" -B "$work/examples_cmake" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_C_COMPILER="$cc" \
-  -DCMAKE_C_FLAGS="-Wall -Wextra -Werror" >/dev/null
+  -DCMAKE_C_FLAGS="-Wall -Wextra -Werror -pedantic-errors" >/dev/null
 cmake --build "$work/examples_cmake" >/dev/null
 run_examples "$work/examples_cmake"
 echo "installed tree: headers, library, pkg-config and CMake packages, docs and examples all work"

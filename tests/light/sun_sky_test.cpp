@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "image/image_read.h"
-#include "light/point_light.h"
+#include "light/lights.h"
 #include "light/sun_position.h"
 #include "light/sun_sky.h"
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "light/point_light.h"
+#include "light/lights.h"
 #include "material/material.h"
 #include "render/render_params.h"
 #include "test_util.h"

@@ -1,4 +1,4 @@
-#include "light/point_light.h"
+#include "light/lights.h"
 #include "math/number_text.h"
 
 #include <charconv>
