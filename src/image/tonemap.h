@@ -77,11 +77,8 @@
 // (plus 1e-7 absolute) in float output (the ISAs differ only by FMA contraction and
 // the lane order of the sums), as tests/image/tonemap_test.cpp checks.
 //
-// Speed (bench/tonemap_bench, docs/benchmarks.md): both passes stream the image once;
-// on the measured 2-core Zen 1 the statistics pass runs faster than a memcpy of the
-// same bytes and the mapping pass is bound by the core's instruction throughput
-// rather than by memory (4K, AVX2: the whole operator at 0.40 of memcpy on one thread
-// and 0.8 on two, the map pass alone at 0.53 and 1.16).
+// Speed: measured by bench/tonemap_bench against a memcpy of the same bytes; the
+// figures are in docs/rendering.md ("Tone mapping") and docs/benchmarks.md.
 //
 // Thread-safety: the functions are reentrant; with parallel = true they run over
 // rows with oneTBB in the calling thread's arena (grain: 8 rows for the mapping,

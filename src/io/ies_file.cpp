@@ -276,17 +276,16 @@ IesTilt read_tilt(NumberStream& in) {
 
 using TiltLoader = std::function<std::string(const std::string& file, int line, std::string& tilt_name)>;
 
-IesProfile parse_impl(const std::string& text, const std::string& name, const TiltLoader* tilt_loader) {
-  IesProfile p;
-  p.name = name;
-  auto warn = [&](int line, const std::string& what) { p.warnings.push_back(name + ":" + std::to_string(line) + ": " + what); };
+using WarnFn = std::function<void(int line, const std::string& what)>;
 
-  // ---- Header up to the TILT line.
-  LineReader lines(text);
+// The lines up to TILT=: the version line, keywords and free text into p; returns
+// the TILT value and sets its line. The numbers start after it (lines.position()).
+std::string read_header(LineReader& lines, IesProfile& p, int& tilt_line, const WarnFn& warn) {
+  const std::string& name = p.name;
   std::string_view line;
   bool first = true, found_tilt = false;
   std::string tilt_value;
-  int tilt_line = 0;
+  tilt_line = 0;
   while (lines.next(line)) {
     const std::string_view t = trim(line);
     if (first) {
@@ -330,10 +329,13 @@ IesProfile parse_impl(const std::string& text, const std::string& name, const Ti
   if (p.version == IesVersion::kLm63_2019)
     for (const char* required : {"TEST", "TESTLAB", "ISSUEDATE", "MANUFAC"})
       if (!p.keyword(required)) warn(tilt_line, std::string("LM-63-2019 requires the keyword [") + required + "], absent");
+  return tilt_value;
+}
 
-  NumberStream in(text, lines.position(), tilt_line + 1, name);
-
-  // ---- TILT
+// The TILT section: none, inline (INCLUDE) or a separate file through tilt_loader.
+void read_tilt_section(NumberStream& in, const std::string& tilt_value, int tilt_line, const TiltLoader* tilt_loader,
+                       IesProfile& p) {
+  const std::string& name = p.name;
   if (iequals(tilt_value, "NONE")) {
     p.tilt_kind = IesTiltKind::kNone;
   } else if (iequals(tilt_value, "INCLUDE")) {
@@ -353,6 +355,40 @@ IesProfile parse_impl(const std::string& text, const std::string& name, const Ti
     NumberStream tin(tilt_text, 0, 1, tilt_name);
     p.tilt = read_tilt(tin);
   }
+}
+
+// One axis of the web: count strictly increasing angles in [0, max_degrees] ("vertical",
+// "horizontal"; range_note follows the range in messages).
+std::vector<float> read_angles(NumberStream& in, const std::string& name, const char* axis, int count,
+                               double max_degrees, const char* range_note) {
+  std::vector<float> angles(static_cast<std::size_t>(count));
+  const std::string label = std::string(axis) + " angle ";
+  const std::string range = "[0, " + number_text(max_degrees) + "]" + range_note;
+  for (int i = 0; i < count; ++i) {
+    const double a = in.number([&] { return label + std::to_string(i + 1) + " of " + std::to_string(count); });
+    const float af = float(a);
+    if (!(a >= 0.0 && a <= max_degrees))
+      fail(name, in.token_line(), label + std::to_string(i + 1) + " = " + number_text(a) + " is outside " + range);
+    if (i > 0 && !(af > angles[i - 1]))
+      fail(name, in.token_line(),
+           label + std::to_string(i + 1) + " = " + number_text(a) + " is not above the previous one (" +
+               number_text(angles[i - 1]) + ")");
+    angles[i] = af;
+  }
+  return angles;
+}
+
+IesProfile parse_impl(const std::string& text, const std::string& name, const TiltLoader* tilt_loader) {
+  IesProfile p;
+  p.name = name;
+  const WarnFn warn = [&](int line, const std::string& what) {
+    p.warnings.push_back(name + ":" + std::to_string(line) + ": " + what);
+  };
+  LineReader lines(text);
+  int tilt_line = 0;
+  const std::string tilt_value = read_header(lines, p, tilt_line, warn);
+  NumberStream in(text, lines.position(), tilt_line + 1, name);
+  read_tilt_section(in, tilt_value, tilt_line, tilt_loader, p);
   float tilt_factor_max = 1.0f;
   for (float f : p.tilt.factors) tilt_factor_max = std::max(tilt_factor_max, f);
 
@@ -406,35 +442,12 @@ IesProfile parse_impl(const std::string& text, const std::string& name, const Ti
          std::to_string(nv) + " vertical x " + std::to_string(nh) + " horizontal angles need " + std::to_string(needed) +
              " more numbers, but the rest of the file holds at most " + std::to_string(in.max_numbers_left()));
 
-  p.vertical_deg.resize(std::size_t(nv));
-  for (int i = 0; i < nv; ++i) {
-    const double a = in.number([&] { return "vertical angle " + std::to_string(i + 1) + " of " + std::to_string(nv); });
-    const float af = float(a);
-    if (!(a >= 0.0 && a <= 180.0))
-      fail(name, in.token_line(), "vertical angle " + std::to_string(i + 1) + " = " + number_text(a) + " is outside [0, 180] (type C)");
-    if (i > 0 && !(af > p.vertical_deg[i - 1]))
-      fail(name, in.token_line(),
-           "vertical angle " + std::to_string(i + 1) + " = " + number_text(a) + " is not above the previous one (" +
-               number_text(p.vertical_deg[i - 1]) + ")");
-    p.vertical_deg[i] = af;
-  }
+  p.vertical_deg = read_angles(in, name, "vertical", nv, 180.0, " (type C)");
   if ((p.vertical_deg.front() != 0.0f && p.vertical_deg.front() != 90.0f) ||
       (p.vertical_deg.back() != 90.0f && p.vertical_deg.back() != 180.0f))
     warn(in.token_line(), "vertical angles " + number_text(p.vertical_deg.front()) + ".." + number_text(p.vertical_deg.back()) +
                               " do not start at 0 or 90 and end at 90 or 180; 0 candela is used outside them");
-
-  p.horizontal_deg.resize(std::size_t(nh));
-  for (int i = 0; i < nh; ++i) {
-    const double a = in.number([&] { return "horizontal angle " + std::to_string(i + 1) + " of " + std::to_string(nh); });
-    const float af = float(a);
-    if (!(a >= 0.0 && a <= 360.0))
-      fail(name, in.token_line(), "horizontal angle " + std::to_string(i + 1) + " = " + number_text(a) + " is outside [0, 360]");
-    if (i > 0 && !(af > p.horizontal_deg[i - 1]))
-      fail(name, in.token_line(),
-           "horizontal angle " + std::to_string(i + 1) + " = " + number_text(a) + " is not above the previous one (" +
-               number_text(p.horizontal_deg[i - 1]) + ")");
-    p.horizontal_deg[i] = af;
-  }
+  p.horizontal_deg = read_angles(in, name, "horizontal", nh, 360.0, "");
   std::string message;
   if (!classify_horizontal_angles(p.horizontal_deg, p.symmetry, message)) fail(name, in.token_line(), message);
 

@@ -57,20 +57,10 @@
 // Cost: the projection is linear in the triangles of the scene (instanced ones counted
 // again) however few are visible, the tile pass linear in the samples each triangle's
 // box covers (overdraw included); tracing is about logarithmic in the triangles per
-// ray. Measured (bench/visibility_bench.cpp, 1024x768, one thread, AVX2 W = 8, the
-// map of every tile in ms per frame, projection included; docs/rendering.md has the
-// whole table with the frames):
-//
-//   scene   triangles   S=4 traced  rasterized   S=6 traced  rasterized
-//   demo       80,950          900      97 (9.3x)      1673     156 (10.7x)
-//   edges       2,222          479      50 (9.5x)      1042      91 (11.5x)
-//   car       224,590         1079     151 (7.2x)      2250     255 (8.8x)
-//   glass      45,880         1280     239 (5.4x)      2355     418 (5.6x)
-//   room       14,098          716     126 (5.7x)      1720     300 (5.7x)
-//
-// A sample costs 36-100 ns traced and 3-18 ns drawn, a triangle 145-180 ns to
-// project: rasterizing pays from about 2 samples a triangle, which is the rule of
-// RenderOptions' default (prefer_visibility_raster()).
+// ray. Rasterizing pays from about 2 samples a triangle, which is the rule of
+// RenderOptions' default (prefer_visibility_raster()); the measured costs per scene are
+// in docs/rendering.md ("The visibility map: traced or rasterized") and
+// docs/benchmarks.md (bench/visibility_bench.cpp).
 #pragma once
 #include <cstdint>
 #include <vector>
