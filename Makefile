@@ -75,7 +75,7 @@ install: bootstrap-library
 # Refresh the stored ABI baseline (abi/) from build/release, after checking that
 # tests/install/check_abi.sh reports only compatible changes.
 abi-baseline: build
-	@abidw --headers-dir include/coray --suppressions abi/coray.suppr --no-corpus-path --no-show-locs \
+	@abidw --headers-dir include/coray --suppressions abi/coray.suppr --no-corpus-path --no-comp-dir-path --no-show-locs \
 	  --out-file abi/libcoray.so.0.abi build/release/libcoray.so
 	@echo "abi/libcoray.so.0.abi written: commit it with the change that needed it"
 

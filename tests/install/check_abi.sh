@@ -13,7 +13,7 @@ set -euo pipefail
 lib="$1"; repo="$2"; work="$3"
 rm -rf "$work"; mkdir -p "$work"
 baseline="$repo/abi/libcoray.so.0.abi"
-abidw --headers-dir "$repo/include/coray" --suppressions "$repo/abi/coray.suppr" --no-corpus-path \
+abidw --headers-dir "$repo/include/coray" --suppressions "$repo/abi/coray.suppr" --no-corpus-path --no-comp-dir-path \
   --no-show-locs --out-file "$work/current.abi" "$lib"
 functions=$(grep -c "<function-decl name='coray_" "$work/current.abi" || true)
 exported=$(nm -D --defined-only "$lib" | grep -c " T coray_")
