@@ -213,7 +213,7 @@ class Builder {
  public:
   Builder(const TriangleVertices* tris, const BspBuildSettings& s, uint32_t max_depth)
       : tris_(tris), settings_(s), max_depth_(max_depth),
-        clip_(tris != nullptr && s.clip_triangles && !s.fast_build) {}
+        clip_(tris != nullptr && s.clip_triangles && s.quality != BuildQuality::kLow) {}
 
   // stalls: how many splits in a row led to this node without lowering its
   // reference count (see kMaxStalls).

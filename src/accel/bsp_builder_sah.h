@@ -22,14 +22,22 @@
 
 namespace coray {
 
+// How much build time buys traversal speed (the C API's CorayBuildQuality):
+//   kLow:    binned SAH at every node, no clipping of straddling triangles (rebuilt
+//            often: dynamic geometry, top levels);
+//   kMedium: binned SAH at the upper levels, the exact event sweep with perfect
+//            splits below a node size where it pays (the default);
+//   kHigh:   the exact O(N log N) sweep with perfect splits at every node (static scenes).
+enum class BuildQuality : uint8_t { kLow = 0, kMedium = 1, kHigh = 2 };
+
 struct BspBuildSettings {
+  BuildQuality quality = BuildQuality::kMedium;
   float traversal_cost = 1.0f;      // cost of one inner-node step
   float intersection_cost = 1.5f;   // cost of one primitive test
   float empty_bonus = 0.8f;         // cost factor when a child is empty (Wald & Havran)
   uint32_t max_depth = 0;           // 0: 8 + 1.3 log2(N), at most BspTree::kMaxDepth - 2
   uint32_t max_leaf_size = 0;       // 0: no forced leaf size limit beyond the SAH
   bool clip_triangles = true;       // perfect splits (clip the triangle to the cell)
-  bool fast_build = false;          // for dynamic top levels: allowed to trade quality for speed
 };
 
 struct BspBuildStats {

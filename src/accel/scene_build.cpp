@@ -43,7 +43,7 @@ std::unique_ptr<SceneAccel> build_scene_accel(const InstanceInput* instances, st
     boxes[i] = empty ? empty_box() : rec.world_bounds;
   }
   BspBuildSettings settings;
-  settings.fast_build = dynamic;
+  settings.quality = dynamic ? BuildQuality::kLow : BuildQuality::kMedium;
   if (count > 0xffffffffu) throw std::length_error("coray: too many instances");
   scene->top = build_bsp_boxes(boxes.data(), uint32_t(count), settings);
   scene->bounds = scene->top.bounds;

@@ -19,7 +19,7 @@ struct InstanceInput {
 // `instances`), mesh_owners (each distinct mesh once, in order of first use),
 // bounds (of the non-empty instances), robust and any_transparent. Instances whose
 // mesh is empty (or null) are kept in `instances`, with zero world bounds, but not
-// put in the tree. dynamic -> fast_build.
+// put in the tree. dynamic -> BuildQuality::kLow.
 // World bounds: the 8 corners of the mesh tree's bounds, transformed and rounded
 // outward (see transform_box() in math/affine.h). Identity: exactly the identity.
 // Throws std::bad_alloc / std::length_error (see bsp_builder_sah.h).

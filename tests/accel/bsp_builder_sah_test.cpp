@@ -354,9 +354,9 @@ void bsp_boxes_valid_and_conservative(void** state) {
     }
   boxes[10] = Box3{{1, 1, 1}, {0, 0, 0}};  // empty: left out
   boxes[11] = Box3{{1, 1, 1}, {1, 1, 1}};  // a point: kept
-  for (bool fast : {false, true}) {
+  for (BuildQuality quality : {BuildQuality::kLow, BuildQuality::kMedium, BuildQuality::kHigh}) {
     BspBuildSettings s;
-    s.fast_build = fast;
+    s.quality = quality;
     BspBuildStats st;
     BspTree t = build_bsp_boxes(boxes.data(), uint32_t(boxes.size()), s, &st);
     check_tree(t, uint32_t(boxes.size()));
