@@ -26,6 +26,7 @@ HERE=$(cd "$(dirname "$0")" && pwd)
 
 BENCHES=(
   "ray_bench"
+  "build_bench"
   "tonemap_bench"
   "texture_bench"
   "render_bench"

@@ -1,19 +1,27 @@
-// SAH kd-tree (BSP) builder after Wald and Havran 2006, "On building fast kd-trees
-// for ray tracing, and on doing that in O(N log N)": per-axis events (end, planar,
-// start) sorted once at the root, an SAH sweep per node, classification into
-// left / right / both, perfect splits (straddling triangles are clipped to each
-// child cell, boxes intersected with it) whose new events are sorted and merged
-// with the untouched ones, so no node re-sorts its events.
+// SAH kd-tree (BSP) builders, at three quality levels (BuildQuality below):
+//   - the exact sweep after Wald and Havran 2006, "On building fast kd-trees for ray
+//     tracing, and on doing that in O(N log N)": per-axis events (end, planar, start)
+//     sorted once, an SAH sweep per node, perfect splits (straddling triangles are
+//     clipped to each child cell), new events sorted and merged with the untouched
+//     ones (bsp_builder_exact.cpp);
+//   - binned SAH after Shevtsov, Soupikov and Kapustin 2007: kBins candidate planes
+//     per axis from bin counts, O(n) per node and no events (bsp_builder_binned.cpp).
 //
 // Cells are CLOSED: every primitive that touches a cell in exact arithmetic
 // (including one that only touches its boundary, or lies in a split plane) is
 // referenced by that cell's leaf. Clipped bounds are computed in double and
 // rounded outward, so float error never drops a primitive from a cell.
 //
+// Bounds, whatever the input: depth <= max_depth (8 + 1.3 log2 N by default, at most
+// BspTree::kMaxDepth - 2); references <= kDuplicationBudget (3) N; a leaf holds more
+// than kFallbackLeafRefs (64) references only where no plane inside its cell sends
+// fewer references than it holds to both children (primitives that overlap there),
+// or where the depth limit or the stall limit (bsp_build_parts.h) ended the branch.
+//
 // Layout: see bsp_node.h. nodes[0] is the root; when the root is split, nodes[1] is
 // padding (an empty leaf that no inner node points to) and every child pair starts
-// at an even index. Subtrees above a size threshold are built in parallel with
-// oneTBB; the result is the same for any number of threads.
+// at an even index. Large nodes and subtrees are built in parallel with oneTBB; the
+// result is the same for any number of threads.
 #pragma once
 #include <cstdint>
 

@@ -375,6 +375,13 @@ void bsp_boxes_valid_and_conservative(void** state) {
   }
 }
 
+uint32_t largest_leaf(const BspTree& t) {
+  uint32_t most = 0;
+  for (const BspNode& node : t.nodes)
+    if (node.is_leaf()) most = std::max(most, node.leaf_count());
+  return most;
+}
+
 void bsp_settings_are_honoured(void** state) {
   std::vector<TriangleVertices> t = random_soup(5000, 31, 20, 1);
   BspBuildSettings s;
@@ -386,17 +393,24 @@ void bsp_settings_are_honoured(void** state) {
   s.max_depth = 1000;  // clamped to kMaxDepth - 2
   tree = build_bsp_triangles(t.data(), uint32_t(t.size()), s, &st);
   assert_true(tree.depth <= BspTree::kMaxDepth - 2);
-  // a very expensive traversal step: a single leaf
+  // a very expensive traversal step: the SAH wants one leaf, the fallback split
+  // (kFallbackLeafRefs) still cuts leaves of more than 64 separable triangles
   s = BspBuildSettings{};
   s.traversal_cost = 1e9f;
-  tree = build_bsp_triangles(t.data(), uint32_t(t.size()), s, &st);
-  assert_int_equal(tree.nodes.size(), 1);
-  assert_int_equal(tree.prim_refs.size(), t.size());
-  // ... unless the leaf size is limited
-  s.max_leaf_size = 64;
+  for (BuildQuality quality : {BuildQuality::kLow, BuildQuality::kMedium, BuildQuality::kHigh}) {
+    s.quality = quality;
+    tree = build_bsp_triangles(t.data(), uint32_t(t.size()), s, &st);
+    check_tree(tree, uint32_t(t.size()));
+    assert_true(tree.nodes.size() > 1);
+    printf("  quality %d: largest leaf %u depth %u refs %zu\n", int(quality), largest_leaf(tree), tree.depth, tree.prim_refs.size());
+    assert_true(largest_leaf(tree) <= 64);
+    check_conservative(tree, t, true, 5);
+  }
+  // ... and so does a smaller max_leaf_size
+  s.max_leaf_size = 8;
   tree = build_bsp_triangles(t.data(), uint32_t(t.size()), s, &st);
   check_tree(tree, uint32_t(t.size()));
-  assert_true(tree.nodes.size() > 1);
+  assert_true(largest_leaf(tree) <= 16);
   check_conservative(tree, t, true, 5);
 }
 

@@ -1,0 +1,200 @@
+// The pieces the kd-tree builders share (see bsp_build_parts.h).
+#include "accel/bsp_build_parts.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "math/box.h"
+
+namespace coray::bsp_build {
+
+SplitSearch::SplitSearch(const BspBuildSettings& s, const Box3& cell, uint64_t n, uint64_t max_child_refs)
+    : cell_(cell), kt_(s.traversal_cost), ki_(s.intersection_cost), bonus_(s.empty_bonus), inv_area_(0), n_(n),
+      max_child_refs_(max_child_refs) {
+  const double area = box_surface_area(cell);
+  usable_ = area > 0 && std::isfinite(area);
+  if (usable_) inv_area_ = 1.0 / area;
+}
+
+void SplitSearch::begin_axis(uint32_t k) {
+  axis_ = k;
+  lo_ = cell_.lo[k];
+  hi_ = cell_.hi[k];
+  const uint32_t u = (k + 1) % 3, v = (k + 2) % 3;
+  const double eu = double(cell_.hi[u]) - cell_.lo[u], ev = double(cell_.hi[v]) - cell_.lo[v];
+  cap_ = eu * ev;
+  perim_ = eu + ev;
+}
+
+uint64_t max_child_refs(const NodeState& s, std::size_t n) { return uint64_t(std::floor(s.budget * double(n))); }
+
+SplitChoice choose_split(const Context& c, const SplitCandidates& candidates, std::size_t n) {
+  if (candidates.best.found && candidates.best.cost < double(c.settings.intersection_cost) * double(n))
+    return candidates.best;
+  const bool too_large = n > kFallbackLeafRefs || (c.settings.max_leaf_size != 0 && n > c.settings.max_leaf_size);
+  return too_large ? candidates.separating : SplitChoice{};
+}
+
+NodeState child_state(const NodeState& parent, std::size_t n, std::size_t child_refs, std::size_t total_refs) {
+  NodeState s;
+  s.depth = parent.depth + 1;
+  s.stalls = child_refs >= n ? parent.stalls + 1 : 0;
+  s.budget = parent.budget * double(n) / double(total_refs);
+  return s;
+}
+
+namespace {
+
+// A convex polygon in double: a triangle clipped to boxes.
+struct ClipPolygon {
+  double v[16][3];
+  int count = 0;
+};
+
+// The part of `in` where sign * (x_a - bound) >= 0 (Sutherland-Hodgman).
+void clip_half_space(const ClipPolygon& in, int a, double bound, double sign, ClipPolygon& out) {
+  out.count = 0;
+  for (int i = 0; i < in.count; ++i) {
+    const double* p = in.v[i];
+    const double* q = in.v[(i + 1) % in.count];
+    const double dp = sign * (p[a] - bound), dq = sign * (q[a] - bound);
+    if (dp >= 0) {
+      double* o = out.v[out.count++];
+      o[0] = p[0]; o[1] = p[1]; o[2] = p[2];
+    }
+    if ((dp >= 0) != (dq >= 0)) {
+      const double w = dp / (dp - dq);
+      double* o = out.v[out.count++];
+      for (int c = 0; c < 3; ++c) o[c] = p[c] + w * (q[c] - p[c]);
+      o[a] = bound;
+    }
+  }
+}
+
+// Clips `poly` in place to sign * (x_a - bound) >= 0; a plane that leaves every
+// vertex inside (the usual case) costs one pass of comparisons.
+void clip_in_place(ClipPolygon& poly, int a, double bound, double sign, ClipPolygon& spare) {
+  bool all_inside = true;
+  for (int i = 0; i < poly.count && all_inside; ++i) all_inside = sign * (poly.v[i][a] - bound) >= 0;
+  if (all_inside) return;
+  clip_half_space(poly, a, bound, sign, spare);
+  poly = spare;
+}
+
+// The polygon's bounds widened by tol and rounded outward to float; invalid when empty.
+Box3 rounded_bounds(const ClipPolygon& poly, double tol) {
+  if (poly.count == 0) return empty_box();
+  Box3 r;
+  for (int a = 0; a < 3; ++a) {
+    double lo = poly.v[0][a], hi = lo;
+    for (int i = 1; i < poly.count; ++i) {
+      lo = poly.v[i][a] < lo ? poly.v[i][a] : lo;
+      hi = poly.v[i][a] > hi ? poly.v[i][a] : hi;
+    }
+    lo -= tol;
+    hi += tol;
+    float flo = float(lo), fhi = float(hi);
+    if (double(flo) > lo) flo = float_below(flo);
+    if (double(fhi) < hi) fhi = float_above(fhi);
+    r.lo[a] = flo;
+    r.hi[a] = fhi;
+  }
+  return r;
+}
+
+// Clipping runs in double against the cell widened by a tolerance far above the
+// double rounding error, and the result is rounded outward to float, so float error
+// never drops a primitive from a cell. Returns the tolerance.
+double clip_triangle(const TriangleVertices& t, const Box3& cell, ClipPolygon& poly) {
+  const float* v[3] = {t.v0, t.v1, t.v2};
+  auto larger = [](double a, double b) { return a > b ? a : b; };  // finite input
+  double mag = 0;
+  for (int a = 0; a < 3; ++a) mag = larger(mag, larger(std::fabs(double(cell.lo[a])), std::fabs(double(cell.hi[a]))));
+  poly.count = 3;
+  for (int i = 0; i < 3; ++i)
+    for (int a = 0; a < 3; ++a) {
+      poly.v[i][a] = v[i][a];
+      mag = larger(mag, std::fabs(double(v[i][a])));
+    }
+  const double tol = larger(mag * 1e-12, 1e-300);
+  ClipPolygon spare;
+  for (int a = 0; a < 3 && poly.count > 0; ++a) {
+    clip_in_place(poly, a, double(cell.lo[a]) - tol, 1.0, spare);
+    if (poly.count > 0) clip_in_place(poly, a, double(cell.hi[a]) + tol, -1.0, spare);
+  }
+  return tol;
+}
+
+// The intersection of two finite boxes (no NaN: plain comparisons, which inline,
+// instead of std::fmin / std::fmax).
+inline Box3 finite_box_intersection(const Box3& a, const Box3& b) {
+  Box3 r;
+  for (int i = 0; i < 3; ++i) {
+    r.lo[i] = a.lo[i] > b.lo[i] ? a.lo[i] : b.lo[i];
+    r.hi[i] = a.hi[i] < b.hi[i] ? a.hi[i] : b.hi[i];
+  }
+  return r;
+}
+
+}  // namespace
+
+void child_boxes(const Context& c, const Ref& r, const Box3& cell, const Box3 (&cells)[2], uint32_t k, float p,
+                 Box3 (&out)[2]) {
+  out[0] = finite_box_intersection(r.box, cells[0]);
+  out[1] = finite_box_intersection(r.box, cells[1]);
+  if (!c.clip) return;
+  // The triangle within the parent cell once, then each side of the plane.
+  ClipPolygon poly, half;
+  const double tol = clip_triangle(c.tris[r.prim], cell, poly);
+  for (int side = 0; side < 2; ++side) {
+    if (!box_is_valid(out[side])) continue;
+    clip_half_space(poly, int(k), side == 0 ? double(p) + tol : double(p) - tol, side == 0 ? -1.0 : 1.0, half);
+    out[side] = box_intersection(out[side], rounded_bounds(half, tol));
+  }
+}
+
+void make_leaf(const std::vector<Ref>& refs, uint32_t depth, Output& out, uint32_t node_index) {
+  const std::size_t n = refs.size();
+  const std::size_t offset = out.refs.size();
+  if (n > BspNode::kMaxIndex || offset + n > 0xffffffffull)
+    throw std::length_error("coray: kd-tree exceeds the reference range");
+  for (const Ref& r : refs) out.refs.push_back(r.prim);
+  out.nodes[node_index] = BspNode::make_leaf(uint32_t(n), n ? uint32_t(offset) : 0u);
+  ++out.leaf_count;
+  if (n == 0) ++out.empty_leaf_count;
+  out.depth = std::max(out.depth, depth);
+}
+
+uint32_t add_inner(Output& out, uint32_t node_index, uint32_t axis, float pos) {
+  const std::size_t pair = out.nodes.size();
+  if (pair + 1 > BspNode::kMaxIndex) throw std::length_error("coray: kd-tree exceeds the node index range");
+  out.nodes.resize(pair + 2);
+  out.nodes[node_index] = BspNode::make_inner(axis, pos, uint32_t(pair));
+  return uint32_t(pair);
+}
+
+void splice(const Output& sub, Output& out, uint32_t root_index) {
+  const std::size_t node_base = out.nodes.size();  // even: out holds root, pad, pairs
+  const std::size_t ref_base = out.refs.size();
+  if (node_base + sub.nodes.size() > BspNode::kMaxIndex + 1ull)
+    throw std::length_error("coray: kd-tree exceeds the node index range");
+  if (ref_base + sub.refs.size() > 0xffffffffull) throw std::length_error("coray: kd-tree exceeds the reference range");
+  auto relocate = [&](BspNode node) {
+    if (node.is_leaf()) {
+      if (node.leaf_count() > 0) node.payload += uint32_t(ref_base);
+      return node;
+    }
+    return BspNode::make_inner(node.axis(), node.split(), uint32_t(node.left_child() - 2 + node_base));
+  };
+  out.nodes[root_index] = relocate(sub.nodes[0]);
+  out.nodes.reserve(node_base + sub.nodes.size() - 2);
+  for (std::size_t i = 2; i < sub.nodes.size(); ++i) out.nodes.push_back(relocate(sub.nodes[i]));
+  out.refs.insert(out.refs.end(), sub.refs.begin(), sub.refs.end());
+  out.leaf_count += sub.leaf_count;
+  out.empty_leaf_count += sub.empty_leaf_count;
+  out.event_work += sub.event_work;
+  out.depth = std::max(out.depth, sub.depth);
+}
+
+}  // namespace coray::bsp_build

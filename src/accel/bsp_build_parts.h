@@ -1,0 +1,196 @@
+// The pieces the kd-tree builders share (internal to accel/): the reference of a
+// primitive in a cell, a subtree in the final node layout, the SAH cost of a plane,
+// the rules that end a subtree, and the two ways of building one (exact sweep and
+// binned). bsp_builder_sah.h is the public side; bsp_builder_sah.cpp gathers the root
+// and chooses the builder by BuildQuality.
+#pragma once
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include <tbb/parallel_invoke.h>
+
+#include "accel/bsp_builder_sah.h"
+#include "accel/bsp_tree.h"
+#include "math/box3.h"
+
+namespace coray::bsp_build {
+
+// A primitive within a cell: conservative bounds of its part inside the cell.
+struct Ref {
+  Box3 box;
+  uint32_t prim;
+};
+
+// A (sub)tree in the final layout: nodes[0] its root, nodes[1] padding, pairs from 2.
+struct Output {
+  AlignedVector<BspNode> nodes;
+  std::vector<uint32_t> refs;
+  uint64_t leaf_count = 0, empty_leaf_count = 0, event_work = 0;
+  uint32_t depth = 0;
+
+  Output() { nodes.resize(2, BspNode::make_leaf(0, 0)); }
+};
+
+// What a whole build shares: the input and the limits.
+struct Context {
+  const TriangleVertices* tris;  // null when building over boxes
+  BspBuildSettings settings;
+  uint32_t max_depth;
+  bool clip;  // clip straddling triangles to the child cells (perfect splits)
+};
+
+// Where a node stands: its depth; how many splits in a row led to it without lowering
+// the reference count (kMaxStalls); the factor by which its subtree may still multiply
+// its references (kDuplicationBudget).
+struct NodeState {
+  uint32_t depth = 0;
+  uint32_t stalls = 0;
+  double budget = 0;
+};
+
+// Subtrees above this many references build their children in parallel.
+constexpr std::size_t kParallelRefs = 4096;
+
+// Termination guard (after Havran's limit on "bad refinements"): a node reached by
+// this many splits in a row that did not lower its reference count becomes a leaf.
+// With closed cells every cell around a vertex holds all triangles incident to it,
+// a configuration that looks the same at every scale, so the SAH alone would keep
+// cutting empty space around it down to the depth limit.
+#ifndef CORAY_BSP_MAX_STALLS
+#define CORAY_BSP_MAX_STALLS 6
+#endif
+constexpr uint32_t kMaxStalls = CORAY_BSP_MAX_STALLS;
+
+// Duplication budget: a split that sends nl + nr = r * n references to its children
+// divides its children's budget by r, and only splits with r <= budget are
+// considered, so a tree holds at most kDuplicationBudget * N references. Ordinary
+// meshes stay well below it; without it, heavily overlapping triangles in a flat or
+// thin cell (where the children's areas add up to the parent's, so the SAH rewards
+// every split that lowers both counts) or around a vertex shared by thousands of
+// triangles multiply their references at every level. 3 was measured best on the
+// bunny (docs/benchmarks.md).
+#ifndef CORAY_BSP_DUPLICATION_BUDGET
+#define CORAY_BSP_DUPLICATION_BUDGET 3.0
+#endif
+constexpr double kDuplicationBudget = CORAY_BSP_DUPLICATION_BUDGET;
+
+// The fallback split: a node of more than this many references that the SAH would
+// make a leaf is still split when a plane sends fewer references than the node holds
+// to each child, so a leaf larger than this holds primitives that no plane inside its
+// cell separates (or the depth or stall limit stopped it). Leaves that large cost
+// more than an extra level whatever the SAH's estimate says.
+constexpr std::size_t kFallbackLeafRefs = 64;
+
+// The neighbouring floats of a finite x (bit arithmetic; nextafter is slow).
+inline float float_above(float x) {
+  if (x == 0.0f) return std::numeric_limits<float>::denorm_min();
+  uint32_t b;
+  std::memcpy(&b, &x, 4);
+  b = x > 0 ? b + 1 : b - 1;
+  std::memcpy(&x, &b, 4);
+  return x;
+}
+inline float float_below(float x) { return -float_above(-x); }
+
+struct SplitChoice {
+  bool found = false;
+  uint32_t axis = 0;
+  float pos = 0;
+  double cost = std::numeric_limits<double>::infinity();
+  uint64_t left = 0, right = 0;
+};
+
+// The cheapest plane, and the cheapest of those that send fewer than the node's n
+// references to each child (for the fallback split).
+struct SplitCandidates {
+  SplitChoice best, separating;
+};
+
+// The SAH cost of the candidate planes of one cell, keeping the cheapest: each
+// plane with nl references on its left and nr on its right costs
+//   K_t + K_i (A_l nl + A_r nr) / A,   times the empty bonus when a side is empty.
+// Only planes strictly inside the cell whose children hold at most max_child_refs
+// references count.
+class SplitSearch {
+ public:
+  SplitSearch(const BspBuildSettings& s, const Box3& cell, uint64_t n, uint64_t max_child_refs);
+  bool usable() const { return usable_; }  // false for a cell of zero or infinite area
+  void begin_axis(uint32_t axis);           // the axis of the next consider() calls
+  void consider(float p, uint64_t nl, uint64_t nr) {
+    if (!(p > lo_ && p < hi_) || nl + nr > max_child_refs_) return;
+    const double area_left = 2.0 * (cap_ + (double(p) - lo_) * perim_);
+    const double area_right = 2.0 * (cap_ + (double(hi_) - p) * perim_);
+    double cost = kt_ + ki_ * (area_left * double(nl) + area_right * double(nr)) * inv_area_;
+    if (nl == 0 || nr == 0) cost *= bonus_;
+    if (cost < found_.best.cost) found_.best = SplitChoice{true, axis_, p, cost, nl, nr};
+    if (nl < n_ && nr < n_ && cost < found_.separating.cost) found_.separating = SplitChoice{true, axis_, p, cost, nl, nr};
+  }
+  const SplitCandidates& found() const { return found_; }
+
+ private:
+  const Box3 cell_;
+  double kt_, ki_, bonus_, inv_area_;
+  uint64_t n_, max_child_refs_;
+  bool usable_;
+  uint32_t axis_ = 0;
+  float lo_ = 0, hi_ = 0;
+  double cap_ = 0, perim_ = 0;
+  SplitCandidates found_;
+};
+
+// The search's limit for a node of n references in state s.
+uint64_t max_child_refs(const NodeState& s, std::size_t n);
+
+// The split of a node of n references (found = false: a leaf): the cheapest plane
+// when it costs less than the leaf, else the cheapest separating one when the node
+// holds more than kFallbackLeafRefs or the settings' max_leaf_size.
+SplitChoice choose_split(const Context& c, const SplitCandidates& candidates, std::size_t n);
+
+// The state of a child holding `child_refs` of its parent's n references, when the
+// parent sends `total_refs` to its two children.
+NodeState child_state(const NodeState& parent, std::size_t n, std::size_t child_refs, std::size_t total_refs);
+
+// Conservative bounds of a reference straddling the plane x_k = p of `cell` within
+// each child cell (cells[0] below, cells[1] above), clipped when c.clip; an invalid
+// box for a child it misses.
+void child_boxes(const Context& c, const Ref& r, const Box3& cell, const Box3 (&cells)[2], uint32_t k, float p,
+                 Box3 (&out)[2]);
+
+// Writes a leaf of `refs` at out.nodes[node_index].
+void make_leaf(const std::vector<Ref>& refs, uint32_t depth, Output& out, uint32_t node_index);
+
+// Makes out.nodes[node_index] an inner node and appends its child pair; returns the
+// pair's first index.
+uint32_t add_inner(Output& out, uint32_t node_index, uint32_t axis, float pos);
+
+// Builds the two children of the pair at out.nodes[pair]: build(side, output, index)
+// builds child `side` (0 left, 1 right) at output.nodes[index]. In parallel (each
+// child into its own Output, spliced in order, so the tree does not depend on the
+// thread count) when `parallel`.
+// Appends subtree `sub` (root at 0, pairs from 2) to out, its root at root_index.
+void splice(const Output& sub, Output& out, uint32_t root_index);
+
+template <class BuildChild>
+void build_pair(Output& out, uint32_t pair, bool parallel, BuildChild&& build) {
+  if (!parallel) {
+    build(0, out, pair);
+    build(1, out, pair + 1);
+    return;
+  }
+  Output sub[2];
+  tbb::parallel_invoke([&] { build(0, sub[0], 0u); }, [&] { build(1, sub[1], 0u); });
+  splice(sub[0], out, pair);
+  splice(sub[1], out, pair + 1);
+}
+
+// A subtree over refs in cell, by the exact event sweep (bsp_builder_exact.cpp) or by
+// binned SAH (bsp_builder_binned.cpp; at BuildQuality::kMedium it hands nodes of
+// kExactBelowRefs or fewer to the exact sweep).
+void build_exact(const Context& c, std::vector<Ref>&& refs, const Box3& cell, const NodeState& state, Output& out,
+                 uint32_t node_index);
+void build_binned(const Context& c, std::vector<Ref>&& refs, const Box3& cell, const NodeState& state, Output& out,
+                  uint32_t node_index);
+
+}  // namespace coray::bsp_build
