@@ -29,11 +29,21 @@ void SplitSearch::begin_axis(uint32_t k) {
 
 uint64_t max_child_refs(const NodeState& s, std::size_t n) { return uint64_t(std::floor(s.budget * double(n))); }
 
-SplitChoice choose_split(const Context& c, const SplitCandidates& candidates, std::size_t n) {
-  if (candidates.best.found && candidates.best.cost < double(c.settings.intersection_cost) * double(n))
+namespace {
+bool too_large_for_a_leaf(const Context& c, std::size_t n) {
+  return n > kFallbackLeafRefs || (c.settings.max_leaf_size != 0 && n > c.settings.max_leaf_size);
+}
+}  // namespace
+
+bool may_split(const Context& c, const NodeState& s, std::size_t n) {
+  return n > 0 && s.depth < c.max_depth && (s.stalls < kMaxStalls || too_large_for_a_leaf(c, n));
+}
+
+SplitChoice choose_split(const Context& c, const SplitCandidates& candidates, const NodeState& s, std::size_t n) {
+  if (s.stalls < kMaxStalls && candidates.best.found &&
+      candidates.best.cost < double(c.settings.intersection_cost) * double(n))
     return candidates.best;
-  const bool too_large = n > kFallbackLeafRefs || (c.settings.max_leaf_size != 0 && n > c.settings.max_leaf_size);
-  return too_large ? candidates.separating : SplitChoice{};
+  return too_large_for_a_leaf(c, n) ? candidates.separating : SplitChoice{};
 }
 
 NodeState child_state(const NodeState& parent, std::size_t n, std::size_t child_refs, std::size_t total_refs) {
@@ -154,8 +164,9 @@ void child_boxes(const Context& c, const Ref& r, const Box3& cell, const Box3 (&
   }
 }
 
-void make_leaf(const std::vector<Ref>& refs, uint32_t depth, Output& out, uint32_t node_index) {
+void make_leaf(const std::vector<Ref>& refs, uint32_t depth, Output& out, uint32_t node_index, bool over_budget) {
   const std::size_t n = refs.size();
+  if (over_budget && n > kFallbackLeafRefs) ++out.budget_limited_leaves;
   const std::size_t offset = out.refs.size();
   if (n > BspNode::kMaxIndex || offset + n > 0xffffffffull)
     throw std::length_error("coray: kd-tree exceeds the reference range");
@@ -194,6 +205,7 @@ void splice(const Output& sub, Output& out, uint32_t root_index) {
   out.leaf_count += sub.leaf_count;
   out.empty_leaf_count += sub.empty_leaf_count;
   out.event_work += sub.event_work;
+  out.budget_limited_leaves += sub.budget_limited_leaves;
   out.depth = std::max(out.depth, sub.depth);
 }
 

@@ -28,6 +28,7 @@ struct Output {
   AlignedVector<BspNode> nodes;
   std::vector<uint32_t> refs;
   uint64_t leaf_count = 0, empty_leaf_count = 0, event_work = 0;
+  uint64_t budget_limited_leaves = 0;  // see BspBuildStats
   uint32_t depth = 0;
 
   Output() { nodes.resize(2, BspNode::make_leaf(0, 0)); }
@@ -103,9 +104,11 @@ struct SplitChoice {
 };
 
 // The cheapest plane, and the cheapest of those that send fewer than the node's n
-// references to each child (for the fallback split).
+// references to each child (for the fallback split); whether a separating plane was
+// passed over for the duplication budget.
 struct SplitCandidates {
   SplitChoice best, separating;
+  bool separating_over_budget = false;
 };
 
 // The SAH cost of the candidate planes of one cell, keeping the cheapest: each
@@ -119,7 +122,11 @@ class SplitSearch {
   bool usable() const { return usable_; }  // false for a cell of zero or infinite area
   void begin_axis(uint32_t axis);           // the axis of the next consider() calls
   void consider(float p, uint64_t nl, uint64_t nr) {
-    if (!(p > lo_ && p < hi_) || nl + nr > max_child_refs_) return;
+    if (!(p > lo_ && p < hi_)) return;
+    if (nl + nr > max_child_refs_) {
+      if (nl < n_ && nr < n_) found_.separating_over_budget = true;
+      return;
+    }
     const double area_left = 2.0 * (cap_ + (double(p) - lo_) * perim_);
     const double area_right = 2.0 * (cap_ + (double(hi_) - p) * perim_);
     double cost = kt_ + ki_ * (area_left * double(nl) + area_right * double(nr)) * inv_area_;
@@ -143,10 +150,15 @@ class SplitSearch {
 // The search's limit for a node of n references in state s.
 uint64_t max_child_refs(const NodeState& s, std::size_t n);
 
+// Whether a node of n references in state s looks for a split at all: below the
+// depth limit, and either below the stall limit or large enough for the fallback.
+bool may_split(const Context& c, const NodeState& s, std::size_t n);
+
 // The split of a node of n references (found = false: a leaf): the cheapest plane
-// when it costs less than the leaf, else the cheapest separating one when the node
-// holds more than kFallbackLeafRefs or the settings' max_leaf_size.
-SplitChoice choose_split(const Context& c, const SplitCandidates& candidates, std::size_t n);
+// when it costs less than the leaf and the stall limit is not reached, else the
+// cheapest separating one when the node holds more than kFallbackLeafRefs or the
+// settings' max_leaf_size.
+SplitChoice choose_split(const Context& c, const SplitCandidates& candidates, const NodeState& s, std::size_t n);
 
 // The state of a child holding `child_refs` of its parent's n references, when the
 // parent sends `total_refs` to its two children.
@@ -158,8 +170,11 @@ NodeState child_state(const NodeState& parent, std::size_t n, std::size_t child_
 void child_boxes(const Context& c, const Ref& r, const Box3& cell, const Box3 (&cells)[2], uint32_t k, float p,
                  Box3 (&out)[2]);
 
-// Writes a leaf of `refs` at out.nodes[node_index].
-void make_leaf(const std::vector<Ref>& refs, uint32_t depth, Output& out, uint32_t node_index);
+// Writes a leaf of `refs` at out.nodes[node_index]; over_budget: the duplication
+// budget stopped a separating split of it (counted when it holds more than
+// kFallbackLeafRefs).
+void make_leaf(const std::vector<Ref>& refs, uint32_t depth, Output& out, uint32_t node_index,
+               bool over_budget = false);
 
 // Makes out.nodes[node_index] an inner node and appends its child pair; returns the
 // pair's first index.
@@ -186,8 +201,7 @@ void build_pair(Output& out, uint32_t pair, bool parallel, BuildChild&& build) {
 }
 
 // A subtree over refs in cell, by the exact event sweep (bsp_builder_exact.cpp) or by
-// binned SAH (bsp_builder_binned.cpp; at BuildQuality::kMedium it hands nodes of
-// kExactBelowRefs or fewer to the exact sweep).
+// binned SAH (bsp_builder_binned.cpp).
 void build_exact(const Context& c, std::vector<Ref>&& refs, const Box3& cell, const NodeState& state, Output& out,
                  uint32_t node_index);
 void build_binned(const Context& c, std::vector<Ref>&& refs, const Box3& cell, const NodeState& state, Output& out,

@@ -1,4 +1,4 @@
-// Binned SAH for the kd-tree (BuildQuality::kLow and the upper levels of kMedium),
+// Binned SAH for the kd-tree (BuildQuality::kLow, and kMedium with clipping),
 // after Shevtsov, Soupikov and Kapustin 2007 ("Highly parallel fast kd-tree
 // construction for interactive ray tracing of dynamic scenes") and Choi et al. 2010:
 // per axis, the references' lower and upper bounds are counted into B equal bins of
@@ -35,13 +35,6 @@ namespace {
 // the bins would cost more than the counting (make bench: build_bench).
 constexpr int kMaxBins = 32;
 inline int bins_for(std::size_t n) { return n <= 32 ? 8 : n <= 256 ? 16 : kMaxBins; }
-
-// kMedium hands nodes of this many references or fewer to the exact sweep, where
-// exact planes next to the geometry pay for their sorting (make bench: build_bench).
-#ifndef CORAY_BSP_EXACT_BELOW
-#define CORAY_BSP_EXACT_BELOW 0
-#endif
-constexpr std::size_t kExactBelowRefs = CORAY_BSP_EXACT_BELOW;
 
 // Nodes of at least this many references count and partition in parallel chunks.
 constexpr std::size_t kParallelChunk = 16384;
@@ -91,16 +84,12 @@ class BinnedBuilder {
   void build(std::vector<Ref>&& refs, const Box3& cell, const NodeState& state, Output& out, uint32_t node_index,
              RefPool& pool) const {
     const std::size_t n = refs.size();
-    if (kExactBelowRefs > 0 && c_.settings.quality == BuildQuality::kMedium && n <= kExactBelowRefs) {
-      build_exact(c_, std::move(refs), cell, state, out, node_index);
-      return;
-    }
     SplitCandidates candidates;
-    if (n > 0 && state.depth < c_.max_depth && state.stalls < kMaxStalls)
+    if (may_split(c_, state, n))
       candidates = find_split(refs, cell, max_child_refs(state, n), out.event_work);
-    const SplitChoice split = choose_split(c_, candidates, n);
+    const SplitChoice split = choose_split(c_, candidates, state, n);
     if (!split.found) {
-      make_leaf(refs, state.depth, out, node_index);
+      make_leaf(refs, state.depth, out, node_index, candidates.separating_over_budget);
       pool.give(std::move(refs));
       return;
     }
@@ -113,7 +102,7 @@ class BinnedBuilder {
     // The bin counts leave out references that only touch the plane: the budget
     // holds for the real counts.
     if (child[0].size() + child[1].size() > max_child_refs(state, n)) {
-      make_leaf(refs, state.depth, out, node_index);
+      make_leaf(refs, state.depth, out, node_index, true);
       for (auto& v : child) pool.give(std::move(v));
       pool.give(std::move(refs));
       return;

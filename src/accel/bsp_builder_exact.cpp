@@ -95,11 +95,11 @@ class ExactBuilder {
              Scratch& scratch) const {
     const std::size_t n = data.refs.size();
     SplitCandidates candidates;
-    if (n > 0 && state.depth < c_.max_depth && state.stalls < kMaxStalls)
+    if (may_split(c_, state, n))
       candidates = find_split(data, cell, max_child_refs(state, n), out.event_work);
-    const SplitChoice split = choose_split(c_, candidates, n);
+    const SplitChoice split = choose_split(c_, candidates, state, n);
     if (!split.found) {
-      make_leaf(data.refs, state.depth, out, node_index);
+      make_leaf(data.refs, state.depth, out, node_index, candidates.separating_over_budget);
       scratch.give(std::move(data));
       return;
     }

@@ -77,6 +77,7 @@ BspTree build_tree(const TriangleVertices* tris, const Box3* boxes, uint32_t cou
     stats->ref_count = tree.prim_refs.size();
     stats->depth = out.depth;
     stats->event_work = out.event_work;
+    stats->budget_limited_leaves = out.budget_limited_leaves;
   }
   return tree;
 }

@@ -14,9 +14,12 @@
 //
 // Bounds, whatever the input: depth <= max_depth (8 + 1.3 log2 N by default, at most
 // BspTree::kMaxDepth - 2); references <= kDuplicationBudget (3) N; a leaf holds more
-// than kFallbackLeafRefs (64) references only where no plane inside its cell sends
-// fewer references than it holds to both children (primitives that overlap there),
-// or where the depth limit or the stall limit (bsp_build_parts.h) ended the branch.
+// than kFallbackLeafRefs (64) references only where (a) no plane inside its cell sends
+// fewer references than it holds to both children (their bounds within the cell
+// share a point: coincident triangles, or many meeting at one vertex), (b) the depth
+// limit ended the branch, or (c) a separating plane would have exceeded the
+// duplication budget (long thin triangles crossing many cells; counted in
+// BspBuildStats::budget_limited_leaves). The work is O(N log N) (bsp_builder_sah_test).
 //
 // Layout: see bsp_node.h. nodes[0] is the root; when the root is split, nodes[1] is
 // padding (an empty leaf that no inner node points to) and every child pair starts
@@ -31,11 +34,14 @@
 namespace coray {
 
 // How much build time buys traversal speed (the C API's CorayBuildQuality):
-//   kLow:    binned SAH at every node, no clipping of straddling triangles (rebuilt
-//            often: dynamic geometry, top levels);
-//   kMedium: binned SAH at the upper levels, the exact event sweep with perfect
-//            splits below a node size where it pays (the default);
-//   kHigh:   the exact O(N log N) sweep with perfect splits at every node (static scenes).
+//   kLow:    binned SAH, straddling triangles not clipped to the child cells (for
+//            geometry rebuilt often: dynamic meshes, top levels);
+//   kMedium: binned SAH with perfect splits (straddling triangles clipped), the
+//            default;
+//   kHigh:   the exact O(N log N) event sweep with perfect splits at every node (for
+//            static scenes).
+// Handing the small nodes of kMedium to the exact sweep was measured (build_bench,
+// bunny, below 64 and 1024 references): slower to build, no faster to trace.
 enum class BuildQuality : uint8_t { kLow = 0, kMedium = 1, kHigh = 2 };
 
 struct BspBuildSettings {
@@ -58,6 +64,9 @@ struct BspBuildStats {
   // Work counter (an addition to the agreed interface): events swept, classified
   // and generated over the whole build, for checking the O(N log N) behaviour.
   uint64_t event_work = 0;
+  // Leaves of more than 64 references that the duplication budget kept from a split
+  // separating them (the third case of the leaf bound above).
+  uint64_t budget_limited_leaves = 0;
 };
 
 // Builds a tree over count triangles (v0 v1 v2 each). prim_refs hold triangle

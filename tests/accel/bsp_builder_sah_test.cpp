@@ -188,11 +188,19 @@ void bsp_single_triangle(void** state) {
   assert_float_equal(tree.bounds.lo[2], 0, 0);
 }
 
+constexpr BuildQuality kLevels[3] = {BuildQuality::kLow, BuildQuality::kMedium, BuildQuality::kHigh};
+
+BspBuildSettings at_level(BuildQuality q) {
+  BspBuildSettings s;
+  s.quality = q;
+  return s;
+}
+
 void bsp_random_soup_valid_and_conservative(void** state) {
   for (uint32_t seed = 1; seed <= 3; ++seed) {
     std::vector<TriangleVertices> t = random_soup(3000, seed, 30, 3);
     BspBuildStats st;
-    BspTree tree = build_bsp_triangles(t.data(), uint32_t(t.size()), {}, &st);
+    BspTree tree = build_bsp_triangles(t.data(), uint32_t(t.size()), at_level(kLevels[seed - 1]), &st);
     TreeCheck c = check_tree(tree, uint32_t(t.size()));
     assert_true(c.inner > 10);
     assert_int_equal(st.ref_count, tree.prim_refs.size());
@@ -207,18 +215,23 @@ void bsp_random_soup_valid_and_conservative(void** state) {
     float c[3] = {1e4f + 100 * u(rng), -3e3f + 100 * u(rng), 100 * u(rng)};
     for (int a = 0; a < 3; ++a) { x.v0[a] = c[a] + u(rng); x.v1[a] = c[a] + u(rng); x.v2[a] = c[a] + u(rng); }
   }
-  BspTree tree = build_bsp_triangles(t.data(), uint32_t(t.size()), {});
-  check_tree(tree, uint32_t(t.size()));
-  check_conservative(tree, t, false);
+  for (BuildQuality q : kLevels) {
+    BspTree tree = build_bsp_triangles(t.data(), uint32_t(t.size()), at_level(q));
+    check_tree(tree, uint32_t(t.size()));
+    check_conservative(tree, t, false);
+  }
 }
 
 void bsp_sphere_valid_and_conservative(void** state) {
   std::vector<TriangleVertices> t = sphere(60, 120, 40);  // 14400 triangles, the poles degenerate
   BspBuildStats st;
-  BspTree tree = build_bsp_triangles(t.data(), uint32_t(t.size()), {}, &st);
-  check_tree(tree, uint32_t(t.size()));
-  check_conservative(tree, t, true, 3);
-  assert_true(st.ref_count <= 12 * t.size());
+  BspTree tree;
+  for (BuildQuality q : kLevels) {
+    tree = build_bsp_triangles(t.data(), uint32_t(t.size()), at_level(q), &st);
+    check_tree(tree, uint32_t(t.size()));
+    check_conservative(tree, t, true, 3);
+    assert_true(st.ref_count <= 12 * t.size());
+  }
   // without clipping: still valid and conservative
   BspBuildSettings s;
   s.clip_triangles = false;
@@ -402,7 +415,6 @@ void bsp_settings_are_honoured(void** state) {
     tree = build_bsp_triangles(t.data(), uint32_t(t.size()), s, &st);
     check_tree(tree, uint32_t(t.size()));
     assert_true(tree.nodes.size() > 1);
-    printf("  quality %d: largest leaf %u depth %u refs %zu\n", int(quality), largest_leaf(tree), tree.depth, tree.prim_refs.size());
     assert_true(largest_leaf(tree) <= 64);
     check_conservative(tree, t, true, 5);
   }
@@ -414,22 +426,26 @@ void bsp_settings_are_honoured(void** state) {
   check_conservative(tree, t, true, 5);
 }
 
+// Large enough that the binned levels count and partition in parallel chunks (nodes
+// of 32768 references and more) and subtrees build in parallel.
 void bsp_same_tree_for_any_thread_count(void** state) {
-  std::vector<TriangleVertices> t = sphere(80, 160, 40);
-  BspTree one, two;
-  {
-    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 1);
-    one = build_bsp_triangles(t.data(), uint32_t(t.size()), {});
+  std::vector<TriangleVertices> t = sphere(160, 320, 40);
+  for (BuildQuality q : kLevels) {
+    BspTree one, two;
+    {
+      tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 1);
+      one = build_bsp_triangles(t.data(), uint32_t(t.size()), at_level(q));
+    }
+    {
+      tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 2);
+      two = build_bsp_triangles(t.data(), uint32_t(t.size()), at_level(q));
+    }
+    assert_int_equal(one.nodes.size(), two.nodes.size());
+    assert_int_equal(one.prim_refs.size(), two.prim_refs.size());
+    assert_memory_equal(one.nodes.data(), two.nodes.data(), one.nodes.size() * sizeof(BspNode));
+    assert_memory_equal(one.prim_refs.data(), two.prim_refs.data(), one.prim_refs.size() * sizeof(uint32_t));
+    assert_int_equal(one.depth, two.depth);
   }
-  {
-    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 2);
-    two = build_bsp_triangles(t.data(), uint32_t(t.size()), {});
-  }
-  assert_int_equal(one.nodes.size(), two.nodes.size());
-  assert_int_equal(one.prim_refs.size(), two.prim_refs.size());
-  assert_memory_equal(one.nodes.data(), two.nodes.data(), one.nodes.size() * sizeof(BspNode));
-  assert_memory_equal(one.prim_refs.data(), two.prim_refs.data(), one.prim_refs.size() * sizeof(uint32_t));
-  assert_int_equal(one.depth, two.depth);
 }
 
 }  // namespace
