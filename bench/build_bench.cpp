@@ -14,8 +14,8 @@
 // (medium) quality with its memory monitor's count, in the same run. Per level and
 // thread count the exponent b of time = a N^b, fitted by least squares in log-log over
 // the sphere sizes. Trace cost: primary rays of a 512x512 view of each mesh, through
-// the stream kernel of the widest ISA on one thread, on each level's tree (Mrays/s,
-// best of --repeat).
+// the stream kernel of the widest ISA on one thread, on each level's tree, with the
+// default and the watertight triangle test (Mrays/s, best of --repeat in 3 rounds).
 //
 // Writes DIR/build_scale.csv (one row per mesh, engine, level, threads) and
 // DIR/build_trace.csv (one row per mesh and level); prints a summary.
@@ -206,14 +206,15 @@ std::vector<CorayRay> primary_rays(const coray::Box3& b, int width) {
   return rays;
 }
 
-// Mrays/s of the stream kernel on one thread over the mesh's tree at quality q.
-double trace_mrays(const Mesh& m, BuildQuality q, int repeat) {
+// Mrays/s of the stream kernel on one thread over the mesh's tree at quality q, with
+// the default or the watertight (robust) triangle test.
+double trace_mrays(const Mesh& m, BuildQuality q, bool robust, int repeat) {
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 1);
   coray::InstanceInput instance{};
   const float identity[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
   std::memcpy(instance.world_from_object, identity, sizeof identity);
   instance.mesh = build(m, q);
-  std::unique_ptr<coray::SceneAccel> scene = coray::build_scene_accel(&instance, 1, false, false);
+  std::unique_ptr<coray::SceneAccel> scene = coray::build_scene_accel(&instance, 1, robust, false);
   const std::vector<CorayRay> rays = primary_rays(scene->bounds, 512);
   std::vector<CorayHit> hits(rays.size());
   const coray::QueryKernels* k = best_isa_kernels().query;
@@ -288,7 +289,7 @@ int main(int argc, char** argv) {
   FILE* trace_csv = std::fopen((out + "/build_trace.csv").c_str(), "w");
   if (!csv || !trace_csv) usage(("cannot write into " + out).c_str());
   std::fprintf(csv, "mesh,triangles,engine,quality,threads,seconds,bytes_per_triangle,ratio_to_embree\n");
-  std::fprintf(trace_csv, "mesh,triangles,quality,mrays_per_s,ratio_to_high\n");
+  std::fprintf(trace_csv, "mesh,triangles,quality,mrays_per_s,ratio_to_high,watertight_mrays_per_s,watertight_to_default\n");
 
   const BuildQuality levels[3] = {BuildQuality::kLow, BuildQuality::kMedium, BuildQuality::kHigh};
   auto level_wanted = [&](BuildQuality q) { return ("," + levels_arg + ",").find(std::string(",") + level_name(q) + ",") != std::string::npos; };
@@ -323,13 +324,18 @@ int main(int argc, char** argv) {
       }
     }
     if (trace && m.triangles() <= 2'000'000) {
-      double mrays[3];
-      for (int i = 0; i < 3; ++i) mrays[i] = trace_mrays(m, levels[i], repeat);
+      // In rounds, so that a busy spell of the machine hits every tree alike.
+      double mrays[3] = {0, 0, 0}, robust[3] = {0, 0, 0};
+      for (int round = 0; round < 3; ++round)
+        for (int i = 0; i < 3; ++i) {
+          mrays[i] = std::max(mrays[i], trace_mrays(m, levels[i], false, repeat));
+          robust[i] = std::max(robust[i], trace_mrays(m, levels[i], true, repeat));
+        }
       for (int i = 0; i < 3; ++i) {
-        std::printf("  trace %-7s %-6s: %.3f Mrays/s (%.3f of high)\n", m.name.c_str(), level_name(levels[i]), mrays[i],
-                    mrays[i] / mrays[2]);
-        std::fprintf(trace_csv, "%s,%zu,%s,%.4f,%.4f\n", m.name.c_str(), m.triangles(), level_name(levels[i]), mrays[i],
-                     mrays[i] / mrays[2]);
+        std::printf("  trace %-7s %-6s: %.3f Mrays/s (%.3f of high); watertight %.3f Mrays/s (%.3f of the default test)\n",
+                    m.name.c_str(), level_name(levels[i]), mrays[i], mrays[i] / mrays[2], robust[i], robust[i] / mrays[i]);
+        std::fprintf(trace_csv, "%s,%zu,%s,%.4f,%.4f,%.4f,%.4f\n", m.name.c_str(), m.triangles(), level_name(levels[i]),
+                     mrays[i], mrays[i] / mrays[2], robust[i], robust[i] / mrays[i]);
       }
     }
     std::fflush(csv);

@@ -13,7 +13,6 @@
 // order); over nodes as the exact sweep (build_pair). The tree is the same for any
 // thread count.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <vector>
 
@@ -39,16 +38,23 @@ inline int bins_for(std::size_t n) { return n <= 32 ? 8 : n <= 256 ? 16 : kMaxBi
 // Nodes of at least this many references count and partition in parallel chunks.
 constexpr std::size_t kParallelChunk = 16384;
 
+// The counts of the first `bins` bins per axis (only those are zeroed: most nodes are
+// small and use few).
 struct BinCounts {
-  std::array<std::array<uint32_t, kMaxBins>, 3> lower{}, upper{};
-
+  explicit BinCounts(int bins) : bins(bins) {
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < bins; ++b) lower[a][b] = upper[a][b] = 0;
+  }
   void add(const BinCounts& o) {
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < kMaxBins; ++b) {
+      for (int b = 0; b < bins; ++b) {
         lower[a][b] += o.lower[a][b];
         upper[a][b] += o.upper[a][b];
       }
   }
+
+  int bins;
+  uint32_t lower[3][kMaxBins], upper[3][kMaxBins];
 };
 
 // The bin of coordinate x on an axis starting at lo with `scale` bins per unit, of
@@ -166,12 +172,12 @@ class BinnedBuilder {
       }
 #endif
     };
-    BinCounts bins;
+    BinCounts bins(bin_count);
     if (n < 2 * kParallelChunk) {
       count(0, n, bins);
     } else {
       bins = tbb::parallel_reduce(
-          tbb::blocked_range<std::size_t>(0, n, kParallelChunk), BinCounts{},
+          tbb::blocked_range<std::size_t>(0, n, kParallelChunk), BinCounts(bin_count),
           [&](const tbb::blocked_range<std::size_t>& r, BinCounts acc) {
             count(r.begin(), r.end(), acc);
             return acc;
