@@ -63,6 +63,27 @@ function(coray_apply_isa_flags)
   endforeach()
 endfunction()
 
+# coray_isa_objects(<prefix> SOURCES <files> [DEFINITIONS <defs>]): one object library
+# <prefix>_<isa> per ISA, compiling the files with that ISA's flags, its inline
+# namespace and entry-point suffix (src/simd/isa_unit.h), as Embree's build compiles its
+# kernels; <prefix>_OBJECTS lists their objects. The library's kernel families are
+# compiled so (coray_kernels_<isa> below).
+function(coray_isa_objects prefix)
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;DEFINITIONS")
+  set(objects "")
+  foreach(isa scalar sse4 avx2 avx512)
+    add_library(${prefix}_${isa} OBJECT ${ARG_SOURCES})
+    target_include_directories(${prefix}_${isa} PRIVATE
+      ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/generated)
+    target_compile_options(${prefix}_${isa} PRIVATE ${CORAY_ISA_FLAGS_${isa}})
+    target_compile_definitions(${prefix}_${isa} PRIVATE ${ARG_DEFINITIONS}
+      CORAY_ISA_NS=isa_${isa} CORAY_ISA_${isa}=1 CORAY_ISA_SUFFIX=_${isa})
+    target_link_libraries(${prefix}_${isa} PRIVATE TBB::tbb Threads::Threads)
+    list(APPEND objects $<TARGET_OBJECTS:${prefix}_${isa}>)
+  endforeach()
+  set(${prefix}_OBJECTS ${objects} PARENT_SCOPE)
+endfunction()
+
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
@@ -110,17 +131,8 @@ target_link_libraries(coray_objects PRIVATE tinyobjloader::tinyobjloader OpenEXR
 if(CORAY_UNITY)
   set_target_properties(coray_objects PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
 endif()
-set(CORAY_LIBRARY_OBJECTS $<TARGET_OBJECTS:coray_objects>)
-foreach(isa scalar sse4 avx2 avx512)
-  add_library(coray_kernels_${isa} OBJECT ${CORAY_ISA_KERNEL_SOURCES})
-  target_include_directories(coray_kernels_${isa} PRIVATE
-    ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/generated)
-  target_compile_options(coray_kernels_${isa} PRIVATE ${CORAY_ISA_FLAGS_${isa}})
-  target_compile_definitions(coray_kernels_${isa} PRIVATE CORAY_BUILDING_LIBRARY=1
-    CORAY_ISA_NS=isa_${isa} CORAY_ISA_${isa}=1 CORAY_ISA_SUFFIX=_${isa})
-  target_link_libraries(coray_kernels_${isa} PRIVATE TBB::tbb Threads::Threads)
-  list(APPEND CORAY_LIBRARY_OBJECTS $<TARGET_OBJECTS:coray_kernels_${isa}>)
-endforeach()
+coray_isa_objects(coray_kernels SOURCES ${CORAY_ISA_KERNEL_SOURCES} DEFINITIONS CORAY_BUILDING_LIBRARY=1)
+set(CORAY_LIBRARY_OBJECTS $<TARGET_OBJECTS:coray_objects> ${coray_kernels_OBJECTS})
 
 # Internal static archive: every symbol, for the white-box test suites and benches.
 add_library(coray_internal STATIC ${CORAY_LIBRARY_OBJECTS})
