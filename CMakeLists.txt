@@ -67,7 +67,8 @@ endfunction()
 # <prefix>_<isa> per ISA, compiling the files with that ISA's flags, its inline
 # namespace and entry-point suffix (src/simd/isa_unit.h), as Embree's build compiles its
 # kernels; <prefix>_OBJECTS lists their objects. The library's kernel families are
-# compiled so (coray_kernels_<isa> below).
+# compiled so (coray_kernels_<isa> below), and so are the test-support batch kernels
+# (tests/kernels/).
 function(coray_isa_objects prefix)
   cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;DEFINITIONS")
   set(objects "")
@@ -207,6 +208,10 @@ if(CORAY_BUILD_CLI AND CORAY_CLI_SOURCES)
   install(TARGETS coray_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 endif()
 
+# The batch kernel tables that the suites and benches share (tests/kernels/).
+if(CORAY_BUILD_TESTS OR CORAY_BUILD_BENCH)
+  add_subdirectory(tests/kernels)
+endif()
 if(CORAY_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

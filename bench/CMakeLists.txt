@@ -6,7 +6,7 @@ find_package(embree 3 QUIET)
 foreach(src IN LISTS CORAY_BENCH_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE coray_internal)
+  target_link_libraries(${name} PRIVATE coray_batch_kernels coray_internal)
   # tests/test_data_path.h: the repository's test data (tests/data), as the suites read it.
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE CORAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,9 +1,10 @@
 // brdf_bench: the seed paper's Table 1: an anisotropic BRDF table of 17 x 7 x 17 x 13
 // nodes (theta_in x phi_in x theta_out x phi_out, sampled from anisotropic Ward,
 // alpha_x 0.3, alpha_y 0.12) evaluated 100k, 200k and 400k times, scalar against
-// each SIMD width (brdf_kernels.h: angles by fast_acos/fast_atan2, branch-free binary
-// search per axis, quadrilinear interpolation with gathers). Also an isotropic table
-// (24 x 24 x 33, isotropic Ward) at the same counts, for comparison.
+// each SIMD width (the batch kernels of tests/kernels/batch_kernels.h: angles by
+// fast_acos/fast_atan2, branch-free binary search per axis, quadrilinear interpolation
+// with gathers). Also an isotropic table (24 x 24 x 33, isotropic Ward) at the same
+// counts, for comparison.
 //   random:   wi, wo uniform on the hemisphere, independent per pair;
 //   coherent: a 2-D sweep of wo (a 1-D scan of a sphere lit by one light: neighbouring
 //             pairs have neighbouring directions, so lanes of a packet share cells).
@@ -24,7 +25,7 @@
 
 #include "material/brdf_generate.h"
 #include "isa_kernel_lookup.h"
-#include "material/brdf_kernels.h"
+#include "kernels/batch_kernels.h"
 
 using namespace coray;
 
@@ -159,7 +160,7 @@ int main(int argc, char** argv) {
   };
   std::vector<Entry> entries;
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const BrdfKernels* k = family_kernels(isa, &IsaKernels::brdf);
+    const BrdfKernels* k = family_kernels(isa, &BatchKernels::brdf);
     if (!k) continue;
     for (int e = 0; e < 4; ++e) {
       if (e > 0 && k->width[e] == k->width[e - 1]) continue;

@@ -23,7 +23,7 @@
 
 #include "io/ies_file.h"
 #include "isa_kernel_lookup.h"
-#include "light/goniometric_kernels.h"
+#include "kernels/batch_kernels.h"
 
 using namespace coray;
 
@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
   };
   std::vector<Config> configs;
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const GoniometricKernels* k = family_kernels(isa, &IsaKernels::goniometric);
+    const GoniometricKernels* k = family_kernels(isa, &BatchKernels::goniometric);
     if (!k) continue;
     for (int e = 0; e < 4; ++e) {
       if (e > 0 && k->width[e] == k->width[e - 1]) continue;  // the same kernel

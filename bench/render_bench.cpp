@@ -26,9 +26,9 @@
 #include "isa_kernel_lookup.h"
 #include "coray/coray.h"
 #include "image/tonemap.h"
+#include "kernels/batch_kernels.h"
 #include "render/camera_frame.h"
 #include "simd/cpu_isa.h"
-#include "texture/texture_kernels.h"
 
 using Clock = std::chrono::steady_clock;
 
@@ -160,8 +160,8 @@ int main(int argc, char** argv) {
   for (float& t : texels) t = uni(rng);
   const coray::MipPyramid pyramid = coray::MipPyramid::build_linear(512, 512, texels.data());
   const coray::TextureLookups lookups{u.data(), v.data(), fp.data(), r.data(), g.data(), b.data(), a.data(), n};
-  const coray::TextureKernels* tex_w1 = coray::texture_kernels_scalar();
-  const coray::TextureKernels* tex_best = (&best_isa_kernels())->texture;
+  const coray::TextureKernels* tex_w1 = family_kernels("scalar", &coray::BatchKernels::texture);
+  const coray::TextureKernels* tex_best = &best_batch_kernels().texture;
   const double texture_w1 = best_seconds(repeat, [&] {
     tex_w1->sample_native(pyramid.view(), coray::WrapMode::kRepeat, coray::WrapMode::kRepeat, lookups);
   });

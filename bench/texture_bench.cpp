@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "texture/texture_kernels.h"
+#include "kernels/batch_kernels.h"
 #include "isa_kernel_lookup.h"
 
 using namespace coray;
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
   for (auto [name, q] : {std::pair<const char*, Lookups*>{"coherent", &coherent}, {"random", &random}}) {
     double scalar_rate = 0.0;
     for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-      const TextureKernels* k = family_kernels(isa, &IsaKernels::texture);
+      const TextureKernels* k = family_kernels(isa, &BatchKernels::texture);
       if (!k) continue;
       for (int e = 0; e < 4; ++e) {
         if (e > 0 && k->width[e] == k->width[e - 1]) continue;  // same kernel

@@ -24,7 +24,7 @@ foreach(src IN LISTS CORAY_TEST_SOURCES)
     target_compile_definitions(${target} PRIVATE CORAY_TEST_SUITE_ISA="${CMAKE_MATCH_1}")
   endif()
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${target} PRIVATE coray_internal coray_cmocka)
+  target_link_libraries(${target} PRIVATE coray_batch_kernels coray_internal coray_cmocka)
   target_compile_definitions(${target} PRIVATE
     CORAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CORAY_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_test(NAME ${target} COMMAND ${target})

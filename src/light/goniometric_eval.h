@@ -1,5 +1,5 @@
-// Goniometric lookups for packets of W lanes (templates on W, compiled once per ISA in
-// goniometric_kernels_<isa>.cpp; elsewhere use them through goniometric_kernels.h).
+// Goniometric lookups for packets of W lanes (templates on W, for the ISA translation
+// units: point lights in the query and render kernels, light/point_light_eval.h).
 // Conventions and units: light/goniometric.h (type C: theta from the nadir -Z, phi
 // counter-clockwise from +X; degrees; candela).
 //
@@ -37,9 +37,6 @@
 // side of the jump within d_theta or d_phi of it.) Within one translation unit every W
 // gives the same bits as W = 1 (all operations are lane-wise).
 #pragma once
-#include <cstddef>
-#include <cstdint>
-
 #include "light/goniometric.h"
 #include "math/vec3_packet.h"
 #include "simd/fast_math.h"
@@ -127,59 +124,6 @@ template <int W>
 CORAY_SIMD_INLINE vfloat<W> goniometric_intensity_world(const GoniometricView& d, const LuminaireFrame& frame,
                                                         const Vec3P<W>& dir_world) {
   return goniometric_intensity<W>(d, to_luminaire_frame<W>(frame, dir_world));
-}
-
-// ---------------------------------------------------------------------------
-// Streams in packets of W lanes; the tail is masked (nothing read or written past
-// count).
-
-template <int W>
-inline void goniometric_intensity_stream(const GoniometricView& d, const LuminaireFrame& frame, const float* x,
-                                         const float* y, const float* z, float* candela, std::size_t count) {
-  using V = vfloat<W>;
-  std::size_t i = 0;
-  for (; i + W <= count; i += W) {
-    const Vec3P<W> w(V::loadu(x + i), V::loadu(y + i), V::loadu(z + i));
-    storeu(candela + i, goniometric_intensity_world<W>(d, frame, w));
-  }
-  if (i < count) {
-    const vmask<W> m = vint<W>::step() < vint<W>(int(count - i));
-    const Vec3P<W> w(V::loadu(m, x + i), V::loadu(m, y + i), V::loadu(m, z + i));
-    storeu(m, candela + i, goniometric_intensity_world<W>(d, frame, w));
-  }
-}
-
-template <int W>
-inline void goniometric_intensity_deg_stream(const GoniometricView& d, const float* theta, const float* phi,
-                                             float* candela, std::size_t count) {
-  using V = vfloat<W>;
-  std::size_t i = 0;
-  for (; i + W <= count; i += W)
-    storeu(candela + i, goniometric_intensity_deg<W>(d, V::loadu(theta + i), V::loadu(phi + i)));
-  if (i < count) {
-    const vmask<W> m = vint<W>::step() < vint<W>(int(count - i));
-    storeu(m, candela + i, goniometric_intensity_deg<W>(d, V::loadu(m, theta + i), V::loadu(m, phi + i)));
-  }
-}
-
-template <int W>
-inline void goniometric_locate_stream(const float* angles, int first_step, const float* x, int32_t* index, float* t,
-                                      std::size_t count) {
-  using V = vfloat<W>;
-  std::size_t i = 0;
-  for (; i + W <= count; i += W) {
-    const GoniometricCell<W> c = goniometric_locate<W>(angles, first_step, V::loadu(x + i));
-    storeu(index + i, c.index);
-    storeu(t + i, c.t);
-  }
-  if (i < count) {
-    const vmask<W> m = vint<W>::step() < vint<W>(int(count - i));
-    // Inactive lanes search for a[0] (always valid).
-    const V xs = select(m, V::loadu(m, x + i), V(angles[0]));
-    const GoniometricCell<W> c = goniometric_locate<W>(angles, first_step, xs);
-    storeu(m, index + i, c.index);
-    storeu(m, t + i, c.t);
-  }
 }
 
 CORAY_ISA_END

@@ -1,7 +1,6 @@
 // Tabulated (measured or sampled) BRDFs: RGB values in 1/sr on a grid of angles, and
-// their interpolant. The packet kernels are in brdf_table_eval.h (templates on W) and
-// brdf_kernels.h (per-ISA stream functions); the file format is in io/brdf_file.h and
-// docs/brdf_format.md.
+// their interpolant. The packet lookups are in brdf_table_eval.h (templates on W); the
+// file format is in io/brdf_file.h and docs/brdf_format.md.
 //
 // Frame: the local shading frame, normal = +Z, tangent = +X, bitangent = +Y. Both
 // directions point away from the surface (wi towards the light, wo towards the

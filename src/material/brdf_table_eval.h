@@ -1,6 +1,5 @@
-// Tabulated BRDF lookups for packets of W lanes (templates on W, compiled once per ISA
-// in brdf_kernels_<isa>.cpp; use them through brdf_kernels.h elsewhere, or include
-// this header from an ISA translation unit's shading kernel). brdf_table.h has the
+// Tabulated BRDF lookups for packets of W lanes (templates on W, for the ISA translation
+// units: the render kernels' shading, render/integrator_impl.h). brdf_table.h has the
 // table, its conventions and the scalar reference.
 //
 // Per packet, for all lanes at once:
@@ -28,14 +27,12 @@
 // |value difference| / |axis step| over the cells of axis k, so the result differs by
 // at most 1e-6 * sum_k L_k plus the float rounding of the interpolation (t and the
 // lerps: kBrdfRoundingError = 4e-6 relative to the largest value of the table).
-// tests/material/brdf_table_test.cpp checks that bound for every ISA and width.
+// tests/material/brdf_table_test.cpp checks that bound for every ISA and width (through
+// the stream tables of tests/kernels/batch_kernels.h).
 //
 // Within one translation unit every W gives the same bits as W = 1 (all operations are
 // lane-wise); between ISAs results may differ in the last bits (FMA or not).
 #pragma once
-#include <cstddef>
-
-#include "material/brdf_kernels.h"
 #include "material/brdf_table.h"
 #include "math/vec3_packet.h"
 #include "simd/fast_math.h"
@@ -159,105 +156,6 @@ template <int W>
 CORAY_SIMD_INLINE Vec3P<W> brdf_table_eval(const BrdfTableView& table, const Vec3P<W>& wi, const Vec3P<W>& wo) {
   if (table.kind == BrdfTableKind::kAnisotropic) return brdf_table_eval_anisotropic<W>(table, wi, wo);
   return brdf_table_eval_isotropic<W>(table, table.kind == BrdfTableKind::kIsotropicFull, wi, wo);
-}
-
-namespace brdf_detail {
-
-template <int W, int Kind>
-CORAY_SIMD_INLINE Vec3P<W> eval_kind(const BrdfTableView& table, const Vec3P<W>& wi, const Vec3P<W>& wo) {
-  if constexpr (Kind == int(BrdfTableKind::kAnisotropic))
-    return brdf_table_eval_anisotropic<W>(table, wi, wo);
-  else
-    return brdf_table_eval_isotropic<W>(table, Kind == int(BrdfTableKind::kIsotropicFull), wi, wo);
-}
-
-template <int W, int Kind>
-inline void eval_stream(const BrdfTableView& table, const BrdfQueries& q) {
-  using F = vfloat<W>;
-  std::size_t i = 0;
-  for (; i + W <= q.count; i += W) {
-    const Vec3P<W> wi(F::loadu(q.wi_x + i), F::loadu(q.wi_y + i), F::loadu(q.wi_z + i));
-    const Vec3P<W> wo(F::loadu(q.wo_x + i), F::loadu(q.wo_y + i), F::loadu(q.wo_z + i));
-    const Vec3P<W> f = eval_kind<W, Kind>(table, wi, wo);
-    storeu(q.r + i, f.x);
-    storeu(q.g + i, f.y);
-    storeu(q.b + i, f.z);
-  }
-  if (i < q.count) {
-    const vmask<W> m = vint<W>::step() < vint<W>(int(q.count - i));
-    const Vec3P<W> wi(F::loadu(m, q.wi_x + i), F::loadu(m, q.wi_y + i), F::loadu(m, q.wi_z + i));
-    const Vec3P<W> wo(F::loadu(m, q.wo_x + i), F::loadu(m, q.wo_y + i), F::loadu(m, q.wo_z + i));
-    const Vec3P<W> f = eval_kind<W, Kind>(table, wi, wo);
-    storeu(m, q.r + i, f.x);
-    storeu(m, q.g + i, f.y);
-    storeu(m, q.b + i, f.z);
-  }
-}
-
-}  // namespace brdf_detail
-
-// A stream of pairs in packets of W lanes; the tail is masked (nothing read or written
-// past count). The kind is chosen once per stream.
-template <int W>
-inline void brdf_table_eval_stream(const BrdfTableView& table, const BrdfQueries& queries) {
-  switch (table.kind) {
-    case BrdfTableKind::kIsotropic:
-      brdf_detail::eval_stream<W, int(BrdfTableKind::kIsotropic)>(table, queries);
-      break;
-    case BrdfTableKind::kIsotropicFull:
-      brdf_detail::eval_stream<W, int(BrdfTableKind::kIsotropicFull)>(table, queries);
-      break;
-    case BrdfTableKind::kAnisotropic:
-      brdf_detail::eval_stream<W, int(BrdfTableKind::kAnisotropic)>(table, queries);
-      break;
-  }
-}
-
-// Lookups at axis coordinates (brdf_kernels.h BrdfCoordQueries), W lanes at a time.
-template <int W>
-inline void brdf_table_eval_coord_stream(const BrdfTableView& table, const BrdfCoordQueries& q) {
-  using F = vfloat<W>;
-  auto eval = [&](const vmask<W>& m, std::size_t i, bool masked) {
-    F x[4];
-    for (int k = 0; k < 4; ++k)
-      x[k] = k < table.axis_count ? (masked ? F::loadu(m, q.coord[k] + i) : F::loadu(q.coord[k] + i)) : F(0.0f);
-    Vec3P<W> f;
-    if (table.axis_count == 4) {
-      const BrdfCell<W> cell[4] = {brdf_locate<W>(table, 0, x[0]), brdf_locate<W>(table, 1, x[1]),
-                                   brdf_locate<W>(table, 2, x[2]), brdf_locate<W>(table, 3, x[3])};
-      f = brdf_interpolate<W, 4>(table, cell);
-    } else {
-      const BrdfCell<W> cell[3] = {brdf_locate<W>(table, 0, x[0]), brdf_locate<W>(table, 1, x[1]),
-                                   brdf_locate<W>(table, 2, x[2])};
-      f = brdf_interpolate<W, 3>(table, cell);
-    }
-    if (masked) {
-      storeu(m, q.r + i, f.x);
-      storeu(m, q.g + i, f.y);
-      storeu(m, q.b + i, f.z);
-    } else {
-      storeu(q.r + i, f.x);
-      storeu(q.g + i, f.y);
-      storeu(q.b + i, f.z);
-    }
-  };
-  std::size_t i = 0;
-  for (; i + W <= q.count; i += W) eval(vmask<W>(true), i, false);
-  if (i < q.count) eval(vint<W>::step() < vint<W>(int(q.count - i)), i, true);
-}
-
-// The kernel table of the translation unit's ISA; W4, W8, W16: the widths that serve
-// requests for 4, 8 and 16 lanes on this ISA.
-template <int Native, int W4, int W8, int W16>
-BrdfKernels make_brdf_kernels(const char* isa_name) {
-  return BrdfKernels{isa_name,
-                     Native,
-                     {brdf_table_eval_stream<1>, brdf_table_eval_stream<W4>, brdf_table_eval_stream<W8>,
-                      brdf_table_eval_stream<W16>},
-                     {brdf_table_eval_coord_stream<1>, brdf_table_eval_coord_stream<W4>,
-                      brdf_table_eval_coord_stream<W8>, brdf_table_eval_coord_stream<W16>},
-                     {1, W4, W8, W16},
-                     brdf_table_eval_stream<Native>};
 }
 
 CORAY_ISA_END

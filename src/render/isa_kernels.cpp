@@ -7,11 +7,10 @@ namespace coray {
 namespace {
 
 // The table of the ISA whose entry points end in `suffix` (simd/isa_unit.h).
-#define CORAY_ISA_KERNELS(isa, suffix)                                                                \
-  IsaKernels {                                                                                        \
-    isa, isa_name(isa), isa_native_width(isa), query_kernels##suffix(), render_kernels##suffix(),    \
-        adaptive_kernels##suffix(), tonemap_kernels##suffix(), texture_kernels##suffix(),             \
-        brdf_kernels##suffix(), goniometric_kernels##suffix()                                         \
+#define CORAY_ISA_KERNELS(isa, suffix)                                                             \
+  IsaKernels {                                                                                     \
+    isa, isa_name(isa), isa_native_width(isa), query_kernels##suffix(), render_kernels##suffix(), \
+        adaptive_kernels##suffix(), tonemap_kernels##suffix()                                      \
   }
 
 // Built on first use, and only for the ISAs the CPU runs: the tables' static

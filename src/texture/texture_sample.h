@@ -1,5 +1,5 @@
-// Trilinear texture lookups for packets of W lanes (templates on W, compiled once per
-// ISA in texture_sample_<isa>.cpp; use them through texture_kernels.h elsewhere).
+// Trilinear texture lookups for packets of W lanes (templates on W, for the ISA
+// translation units: the render kernels' shading, render/integrator_impl.h).
 //
 // A lookup takes (u, v) in texture space ([0, 1) covers the texture once; v = 0 is the
 // top row) and the footprint: the width of the lane's pixel footprint measured in
@@ -21,8 +21,6 @@
 // Within one translation unit every W gives the same bits as W = 1 (all operations
 // are lane-wise); between ISAs results may differ in the last bits (FMA or not).
 #pragma once
-#include <cstddef>
-
 #include "simd/fast_math.h"
 #include "simd/simd.h"
 #include "texture/mip_pyramid.h"
@@ -120,31 +118,6 @@ CORAY_SIMD_INLINE RGBA<W> sample_trilinear(const MipView& tex, WrapMode wrap_u, 
   const vint<W> l1 = min(l0 + vint<W>(1), vint<W>(tex.level_count - 1));
   const RGBA<W> c1 = sample_bilinear<W>(tex, wrap_u, wrap_v, l1, u, v);
   return texture_detail::lerp(t, c0, c1);
-}
-
-// A stream of lookups in packets of W lanes; the tail is masked (nothing read or
-// written past count).
-template <int W>
-inline void sample_trilinear_stream(const MipView& tex, WrapMode wrap_u, WrapMode wrap_v, const float* u, const float* v,
-                                    const float* footprint, float* r, float* g, float* b, float* a, std::size_t count) {
-  std::size_t i = 0;
-  for (; i + W <= count; i += W) {
-    const RGBA<W> c = sample_trilinear<W>(tex, wrap_u, wrap_v, vfloat<W>::loadu(u + i), vfloat<W>::loadu(v + i),
-                                          vfloat<W>::loadu(footprint + i));
-    storeu(r + i, c.r);
-    storeu(g + i, c.g);
-    storeu(b + i, c.b);
-    storeu(a + i, c.a);
-  }
-  if (i < count) {
-    const vmask<W> m = vint<W>::step() < vint<W>(int(count - i));
-    const RGBA<W> c = sample_trilinear<W>(tex, wrap_u, wrap_v, vfloat<W>::loadu(m, u + i), vfloat<W>::loadu(m, v + i),
-                                          vfloat<W>::loadu(m, footprint + i));
-    storeu(m, r + i, c.r);
-    storeu(m, g + i, c.g);
-    storeu(m, b + i, c.b);
-    storeu(m, a + i, c.a);
-  }
 }
 
 CORAY_ISA_END

@@ -1,5 +1,5 @@
 // Goniometric distributions (src/light/goniometric.h) and their packet lookup
-// (goniometric_eval.h through the per-ISA tables of goniometric_kernels.h): exact
+// (goniometric_eval.h through the per-ISA tables of kernels/batch_kernels.h): exact
 // candela at the grid angles, bilinear between them, the symmetry expansion against
 // explicit data, the flux of the 12 real files against tests/data/SOURCES.md, the
 // branch-free binary search on irregular grids, every ISA and width against the
@@ -16,7 +16,7 @@
 #include "isa_kernel_lookup.h"
 
 #include "io/ies_file.h"
-#include "light/goniometric_kernels.h"
+#include "kernels/batch_kernels.h"
 
 using namespace coray;
 
@@ -155,7 +155,7 @@ void Goniometric_exact_values_at_the_grid_angles(void**) {
       }
     // The same grid angles through every ISA and width: exact too.
     for (const char* isa : kIsas) {
-      const GoniometricKernels* k = family_kernels(isa, &IsaKernels::goniometric);
+      const GoniometricKernels* k = family_kernels(isa, &BatchKernels::goniometric);
       if (!k) continue;
       for (int e = 0; e < 4; ++e) {
         std::vector<float> got(theta.size(), -1.0f);
@@ -198,7 +198,7 @@ void Goniometric_bilinear_between_grid_angles(void**) {
     }
     assert_true(worst <= tol);
     for (const char* isa : kIsas) {
-      const GoniometricKernels* k = family_kernels(isa, &IsaKernels::goniometric);
+      const GoniometricKernels* k = family_kernels(isa, &BatchKernels::goniometric);
       if (!k) continue;
       for (int e = 0; e < 4; ++e) {
         std::vector<float> got(theta.size());
@@ -399,7 +399,7 @@ void Goniometric_binary_search_on_irregular_grids(void**) {
     std::uniform_real_distribution<float> any(g.front(), g.back());
     for (int i = 0; i < 300; ++i) x.push_back(any(rng));
     for (const char* isa : kIsas) {
-      const GoniometricKernels* k = family_kernels(isa, &IsaKernels::goniometric);
+      const GoniometricKernels* k = family_kernels(isa, &BatchKernels::goniometric);
       if (!k) continue;
       for (int e = 0; e < 4; ++e) {
         std::vector<int32_t> index(x.size(), -7);
@@ -487,7 +487,7 @@ void Goniometric_every_isa_and_width_matches_the_reference(void**) {
   const std::size_t n = 20011;  // not a multiple of 16: the masked tail runs too
   int tables = 0;
   for (const char* isa : kIsas) {
-    const GoniometricKernels* k = family_kernels(isa, &IsaKernels::goniometric);
+    const GoniometricKernels* k = family_kernels(isa, &BatchKernels::goniometric);
     if (!k) {
       std::printf("goniometric: %s not run (CPU lacks it)\n", isa);
       continue;
@@ -555,7 +555,7 @@ void Goniometric_non_finite_directions_give_zero(void**) {
   const float nan = NAN, inf = INFINITY;
   std::vector<float> x = {nan, 0, 0, inf, 0, 1}, y = {0, nan, 0, 0, -inf, 0}, z = {-1, -1, nan, 0, 0, 0};
   for (const char* isa : kIsas) {
-    const GoniometricKernels* k = family_kernels(isa, &IsaKernels::goniometric);
+    const GoniometricKernels* k = family_kernels(isa, &BatchKernels::goniometric);
     if (!k) continue;
     for (int e = 0; e < 4; ++e) {
       std::vector<float> got(x.size(), -1.0f);
@@ -572,7 +572,7 @@ void Goniometric_non_finite_directions_give_zero(void**) {
   // A default distribution is dark everywhere, and its view is safe to look up.
   const GoniometricDistribution dark;
   assert_true(dark.total_flux_lumens() == 0.0 && dark.intensity_max() == 0.0);
-  const GoniometricKernels* best = (&best_isa_kernels())->goniometric;
+  const GoniometricKernels* best = &best_batch_kernels().goniometric;
   std::vector<float> got(x.size(), -1.0f);
   best->intensity_native(dark.view(), LuminaireFrame{}, GoniometricQueries{x.data(), y.data(), z.data(), got.data(), got.size()});
   for (float g : got) assert_true(g == 0.0f);
@@ -637,7 +637,7 @@ void Goniometric_luminaire_frames(void**) {
   // angles by < 2e-4 degrees.
   const double bound = (s.theta + s.phi) * 2e-4 + 1e-6 * d.intensity_max();
   for (const char* isa : kIsas) {
-    const GoniometricKernels* k = family_kernels(isa, &IsaKernels::goniometric);
+    const GoniometricKernels* k = family_kernels(isa, &BatchKernels::goniometric);
     if (!k) continue;
     for (int e = 0; e < 4; ++e) {
       std::vector<float> got(wx.size());
@@ -669,7 +669,7 @@ void Goniometric_plane_illuminance_at_chosen_angles(void**) {
       want.push_back(file_bilinear(p, theta, mirrored_phi(p.symmetry, phi)) * std::cos(theta * kDeg) / (r * r));
       r2.push_back(r * r);
     }
-  const GoniometricKernels* k = (&best_isa_kernels())->goniometric;
+  const GoniometricKernels* k = &best_batch_kernels().goniometric;
   std::vector<float> candela(x.size());
   k->intensity_native(d.view(), f, GoniometricQueries{x.data(), y.data(), z.data(), candela.data(), candela.size()});
   const Slopes s = grid_slopes(d);

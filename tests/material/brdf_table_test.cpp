@@ -19,8 +19,8 @@
 
 #include "io/brdf_file.h"
 #include "isa_kernel_lookup.h"
+#include "kernels/batch_kernels.h"
 #include "material/brdf_generate.h"
-#include "material/brdf_kernels.h"
 #include "material/brdf_table.h"
 // After the C++ headers: cmocka defines a fail() macro that <ios> would collide with.
 #include "test_util.h"
@@ -316,7 +316,7 @@ void BrdfKernels_every_width_matches_reference(void**) {
   const std::size_t n = 20011;  // not a multiple of 16: the masked tail runs too
   int isas_run = 0;
   for (const char* isa : kIsas) {
-    const BrdfKernels* k = family_kernels(isa, &IsaKernels::brdf);
+    const BrdfKernels* k = family_kernels(isa, &BatchKernels::brdf);
     if (!k) {
       std::printf("brdf kernels: %s not run (CPU lacks it)\n", isa);
       continue;
@@ -396,7 +396,7 @@ void BrdfKernels_search_on_grid_values_and_ends(void**) {
       }
     }
     for (const char* isa : kIsas) {
-      const BrdfKernels* k = family_kernels(isa, &IsaKernels::brdf);
+      const BrdfKernels* k = family_kernels(isa, &BatchKernels::brdf);
       if (!k) continue;
       for (int e = 0; e < 4; ++e) {
         if (e > 0 && k->width[e] == k->width[e - 1]) continue;

@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "texture/texture_kernels.h"
+#include "kernels/batch_kernels.h"
 
 using namespace coray;
 
@@ -43,12 +43,12 @@ MipPyramid random_texture(int w, int h, unsigned seed) {
 // texel coordinate (2^-15) times a texel step of at most 1 bounds the difference.
 // Measured on Zen 1: sse4 0, avx2 1.5e-6 (texels in [0, 1]).
 void TextureSample_every_width_matches_scalar(void** state) {
-  const TextureKernels* scalar = texture_kernels_scalar();
+  const TextureKernels* scalar = family_kernels("scalar", &BatchKernels::texture);
   const int sizes[][2] = {{256, 256}, {37, 53}, {1, 7}};
   const std::size_t n = 4099;  // not a multiple of 16: the masked tail runs too
   int tables = 0;
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const TextureKernels* k = family_kernels(isa, &IsaKernels::texture);
+    const TextureKernels* k = family_kernels(isa, &BatchKernels::texture);
     if (!k) {
       std::printf("texture sample: %s not run (CPU lacks it)\n", isa);
       continue;
@@ -103,7 +103,7 @@ MipPyramid numbered_4x4() {
 void TextureSample_wrap_and_clamp_at_the_borders(void** state) {
   const MipPyramid p = numbered_4x4();
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const TextureKernels* k = family_kernels(isa, &IsaKernels::texture);
+    const TextureKernels* k = family_kernels(isa, &BatchKernels::texture);
     if (!k) continue;
     for (int e = 0; e < 4; ++e) {
       // u at a texel centre, on the left border, on the right border, one period over.
@@ -161,7 +161,7 @@ void TextureSample_level_from_footprint(void** state) {
   const float expect[] = {0, 1, 2, 3, 4, 5, 6, 0, 0, 0, 0, 6, 6, 1.5f, float(std::log2(3.0)), float(std::log2(1.0 + 1e-6))};
   const int n = int(std::size(fps));
   for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
-    const TextureKernels* k = family_kernels(isa, &IsaKernels::texture);
+    const TextureKernels* k = family_kernels(isa, &BatchKernels::texture);
     if (!k) continue;
     for (int e = 0; e < 4; ++e) {
       Batch q{std::size_t(n)};
@@ -248,7 +248,7 @@ void TextureSample_checkerboard_to_the_horizon_against_supersampling(void** stat
   q.g.resize(n);
   q.b.resize(n);
   q.a.resize(n);
-  (&best_isa_kernels())->texture->sample_native(pyramid.view(), WrapMode::kRepeat, WrapMode::kRepeat, q.lookups());
+  best_batch_kernels().texture.sample_native(pyramid.view(), WrapMode::kRepeat, WrapMode::kRepeat, q.lookups());
 
   // Bands by footprint (texels per pixel), near to far. Bounds: measured x ~1.5
   // (measured, AVX2 on Zen 1: RMSE 0.042 / 0.052 / 0.122 / 0.157 / 0.063, max 0.24 /
@@ -276,7 +276,7 @@ void TextureSample_checkerboard_to_the_horizon_against_supersampling(void** stat
         ++b.count;
       }
   std::printf("checkerboard plane %dx%d, trilinear (%s) vs 16x16 supersampled box reference:\n", cam.width, cam.height,
-              (&best_isa_kernels())->texture->isa_name);
+              best_batch_kernels().texture.isa_name);
   for (Band& b : bands) {
     assert_true(b.count > 0);
     const double rmse = std::sqrt(b.sq / b.count);
