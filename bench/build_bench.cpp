@@ -2,7 +2,7 @@
 // size and thread count, and what each level's tree costs at trace time.
 //
 //   build_bench [--quick] [--out DIR] [--repeat N] [--max-triangles N] [--mesh FILE.obj]
-//               [--levels low,medium,high] [--no-trace]
+//               [--levels low,medium,high] [--no-trace] [--traversal-cost K]
 //
 // Meshes: the Stanford bunny of a Debian package (io/mesh_file.h kSystemBunnyPath, or
 // --mesh), and bumpy spheres (a UV sphere whose radius varies by 5%) of about 10^4,
@@ -110,10 +110,15 @@ const char* level_name(BuildQuality q) {
   return q == BuildQuality::kLow ? "low" : q == BuildQuality::kMedium ? "medium" : "high";
 }
 
+// The SAH's cost of a traversal step relative to BspBuildSettings' default
+// (--traversal-cost), for measuring what the constant buys.
+float g_traversal_cost = coray::BspBuildSettings{}.traversal_cost;
+
 std::shared_ptr<coray::MeshAccel> build(const Mesh& m, BuildQuality q) {
   coray::MeshInput in{m.positions.data(), m.positions.size() / 3, 12, m.indices.data(), m.triangles(), 12};
   coray::BspBuildSettings s;
   s.quality = q;
+  s.traversal_cost = g_traversal_cost;
   return coray::build_mesh_accel(in, s);
 }
 
@@ -243,7 +248,7 @@ double fitted_exponent(const std::vector<std::pair<double, double>>& points) {
 
 [[noreturn]] void usage(const char* message) {
   std::fprintf(stderr, "build_bench: %s\nusage: build_bench [--quick] [--out DIR] [--repeat N] [--max-triangles N] [--mesh FILE.obj]\n"
-               "                   [--levels low,medium,high] [--no-trace]\n",
+               "                   [--levels low,medium,high] [--no-trace] [--traversal-cost K]\n",
                message);
   std::exit(2);
 }
@@ -270,6 +275,7 @@ int main(int argc, char** argv) {
     else if (a == "--mesh") mesh_path = value();
     else if (a == "--levels") levels_arg = value();
     else if (a == "--no-trace") trace = false;
+    else if (a == "--traversal-cost") g_traversal_cost = float(std::atof(value().c_str()));
     else usage(("unknown option " + a).c_str());
   }
   if (quick) max_triangles = std::min<std::size_t>(max_triangles, 100'000);

@@ -43,6 +43,7 @@ PLOTS=(
   "plot_rays.py"
   "plot_area_light.py"
   "plot_aa.py"
+  "plot_build.py"
 )
 # Python scripts, run as: python3 SCRIPT --out OUT_DIR (paths from the repository root).
 SCRIPTS=(
