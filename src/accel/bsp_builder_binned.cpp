@@ -14,6 +14,7 @@
 // thread count.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -42,8 +43,10 @@ constexpr std::size_t kParallelChunk = 16384;
 // small and use few).
 struct BinCounts {
   explicit BinCounts(int bins) : bins(bins) {
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < bins; ++b) lower[a][b] = upper[a][b] = 0;
+    for (int a = 0; a < 3; ++a) {
+      std::memset(lower[a], 0, sizeof(uint32_t) * std::size_t(bins));
+      std::memset(upper[a], 0, sizeof(uint32_t) * std::size_t(bins));
+    }
   }
   void add(const BinCounts& o) {
     for (int a = 0; a < 3; ++a)
