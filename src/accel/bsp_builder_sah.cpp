@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include <tbb/parallel_for.h>
+
 #include "accel/bsp_build_parts.h"
 #include "math/box.h"
 
@@ -15,6 +17,9 @@ namespace coray {
 namespace {
 
 using bsp_build::Ref;
+
+// Primitives per chunk of the parallel pass that gathers the root's references.
+constexpr std::size_t kRootChunk = 65536;
 
 bool triangle_is_finite(const TriangleVertices& t) {
   for (int a = 0; a < 3; ++a)
@@ -25,23 +30,38 @@ bool triangle_is_finite(const TriangleVertices& t) {
 BspTree build_tree(const TriangleVertices* tris, const Box3* boxes, uint32_t count, const BspBuildSettings& settings,
                    BspBuildStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<Ref> refs;
-  refs.reserve(count);
-  Box3 bounds = empty_box();
-  for (uint32_t i = 0; i < count; ++i) {
-    Box3 b;
-    if (tris) {
-      if (!triangle_is_finite(tris[i])) continue;
-      b = empty_box();
-      box_grow(b, tris[i].v0);
-      box_grow(b, tris[i].v1);
-      box_grow(b, tris[i].v2);
-    } else {
-      b = boxes[i];
+  // The root's references and bounds, in parallel chunks concatenated in order.
+  const std::size_t chunks = (std::size_t(count) + kRootChunk - 1) / kRootChunk;
+  std::vector<std::vector<Ref>> parts(chunks);
+  std::vector<Box3> part_bounds(chunks, empty_box());
+  tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+    const uint32_t begin = uint32_t(c * kRootChunk), end = uint32_t(std::min<std::size_t>(count, (c + 1) * kRootChunk));
+    parts[c].reserve(end - begin);
+    for (uint32_t i = begin; i < end; ++i) {
+      Box3 b;
+      if (tris) {
+        if (!triangle_is_finite(tris[i])) continue;
+        b = empty_box();
+        box_grow(b, tris[i].v0);
+        box_grow(b, tris[i].v1);
+        box_grow(b, tris[i].v2);
+      } else {
+        b = boxes[i];
+      }
+      if (!box_is_valid(b) || !box_is_finite(b)) continue;
+      box_grow(part_bounds[c], b);
+      parts[c].push_back(Ref{b, i});
     }
-    if (!box_is_valid(b) || !box_is_finite(b)) continue;
-    box_grow(bounds, b);
-    refs.push_back(Ref{b, i});
+  });
+  std::vector<Ref> refs;
+  Box3 bounds = empty_box();
+  std::size_t total = 0;
+  for (const auto& part : parts) total += part.size();
+  refs.reserve(total);
+  for (std::size_t c = 0; c < chunks; ++c) {
+    refs.insert(refs.end(), parts[c].begin(), parts[c].end());
+    std::vector<Ref>().swap(parts[c]);
+    box_grow(bounds, part_bounds[c]);
   }
   const std::size_t n = refs.size();
   if (n > BspNode::kMaxIndex) throw std::length_error("coray: too many primitives for the kd-tree");

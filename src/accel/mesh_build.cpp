@@ -1,9 +1,13 @@
 // MeshAccel from a triangle mesh (see mesh_build.h).
 #include "accel/mesh_build.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <vector>
+
+#include <tbb/parallel_for.h>
 
 namespace coray {
 
@@ -44,24 +48,29 @@ bool make_projection_triangle(const float a[3], const float b[3], const float c[
   return true;
 }
 
-std::shared_ptr<MeshAccel> build_mesh_accel(const MeshInput& input, const BspBuildSettings& settings) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto mesh = std::make_shared<MeshAccel>();
-  const std::size_t n = input.triangle_count;
-  mesh->triangle_count = uint32_t(n);
-  mesh->projection.reserve(n);
-  mesh->vertices.reserve(n);
-  mesh->primitive_ids.reserve(n);
+namespace {
+
+// The records of triangles [begin, end) that are not degenerate, in order.
+struct RecordChunk {
+  std::vector<ProjectionTriangle> projection;
+  std::vector<TriangleVertices> vertices;
+  std::vector<uint32_t> primitive_ids;
+  uint32_t degenerate = 0;
+};
+
+void make_records(const MeshInput& input, std::size_t begin, std::size_t end, RecordChunk& out) {
   const auto* vbytes = reinterpret_cast<const unsigned char*>(input.vertices);
   const auto* ibytes = reinterpret_cast<const unsigned char*>(input.indices);
   const std::size_t vstride = input.vertex_stride_bytes ? input.vertex_stride_bytes : 12;
   const std::size_t istride = input.index_stride_bytes ? input.index_stride_bytes : 12;
-  uint32_t degenerate = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  out.projection.reserve(end - begin);
+  out.vertices.reserve(end - begin);
+  out.primitive_ids.reserve(end - begin);
+  for (std::size_t i = begin; i < end; ++i) {
     uint32_t idx[3];
     std::memcpy(idx, ibytes + i * istride, sizeof idx);
     if (idx[0] == idx[1] || idx[1] == idx[2] || idx[0] == idx[2]) {
-      ++degenerate;
+      ++out.degenerate;
       continue;
     }
     TriangleVertices tv;
@@ -70,13 +79,49 @@ std::shared_ptr<MeshAccel> build_mesh_accel(const MeshInput& input, const BspBui
     std::memcpy(tv.v2, vbytes + idx[2] * vstride, 12);
     ProjectionTriangle pt;
     if (!make_projection_triangle(tv.v0, tv.v1, tv.v2, &pt)) {
-      ++degenerate;
+      ++out.degenerate;
       continue;
     }
-    mesh->projection.push_back(pt);
-    mesh->vertices.push_back(tv);
-    mesh->primitive_ids.push_back(uint32_t(i));
+    out.projection.push_back(pt);
+    out.vertices.push_back(tv);
+    out.primitive_ids.push_back(uint32_t(i));
   }
+}
+
+// Triangles per chunk of the parallel record pass (the chunks are concatenated in
+// order, so the records do not depend on the thread count).
+constexpr std::size_t kRecordChunk = 65536;
+
+}  // namespace
+
+std::shared_ptr<MeshAccel> build_mesh_accel(const MeshInput& input, const BspBuildSettings& settings) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto mesh = std::make_shared<MeshAccel>();
+  const std::size_t n = input.triangle_count;
+  mesh->triangle_count = uint32_t(n);
+  const std::size_t chunks = (n + kRecordChunk - 1) / kRecordChunk;
+  std::vector<RecordChunk> parts(chunks);
+  tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+    make_records(input, c * kRecordChunk, std::min(n, (c + 1) * kRecordChunk), parts[c]);
+  });
+  std::size_t kept = 0;
+  uint32_t degenerate = 0;
+  for (const RecordChunk& part : parts) {
+    kept += part.vertices.size();
+    degenerate += part.degenerate;
+  }
+  mesh->projection.resize(kept);
+  mesh->vertices.resize(kept);
+  mesh->primitive_ids.resize(kept);
+  std::vector<std::size_t> offset(chunks + 1, 0);
+  for (std::size_t c = 0; c < chunks; ++c) offset[c + 1] = offset[c] + parts[c].vertices.size();
+  tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+    RecordChunk& part = parts[c];
+    std::copy(part.projection.begin(), part.projection.end(), mesh->projection.begin() + offset[c]);
+    std::copy(part.vertices.begin(), part.vertices.end(), mesh->vertices.begin() + offset[c]);
+    std::copy(part.primitive_ids.begin(), part.primitive_ids.end(), mesh->primitive_ids.begin() + offset[c]);
+    part = RecordChunk{};
+  });
   mesh->degenerate_count = degenerate;
   mesh->tree = build_bsp_triangles(mesh->vertices.data(), uint32_t(mesh->vertices.size()), settings);
   mesh->build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
