@@ -37,6 +37,7 @@ inline void illuminance_points(const RenderScene& rs, const float* points, const
     RayPacketW<W> ray;  // only the sampling state is read
     ray.pattern = vint<W>::loadu(pattern);
     ray.sample = 0;
+    // Sensors see the side their normal faces: only lanes with cos_l > 0 trace (below).
     const Vec3P<W> shadow_org = offset_ray_origin(pos, normal);
     V e_sum(0.0f);
     // luminance: the Y of the light's colour (1 for the normalized light colours).

@@ -33,10 +33,10 @@
 #include "material/brdf_table_eval.h"
 #include "material/fresnel.h"
 #include "material/phong.h"
+#include "math/offset_ray.h"
 #include "math/sampling.h"
 #include "math/sampling_packet.h"
 #include "math/vec3_packet.h"
-#include "render/offset_ray.h"
 #include "render/packet_trace.h"
 #include "render/render_params.h"
 #include "render/render_scene.h"
@@ -380,6 +380,7 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
   using V = vfloat<W>;
   Vec3P<W> sum = Vec3P<W>::splat(0.0f);
   if (none(lit)) return sum;
+  // Shadow rays leave on ng's side: only lanes with dot(ng, wi) > 0 trace one (below).
   const Vec3P<W> shadow_org = offset_ray_origin(s.p, ng);
   const Vec3P<W> wo = -ray.dir;
   const bool specular = has_feature<F>(ctx.rs, kFeatureSpecular);
@@ -494,13 +495,15 @@ inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray,
 
   if (depth >= ctx.params.max_depth) return L;
   const uint32_t features = rs.features & F;
-  auto continue_lanes = [&](const vmask<W>& m, const Vec3P<W>& w, const Vec3P<W>& org, const Vec3P<W>& dir) {
+  // Every secondary ray leaves from the hit point offset to the side it goes toward
+  // (math/offset_ray.h: +ng for reflections, -ng through the surface).
+  auto continue_lanes = [&](const vmask<W>& m, const Vec3P<W>& w, const Vec3P<W>& dir) {
     RayPacketW<W> next;
     next.weight = ray.weight * w;
     next.active = m & (max3(next.weight) > V(kMinPathWeight));
     if (none(next.active)) return;
     ctx.counters.secondary_rays += uint64_t(popcount(next.active));
-    next.org = org;
+    next.org = offset_ray_origin(s.p, ng, dir);
     next.dir = dir;
     next.cone_width = madd(ray.cone_spread, hit.limit, ray.cone_width);
     next.cone_spread = ray.cone_spread;
@@ -532,12 +535,12 @@ inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray,
       }
       Vec3P<W> refl_dir = reflect(ray.dir, n);
       refl_dir = select(dot(refl_dir, ng) > V(0.0f), refl_dir, reflect(ray.dir, ng));
-      continue_lanes(glass | mirror, refl_w, offset_ray_origin(s.p, ng), refl_dir);
+      continue_lanes(glass | mirror, refl_w, refl_dir);
       if (features & kFeatureRefraction) {
         // The refracted ray must leave through the surface; with a shading normal it
         // may not (then it is dropped: the energy goes nowhere rather than leaking).
         trans &= dot(trans_dir, ng) < V(0.0f);
-        continue_lanes(trans, trans_w, offset_ray_origin(s.p, -ng), trans_dir);
+        continue_lanes(trans, trans_w, trans_dir);
       }
     }
   }
@@ -545,8 +548,7 @@ inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray,
   if (features & kFeatureTransparency) {
     const vmask<W> see_through = hit_mask & (mat.opacity < V(1.0f));
     if (any(see_through))
-      continue_lanes(see_through, Vec3P<W>::splat(1.0f) * (V(1.0f) - mat.opacity), offset_ray_origin(s.p, -ng),
-                     ray.dir);
+      continue_lanes(see_through, Vec3P<W>::splat(1.0f) * (V(1.0f) - mat.opacity), ray.dir);
   }
   return L;
 }

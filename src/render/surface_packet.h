@@ -1,5 +1,5 @@
 // Surface attributes at the hits of a packet: position (from the barycentrics of the
-// world-space triangle, the accuracy offset_ray.h needs), unit geometric and shading
+// world-space triangle, the accuracy math/offset_ray.h needs), unit geometric and shading
 // normals, texture coordinates, material, and the triangle's texel density for ray
 // cone texture filtering.
 //

@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "math/sampling_packet.h"
+#include "isa_unit_widths.h"
 // after the C++ headers: cmocka defines macros (fail, ...) that clash with <ios>
 #include "test_util.h"
 
@@ -47,14 +48,7 @@ void check_width() {
 }
 
 inline void test_matches_scalar(void**) {
-  check_width<1>();
-#if !defined(CORAY_ISA_scalar)
-  check_width<4>();
-  check_width<8>();
-#endif
-#if defined(CORAY_ISA_avx2) || defined(CORAY_ISA_avx512)
-  check_width<16>();
-#endif
+  for_each_unit_width([]<int W>() { check_width<W>(); });
 }
 
 inline int run_all() {

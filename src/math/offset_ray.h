@@ -1,0 +1,57 @@
+// Origins of secondary rays that do not hit the surface they leave, at any distance
+// from the world origin: Waechter and Binder, "A Fast and Robust Method for Avoiding
+// Self-Intersection", Ray Tracing Gems (2019), ch. 6. The hit point moves along the
+// unit geometric normal n, per axis i by trunc(kIntScale * n_i) = up to 256 steps of
+// the coordinate's float bit pattern (ulps), so the offset grows with the coordinate's
+// magnitude as its rounding error does; where |p_i| < kOrigin (1/32), where ulps are
+// tiny, by the absolute kFloatScale * n_i (2^-16 n_i) instead.
+//
+// Bound: per axis |o_i - p_i| <= 256 ulps of p_i <= 2^-15 |n_i| |p_i| (1 + 2^-14)
+// where |p_i| >= 1/32, else 2^-16 |n_i| (+ half an ulp of rounding); so
+// |o - p| <= 2^-16 + 2^-15 max_i |p_i| (1 + 2^-13). The origin moves off the plane
+// far enough to cover the error of a point from the barycentric interpolation of
+// the triangle (a few ulps of the coordinates); a point from org + t * dir carries
+// the rounding of t * dir as well, which the offset covers while |t * dir| is not
+// much larger than |p|.
+//
+// The same template serves every packet width, W = 1 included. kFloatScale * n is a
+// power-of-two scaling, exact (short of n_i < 2^-110, subnormal), so fused and unfused
+// multiply-adds give the same bits on every ISA. A coordinate within 256 ulps of
+// FLT_MAX would step into Inf/NaN bit patterns (scene coordinates are far below).
+#pragma once
+#include "math/vec3_packet.h"
+
+CORAY_ISA_BEGIN
+
+namespace offset_detail {
+inline constexpr float kOrigin = 1.0f / 32.0f;
+inline constexpr float kFloatScale = 1.0f / 65536.0f;
+inline constexpr float kIntScale = 256.0f;
+
+template <int W>
+CORAY_SIMD_INLINE vfloat<W> offset_axis(const vfloat<W>& p, const vfloat<W>& n) {
+  const vint<W> of = toInt(vfloat<W>(kIntScale) * n);
+  const vint<W> bits = asInt(p);
+  const vfloat<W> stepped = asFloat(select(p < vfloat<W>(0.0f), bits - of, bits + of));
+  return select(abs(p) < vfloat<W>(kOrigin), madd(vfloat<W>(kFloatScale), n, p), stepped);
+}
+}  // namespace offset_detail
+
+// p moved off the surface along n: the unit geometric normal, pointing to the side
+// the new ray leaves into.
+template <int W>
+CORAY_SIMD_INLINE Vec3P<W> offset_ray_origin(const Vec3P<W>& p, const Vec3P<W>& n) {
+  return {offset_detail::offset_axis(p.x, n.x), offset_detail::offset_axis(p.y, n.y),
+          offset_detail::offset_axis(p.z, n.z)};
+}
+
+// p moved off the surface to the side a ray along dir leaves toward: along n where
+// dot(n, dir) >= 0 (a direction in the surface's plane takes n's side), along -n where
+// it is < 0. n: the unit geometric normal, either orientation; dir need not be unit.
+template <int W>
+CORAY_SIMD_INLINE Vec3P<W> offset_ray_origin(const Vec3P<W>& p, const Vec3P<W>& n, const Vec3P<W>& dir) {
+  const vmask<W> leaves_front = dot(n, dir) >= vfloat<W>(0.0f);
+  return offset_ray_origin(p, select(leaves_front, n, -n));
+}
+
+CORAY_ISA_END
