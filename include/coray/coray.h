@@ -474,10 +474,19 @@ CORAY_API CorayStatus coray_scene_get_info(CorayScene scene, CoraySceneInfo* inf
 /* Rays and hits                                                                    */
 
 /**
- * One ray: the segment org + t * dir for t in [tnear, tfar]. tnear >= 0 and
- * tnear <= tfar; tfar may be INFINITY. A ray with a NaN in any field, or with a zero
- * direction, misses. Directions need not be normalized; -0 and +0 components are
+ * One ray: the segment org + t * dir for t in [tnear, tfar], with 0 <= tnear <= tfar;
+ * tfar may be INFINITY. Directions need not be normalized; -0 and +0 components are
  * both fine.
+ * Invalid rays miss: a ray with a NaN in any field, a non-finite origin or direction,
+ * a zero direction, tnear > tfar or a negative tnear finds nothing in every query
+ * (coray_intersect1/4/8/16 and the stream report a miss, coray_occluded* 0,
+ * coray_intersect_all1 no hits); it is never an error. A negative tnear is not
+ * clamped to 0: a segment that starts behind its origin is taken for a mistake, and
+ * every query path treats it the same way. tnear = -0 counts as 0.
+ * A ray that leaves a surface (shadow, reflection, refraction) starts at the origin
+ * coray_offset_ray_origins() gives for the hit, with tnear = 0: from the hit point
+ * itself about half such rays hit the surface they leave, and a small positive tnear
+ * instead is right at one scale only.
  */
 typedef struct CorayRay {
   float org_x, org_y, org_z;
@@ -529,12 +538,58 @@ typedef struct CORAY_ALIGN(64) CorayHit16 {
   uint32_t geometry_id[16], primitive_id[16], instance_id[16];
 } CorayHit16;
 
+/**
+ * coray_offset_ray_origins — origins for count rays that leave surfaces: each hit
+ * point moved off its triangle just far enough that the new ray does not hit the
+ * surface it leaves, at any distance from the world origin (Waechter and Binder
+ * 2019, "A Fast and Robust Method for Avoiding Self-Intersection", Ray Tracing Gems
+ * ch. 6). coray_render() and coray_illuminance() start their shadow, reflection and
+ * refraction rays with the same code. Start the new ray at out_origins[i] with
+ * tnear = 0.
+ *
+ * Three floats (x, y, z) per ray, packed, in each array:
+ *   points[i]      the hit point in world space. Best the triangle's barycentric
+ *                  point (1-u-v) p0 + u p1 + v p2 (CorayHit's u, v, the triangle's
+ *                  world-space vertices); org + t * dir of the ray that hit works as
+ *                  long as t * |dir| is not much larger than the point's distance
+ *                  from the world origin (its rounding grows with t * |dir|).
+ *   normals[i]     the hit's geometric normal, CorayHit's Ng: any length, either
+ *                  orientation. Not a shading normal: the side is decided against
+ *                  the triangle itself.
+ *   directions[i]  the new ray's direction, any length. The point moves to the side
+ *                  the ray leaves toward: along Ng where dot(Ng, dir) >= 0 (a
+ *                  direction in the surface's plane takes Ng's side), along -Ng where
+ *                  it is < 0 (transmission, refraction).
+ *   out_origins[i] receives the origin; out_origins may be points itself (in place),
+ *                  else the arrays must not overlap.
+ *
+ * How far: with n = Ng / |Ng|, each coordinate p_i steps trunc(256 * |n_i|) units in
+ * the last place of its float value away from the surface, at most
+ * 2^-15 |n_i| |p_i| (1 + 2^-14); a coordinate with |p_i| < 1/32 moves by 2^-16 n_i
+ * instead. In all, |out - point| <= (2^-16 + 2^-15 * max_i |p_i|) * (1 + 2^-13):
+ * at most 1.5e-5 near the world origin, 0.003 at a distance of 100, 3 at 100000 (in
+ * scene units; 256 float steps of the coordinates there).
+ *
+ * A pure function: no device, no scene; any thread, any number of threads at once.
+ * The arrays are borrowed for the call only. The result is the same bits whatever
+ * the device's ISA or the binding.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT (no device callback: there is no device) for
+ *   NULL arrays with count > 0, a non-finite value, a zero normal or direction, or a
+ *   point with a coordinate within 256 ulps of FLT_MAX (its offset would overflow),
+ *   named by array and index ("normals[3] = (0, 0, 0) is zero"); then nothing is
+ *   written. count = 0 does nothing (the arrays may then be NULL).
+ */
+CORAY_API CorayStatus coray_offset_ray_origins(const float* points, const float* normals,
+                                               const float* directions, size_t count,
+                                               float* out_origins);
+
 /* ------------------------------------------------------------------------------ */
 /* Queries                                                                          */
 /*
  * All queries need a committed scene (else CORAY_ERROR_INVALID_OPERATION) and may
- * run from any number of threads at once. They never fail for a bad ray: a ray
- * with NaN, a zero direction or tnear > tfar simply misses (occluded = 0).
+ * run from any number of threads at once. They never fail for a bad ray: an invalid
+ * ray (see CorayRay: NaN, a non-finite origin or direction, a zero direction,
+ * tnear < 0 or tnear > tfar) simply misses (occluded = 0, no all-hits).
  * Errors common to all: CORAY_ERROR_INVALID_ARGUMENT for a dead scene or a NULL or
  * misaligned pointer; CORAY_ERROR_INVALID_OPERATION before the first commit or
  * while a commit of the scene is swapping in its new state.

@@ -12,12 +12,13 @@
 // far enough to cover the error of a point from the barycentric interpolation of
 // the triangle (a few ulps of the coordinates); a point from org + t * dir carries
 // the rounding of t * dir as well, which the offset covers while |t * dir| is not
-// much larger than |p|.
+// much larger than |p| (tests/capi/ray_origin_test.cpp measures both).
 //
-// The same template serves every packet width, W = 1 included. kFloatScale * n is a
+// The same template serves the packet shading code (W = 4, 8, 16) and the C API's
+// coray_offset_ray_origins (W = 1, src/capi/ray_origin.cpp). kFloatScale * n is a
 // power-of-two scaling, exact (short of n_i < 2^-110, subnormal), so fused and unfused
 // multiply-adds give the same bits on every ISA. A coordinate within 256 ulps of
-// FLT_MAX would step into Inf/NaN bit patterns (scene coordinates are far below).
+// FLT_MAX would step into Inf/NaN bit patterns; the C API rejects such points.
 #pragma once
 #include "math/vec3_packet.h"
 

@@ -62,6 +62,31 @@ inline Mesh make_quad(float s) {
   return m;
 }
 
+// UV sphere of `segments` around the z axis by `rings` from pole to pole, centre c,
+// radius r; its triangles wind counter-clockwise seen from outside (Ng points out).
+// Coordinates are computed in double and rounded once.
+inline Mesh make_sphere(const double c[3], double r, int segments, int rings) {
+  Mesh m;
+  const double pi = 3.14159265358979323846;
+  for (int j = 0; j <= rings; ++j) {
+    const double theta = pi * j / rings;
+    for (int i = 0; i < segments; ++i) {
+      const double phi = 2 * pi * i / segments;
+      m.vertices.push_back(float(c[0] + r * std::sin(theta) * std::cos(phi)));
+      m.vertices.push_back(float(c[1] + r * std::sin(theta) * std::sin(phi)));
+      m.vertices.push_back(float(c[2] + r * std::cos(theta)));
+    }
+  }
+  auto at = [&](int j, int i) { return uint32_t(j * segments + (i % segments)); };
+  for (int j = 0; j < rings; ++j)
+    for (int i = 0; i < segments; ++i) {
+      // Rows 0 and `rings` are the poles (their vertices coincide): one triangle there.
+      if (j > 0) m.indices.insert(m.indices.end(), {at(j, i), at(j + 1, i), at(j, i + 1)});
+      if (j + 1 < rings) m.indices.insert(m.indices.end(), {at(j, i + 1), at(j + 1, i), at(j + 1, i + 1)});
+    }
+  return m;
+}
+
 inline CorayGeometry make_geometry(CorayDevice device, const Mesh& mesh, uint32_t flags = 0) {
   CorayGeometry g = nullptr;
   CHECK_OK(coray_geometry_create(device, &g));

@@ -1,6 +1,7 @@
 // CorayScene and CorayInstance: commit rules, moving instances, transactional
-// commits, query/commit races, the query entry points' argument checks, and the
-// RenderScene a commit builds (materials, textures, transparency from materials).
+// commits, query/commit races, the query entry points' argument checks, negative
+// tnear in every query, and the RenderScene a commit builds (materials, textures,
+// transparency from materials).
 #include <atomic>
 #include <thread>
 
@@ -311,6 +312,98 @@ static void packets_streams_and_all_hits_agree_with_single_rays(void** state) {
   CHECK_OK(coray_release(glass));
 }
 
+// coray.h, CorayRay: a negative tnear (any size, down to a subnormal and -inf) makes
+// the ray miss in every query, on every ISA and with either triangle test; -0 counts
+// as 0. Rays with tnear >= 0 hit the box as the single-ray query says.
+static void negative_tnear_misses_in_every_query(void**) {
+  const float tnears[8] = {-1.0f, -1e-30f, -1e-40f, -INFINITY, -0.0f, 0.0f, -4.0f, 1.0f};
+  for (const char* isa : {"scalar", "sse4", "avx2", "avx512"}) {
+    if (!coray_test_cpu_has(isa)) continue;
+    CorayDevice device = nullptr;
+    CHECK_OK(coray_device_create((std::string("isa=") + isa).c_str(), &device));
+    CorayGeometry box = make_geometry(device, make_box(-1, 1));
+    CorayInstance instance = nullptr;
+    CorayScene scene = nullptr;
+    CHECK_OK(coray_instance_create(device, box, &instance));
+    CHECK_OK(coray_scene_create(device, &scene));
+    uint32_t instance_id = 0;
+    CHECK_OK(coray_scene_attach_instance(scene, instance, &instance_id));
+    for (uint32_t flags : {0u, uint32_t(CORAY_SCENE_ROBUST)}) {
+      CHECK_OK(coray_scene_set_flags(scene, flags));
+      CHECK_OK(coray_scene_commit(scene));
+      std::vector<CorayRay> rays(16);
+      alignas(64) CorayRay16 r16;
+      for (int i = 0; i < 16; ++i) {
+        rays[i] = make_ray(-0.5f + 0.07f * float(i), 0.3f, -5, 0.01f, -0.02f, 1, tnears[i % 8]);
+        r16.org_x[i] = rays[i].org_x, r16.org_y[i] = rays[i].org_y, r16.org_z[i] = rays[i].org_z;
+        r16.dir_x[i] = rays[i].dir_x, r16.dir_y[i] = rays[i].dir_y, r16.dir_z[i] = rays[i].dir_z;
+        r16.tnear[i] = rays[i].tnear, r16.tfar[i] = rays[i].tfar;
+      }
+      alignas(16) CorayRay4 r4;
+      alignas(32) CorayRay8 r8;
+      for (int i = 0; i < 8; ++i) {
+        const int k = i % 4;
+        r8.org_x[i] = r16.org_x[i], r8.org_y[i] = r16.org_y[i], r8.org_z[i] = r16.org_z[i], r8.tnear[i] = r16.tnear[i];
+        r8.dir_x[i] = r16.dir_x[i], r8.dir_y[i] = r16.dir_y[i], r8.dir_z[i] = r16.dir_z[i], r8.tfar[i] = r16.tfar[i];
+        if (i >= 4) continue;
+        r4.org_x[k] = r16.org_x[i + 4], r4.org_y[k] = r16.org_y[i + 4], r4.org_z[k] = r16.org_z[i + 4];
+        r4.dir_x[k] = r16.dir_x[i + 4], r4.dir_y[k] = r16.dir_y[i + 4], r4.dir_z[k] = r16.dir_z[i + 4];
+        r4.tnear[k] = r16.tnear[i + 4], r4.tfar[k] = r16.tfar[i + 4];
+      }
+      const int32_t valid[16] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
+      alignas(16) CorayHit4 h4;
+      alignas(32) CorayHit8 h8;
+      alignas(64) CorayHit16 h16;
+      int32_t o4[4], o8[8], o16[16];
+      CHECK_OK(coray_intersect4(valid, scene, &r4, &h4));
+      CHECK_OK(coray_intersect8(valid, scene, &r8, &h8));
+      CHECK_OK(coray_intersect16(valid, scene, &r16, &h16));
+      CHECK_OK(coray_occluded4(valid, scene, &r4, o4));
+      CHECK_OK(coray_occluded8(valid, scene, &r8, o8));
+      CHECK_OK(coray_occluded16(valid, scene, &r16, o16));
+      std::vector<CorayHit> stream(16);
+      std::vector<uint8_t> stream_occluded(16);
+      CHECK_OK(coray_intersect_stream(scene, rays.data(), stream.data(), 16));
+      CHECK_OK(coray_occluded_stream(scene, rays.data(), stream_occluded.data(), 16));
+      for (int i = 0; i < 16; ++i) {
+        const bool negative = std::signbit(rays[i].tnear) && rays[i].tnear != 0.0f;
+        CorayHit h;
+        int32_t occluded = -1;
+        uint32_t all = 99;
+        CorayHit list[4];
+        CHECK_OK(coray_intersect1(scene, &rays[i], &h));
+        CHECK_OK(coray_occluded1(scene, &rays[i], &occluded));
+        CHECK_OK(coray_intersect_all1(scene, &rays[i], list, 4, &all));
+        if (negative) {
+          if (h.geometry_id != CORAY_INVALID_ID || !std::isinf(h.t) || occluded != 0 || all != 0)
+            fail_msg("isa %s flags %u ray %d tnear %g: hit t %g, occluded %d, %u all-hits", isa, flags, i,
+                     rays[i].tnear, h.t, occluded, all);
+        } else {
+          assert_int_not_equal(h.geometry_id, CORAY_INVALID_ID);  // tnear 0, -0 and 1 all hit the box
+          assert_int_equal(occluded, 1);
+          assert_true(all >= 1);
+        }
+        assert_int_equal(h16.primitive_id[i], h.primitive_id);
+        assert_int_equal(o16[i], occluded);
+        assert_int_equal(stream[i].primitive_id, h.primitive_id);
+        assert_int_equal(stream_occluded[i], occluded);
+        if (i < 8) {
+          assert_int_equal(h8.primitive_id[i], h.primitive_id);
+          assert_int_equal(o8[i], occluded);
+        }
+        if (i >= 4 && i < 8) {
+          assert_int_equal(h4.primitive_id[i - 4], h.primitive_id);
+          assert_int_equal(o4[i - 4], occluded);
+        }
+      }
+    }
+    CHECK_OK(coray_release(scene));
+    CHECK_OK(coray_release(instance));
+    CHECK_OK(coray_release(box));
+    CHECK_OK(coray_release(device));
+  }
+}
+
 static coray::Scene& scene_object(CorayScene s) { return static_cast<coray::Scene&>(*coray::handle_lookup(s)); }
 
 static CorayMaterial make_material(CorayDevice device, float opacity, CorayTexture texture = nullptr,
@@ -475,6 +568,7 @@ int main(void) {
       cmocka_unit_test_setup_teardown(query_racing_a_commit_is_reported, setup, teardown),
       cmocka_unit_test_setup_teardown(query_arguments_are_checked, setup, teardown),
       cmocka_unit_test_setup_teardown(packets_streams_and_all_hits_agree_with_single_rays, setup, teardown),
+      cmocka_unit_test(negative_tnear_misses_in_every_query),
       cmocka_unit_test_setup_teardown(commit_snapshots_materials_and_textures, setup, teardown),
       cmocka_unit_test_setup_teardown(materials_that_let_light_through_make_instances_transparent, setup, teardown),
       cmocka_unit_test_setup_teardown(instance_set_material_checks_its_handles, setup, teardown),

@@ -347,7 +347,7 @@ unsafe extern "C" {
     #[doc = " coray_scene_get_info — METHOD: as coray_geometry_get_info(), for a scene.\n Thread-safe with queries; not with changes or commits of the same scene."]
     pub fn coray_scene_get_info(scene: CorayScene, info: *mut CoraySceneInfo) -> CorayStatus;
 }
-#[doc = " One ray: the segment org + t * dir for t in [tnear, tfar]. tnear >= 0 and\n tnear <= tfar; tfar may be INFINITY. A ray with a NaN in any field, or with a zero\n direction, misses. Directions need not be normalized; -0 and +0 components are\n both fine."]
+#[doc = " One ray: the segment org + t * dir for t in [tnear, tfar], with 0 <= tnear <= tfar;\n tfar may be INFINITY. Directions need not be normalized; -0 and +0 components are\n both fine.\n Invalid rays miss: a ray with a NaN in any field, a non-finite origin or direction,\n a zero direction, tnear > tfar or a negative tnear finds nothing in every query\n (coray_intersect1/4/8/16 and the stream report a miss, coray_occluded* 0,\n coray_intersect_all1 no hits); it is never an error. A negative tnear is not\n clamped to 0: a segment that starts behind its origin is taken for a mistake, and\n every query path treats it the same way. tnear = -0 counts as 0.\n A ray that leaves a surface (shadow, reflection, refraction) starts at the origin\n coray_offset_ray_origins() gives for the hit, with tnear = 0: from the hit point\n itself about half such rays hit the surface they leave, and a small positive tnear\n instead is right at one scale only."]
 #[repr(C)]
 #[derive(Debug, Default, Copy, Clone, PartialEq)]
 pub struct CorayRay {
@@ -592,6 +592,16 @@ impl Default for CorayHit16 {
             s.assume_init()
         }
     }
+}
+unsafe extern "C" {
+    #[doc = " coray_offset_ray_origins — origins for count rays that leave surfaces: each hit\n point moved off its triangle just far enough that the new ray does not hit the\n surface it leaves, at any distance from the world origin (Waechter and Binder\n 2019, \"A Fast and Robust Method for Avoiding Self-Intersection\", Ray Tracing Gems\n ch. 6). coray_render() and coray_illuminance() start their shadow, reflection and\n refraction rays with the same code. Start the new ray at out_origins[i] with\n tnear = 0.\n\n Three floats (x, y, z) per ray, packed, in each array:\n   points[i]      the hit point in world space. Best the triangle's barycentric\n                  point (1-u-v) p0 + u p1 + v p2 (CorayHit's u, v, the triangle's\n                  world-space vertices); org + t * dir of the ray that hit works as\n                  long as t * |dir| is not much larger than the point's distance\n                  from the world origin (its rounding grows with t * |dir|).\n   normals[i]     the hit's geometric normal, CorayHit's Ng: any length, either\n                  orientation. Not a shading normal: the side is decided against\n                  the triangle itself.\n   directions[i]  the new ray's direction, any length. The point moves to the side\n                  the ray leaves toward: along Ng where dot(Ng, dir) >= 0 (a\n                  direction in the surface's plane takes Ng's side), along -Ng where\n                  it is < 0 (transmission, refraction).\n   out_origins[i] receives the origin; out_origins may be points itself (in place),\n                  else the arrays must not overlap.\n\n How far: with n = Ng / |Ng|, each coordinate p_i steps trunc(256 * |n_i|) units in\n the last place of its float value away from the surface, at most\n 2^-15 |n_i| |p_i| (1 + 2^-14); a coordinate with |p_i| < 1/32 moves by 2^-16 n_i\n instead. In all, |out - point| <= (2^-16 + 2^-15 * max_i |p_i|) * (1 + 2^-13):\n at most 1.5e-5 near the world origin, 0.003 at a distance of 100, 3 at 100000 (in\n scene units; 256 float steps of the coordinates there).\n\n A pure function: no device, no scene; any thread, any number of threads at once.\n The arrays are borrowed for the call only. The result is the same bits whatever\n the device's ISA or the binding.\n Errors: CORAY_ERROR_INVALID_ARGUMENT (no device callback: there is no device) for\n   NULL arrays with count > 0, a non-finite value, a zero normal or direction, or a\n   point with a coordinate within 256 ulps of FLT_MAX (its offset would overflow),\n   named by array and index (\"normals[3] = (0, 0, 0) is zero\"); then nothing is\n   written. count = 0 does nothing (the arrays may then be NULL)."]
+    pub fn coray_offset_ray_origins(
+        points: *const f32,
+        normals: *const f32,
+        directions: *const f32,
+        count: usize,
+        out_origins: *mut f32,
+    ) -> CorayStatus;
 }
 unsafe extern "C" {
     #[doc = " coray_intersect1 — METHOD: the first hit along one ray, into *hit."]
