@@ -70,7 +70,7 @@ from coray.framebuffer import ALL_AOVS, Framebuffer, Plane  # noqa: E402
 from coray.geometry import OPAQUE, TRANSPARENT, Geometry, GeometryInfo  # noqa: E402
 from coray.instance import IDENTITY, Instance  # noqa: E402
 from coray.rays import (HIT_DTYPE, INVALID_ID, MISS_RECORD, RAY_DTYPE, Hit, Ray,  # noqa: E402
-                        make_rays, rays_from)
+                        make_rays, offset_ray_origins, rays_from)
 from coray.scene import (DEFAULT, DYNAMIC, PACKET_WIDTHS, ROBUST, HitList, Scene,  # noqa: E402
                          SceneInfo, iter_packets)
 from coray.render import (AaMode, LoadedScene, ProgressCallback, RenderSettings,  # noqa: E402
@@ -102,5 +102,5 @@ __all__ = [
     "Scene", "SceneInfo", "Status", "TRANSPARENT", "Texture", "TextureEncoding",
     "TextureWrap", "TonemapOperator", "TonemapSettings", "Unsupported", "check",
     "daylight_compute", "header_version", "header_version_number", "iter_packets", "load_scene", "make_rays",
-    "rays_from", "render", "status_name", "version", "version_number",
+    "offset_ray_origins", "rays_from", "render", "status_name", "version", "version_number",
 ]

@@ -1,4 +1,5 @@
-"""Rays and hits: NumPy dtypes matching CorayRay/CorayHit, and small value types."""
+"""Rays and hits: NumPy dtypes matching CorayRay/CorayHit, small value types, and the
+origins of rays that leave hits (offset_ray_origins)."""
 from __future__ import annotations
 
 import math
@@ -8,7 +9,7 @@ from typing import Any, Iterable, NamedTuple, Sequence, Union
 import numpy as np
 
 from coray._ffi import ffi, lib
-from coray.errors import invalid_argument
+from coray.errors import check, invalid_argument
 
 #: Id reported in hits where there is none (a miss): CORAY_INVALID_ID.
 INVALID_ID: int = int(lib.CORAY_INVALID_ID)
@@ -46,8 +47,11 @@ Vector3 = Sequence[float]
 
 
 class Ray(NamedTuple):
-    """One ray: the segment org + t * dir for t in [tnear, tfar] (dir need not be
-    normalized). A ray with a NaN or a zero direction misses."""
+    """One ray: the segment org + t * dir for t in [tnear, tfar], 0 <= tnear <= tfar
+    (dir need not be normalized). An invalid ray misses in every query, never an
+    error: a NaN, a non-finite origin or direction, a zero direction, tnear > tfar or
+    a negative tnear (not clamped to 0; -0 counts as 0). A ray leaving a surface
+    starts at :func:`offset_ray_origins` of its hit, with tnear = 0."""
 
     org: Vector3
     dir: Vector3
@@ -188,3 +192,60 @@ def rays_from(rays: Iterable[RayLike]) -> np.ndarray:
     for i, ray in enumerate(items):
         pack_ray(memoryview(raw[i]), ray)
     return out
+
+
+def _vectors(value: Any, name: str) -> np.ndarray:
+    try:
+        array = np.asarray(value, dtype=np.float32)
+    except (TypeError, ValueError):
+        invalid_argument(f"{name} is not a (3,) or (N, 3) array of numbers")
+    if array.ndim not in (1, 2) or array.shape[-1] != 3:
+        invalid_argument(f"{name} has shape {array.shape}, expected (3,) or (N, 3)")
+    return array
+
+
+def offset_ray_origins(points: Any, normals: Any, directions: Any) -> np.ndarray:
+    """coray_offset_ray_origins(): origins for rays that leave surfaces, each hit
+    point moved off its triangle just far enough that the new ray does not hit the
+    surface it leaves, at any distance from the world origin (Waechter and Binder
+    2019, Ray Tracing Gems ch. 6; the renderer's shadow, reflection and refraction
+    rays use the same code). Start the new rays there with tnear = 0.
+
+    points: the hit points, best the barycentric point (1-u-v) p0 + u p1 + v p2 of
+    the hit triangle (org + t * dir works while t * |dir| is not much larger than the
+    point's distance from the origin). normals: the hits' geometric normals
+    (:attr:`Hit.Ng`, any length, either orientation; not shading normals).
+    directions: the new rays' directions; each point moves to the side its ray
+    leaves toward (along Ng where dot(Ng, dir) >= 0, else along -Ng). Each is a (3,)
+    vector or an (N, 3) array; a (3,) one is used for every row. Returns float32
+    origins of the broadcast shape, (3,) or (N, 3).
+
+    Each coordinate moves by at most 256 float steps (2^-15 of its magnitude), or
+    2^-16 within 1/32 of 0: |origin - point| <= (2^-16 + 2^-15 max|p_i|)(1 + 2^-13).
+    A pure function, safe from any thread; the same bits as from C and Rust.
+
+    Raises:
+        InvalidArgument: a wrong shape or type, shapes that do not broadcast, a
+            non-finite value, a zero normal or direction, or a coordinate within 256
+            ulps of FLT_MAX, named by array and row ("normals[3] = (0, 0, 0) is zero").
+
+    >>> import coray
+    >>> coray.offset_ray_origins([1, 2, -3], [0, 0, 5], [0, 0, 1]).tolist()
+    [1.0, 2.0, -2.99993896484375]
+    """
+    arrays = [_vectors(points, "points"), _vectors(normals, "normals"), _vectors(directions, "directions")]
+    try:
+        shape = np.broadcast_shapes(*(a.shape for a in arrays))
+    except ValueError:
+        invalid_argument(f"points {arrays[0].shape}, normals {arrays[1].shape} and directions "
+                         f"{arrays[2].shape} do not broadcast")
+    p, n, d = (np.ascontiguousarray(np.broadcast_to(a, shape).reshape(-1, 3)) for a in arrays)
+    count = p.shape[0]
+    out = np.empty((count, 3), dtype=np.float32)
+    if count == 0:
+        check(lib.coray_offset_ray_origins(ffi.NULL, ffi.NULL, ffi.NULL, 0, ffi.NULL))
+    else:
+        check(lib.coray_offset_ray_origins(
+            ffi.from_buffer("float[]", p), ffi.from_buffer("float[]", n), ffi.from_buffer("float[]", d), count,
+            ffi.from_buffer("float[]", out, require_writable=True)))
+    return out.reshape(shape)

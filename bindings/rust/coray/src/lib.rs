@@ -88,7 +88,9 @@ pub use geometry::{Geometry, GeometryFlags, GeometryInfo};
 pub use instance::{Instance, IDENTITY};
 pub use light::{Light, LightDesc, LightType};
 pub use material::{Material, MaterialDesc, MaterialType};
-pub use ray::{Hit, Hit16, Hit4, Hit8, HitPacket, Ray, Ray16, Ray4, Ray8, RayPacket, INVALID_ID};
+pub use ray::{
+    offset_ray_origin, offset_ray_origins, Hit, Hit16, Hit4, Hit8, HitPacket, Ray, Ray16, Ray4, Ray8, RayPacket, INVALID_ID,
+};
 pub use render::{load_scene, render, AaMode, LoadedScene, RenderSettings, RenderStats};
 pub use scene::{EnvironmentDesc, Scene, SceneFlags, SceneInfo};
 pub use texture::{Texture, TextureEncoding, TextureSize, TextureWrap};

@@ -1,14 +1,23 @@
 //! `Ray` and `Hit` (layout-identical to `CorayRay` and `CorayHit`, so slices pass to
-//! the stream queries without copies) and the aligned SoA packets of 4, 8 and 16.
+//! the stream queries without copies), the aligned SoA packets of 4, 8 and 16, and the
+//! origins of rays that leave hits (`offset_ray_origins`).
+
+use std::ptr;
 
 use coray_sys as sys;
+
+use crate::error::{check, Error, Result, Status};
 
 /// Id reported in hits where there is none (a miss): `CORAY_INVALID_ID`.
 pub const INVALID_ID: u32 = sys::CORAY_INVALID_ID;
 
-/// One ray: the segment `org + t * dir` for `t` in `[tnear, tfar]`
-/// (layout-identical to `CorayRay`). `dir` need not be normalized; a ray with a NaN,
-/// a zero direction or `tnear > tfar` simply misses.
+/// One ray: the segment `org + t * dir` for `t` in `[tnear, tfar]`, `0 <= tnear <=
+/// tfar` (layout-identical to `CorayRay`). `dir` need not be normalized.
+///
+/// An invalid ray simply misses in every query (never an error): a NaN, a non-finite
+/// origin or direction, a zero direction, `tnear > tfar` or a negative `tnear` (not
+/// clamped to 0; `-0.0` counts as 0). A ray that leaves a surface starts at
+/// [`offset_ray_origin`] of its hit, with `tnear = 0`.
 ///
 /// ```
 /// let ray = coray::Ray::new([0.0, 0.0, -1.0], [0.0, 0.0, 1.0]);
@@ -237,3 +246,77 @@ macro_rules! packet_impls {
 packet_impls!(Ray4, Hit4, 4);
 packet_impls!(Ray8, Hit8, 8);
 packet_impls!(Ray16, Hit16, 16);
+
+/// Origins for rays that leave surfaces (`coray_offset_ray_origins`): each hit point
+/// moved off its triangle just far enough that the new ray does not hit the surface
+/// it leaves, at any distance from the world origin (Waechter and Binder 2019,
+/// "A Fast and Robust Method for Avoiding Self-Intersection", Ray Tracing Gems
+/// ch. 6; the renderer's shadow, reflection and refraction rays use the same code).
+/// Start each new ray at its origin with `tnear = 0`.
+///
+/// `points[i]`: the hit point, best the barycentric point `(1-u-v) p0 + u p1 + v p2`
+/// of the hit triangle ([`Ray::at`]`(hit.t)` works while `t * |dir|` is not much
+/// larger than the point's distance from the origin). `normals[i]`: the hit's
+/// geometric normal [`Hit::ng`] (any length, either orientation; not a shading
+/// normal). `directions[i]`: the new ray's direction; the point moves to the side the
+/// ray leaves toward (along `ng` where `dot(ng, dir) >= 0`, else along `-ng`).
+///
+/// Each coordinate moves by at most 256 float steps (2^-15 of its magnitude), or
+/// 2^-16 within 1/32 of 0: `|origin - point| <= (2^-16 + 2^-15 max|p_i|)(1 + 2^-13)`.
+/// A pure function, callable from any thread; the same bits as from C and Python.
+///
+/// Errors: [`Status::InvalidArgument`] when the slices differ in length, or for a
+/// non-finite value, a zero normal or direction, or a coordinate within 256 ulps of
+/// `f32::MAX`, named by slice and index (`"normals[3] = (0, 0, 0) is zero"`).
+///
+/// ```
+/// let origins = coray::offset_ray_origins(&[[1.0, 2.0, -3.0]], &[[0.0, 0.0, 5.0]], &[[0.0, 0.0, 1.0]])?;
+/// assert_eq!(origins, vec![[1.0, 2.0, -2.99993896484375]]); // 256 ulps of 3 toward +z
+/// # Ok::<(), coray::Error>(())
+/// ```
+pub fn offset_ray_origins(points: &[[f32; 3]], normals: &[[f32; 3]], directions: &[[f32; 3]]) -> Result<Vec<[f32; 3]>> {
+    if normals.len() != points.len() || directions.len() != points.len() {
+        return Err(Error::new(
+            Status::InvalidArgument,
+            format!(
+                "offset_ray_origins: {} points, {} normals and {} directions (one of each per ray)",
+                points.len(),
+                normals.len(),
+                directions.len()
+            ),
+        ));
+    }
+    let mut origins = vec![[0.0f32; 3]; points.len()];
+    let (p, n, d, out) = if points.is_empty() {
+        (ptr::null(), ptr::null(), ptr::null(), ptr::null_mut())
+    } else {
+        (
+            points.as_ptr().cast::<f32>(),
+            normals.as_ptr().cast::<f32>(),
+            directions.as_ptr().cast::<f32>(),
+            origins.as_mut_ptr().cast::<f32>(),
+        )
+    };
+    // SAFETY: `[f32; 3]` is three packed floats, so each slice holds 3 * len floats and
+    // `origins` room for as many (NULL with a zero count); a pure function.
+    check(unsafe { sys::coray_offset_ray_origins(p, n, d, points.len(), out) })?;
+    Ok(origins)
+}
+
+/// One ray's origin: [`offset_ray_origins`] for a single hit.
+///
+/// ```
+/// use coray::{offset_ray_origin, Ray};
+/// // A shadow ray from a hit at (4, -4, 7) on a surface with normal (3, 4, 0), toward a light.
+/// let light = [10.0, 10.0, 7.0];
+/// let hit_point = [4.0, -4.0, 7.0];
+/// let to_light = [light[0] - hit_point[0], light[1] - hit_point[1], light[2] - hit_point[2]];
+/// let org = offset_ray_origin(hit_point, [3.0, 4.0, 0.0], to_light)?;
+/// let shadow = Ray::new(org, to_light).with_range(0.0, 1.0);
+/// assert!(org[0] > 4.0 && org[1] > -4.0 && org[2] == 7.0);
+/// # let _ = shadow;
+/// # Ok::<(), coray::Error>(())
+/// ```
+pub fn offset_ray_origin(point: [f32; 3], normal: [f32; 3], direction: [f32; 3]) -> Result<[f32; 3]> {
+    Ok(offset_ray_origins(&[point], &[normal], &[direction])?[0])
+}
