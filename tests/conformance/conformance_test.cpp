@@ -168,6 +168,17 @@ void numbers_into(float* dst, const json& j, std::size_t n, const std::string& w
   for (std::size_t k = 0; k < n; ++k) dst[k] = number(j[k]);
 }
 
+// A list of [x, y, z] as packed floats (three per entry).
+std::vector<float> packed_vectors(const json& list, const std::string& where) {
+  std::vector<float> out;
+  for (const auto& entry : list) {
+    float v[3];
+    numbers_into(v, entry, 3, where);
+    out.insert(out.end(), v, v + 3);
+  }
+  return out;
+}
+
 // A number or vector of the expectation, rounded to float32, against what a get gave.
 void expect_floats(const float* got, const json& want, std::size_t n, const std::string& key, const std::string& where) {
   float w[4];
@@ -1031,17 +1042,8 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
       if (key != "op" && key != "scene" && key != "points" && key != "normals" && key != "seed" &&
           key != "expect_lux" && key != "record" && key != "expect_status" && key != "expect_message")
         case_fail(where + ": unknown illuminance field " + key);
-    std::vector<float> points, normals;
-    for (const auto& p : step.at("points")) {
-      float v[3];
-      numbers_into(v, p, 3, where);
-      points.insert(points.end(), v, v + 3);
-    }
-    for (const auto& n : step.at("normals")) {
-      float v[3];
-      numbers_into(v, n, 3, where);
-      normals.insert(normals.end(), v, v + 3);
-    }
+    const std::vector<float> points = packed_vectors(step.at("points"), where);
+    const std::vector<float> normals = packed_vectors(step.at("normals"), where);
     if (points.size() != normals.size()) case_fail(where + ": points and normals differ in count");
     const std::size_t count = points.size() / 3;
     std::vector<float> lux(count, -1.0f);
@@ -1070,6 +1072,41 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
     }
     if (step.contains("record"))
       record_bytes(case_name, step["record"].get<std::string>(), lux.data(), lux.size() * sizeof(float));
+    return s;
+  }
+  if (op == "offset_ray_origins") {
+    for (auto& [key, value] : step.items())
+      if (key != "op" && key != "points" && key != "normals" && key != "directions" && key != "expect_origins" &&
+          key != "record" && key != "expect_status" && key != "expect_message")
+        case_fail(where + ": unknown offset_ray_origins field " + key);
+    const std::vector<float> points = packed_vectors(step.at("points"), where);
+    const std::vector<float> normals = packed_vectors(step.at("normals"), where);
+    const std::vector<float> directions = packed_vectors(step.at("directions"), where);
+    if (points.size() != normals.size() || points.size() != directions.size())
+      case_fail(where + ": points, normals and directions differ in count");
+    const std::size_t count = points.size() / 3;
+    std::vector<float> origins(points.size(), -7.0f);
+    CorayStatus s = coray_offset_ray_origins(count ? points.data() : nullptr, count ? normals.data() : nullptr,
+                                             count ? directions.data() : nullptr, count,
+                                             count ? origins.data() : nullptr);
+    if (s != CORAY_OK) {
+      for (float o : origins)
+        if (o != -7.0f) case_fail(where + ": a failing call wrote an origin");
+      return s;
+    }
+    if (step.contains("expect_origins")) {
+      const std::vector<float> want = packed_vectors(step["expect_origins"], where);
+      if (want.size() != origins.size()) case_fail(where + ": expect_origins differs in count");
+      for (std::size_t k = 0; k < want.size(); ++k)
+        if (std::memcmp(&want[k], &origins[k], sizeof(float)) != 0) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf, ": origin %zu axis %zu = %.9g, expected %.9g (bit for bit)", k / 3, k % 3,
+                        origins[k], want[k]);
+          case_fail(where + buf);
+        }
+    }
+    if (step.contains("record"))
+      record_bytes(case_name, step["record"].get<std::string>(), origins.data(), origins.size() * sizeof(float));
     return s;
   }
   if (op == "scene_set_environment") {

@@ -319,8 +319,126 @@ def case_special_rays():
         steps.append({"op": "intersect1", "scene": "s", "ray": r, "expect_hit": e})
     steps.append({"op": "occluded1", "scene": "s", "ray": ray_json((0, 0, -5), ("nan", 0, 1)),
                   "expect_occluded": False})
+    # A negative tnear misses in every query (coray.h, CorayRay); -0 counts as 0.
+    hit = {"t": 4.0, "instance_id": 0}
+    tnears = [(-1.0, miss), ("-0", hit), (-1e-30, miss), ("-inf", miss), (0.0, hit), (-4.0, miss), (1.0, hit),
+              (-1e-40, miss)]
+    rays = [ray_json((-0.5 + 0.1 * k, 0.25, -5), (0, 0, 1), tnear) for k, (tnear, _) in enumerate(tnears)]
+    expects = [e for _, e in tnears]
+    for r, e in zip(rays[:2], expects[:2]):
+        steps.append({"op": "intersect1", "scene": "s", "ray": r, "expect_hit": e})
+        steps.append({"op": "occluded1", "scene": "s", "ray": r, "expect_occluded": e is hit})
+        steps.append({"op": "intersect_all1", "scene": "s", "ray": r, "capacity": 4,
+                      "expect_count": 0 if e is miss else 1, "expect_hits": [] if e is miss else [e]})
+    for width in (4, 8):
+        steps.append({"op": "intersect_packet", "scene": "s", "width": width, "rays": rays[:width],
+                      "valid": [True] * width, "expect_hits": expects[:width]})
+        steps.append({"op": "occluded_packet", "scene": "s", "width": width, "rays": rays[:width],
+                      "valid": [True] * width, "expect_occluded": [e is hit for e in expects[:width]]})
+    steps.append({"op": "intersect_packet", "scene": "s", "width": 16, "rays": rays + rays,
+                  "valid": [True] * 16, "expect_hits": expects + expects})
+    steps.append({"op": "intersect_stream", "scene": "s", "rays": rays, "expect_hits": expects})
+    steps.append({"op": "occluded_stream", "scene": "s", "rays": rays, "expect_occluded": [e is hit for e in expects]})
     write({"name": "special_rays", "description": "NaN, zero direction, tnear > tfar, tfar = 0 and -0 "
-           "components; axis-aligned rays and a ray from inside (robust scene).", "steps": steps})
+           "components; axis-aligned rays and a ray from inside (robust scene); a negative tnear misses in "
+           "every query (single, packets, streams, all hits), tnear = -0 counts as 0.", "steps": steps})
+
+
+# ---- Ray origins (coray_offset_ray_origins) --------------------------------------------
+# Waechter and Binder's offset_ray written out in float32 arithmetic (every operation
+# rounded to float32, as the C code does it), so that the expectations are bit-exact.
+
+def f32_bits(x):
+    import struct
+    return struct.unpack("<I", struct.pack("<f", x))[0]
+
+
+def f32_from_bits(b):
+    import struct
+    return struct.unpack("<f", struct.pack("<I", b & 0xFFFFFFFF))[0]
+
+
+def scaled_to_unit_range(v):
+    """v times the power of two that puts its largest |component| in [1, 2)."""
+    e = math.frexp(max(abs(x) for x in v))[1] - 1
+    return [f32(math.ldexp(x, -e)) for x in v]
+
+
+def unit_f32(v):
+    s = scaled_to_unit_range(v)
+    length = f32(math.sqrt(f32(f32(f32(s[0] * s[0]) + f32(s[1] * s[1])) + f32(s[2] * s[2]))))
+    return [f32(x / length) for x in s]
+
+
+def offset_axis(p, n):
+    if abs(p) < 1.0 / 32.0:
+        return f32(p + f32(n / 65536.0))
+    of = int(f32(256.0 * n))  # truncation toward zero
+    bits = f32_bits(p)
+    return f32_from_bits(bits - of if p < 0 else bits + of)
+
+
+def offset_ray_origin(p, ng, d):
+    p, ng, d = [f32(x) for x in p], [f32(x) for x in ng], [f32(x) for x in d]
+    n = unit_f32(ng)
+    s = scaled_to_unit_range(d)
+    nd = f32(n[0] * s[0] + f32(n[1] * s[1] + f32(n[2] * s[2])))
+    assert nd == 0 or abs(nd) > 1e-6, "keep the side clear of rounding"
+    side = n if nd >= 0 else [-x for x in n]
+    return [offset_axis(p[k], side[k]) for k in range(3)]
+
+
+def json_f32(x):
+    """A float32 value for JSON: exact as a number, "-0" for negative zero."""
+    return "-0" if x == 0 and math.copysign(1.0, x) < 0 else x
+
+
+def case_ray_origins(rng):
+    triples = [
+        ((1, 2, -3), (0, 0, 5), (0, 0, 1)),            # 256 ulps along +z
+        ((1, 2, -3), (0, 0, 5), (0, 0, -1)),           # the other side
+        ((4, -4, 7), (3, 4, 0), (1, 1, 0)),            # trunc(153.6), trunc(204.8) ulps
+        ((0.01, 0, -0.02), (1, 0, 0), (1, 0, 0)),      # near the origin: 2^-16 n
+        ((0, "-0", 0), (0, -2, 0), (0, 1, 0)),         # leaves along -Ng; signed zeros
+        ((5, 5, 5), (0, 0, 1), (1, 0, 0)),             # a direction in the plane takes Ng's side
+        ((0.03125, -0.03125, 0.0312499981), (1, -1, 1), (1, 1, 1)),  # the 1/32 switch
+        ((1e5, -2.5e4, 3e3), (0.3, -0.5, 0.8), (-1, 2, -3)),
+        ((-7e30, 1e-3, 6e-9), (1e-40, 3e-41, -2e-40), (2, 0, -1)),  # a subnormal normal
+        ((123.25, -0.01, 40), (3e38, -3e38, 1e38), (3e38, 3e38, -1e38)),  # huge vectors
+    ]
+    for _ in range(22):
+        mag = 10.0 ** rng.uniform(-3, 6)
+        p = [f32(rng.gauss(0, 1) * mag) for _ in range(3)]
+        n = [f32(rng.gauss(0, 1)) for _ in range(3)]
+        d = [f32(rng.gauss(0, 1)) for _ in range(3)]
+        triples.append((p, n, d))
+
+    def native(v):
+        return [{"-0": -0.0}.get(x, x) if isinstance(x, str) else float(x) for x in v]
+
+    points = [[json_f32(f32(x)) for x in native(p)] for p, _, _ in triples]
+    normals = [[json_f32(f32(x)) for x in native(n)] for _, n, _ in triples]
+    directions = [[json_f32(f32(x)) for x in native(d)] for _, _, d in triples]
+    origins = [[json_f32(x) for x in offset_ray_origin(native(p), native(n), native(d))] for p, n, d in triples]
+    steps = [{"op": "offset_ray_origins", "points": points, "normals": normals, "directions": directions,
+              "expect_origins": origins, "record": "origins"},
+             {"op": "offset_ray_origins", "points": [], "normals": [], "directions": [], "expect_origins": []}]
+
+    def refused(point, normal, direction, message):
+        steps.append({"op": "offset_ray_origins", "points": [[1, 2, 3], point], "normals": [[0, 0, 1], normal],
+                      "directions": [[0, 0, 1], direction], "expect_status": "CORAY_ERROR_INVALID_ARGUMENT",
+                      "expect_message": message})
+
+    refused([1, "nan", 3], [0, 0, 1], [0, 0, 1], "points[1] = (1, nan, 3) is not finite")
+    refused([1, 2, 3], [0, "inf", 1], [0, 0, 1], "normals[1] = (0, inf, 1) is not finite")
+    refused([1, 2, 3], [0, "-0", 0], [0, 0, 1], "normals[1] = (0, -0, 0) is zero")
+    refused([1, 2, 3], [0, 0, 1], [0, 0, 0], "directions[1] = (0, 0, 0) is zero")
+    refused([1, -3.4028234663852886e38, 3], [0, 0, 1], [0, 0, 1], "within 256 ulps of FLT_MAX")
+    write({"name": "ray_origins", "description": "coray_offset_ray_origins: Waechter and Binder's offset along "
+           "the geometric normal to the side the direction leaves toward, bit for bit (256 ulps per unit of the "
+           "normal, 2^-16 of it near the origin, signed zeros, the 1/32 switch, subnormal and huge vectors, "
+           "random points at 1e-3 to 1e6); bad values named by array and index, nothing written.",
+           "steps": steps})
 
 
 def case_empty_and_degenerate():
@@ -1845,6 +1963,7 @@ def main():
     case_instances(rng)
     case_transparency()
     case_special_rays()
+    case_ray_origins(random.Random(20260617))
     case_empty_and_degenerate()
     case_bad_input()
     case_moving_instance()

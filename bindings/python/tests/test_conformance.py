@@ -74,6 +74,11 @@ def number(value: Any) -> float:
     return float(value)
 
 
+def vectors(values: list) -> np.ndarray:
+    """A list of [x, y, z] (numbers or the special strings) as an (N, 3) float32 array."""
+    return np.array([[number(x) for x in v] for v in values], np.float32).reshape(-1, 3)
+
+
 def ray_from(spec: dict) -> coray.Ray:
     unknown = set(spec) - {"org", "dir", "tnear", "tfar"}
     if unknown:
@@ -671,8 +676,7 @@ class Runner:
                  "expect_message"}
         if set(step) - known:
             raise CaseFailure(f"{where}: unknown illuminance fields {sorted(set(step) - known)}")
-        points = np.array([[number(x) for x in p] for p in step["points"]], np.float32).reshape(-1, 3)
-        normals = np.array([[number(x) for x in n] for n in step["normals"]], np.float32).reshape(-1, 3)
+        points, normals = vectors(step["points"]), vectors(step["normals"])
         lux = self.get(step, "scene", coray.Scene).illuminance(points, normals, int(step.get("seed", 0)))
         if "expect_lux" in step:
             want = step["expect_lux"]
@@ -689,6 +693,27 @@ class Runner:
                                       f"(rel {rel}, abs {abs_tol})")
         if "record" in step:
             self.record_bytes(str(step["record"]), np.ascontiguousarray(lux, dtype="<f4").tobytes())
+
+    # -- ray origins -----------------------------------------------------------------
+
+    def op_offset_ray_origins(self, step: dict, where: str) -> None:
+        known = {"op", "points", "normals", "directions", "expect_origins", "record", "expect_status",
+                 "expect_message"}
+        if set(step) - known:
+            raise CaseFailure(f"{where}: unknown offset_ray_origins fields {sorted(set(step) - known)}")
+        origins = coray.offset_ray_origins(vectors(step["points"]), vectors(step["normals"]),
+                                           vectors(step["directions"]))
+        if "expect_origins" in step:
+            want = vectors(step["expect_origins"])
+            if want.shape != origins.shape:
+                raise CaseFailure(f"{where}: {origins.shape} origins, expect_origins has {want.shape}")
+            differ = np.flatnonzero(want.view(np.uint32) != origins.view(np.uint32))
+            if differ.size:
+                k = int(differ[0])
+                raise CaseFailure(f"{where}: origin {k // 3} axis {k % 3} = {float(origins.flat[k])!r}, expected "
+                                  f"{float(want.flat[k])!r} (bit for bit)")
+        if "record" in step:
+            self.record_bytes(str(step["record"]), np.ascontiguousarray(origins, dtype="<f4").tobytes())
 
     def op_scene_set_environment(self, step: dict, where: str) -> None:
         known = {"op", "scene", "texture", "scale", "rotation_degrees", "up", "samples", "expect_status",

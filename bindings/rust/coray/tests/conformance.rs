@@ -1134,6 +1134,7 @@ fn run_step(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<O
             Ok(live!(h, step, "scene", Scene).set_environment(texture.as_ref(), &desc).err())
         }
         "daylight_compute" => run_daylight_compute(case, step, where_),
+        "offset_ray_origins" => run_offset_ray_origins(case, step, where_),
         "light_create_sun" => {
             let desc = daylight_desc_from(field(step, "fields")?)?;
             let (out, l) = outcome(Light::sun(live!(h, step, "device", Device), &desc));
@@ -1171,14 +1172,52 @@ fn environment_desc_from(step: &Value) -> Result<EnvironmentDesc, Fail> {
     Ok(d)
 }
 
-fn run_illuminance(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<Outcome, Fail> {
+/// Fails on a field of the step other than `op`, `expect_status`, `expect_message` and
+/// those in `fields`.
+fn known_fields(step: &Value, fields: &[&str], what: &str, where_: &str) -> Result<(), Fail> {
     for key in step.as_object().ok_or("a step is not an object")?.keys() {
-        if !["op", "scene", "points", "normals", "seed", "expect_lux", "record", "expect_status", "expect_message"]
-            .contains(&key.as_str())
-        {
-            return Err(format!("{where_}: unknown illuminance field {key}"));
+        if !["op", "expect_status", "expect_message"].contains(&key.as_str()) && !fields.contains(&key.as_str()) {
+            return Err(format!("{where_}: unknown {what} field {key}"));
         }
     }
+    Ok(())
+}
+
+fn run_offset_ray_origins(case: &str, step: &Value, where_: &str) -> Result<Outcome, Fail> {
+    known_fields(step, &["points", "normals", "directions", "expect_origins", "record"], "offset_ray_origins", where_)?;
+    let points = vec3s(field(step, "points")?)?;
+    let normals = vec3s(field(step, "normals")?)?;
+    let directions = vec3s(field(step, "directions")?)?;
+    if normals.len() != points.len() || directions.len() != points.len() {
+        return Err(format!("{where_}: points, normals and directions differ in count"));
+    }
+    let (out, origins) = outcome(coray::offset_ray_origins(&points, &normals, &directions));
+    let Some(origins) = origins else { return Ok(out) };
+    if let Some(want) = step.get("expect_origins") {
+        let want = vec3s(want)?;
+        if want.len() != origins.len() {
+            return Err(format!("{where_}: {} origins, expect_origins has {}", origins.len(), want.len()));
+        }
+        for (k, (got, w)) in origins.iter().zip(&want).enumerate() {
+            for axis in 0..3 {
+                if got[axis].to_bits() != w[axis].to_bits() {
+                    return Err(format!(
+                        "{where_}: origin {k} axis {axis} = {:?}, expected {:?} (bit for bit)",
+                        got[axis], w[axis]
+                    ));
+                }
+            }
+        }
+    }
+    if let Some(name) = step.get("record") {
+        let bytes: Vec<u8> = origins.iter().flatten().flat_map(|v| v.to_le_bytes()).collect();
+        record_bytes(case, name.as_str().ok_or("record is not a string")?, &bytes)?;
+    }
+    Ok(out)
+}
+
+fn run_illuminance(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<Outcome, Fail> {
+    known_fields(step, &["scene", "points", "normals", "seed", "expect_lux", "record"], "illuminance", where_)?;
     let (points, normals) = (vec3s(field(step, "points")?)?, vec3s(field(step, "normals")?)?);
     if points.len() != normals.len() {
         return Err(format!("{where_}: points and normals differ in count"));
@@ -1270,11 +1309,7 @@ fn expect_close(got: &[f64], e: &Value, key: &str, where_: &str) -> Result<(), F
 }
 
 fn run_daylight_compute(case: &str, step: &Value, where_: &str) -> Result<Outcome, Fail> {
-    for key in step.as_object().ok_or("a step is not an object")?.keys() {
-        if !["op", "fields", "expect", "record", "expect_status", "expect_message"].contains(&key.as_str()) {
-            return Err(format!("{where_}: unknown daylight_compute field {key}"));
-        }
-    }
+    known_fields(step, &["fields", "expect", "record"], "daylight_compute", where_)?;
     let desc = daylight_desc_from(field(step, "fields")?)?;
     let (out, info) = outcome(coray::daylight_compute(&desc));
     let Some(info) = info else { return Ok(out) };
@@ -1307,11 +1342,7 @@ fn run_daylight_compute(case: &str, step: &Value, where_: &str) -> Result<Outcom
 }
 
 fn run_light_get_flux(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<Outcome, Fail> {
-    for key in step.as_object().ok_or("a step is not an object")?.keys() {
-        if !["op", "light", "expect_lumens", "record", "expect_status", "expect_message"].contains(&key.as_str()) {
-            return Err(format!("{where_}: unknown flux field {key}"));
-        }
-    }
+    known_fields(step, &["light", "expect_lumens", "record"], "flux", where_)?;
     let (out, lumens) = outcome(live!(h, step, "light", Light).flux());
     let Some(lumens) = lumens else { return Ok(out) };
     if let Some(e) = step.get("expect_lumens") {
