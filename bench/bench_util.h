@@ -158,7 +158,7 @@ struct BenchScene {
   }
 
   // Builds the acceleration structure; call once, after the meshes.
-  void build() { accel = coray::build_scene_accel(inputs.data(), inputs.size(), false, false); }
+  void build() { accel = coray::build_scene_accel(inputs.data(), inputs.size(), false); }
 
   // Replaces the lights (checked) and finalizes the render scene; may be called again
   // to light the same geometry differently.

@@ -219,7 +219,7 @@ double trace_mrays(const Mesh& m, BuildQuality q, bool robust, int repeat) {
   const float identity[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
   std::memcpy(instance.world_from_object, identity, sizeof identity);
   instance.mesh = build(m, q);
-  std::unique_ptr<coray::SceneAccel> scene = coray::build_scene_accel(&instance, 1, robust, false);
+  std::unique_ptr<coray::SceneAccel> scene = coray::build_scene_accel(&instance, 1, robust);
   const std::vector<CorayRay> rays = primary_rays(scene->bounds, 512);
   std::vector<CorayHit> hits(rays.size());
   const coray::QueryKernels* k = best_isa_kernels().query;

@@ -13,7 +13,7 @@
 namespace coray {
 
 std::unique_ptr<SceneAccel> build_scene_accel(const InstanceInput* instances, std::size_t count, bool robust,
-                                              bool dynamic) {
+                                              const BspBuildSettings& top_settings) {
   auto scene = std::make_unique<SceneAccel>();
   scene->robust = robust;
   scene->instances.resize(count);
@@ -42,10 +42,8 @@ std::unique_ptr<SceneAccel> build_scene_accel(const InstanceInput* instances, st
     // An empty box (lo > hi) is left out of the tree by build_bsp_boxes().
     boxes[i] = empty ? empty_box() : rec.world_bounds;
   }
-  BspBuildSettings settings;
-  settings.quality = dynamic ? BuildQuality::kLow : BuildQuality::kMedium;
   if (count > 0xffffffffu) throw std::length_error("coray: too many instances");
-  scene->top = build_bsp_boxes(boxes.data(), uint32_t(count), settings);
+  scene->top = build_bsp_boxes(boxes.data(), uint32_t(count), top_settings);
   scene->bounds = scene->top.bounds;
   return scene;
 }

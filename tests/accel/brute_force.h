@@ -72,7 +72,7 @@ struct TestScene {
       x.transparent = i.transparent;
       in.push_back(x);
     }
-    accel = coray::build_scene_accel(in.data(), in.size(), robust, false);
+    accel = coray::build_scene_accel(in.data(), in.size(), robust);
     tris.clear();
     for (const auto& i : instances) {
       const TestMesh& mesh = meshes[i.mesh];
@@ -611,7 +611,7 @@ inline void build_world(World& w, uint32_t seed, int rays_per_kind) {
       x.transparent = i.transparent;
       in.push_back(x);
     }
-    w.robust = coray::build_scene_accel(in.data(), in.size(), true, false);
+    w.robust = coray::build_scene_accel(in.data(), in.size(), true);
   }
   // Coherent camera rays.
   const int n = int(std::sqrt(double(rays_per_kind)));

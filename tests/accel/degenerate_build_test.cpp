@@ -131,7 +131,7 @@ std::unique_ptr<SceneAccel> scene_of(std::shared_ptr<const MeshAccel> mesh, bool
   InstanceInput in{};
   identity(in.world_from_object);
   in.mesh = std::move(mesh);
-  return build_scene_accel(&in, 1, robust, false);
+  return build_scene_accel(&in, 1, robust);
 }
 
 // Builds m at each level, checks the bounds and that the closest hits equal the

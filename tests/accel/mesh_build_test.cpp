@@ -1,5 +1,6 @@
 // Tests of accel/mesh_build.h: degenerate triangles, primitive ids, projection
-// records, strides, and the tree over the compact triangles.
+// records, strides, the tree over the compact triangles, and the build settings
+// (quality) reaching the builder.
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -138,6 +139,34 @@ void mesh_strides_and_tree(void** state) {
   for (uint8_t s : seen) assert_int_equal(s, 1);
 }
 
+bool same_tree(const BspTree& a, const BspTree& b) {
+  return a.nodes.size() == b.nodes.size() && a.prim_refs == b.prim_refs &&
+         std::memcmp(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(BspNode)) == 0;
+}
+
+// build_mesh_accel builds its tree with the settings it is given: for each quality,
+// the tree is the one build_bsp_triangles makes of the compact triangles with those
+// settings (the builder is deterministic).
+void mesh_settings_reach_the_builder(void** state) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> pos(-10, 10), offset(-1, 1);
+  std::vector<float> v;
+  std::vector<uint32_t> idx;
+  for (uint32_t t = 0; t < 3000; ++t) {
+    const float c[3] = {pos(rng), pos(rng), pos(rng)};
+    for (int k = 0; k < 3; ++k) v.insert(v.end(), {c[0] + offset(rng), c[1] + offset(rng), c[2] + offset(rng)});
+    idx.insert(idx.end(), {3 * t, 3 * t + 1, 3 * t + 2});
+  }
+  MeshInput in{v.data(), v.size() / 3, 12, idx.data(), idx.size() / 3, 12};
+  for (BuildQuality quality : {BuildQuality::kLow, BuildQuality::kMedium, BuildQuality::kHigh}) {
+    BspBuildSettings settings;
+    settings.quality = quality;
+    auto m = build_mesh_accel(in, settings);
+    BspTree expect = build_bsp_triangles(m->vertices.data(), uint32_t(m->vertices.size()), settings);
+    assert_true(same_tree(m->tree, expect));
+  }
+}
+
 }  // namespace
 
 int main(void) {
@@ -146,6 +175,7 @@ int main(void) {
       cmocka_unit_test(mesh_all_degenerate_gives_empty_tree),
       cmocka_unit_test(mesh_projection_reproduces_the_plane),
       cmocka_unit_test(mesh_strides_and_tree),
+      cmocka_unit_test(mesh_settings_reach_the_builder),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

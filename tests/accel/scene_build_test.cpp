@@ -1,5 +1,5 @@
 // Tests of accel/scene_build.h: instance records (inverse, cofactor, bounds,
-// identity), empty meshes, empty scenes, the top-level tree.
+// identity), empty meshes, empty scenes, the top-level tree and its build settings.
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -59,7 +59,7 @@ void scene_instances_records(void** state) {
     in[i].geometry_id = 7;
     in[i].transparent = i == 2;
   }
-  auto scene = build_scene_accel(in.data(), in.size(), true, false);
+  auto scene = build_scene_accel(in.data(), in.size(), true);
   assert_int_equal(scene->instances.size(), 4);
   assert_true(scene->robust);
   assert_true(scene->any_transparent);
@@ -96,7 +96,7 @@ void scene_empty_meshes_kept_out_of_the_tree(void** state) {
     in[i].mesh = i == 1 ? mesh : empty;
     in[i].instance_id = i;
   }
-  auto scene = build_scene_accel(in.data(), in.size(), false, true);
+  auto scene = build_scene_accel(in.data(), in.size(), false);
   assert_int_equal(scene->instances.size(), 3);
   assert_int_equal(scene->mesh_owners.size(), 2);
   for (uint32_t r : scene->top.prim_refs) assert_int_equal(r, 1);
@@ -107,7 +107,7 @@ void scene_empty_meshes_kept_out_of_the_tree(void** state) {
 }
 
 void scene_no_instances(void** state) {
-  auto scene = build_scene_accel(nullptr, 0, false, false);
+  auto scene = build_scene_accel(nullptr, 0, false);
   assert_true(scene->instances.empty());
   assert_true(scene->top.empty());
   assert_int_equal(scene->top.nodes.size(), 1);
@@ -126,8 +126,17 @@ void scene_many_instances_tree(void** state) {
     in[i].mesh = mesh;
     in[i].instance_id = uint32_t(i);
   }
-  for (bool dynamic : {false, true}) {
-    auto scene = build_scene_accel(in.data(), in.size(), false, dynamic);
+  for (BuildQuality quality : {BuildQuality::kLow, BuildQuality::kMedium, BuildQuality::kHigh}) {
+    BspBuildSettings top;
+    top.quality = quality;
+    auto scene = build_scene_accel(in.data(), in.size(), false, top);
+    // the top-level tree is the one build_bsp_boxes makes with those settings
+    std::vector<Box3> bounds;
+    for (const InstanceRecord& r : scene->instances) bounds.push_back(r.world_bounds);
+    const BspTree expect = build_bsp_boxes(bounds.data(), uint32_t(bounds.size()), top);
+    assert_int_equal(scene->top.nodes.size(), expect.nodes.size());
+    assert_memory_equal(scene->top.nodes.data(), expect.nodes.data(), expect.nodes.size() * sizeof(BspNode));
+    assert_true(scene->top.prim_refs == expect.prim_refs);
     assert_true(scene->top.nodes.size() > 100);
     // the instance centres reach leaves holding them
     for (std::size_t i = 0; i < in.size(); ++i) {

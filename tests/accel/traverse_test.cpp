@@ -42,7 +42,7 @@ static void finish_world(World& w) {
     x.instance_id = i.instance_id, x.geometry_id = i.geometry_id, x.transparent = i.transparent;
     in.push_back(x);
   }
-  w.robust = coray::build_scene_accel(in.data(), in.size(), true, false);
+  w.robust = coray::build_scene_accel(in.data(), in.size(), true);
   w.refs.resize(w.rays.size());
   for (size_t i = 0; i < w.rays.size(); ++i) reference_hits(w.scene, w.rays[i], w.refs[i]);
 }
@@ -172,7 +172,7 @@ static void empty_and_degenerate(void**) {
   empty.build();
   std::vector<std::unique_ptr<coray::SceneAccel>> scenes;
   for (int robust = 0; robust < 2; ++robust) {
-    scenes.push_back(coray::build_scene_accel(nullptr, 0, robust, false));
+    scenes.push_back(coray::build_scene_accel(nullptr, 0, robust));
     coray::InstanceInput in[2];
     for (int j = 0; j < 2; ++j) {
       identity(in[j].world_from_object);
@@ -180,7 +180,7 @@ static void empty_and_degenerate(void**) {
     }
     in[0].mesh = degen.accel;
     in[1].mesh = empty.accel;
-    scenes.push_back(coray::build_scene_accel(in, 2, robust, false));
+    scenes.push_back(coray::build_scene_accel(in, 2, robust));
   }
   for (const coray::QueryKernels* k : tables()) {
     uint64_t not_missed = 0;

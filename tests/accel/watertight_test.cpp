@@ -127,7 +127,7 @@ static void closed_icosphere_no_leaks(void**) {
     std::copy(inst.m, inst.m + 12, in[0].world_from_object);
     in[0].mesh = scene.meshes[0].accel;
     in[0].instance_id = 0, in[0].geometry_id = 0, in[0].transparent = false;
-    auto robust = coray::build_scene_accel(in.data(), 1, true, false);
+    auto robust = coray::build_scene_accel(in.data(), 1, true);
     std::vector<CorayRay> rays;
     make_edge_rays(scene.meshes[0], inst.m, kRays, 99u + uint32_t(config), rays);
     const char* name = config == 0 ? "identity instance" : "rotated, scaled instance at x=1000";

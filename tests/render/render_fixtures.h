@@ -105,7 +105,7 @@ struct TestScene {
   }
 
   void commit() {
-    accel = build_scene_accel(inputs.data(), inputs.size(), false, false);
+    accel = build_scene_accel(inputs.data(), inputs.size(), false);
     rs.accel = accel.get();
     if (rs.materials.empty()) rs.materials.push_back(default_material());
     finalize_render_scene(rs);
