@@ -276,6 +276,40 @@ typedef enum CorayGeometryFlags {
 } CorayGeometryFlags;
 
 /**
+ * How much work a kd-tree build does for the speed of the rays that later traverse
+ * the tree: a geometry's own tree (coray_geometry_set_build_quality(), built at
+ * coray_geometry_commit()) and a scene's top-level tree over its instances
+ * (coray_scene_set_build_quality(), built at coray_scene_commit()). Every level
+ * gives the same query results: the same nearest triangle with the same t, u, v, Ng
+ * and ids, the same occlusion and all-hits lists, except that where a ray meets an
+ * edge or vertex shared by several triangles at the same t either may be reported.
+ * Only build time, trace speed and the tree's memory differ.
+ *
+ * CORAY_BUILD_QUALITY_LOW: binned SAH at every node, and triangles straddling a
+ *   split plane are not clipped to the child cells (each child references the
+ *   whole triangle's box). The cheapest build; trees take more node steps and
+ *   triangle tests per ray. For geometry rebuilt often (deforming meshes, every
+ *   frame) and for top levels whose instances move.
+ * CORAY_BUILD_QUALITY_MEDIUM (the default): binned SAH at the upper levels of the
+ *   tree, then, below a node size where it pays, the exact SAH event sweep with
+ *   perfect splits (straddling triangles clipped to each child cell). Between the
+ *   two in build time and in trace speed; the right choice unless a mesh is rebuilt
+ *   every frame or traced for a long time.
+ * CORAY_BUILD_QUALITY_HIGH: the exact O(N log N) SAH event sweep with perfect splits
+ *   at every node (Wald and Havran 2006). The slowest build and the fastest rays:
+ *   for static geometry traced many times (final renders, lighting studies).
+ *
+ * In this release the binned SAH pass is not implemented yet: MEDIUM builds as HIGH
+ * does, and LOW uses the exact sweep without clipping.
+ */
+typedef enum CorayBuildQuality {
+  CORAY_BUILD_QUALITY_LOW = 0,
+  CORAY_BUILD_QUALITY_MEDIUM = 1,
+  CORAY_BUILD_QUALITY_HIGH = 2,
+  CORAY_BUILD_QUALITY_FORCE32 = 0x7FFFFFFF
+} CorayBuildQuality;
+
+/**
  * coray_geometry_create — CONSTRUCTOR: an empty triangle mesh owned by device.
  * Its id (reported in hits as geometry_id) is given at creation: 0, 1, 2, ... in
  * the order geometries are created on the device; coray_geometry_get_id() reads it.
@@ -313,6 +347,26 @@ CORAY_API CorayStatus coray_geometry_set_indices(CorayGeometry geometry, const u
 CORAY_API CorayStatus coray_geometry_set_flags(CorayGeometry geometry, uint32_t flags);
 
 /**
+ * coray_geometry_set_build_quality — METHOD: the CorayBuildQuality of the geometry's
+ * kd-tree (default CORAY_BUILD_QUALITY_MEDIUM). Takes effect at the next
+ * coray_geometry_commit(), which builds the tree at this level; the committed tree
+ * keeps the level it was built with until then (CorayGeometryInfo.build_quality).
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle or a value that is not a
+ *   CorayBuildQuality ("quality = 7 is not a CorayBuildQuality (0 low, 1 medium,
+ *   2 high)"); the previous value stays.
+ * Not thread-safe for the same geometry (serialize with its other changes and
+ * commits).
+ */
+CORAY_API CorayStatus coray_geometry_set_build_quality(CorayGeometry geometry, CorayBuildQuality quality);
+
+/**
+ * coray_geometry_get_build_quality — METHOD: the pending CorayBuildQuality, as last
+ * set (CORAY_BUILD_QUALITY_MEDIUM if never set), into *out_quality.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handle, NULL out_quality). Thread-safe.
+ */
+CORAY_API CorayStatus coray_geometry_get_build_quality(CorayGeometry geometry, CorayBuildQuality* out_quality);
+
+/**
  * coray_geometry_commit — METHOD: validate the buffers and build the kd-tree.
  * Validation: every index < vertex count, every coordinate finite. Degenerate
  * triangles (zero area, repeated indices, or too thin to intersect in float) are
@@ -342,8 +396,12 @@ typedef struct CorayGeometryInfo {
   uint64_t build_count;        /* number of kd-tree builds so far (0 before commit) */
   uint32_t committed;          /* 1 once a commit succeeded */
   uint32_t flags;              /* CorayGeometryFlags of the committed state */
+  /* Appended (a shorter struct_size does not receive it): the level the committed
+     tree was built with (0 before the first commit). */
+  CorayBuildQuality build_quality;
 } CorayGeometryInfo;
-#define CORAY_GEOMETRY_INFO_INIT {sizeof(CorayGeometryInfo), 0, 0, 0, 0, 0, 0, 0, 0, 0.0, 0, 0, 0}
+#define CORAY_GEOMETRY_INFO_INIT \
+  {sizeof(CorayGeometryInfo), 0, 0, 0, 0, 0, 0, 0, 0, 0.0, 0, 0, 0, CORAY_BUILD_QUALITY_LOW}
 
 /**
  * coray_geometry_get_info — METHOD: fill *info (its struct_size first: fields beyond
@@ -398,7 +456,9 @@ typedef enum CoraySceneFlags {
      shared edge or vertex of a closed mesh. Slightly slower than the default
      projection test (Wald 2004). */
   CORAY_SCENE_ROBUST = 1,
-  /* Instances move often: the top-level tree is built for build speed. */
+  /* Instances move often: the top-level tree is built for build speed, at
+     CORAY_BUILD_QUALITY_LOW whatever coray_scene_set_build_quality() says
+     (CoraySceneInfo.top_build_quality reports the level a commit used). */
   CORAY_SCENE_DYNAMIC = 2,
   CORAY_SCENE_FLAGS_FORCE32 = 0x7FFFFFFF
 } CoraySceneFlags;
@@ -414,6 +474,27 @@ CORAY_API CorayStatus coray_scene_create(CorayDevice device, CorayScene* out_sce
  * Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle or unknown bits. Not
  * thread-safe for the same scene (serialize with its other changes and commits). */
 CORAY_API CorayStatus coray_scene_set_flags(CorayScene scene, uint32_t flags);
+
+/**
+ * coray_scene_set_build_quality — METHOD: the CorayBuildQuality of the scene's
+ * top-level tree over its instances (default CORAY_BUILD_QUALITY_MEDIUM); the
+ * geometries' own trees have their own level (coray_geometry_set_build_quality()).
+ * Takes effect at the next coray_scene_commit(), which builds the top level at this
+ * level, or at CORAY_BUILD_QUALITY_LOW while the scene has the CORAY_SCENE_DYNAMIC
+ * flag (CoraySceneInfo.top_build_quality tells which).
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle or a value that is not a
+ *   CorayBuildQuality (the message names the value); the previous value stays.
+ * Not thread-safe for the same scene (serialize with its other changes and commits).
+ */
+CORAY_API CorayStatus coray_scene_set_build_quality(CorayScene scene, CorayBuildQuality quality);
+
+/**
+ * coray_scene_get_build_quality — METHOD: the pending CorayBuildQuality of the top
+ * level, as last set (CORAY_BUILD_QUALITY_MEDIUM if never set), into *out_quality;
+ * CORAY_SCENE_DYNAMIC does not change what it reads.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handle, NULL out_quality). Thread-safe.
+ */
+CORAY_API CorayStatus coray_scene_get_build_quality(CorayScene scene, CorayBuildQuality* out_quality);
 
 /**
  * coray_scene_attach_instance — METHOD: add an instance (retained by the scene).
@@ -463,8 +544,13 @@ typedef struct CoraySceneInfo {
   uint64_t commit_count;       /* successful commits so far */
   uint32_t committed;
   uint32_t flags;
+  /* Appended (a shorter struct_size does not receive it): the level the committed
+     top-level tree was built with: the scene's build quality, or
+     CORAY_BUILD_QUALITY_LOW under CORAY_SCENE_DYNAMIC (0 before the first commit). */
+  CorayBuildQuality top_build_quality;
 } CoraySceneInfo;
-#define CORAY_SCENE_INFO_INIT {sizeof(CoraySceneInfo), 0, 0, {0, 0, 0}, {0, 0, 0}, 0, 0, 0.0, 0, 0, 0}
+#define CORAY_SCENE_INFO_INIT \
+  {sizeof(CoraySceneInfo), 0, 0, {0, 0, 0}, {0, 0, 0}, 0, 0, 0.0, 0, 0, 0, CORAY_BUILD_QUALITY_LOW}
 
 /** coray_scene_get_info — METHOD: as coray_geometry_get_info(), for a scene.
  * Thread-safe with queries; not with changes or commits of the same scene. */

@@ -16,6 +16,8 @@ static_assert(int(LightType::kDirected) == CORAY_LIGHT_DIRECTED && int(LightType
 static_assert(int(CameraType::kThinLens) == CORAY_CAMERA_THIN_LENS);
 static_assert(int(TonemapOperator::kClamp) == CORAY_TONEMAP_CLAMP && int(TonemapOperator::kExposure) == CORAY_TONEMAP_EXPOSURE);
 static_assert(int(TonemapEncoding::kLinear) == CORAY_ENCODING_LINEAR && int(TonemapEncoding::kGamma) == CORAY_ENCODING_GAMMA);
+static_assert(int(BuildQuality::kLow) == CORAY_BUILD_QUALITY_LOW && int(BuildQuality::kMedium) == CORAY_BUILD_QUALITY_MEDIUM &&
+              int(BuildQuality::kHigh) == CORAY_BUILD_QUALITY_HIGH);
 
 namespace {
 
@@ -349,6 +351,17 @@ void tonemap_desc_from_settings(const TonemapSettings& t, CorayTonemapDesc* out)
   d.gamma = t.gamma;
   d.dither = t.dither ? 1 : 0;
   copy_fields(*out, d, out->struct_size, kTonemapFields);
+}
+
+BuildQuality build_quality_from_c(const CorayBuildQuality& quality, const char* argument) {
+  switch (enum_value(quality)) {
+    case CORAY_BUILD_QUALITY_LOW: return BuildQuality::kLow;
+    case CORAY_BUILD_QUALITY_MEDIUM: return BuildQuality::kMedium;
+    case CORAY_BUILD_QUALITY_HIGH: return BuildQuality::kHigh;
+    default:
+      fail(CORAY_ERROR_INVALID_ARGUMENT, "%s = %d is not a CorayBuildQuality (0 low, 1 medium, 2 high)", argument,
+           enum_value(quality));
+  }
 }
 
 }  // namespace coray

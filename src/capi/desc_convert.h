@@ -1,5 +1,6 @@
 // C descriptors <-> the internal parameter structs (MaterialParams, LightParams,
-// CameraParams, RenderParams, TonemapSettings, RenderStats).
+// CameraParams, RenderParams, TonemapSettings, RenderStats), and the C build quality
+// <-> the builder's.
 //
 // Every descriptor starts with uint32_t struct_size, so that fields can be appended
 // without breaking the ABI. On input, a field is read only when it lies wholly within
@@ -19,6 +20,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "accel/bsp_builder_sah.h"
 #include "coray/coray.h"
 #include "image/tonemap.h"
 #include "light/lights.h"
@@ -87,5 +89,11 @@ TonemapSettings tonemap_from_desc(const CorayTonemapDesc& desc);
 void tonemap_desc_from_settings(const TonemapSettings& settings, CorayTonemapDesc* out);
 
 void render_stats_to_c(const RenderStats& stats, CorayRenderStats* out);
+
+// The builder's level of a CorayBuildQuality received from C; throws
+// ApiFailure(INVALID_ARGUMENT) "<argument> = N is not a CorayBuildQuality (...)" for
+// any other value. The two enums share their values.
+BuildQuality build_quality_from_c(const CorayBuildQuality& quality, const char* argument);  // by reference: see enum_value()
+inline CorayBuildQuality build_quality_to_c(BuildQuality quality) { return CorayBuildQuality(quality); }
 
 }  // namespace coray

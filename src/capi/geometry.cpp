@@ -5,6 +5,7 @@
 
 #include "accel/mesh_build.h"
 #include "capi/api_call.h"
+#include "capi/desc_convert.h"
 
 namespace coray {
 
@@ -154,8 +155,10 @@ void Geometry::commit() {
   input.indices = indices_.set ? reinterpret_cast<const uint32_t*>(indices_.data()) : nullptr;
   input.triangle_count = indices_.set ? indices_.count : 0;
   input.index_stride_bytes = indices_.set ? indices_.stride : 12;
+  BspBuildSettings settings;
+  settings.quality = build_quality();
   std::shared_ptr<MeshAccel> built;
-  device().arena().execute([&] { built = build_mesh_accel(input); });
+  device().arena().execute([&] { built = build_mesh_accel(input, settings); });
   if (normals_.count > 0 || texcoords_.count > 0) {
     // Shading finds a hit's vertices through its primitive id, in the caller's order.
     MeshShading& shading = built->shading;
@@ -168,6 +171,7 @@ void Geometry::commit() {
   std::lock_guard<std::mutex> lock(committed_mutex_);
   committed_ = std::move(built);
   committed_vertex_count_ = uint32_t(input.vertex_count);
+  committed_build_quality_ = settings.quality;
   ++build_count_;
 }
 
@@ -194,6 +198,7 @@ void Geometry::fill_info(CorayGeometryInfo& out) const {
       info.tree_depth = committed_->tree.depth;
       info.byte_size = committed_->byte_size();
       info.build_seconds = committed_->build_seconds;
+      info.build_quality = build_quality_to_c(committed_build_quality_);
     }
   }
   std::size_t n = out.struct_size < sizeof info ? out.struct_size : sizeof info;
@@ -233,6 +238,22 @@ extern "C" CORAY_API CorayStatus coray_geometry_set_indices(CorayGeometry geomet
 extern "C" CORAY_API CorayStatus coray_geometry_set_flags(CorayGeometry geometry, uint32_t flags) {
   return api_call("coray_geometry_set_flags", [&](CallContext& call) {
     call.get<Geometry>(geometry, "geometry").set_flags(flags);
+  });
+}
+
+extern "C" CORAY_API CorayStatus coray_geometry_set_build_quality(CorayGeometry geometry, CorayBuildQuality quality) {
+  return api_call("coray_geometry_set_build_quality", [&](CallContext& call) {
+    Geometry& g = call.get<Geometry>(geometry, "geometry");
+    g.set_build_quality(build_quality_from_c(quality, "quality"));
+  });
+}
+
+extern "C" CORAY_API CorayStatus coray_geometry_get_build_quality(CorayGeometry geometry,
+                                                                  CorayBuildQuality* out_quality) {
+  return api_call("coray_geometry_get_build_quality", [&](CallContext& call) {
+    Geometry& g = call.get<Geometry>(geometry, "geometry");
+    require_pointer(out_quality, "out_quality");
+    *out_quality = build_quality_to_c(g.build_quality());
   });
 }
 

@@ -1,13 +1,16 @@
 // CorayGeometry: pending vertex/index buffers (copied or shared), the shading
-// attributes (normals, texture coordinates), flags and material, and the committed
-// MeshAccel (kd-tree, triangle records, MeshShading) that scenes use. Flags and
-// material are read by each scene commit; the buffers only by the geometry's commit.
+// attributes (normals, texture coordinates), flags, material and build quality, and
+// the committed MeshAccel (kd-tree, triangle records, MeshShading) that scenes use.
+// Flags and material are read by each scene commit; the buffers and the build
+// quality only by the geometry's commit.
 #pragma once
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <mutex>
 #include <vector>
 
+#include "accel/bsp_builder_sah.h"
 #include "accel/scene_accel.h"
 #include "capi/device.h"
 #include "capi/material.h"
@@ -40,6 +43,8 @@ class Geometry final : public DeviceChild {
   std::shared_ptr<Material> material() const;
   void set_flags(uint32_t flags);
   uint32_t flags() const;
+  void set_build_quality(BuildQuality quality) { build_quality_.store(quality); }
+  BuildQuality build_quality() const { return build_quality_.load(); }
   void commit();  // throws ApiFailure; keeps the previous committed state on failure
 
   std::shared_ptr<const MeshAccel> committed() const;
@@ -53,11 +58,13 @@ class Geometry final : public DeviceChild {
   InputBuffer indices_;
   InputBuffer normals_;    // count 0: none
   InputBuffer texcoords_;  // count 0: none
+  std::atomic<BuildQuality> build_quality_{BuildQuality::kMedium};  // of the next commit's tree
   mutable std::mutex committed_mutex_;  // scenes read these during their commits:
   uint32_t flags_ = 0;
   std::shared_ptr<Material> material_;
   std::shared_ptr<const MeshAccel> committed_;
   uint32_t committed_vertex_count_ = 0;
+  BuildQuality committed_build_quality_ = BuildQuality::kLow;  // of committed_'s tree
   uint64_t build_count_ = 0;
 };
 

@@ -7,6 +7,7 @@
 
 #include "accel/scene_build.h"
 #include "capi/api_call.h"
+#include "capi/desc_convert.h"
 
 namespace coray {
 
@@ -145,11 +146,11 @@ void Scene::commit() {
     instances.push_back(instance);
   }
   std::unique_ptr<RenderScene> render = snapshot_shading(inputs, instances);
+  BspBuildSettings top;
+  top.quality = (flags_ & CORAY_SCENE_DYNAMIC) ? BuildQuality::kLow : build_quality();  // coray.h, CORAY_SCENE_DYNAMIC
   std::unique_ptr<SceneAccel> built;
-  device().arena().execute([&] {
-    built = build_scene_accel(inputs.data(), inputs.size(), (flags_ & CORAY_SCENE_ROBUST) != 0,
-                              (flags_ & CORAY_SCENE_DYNAMIC) != 0);
-  });
+  device().arena().execute(
+      [&] { built = build_scene_accel(inputs.data(), inputs.size(), (flags_ & CORAY_SCENE_ROBUST) != 0, top); });
   render->accel = built.get();  // SceneAccel::instances[i] is inputs[i]
   finalize_render_scene(*render);
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -166,6 +167,7 @@ void Scene::commit() {
   render_ = std::move(render);
   access_.fetch_and(~kCommitting, std::memory_order_release);
   committed_flags_ = flags_;
+  committed_top_quality_ = top.quality;
   committed_triangles_ = triangles;
   top_build_seconds_ = seconds;
   ++commit_count_;
@@ -188,6 +190,7 @@ void Scene::fill_info(CoraySceneInfo& out) const {
     info.top_depth = committed_->top.depth;
     info.top_build_seconds = top_build_seconds_;
     info.flags = committed_flags_;
+    info.top_build_quality = build_quality_to_c(committed_top_quality_);
   }
   std::size_t n = out.struct_size < sizeof info ? out.struct_size : sizeof info;
   std::memcpy(&out, &info, n);
@@ -225,6 +228,21 @@ extern "C" CORAY_API CorayStatus coray_scene_create(CorayDevice device, CoraySce
 extern "C" CORAY_API CorayStatus coray_scene_set_flags(CorayScene scene, uint32_t flags) {
   return api_call("coray_scene_set_flags",
                   [&](CallContext& call) { call.get<Scene>(scene, "scene").set_flags(flags); });
+}
+
+extern "C" CORAY_API CorayStatus coray_scene_set_build_quality(CorayScene scene, CorayBuildQuality quality) {
+  return api_call("coray_scene_set_build_quality", [&](CallContext& call) {
+    Scene& s = call.get<Scene>(scene, "scene");
+    s.set_build_quality(build_quality_from_c(quality, "quality"));
+  });
+}
+
+extern "C" CORAY_API CorayStatus coray_scene_get_build_quality(CorayScene scene, CorayBuildQuality* out_quality) {
+  return api_call("coray_scene_get_build_quality", [&](CallContext& call) {
+    Scene& s = call.get<Scene>(scene, "scene");
+    require_pointer(out_quality, "out_quality");
+    *out_quality = build_quality_to_c(s.build_quality());
+  });
 }
 
 extern "C" CORAY_API CorayStatus coray_scene_attach_instance(CorayScene scene, CorayInstance instance,

@@ -1,10 +1,10 @@
-// CorayScene: attached instances and lights, flags, and the committed state that
-// queries and renders read: the SceneAccel and, next to it, the RenderScene (the
-// materials, textures and lights snapshot at that commit). Commit builds the new state
-// aside, then refuses new readers, waits for the running ones (queries, and renders,
-// which read for their whole duration) to finish and swaps both parts in at once;
-// readers that arrive during the swap are refused (reported), so nothing ever races
-// a commit.
+// CorayScene: attached instances and lights, flags, the top level's build quality,
+// and the committed state that queries and renders read: the SceneAccel and, next to
+// it, the RenderScene (the materials, textures and lights snapshot at that commit).
+// Commit builds the new state aside, then refuses new readers, waits for the running
+// ones (queries, and renders, which read for their whole duration) to finish and
+// swaps both parts in at once; readers that arrive during the swap are refused
+// (reported), so nothing ever races a commit.
 #pragma once
 #include <atomic>
 #include <memory>
@@ -24,6 +24,8 @@ class Scene final : public DeviceChild {
   ~Scene() override;
 
   void set_flags(uint32_t flags);
+  void set_build_quality(BuildQuality quality) { build_quality_.store(quality); }
+  BuildQuality build_quality() const { return build_quality_.load(); }
   uint32_t attach(std::shared_ptr<Instance> instance);
   void detach(uint32_t instance_id);
   uint32_t attach_light(std::shared_ptr<Light> light);  // throws if already attached
@@ -66,6 +68,7 @@ class Scene final : public DeviceChild {
   static constexpr int32_t kCommitting = 1 << 30;
 
   uint32_t flags_ = 0;
+  std::atomic<BuildQuality> build_quality_{BuildQuality::kMedium};  // of the next commit's top level
   // The RenderScene of the given inputs (accel still null), and each instance's
   // transparency (its geometry's flag, or its effective material's opacity).
   std::unique_ptr<RenderScene> snapshot_shading(std::vector<InstanceInput>& inputs,
@@ -79,6 +82,7 @@ class Scene final : public DeviceChild {
   std::unique_ptr<const SceneAccel> committed_;
   std::unique_ptr<const RenderScene> render_;
   uint32_t committed_flags_ = 0;
+  BuildQuality committed_top_quality_ = BuildQuality::kLow;  // of committed_'s top-level tree
   uint64_t commit_count_ = 0;
   double top_build_seconds_ = 0.0;
   uint64_t committed_triangles_ = 0;
