@@ -103,6 +103,7 @@ void make_geometries(Loaded& out, const std::shared_ptr<Device>& device, const S
         geometry->set_normals(mesh.normals.data(), mesh.normals.size() / 3, 0, CORAY_BUFFER_COPY);
       if (!mesh.texcoords.empty())
         geometry->set_texcoords(mesh.texcoords.data(), mesh.texcoords.size() / 2, 0, CORAY_BUFFER_COPY);
+      geometry->set_build_quality(mesh.build_quality);
       geometry->commit();
     });
     if (mesh.material >= 0) geometry->set_material(pick(out.materials, mesh.material, element, "material"));
@@ -113,6 +114,7 @@ void make_geometries(Loaded& out, const std::shared_ptr<Device>& device, const S
 void make_scene(Loaded& out, const std::shared_ptr<Device>& device, const SceneDescription& desc,
                 const std::string& path) {
   out.scene = std::make_shared<Scene>(device);
+  out.scene->set_build_quality(desc.build_quality);
   for (std::size_t i = 0; i < desc.instances.size(); ++i) {
     const InstanceData& data = desc.instances[i];
     const std::string element = element_name(path, "instance", i, "");

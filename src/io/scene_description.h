@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "accel/bsp_builder_sah.h"
 #include "image/image_read.h"
 #include "image/tonemap.h"
 #include "light/environment.h"
@@ -27,6 +28,7 @@ struct MeshData {
   std::vector<float> texcoords;   // empty, or 2 per vertex (u, v; v = 0 at the image's top row)
   std::vector<uint32_t> indices;  // 3 per triangle, each < vertex count
   int32_t material = -1;          // index into SceneDescription::materials, -1: default
+  BuildQuality build_quality = BuildQuality::kMedium;  // of the mesh's kd-tree
 };
 
 struct TextureData {
@@ -67,6 +69,7 @@ struct SceneDescription {
   CameraParams camera;
   RenderParams render;
   TonemapSettings tonemap;                  // the file's tone mapping for PNG output
+  BuildQuality build_quality = BuildQuality::kMedium;  // of the scene's top-level tree
   // Remarks that did not stop the load, one sentence each, naming the file: an
   // optional mesh file that is missing and was skipped, a feature approximated
   // ("mirrored repeat wraps as repeat"). Callers may print them; nothing depends on them.

@@ -63,7 +63,7 @@ class SceneJsonReader {
     const JsonValue root_value(document, file_name_, "");
     const JsonObject root(root_value,
                           {"format", "version", "camera", "render", "textures", "materials", "meshes", "instances", "lights",
-                           "environment", "daylight"},
+                           "environment", "daylight", "build_quality"},
                           "a coray scene");
     if (auto format = root.find("format"))
       if (format->string() != "coray-scene") format->fail("expected \"coray-scene\", got " + format->json().dump());
@@ -73,6 +73,8 @@ class SceneJsonReader {
         version->fail("version " + std::to_string(v) + " is newer than this loader (it reads version " +
                       std::to_string(kSceneJsonVersion) + ")");
     }
+    // The top level's build quality, and the default of meshes without their own.
+    if (auto quality = root.find("build_quality")) scene_.build_quality = read_build_quality(*quality);
     if (auto render = root.find("render")) read_render(*render);
     if (auto textures = root.find("textures"))
       for (const JsonValue& t : textures->elements()) read_texture(t);
@@ -314,14 +316,23 @@ class SceneJsonReader {
     }
   }
 
+  // The choice's index is the BuildQuality value.
+  static BuildQuality read_build_quality(const JsonValue& value) {
+    return BuildQuality(value.choice({"low", "medium", "high"}));
+  }
+
   void read_mesh(const JsonValue& value) {
-    const JsonObject o(value, {"name", "material", "optional", "file", "inline", "sphere", "box", "quad", "transform"},
+    const JsonObject o(value,
+                       {"name", "material", "optional", "file", "inline", "sphere", "box", "quad", "transform",
+                        "build_quality"},
                        "a mesh");
     MeshSlot slot{value};
     MeshData mesh;
     const JsonValue name = o.at("name");
     mesh.name = name.string();
     if (auto material = o.find("material")) mesh.material = materials_.resolve(*material);
+    mesh.build_quality = scene_.build_quality;
+    if (auto quality = o.find("build_quality")) mesh.build_quality = read_build_quality(*quality);
     if (auto transform = o.find("transform")) {
       read_json_transform(*transform, slot.world_from_object);
       slot.has_transform = true;

@@ -396,6 +396,28 @@ static void load_scene_file_dispatches_on_extension(void**) {
   }
 }
 
+// "build_quality": the top level's (also the default of meshes without their own),
+// each mesh's own; medium when absent; other values named with the choices.
+static void build_quality_top_level_and_per_mesh(void**) {
+  const std::string meshes =
+      "\"meshes\": [{\"name\": \"a\", \"box\": {\"min\": [0, 0, 0], \"max\": [1, 1, 1]}, \"build_quality\": \"low\"},"
+      " {\"name\": \"b\", \"box\": {\"min\": [2, 0, 0], \"max\": [3, 1, 1]}}]";
+  SceneDescription s = parse_scene_json("{" + meshes + "}", "q.json", kDataDir);
+  assert_int_equal(int(s.build_quality), int(BuildQuality::kMedium));
+  assert_int_equal(int(s.meshes[0].build_quality), int(BuildQuality::kLow));
+  assert_int_equal(int(s.meshes[1].build_quality), int(BuildQuality::kMedium));
+  s = parse_scene_json("{\"build_quality\": \"high\", " + meshes + "}", "q.json", kDataDir);
+  assert_int_equal(int(s.build_quality), int(BuildQuality::kHigh));
+  assert_int_equal(int(s.meshes[0].build_quality), int(BuildQuality::kLow));
+  assert_int_equal(int(s.meshes[1].build_quality), int(BuildQuality::kHigh));
+  expect_parse_error("{\"build_quality\": \"ultra\"}",
+                     {"bad.json: /build_quality: expected one of \"low\", \"medium\", \"high\", got \"ultra\""});
+  expect_parse_error("{\"build_quality\": 2}", {"bad.json: /build_quality: "});
+  expect_parse_error("{\"meshes\": [{\"name\": \"a\", \"box\": {\"min\": [0, 0, 0], \"max\": [1, 1, 1]}, "
+                     "\"build_quality\": \"Medium\"}]}",
+                     {"/meshes/0/build_quality: expected one of \"low\", \"medium\", \"high\", got \"Medium\""});
+}
+
 // Random byte edits of a valid scene: the loader returns a valid description or
 // throws SceneFileError, never anything else, never crashes (run under ASan in the
 // sanitize preset).
@@ -450,6 +472,7 @@ int main(void) {
       cmocka_unit_test(bad_indices_fail),
       cmocka_unit_test(missing_files_are_io_errors),
       cmocka_unit_test(load_scene_file_dispatches_on_extension),
+      cmocka_unit_test(build_quality_top_level_and_per_mesh),
       cmocka_unit_test(mutated_scenes_never_crash),
   };
   return cmocka_run_group_tests_name("SceneJson", tests, nullptr, nullptr);
