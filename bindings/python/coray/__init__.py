@@ -67,7 +67,7 @@ from coray.light import Light, LightParams, LightType  # noqa: E402
 from coray.camera import Camera, CameraParams, CameraType  # noqa: E402
 from coray.tonemap import OutputEncoding, TonemapOperator, TonemapSettings  # noqa: E402
 from coray.framebuffer import ALL_AOVS, Framebuffer, Plane  # noqa: E402
-from coray.geometry import OPAQUE, TRANSPARENT, Geometry, GeometryInfo  # noqa: E402
+from coray.geometry import OPAQUE, TRANSPARENT, BuildQuality, Geometry, GeometryInfo  # noqa: E402
 from coray.instance import IDENTITY, Instance  # noqa: E402
 from coray.rays import (HIT_DTYPE, INVALID_ID, MISS_RECORD, RAY_DTYPE, Hit, Ray,  # noqa: E402
                         make_rays, offset_ray_origins, rays_from)
@@ -91,7 +91,7 @@ def version() -> str:
 __version__ = version()
 
 __all__ = [
-    "ALL_AOVS", "AaMode", "Camera", "CameraParams", "CameraType", "Cancelled", "CancelledError",
+    "ALL_AOVS", "AaMode", "BuildQuality", "Camera", "CameraParams", "CameraType", "Cancelled", "CancelledError",
     "DEFAULT", "Daylight", "DaylightInfo", "DYNAMIC", "Device", "Error", "FileNotFound", "Framebuffer", "Geometry", "GeometryInfo",
     "HIT_DTYPE", "Hit", "HitList", "IDENTITY", "INVALID_ID", "ISA_AVX2", "ISA_AVX512",
     "ISA_NAMES", "ISA_SCALAR", "ISA_SSE4", "IOError", "IOError_", "Instance", "InternalError",

@@ -1,6 +1,7 @@
 """Geometry: a triangle mesh with its own kd-tree."""
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass
 from typing import Any, Optional
 
@@ -8,12 +9,43 @@ import numpy as np
 
 from coray._ffi import ffi, lib
 from coray._handle import Handle
+from coray._values import enum_member, enum_or_int
 from coray.device import Device
 from coray.errors import check, invalid_argument
 from coray.material import Material
 
 OPAQUE: int = lib.CORAY_GEOMETRY_OPAQUE
 TRANSPARENT: int = lib.CORAY_GEOMETRY_TRANSPARENT
+
+
+class BuildQuality(enum.IntEnum):
+    """CorayBuildQuality: how much work a kd-tree build does for the speed of the rays
+    that later traverse it — a geometry's own tree (:attr:`Geometry.build_quality`)
+    or a scene's top-level tree over its instances (:attr:`coray.Scene.build_quality`).
+    Every level gives the same query results (only where a ray meets an edge shared by
+    triangles at the same t may another of them be reported); only build time, trace
+    speed and the tree's memory differ.
+
+    In this release the binned SAH pass is not implemented yet: MEDIUM builds as HIGH
+    does, and LOW uses the exact sweep without clipping.
+    """
+
+    #: Binned SAH at every node, straddling triangles not clipped: the cheapest build,
+    #: slower rays. For geometry rebuilt often and top levels whose instances move.
+    LOW = lib.CORAY_BUILD_QUALITY_LOW
+    #: Binned SAH at the upper levels, the exact event sweep with perfect splits below
+    #: (the default): between the two in build time and trace speed.
+    MEDIUM = lib.CORAY_BUILD_QUALITY_MEDIUM
+    #: The exact O(N log N) SAH sweep with perfect splits at every node: the slowest
+    #: build, the fastest rays. For static geometry traced many times.
+    HIGH = lib.CORAY_BUILD_QUALITY_HIGH
+
+
+def build_quality_value(quality: Any) -> int:
+    """The C value of a build quality given as a :class:`BuildQuality`, its name
+    ("low", "medium", "high", any case) or an int (passed through as the 32 bits C
+    gets: the library rejects a value it does not know, naming it)."""
+    return enum_member(quality, BuildQuality, "build_quality") & 0xFFFFFFFF
 
 
 @dataclass(frozen=True)
@@ -32,6 +64,8 @@ class GeometryInfo:
     build_count: int
     committed: bool
     flags: int
+    #: The level the committed tree was built with (LOW before the first commit).
+    build_quality: BuildQuality | int
 
 
 def _buffer_for(array: Any, name: str, dtype: type, copy: bool,
@@ -92,12 +126,17 @@ class Geometry(Handle):
     """A triangle mesh (``coray_geometry_create``) with its own kd-tree, owned by a
     device. Set vertices and indices, then :meth:`commit` to validate and build.
 
-    Raises InvalidArgument for a released or foreign device.
+    Args:
+        device: the owning device.
+        build_quality: the kd-tree's :class:`BuildQuality` (default MEDIUM), as for
+            :attr:`build_quality`.
+
+    Raises InvalidArgument for a released or foreign device, or a bad build quality.
     """
 
     _C_TYPE = "CorayGeometry"
 
-    def __init__(self, device: Device) -> None:
+    def __init__(self, device: Device, *, build_quality: Optional[BuildQuality | str | int] = None) -> None:
         super().__init__()
         if not isinstance(device, Device):
             invalid_argument(f"device = {device!r} is not a coray.Device")
@@ -112,6 +151,8 @@ class Geometry(Handle):
         self._shared_normals: Optional[np.ndarray] = None
         self._shared_texcoords: Optional[np.ndarray] = None
         self._material: Optional[Material] = None
+        if build_quality is not None:
+            self.build_quality = build_quality
 
     def set_vertices(self, vertices: Any, *, copy: bool = True) -> None:
         """coray_geometry_set_vertices(): vertex positions as an (N, 3) float32 array.
@@ -227,6 +268,25 @@ class Geometry(Handle):
     def transparent(self, value: bool) -> None:
         self.flags = (self._flags | TRANSPARENT) if value else (self._flags & ~TRANSPARENT)
 
+    @property
+    def build_quality(self) -> BuildQuality | int:
+        """The pending :class:`BuildQuality` of the kd-tree (default MEDIUM;
+        coray_geometry_get_build_quality()). Setting calls
+        coray_geometry_set_build_quality() with a BuildQuality, its name ("low",
+        "medium", "high") or an int; it takes effect at the next :meth:`commit`
+        (``info.build_quality`` tells the level of the committed tree).
+
+        Raises InvalidArgument for a value that is not a build quality (the previous
+        one stays) or a dead handle.
+        """
+        out = ffi.new("CorayBuildQuality *")
+        check(lib.coray_geometry_get_build_quality(self._ptr, out))
+        return enum_or_int(int(out[0]), BuildQuality)
+
+    @build_quality.setter
+    def build_quality(self, quality: BuildQuality | str | int) -> None:
+        check(lib.coray_geometry_set_build_quality(self._ptr, build_quality_value(quality)))
+
     def commit(self) -> None:
         """coray_geometry_commit(): validate the buffers and build the kd-tree.
 
@@ -249,7 +309,8 @@ class Geometry(Handle):
         return GeometryInfo(info.geometry_id, info.triangle_count, info.degenerate_count,
                             info.vertex_count, info.node_count, info.leaf_count,
                             info.tree_depth, info.byte_size, info.build_seconds,
-                            info.build_count, bool(info.committed), info.flags)
+                            info.build_count, bool(info.committed), info.flags,
+                            enum_or_int(int(info.build_quality), BuildQuality))
 
     @property
     def id(self) -> int:

@@ -10,10 +10,11 @@ import numpy as np
 
 from coray._ffi import ffi, lib
 from coray._handle import Handle
-from coray._values import scalar, uint32, vector
+from coray._values import enum_or_int, scalar, uint32, vector
 from coray.daylight import daylight_desc
 from coray.device import Device
 from coray.errors import check, invalid_argument
+from coray.geometry import BuildQuality, build_quality_value
 from coray.instance import Instance
 from coray.light import Light
 from coray.rays import (HIT_DTYPE, MISS_RECORD, RAY_DTYPE, Hit, RayLike, as_ray_array,
@@ -65,6 +66,9 @@ class SceneInfo:
     commit_count: int
     committed: bool
     flags: int
+    #: The level the committed top-level tree was built with: the scene's
+    #: build_quality, or LOW under DYNAMIC (LOW before the first commit).
+    top_build_quality: BuildQuality | int
 
 
 class HitList(list):
@@ -121,7 +125,10 @@ class Scene(Handle):
         device: the owning device.
         flags: CoraySceneFlags bits (:data:`ROBUST`, :data:`DYNAMIC`).
         robust: set the ROBUST flag (watertight triangle test).
-        dynamic: set the DYNAMIC flag (top-level tree built for build speed).
+        dynamic: set the DYNAMIC flag (top-level tree built for build speed, at
+            BuildQuality.LOW whatever :attr:`build_quality` says).
+        build_quality: the top-level tree's :class:`coray.BuildQuality` (default
+            MEDIUM), as for :attr:`build_quality`.
 
     Queries need a committed scene (else InvalidOperation, "... not committed")
     and may run from many threads at once; a query racing a commit raises
@@ -131,7 +138,7 @@ class Scene(Handle):
     _C_TYPE = "CorayScene"
 
     def __init__(self, device: Device, flags: int = DEFAULT, *, robust: bool = False,
-                 dynamic: bool = False) -> None:
+                 dynamic: bool = False, build_quality: Optional[BuildQuality | str | int] = None) -> None:
         super().__init__()
         if not isinstance(device, Device):
             invalid_argument(f"device = {device!r} is not a coray.Device")
@@ -145,6 +152,8 @@ class Scene(Handle):
         flags = int(flags) | (ROBUST if robust else 0) | (DYNAMIC if dynamic else 0)
         if flags:
             self.flags = flags
+        if build_quality is not None:
+            self.build_quality = build_quality
 
     @classmethod
     def _adopt_raw(cls, device: Device, raw: Any) -> "Scene":
@@ -187,12 +196,34 @@ class Scene(Handle):
 
     @property
     def dynamic(self) -> bool:
-        """The DYNAMIC flag: instances move often."""
+        """The DYNAMIC flag: instances move often; the top-level tree is built at
+        BuildQuality.LOW whatever :attr:`build_quality` says."""
         return bool(self._flags & DYNAMIC)
 
     @dynamic.setter
     def dynamic(self, on: bool) -> None:
         self._set_flag(DYNAMIC, on)
+
+    @property
+    def build_quality(self) -> BuildQuality | int:
+        """The pending :class:`coray.BuildQuality` of the top-level tree over the
+        instances (default MEDIUM; coray_scene_get_build_quality()); the geometries'
+        trees have their own (:attr:`coray.Geometry.build_quality`). Setting calls
+        coray_scene_set_build_quality() with a BuildQuality, its name or an int; it
+        takes effect at the next :meth:`commit`, which builds the top level at this
+        level, or at LOW while :attr:`dynamic` is set (``info.top_build_quality``
+        tells which). DYNAMIC does not change what this reads.
+
+        Raises InvalidArgument for a value that is not a build quality (the previous
+        one stays) or a dead handle.
+        """
+        out = ffi.new("CorayBuildQuality *")
+        check(lib.coray_scene_get_build_quality(self._ptr, out))
+        return enum_or_int(int(out[0]), BuildQuality)
+
+    @build_quality.setter
+    def build_quality(self, quality: BuildQuality | str | int) -> None:
+        check(lib.coray_scene_set_build_quality(self._ptr, build_quality_value(quality)))
 
     def attach(self, instance: Instance) -> int:
         """coray_scene_attach_instance(): add an instance (the scene keeps it) and
@@ -308,7 +339,7 @@ class Scene(Handle):
         return SceneInfo(info.instance_count, info.triangle_count, tuple(info.bounds_lo),
                          tuple(info.bounds_hi), info.top_node_count, info.top_depth,
                          info.top_build_seconds, info.commit_count, bool(info.committed),
-                         info.flags)
+                         info.flags, enum_or_int(int(info.top_build_quality), BuildQuality))
 
     # -- single rays ----------------------------------------------------------------
 

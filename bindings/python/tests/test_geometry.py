@@ -233,6 +233,31 @@ def test_flags(device):
     assert geometry.flags == coray.OPAQUE
 
 
+def test_build_quality(device):
+    geometry = coray.Geometry(device)
+    assert geometry.build_quality is coray.BuildQuality.MEDIUM
+    assert coray.Geometry(device, build_quality="high").build_quality is coray.BuildQuality.HIGH
+    geometry.build_quality = coray.BuildQuality.LOW
+    assert geometry.build_quality is coray.BuildQuality.LOW
+    geometry.set_vertices(TRIANGLE)
+    geometry.set_indices([[0, 1, 2]])
+    geometry.commit()
+    assert geometry.info.build_quality is coray.BuildQuality.LOW
+    geometry.build_quality = "High"  # names in any case
+    assert geometry.info.build_quality is coray.BuildQuality.LOW  # until the next commit
+    geometry.commit()
+    assert geometry.info.build_quality is coray.BuildQuality.HIGH
+    # An unknown name is refused here; an unknown int by the library, which names it;
+    # both keep the previous level.
+    with pytest.raises(coray.InvalidArgument, match="build_quality = 'ultra' is not a BuildQuality"):
+        geometry.build_quality = "ultra"
+    with pytest.raises(coray.InvalidArgument, match="quality = 7 is not a CorayBuildQuality"):
+        geometry.build_quality = 7
+    with pytest.raises(coray.InvalidArgument, match="quality = -1 is not a CorayBuildQuality"):
+        coray.Geometry(device, build_quality=-1)
+    assert geometry.build_quality is coray.BuildQuality.HIGH
+
+
 def test_wrong_owner_type():
     with pytest.raises(coray.InvalidArgument):
         coray.Geometry("device")

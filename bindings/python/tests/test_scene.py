@@ -76,6 +76,47 @@ def test_flags(device):
     assert scene.info.flags == coray.DYNAMIC
 
 
+def test_build_quality(device):
+    scene = coray.Scene(device)
+    assert scene.build_quality is coray.BuildQuality.MEDIUM
+    scene.commit()
+    assert scene.info.top_build_quality is coray.BuildQuality.MEDIUM
+    scene = coray.Scene(device, build_quality="low")
+    assert scene.build_quality is coray.BuildQuality.LOW
+    scene.build_quality = coray.BuildQuality.HIGH
+    scene.commit()
+    assert scene.info.top_build_quality is coray.BuildQuality.HIGH
+    # DYNAMIC builds the top level at LOW; the property reads back unchanged.
+    scene.dynamic = True
+    scene.commit()
+    assert scene.info.top_build_quality is coray.BuildQuality.LOW
+    assert scene.build_quality is coray.BuildQuality.HIGH
+    with pytest.raises(coray.InvalidArgument, match="quality = 3 is not a CorayBuildQuality"):
+        scene.build_quality = 3
+    assert scene.build_quality is coray.BuildQuality.HIGH
+
+
+def test_same_hits_at_every_build_quality(device, rng):
+    vertices, indices = random_mesh(rng, 2000)
+    rays = random_rays(rng, 2000)
+    geometry = coray.Geometry(device)
+    geometry.set_vertices(vertices)
+    geometry.set_indices(indices)
+    scene = coray.Scene(device)
+    for shift in (-1.5, 0.0, 1.5):
+        scene.attach(coray.Instance(device, geometry, [1, 0, 0, shift, 0, 1, 0, 0, 0, 0, 1, 0]))
+    results = []
+    for quality in coray.BuildQuality:
+        geometry.build_quality = scene.build_quality = quality
+        geometry.commit()
+        scene.commit()
+        assert (geometry.info.build_quality, scene.info.top_build_quality) == (quality, quality)
+        results.append(scene.intersect_rays(rays))
+    assert np.count_nonzero(results[0]["primitive_id"] != coray.INVALID_ID) > 200
+    for hits in results[1:]:
+        assert hits.tobytes() == results[0].tobytes()
+
+
 def test_empty_scene_misses(device):
     scene = coray.Scene(device)
     scene.commit()
