@@ -153,6 +153,12 @@ pub const CORAY_GEOMETRY_TRANSPARENT: CorayGeometryFlags = 1;
 pub const CORAY_GEOMETRY_FLAGS_FORCE32: CorayGeometryFlags = 2147483647;
 #[doc = " Geometry flags for coray_geometry_set_flags()."]
 pub type CorayGeometryFlags = ::core::ffi::c_uint;
+pub const CORAY_BUILD_QUALITY_LOW: CorayBuildQuality = 0;
+pub const CORAY_BUILD_QUALITY_MEDIUM: CorayBuildQuality = 1;
+pub const CORAY_BUILD_QUALITY_HIGH: CorayBuildQuality = 2;
+pub const CORAY_BUILD_QUALITY_FORCE32: CorayBuildQuality = 2147483647;
+#[doc = " How much work a kd-tree build does for the speed of the rays that later traverse\n the tree: a geometry's own tree (coray_geometry_set_build_quality(), built at\n coray_geometry_commit()) and a scene's top-level tree over its instances\n (coray_scene_set_build_quality(), built at coray_scene_commit()). Every level\n gives the same query results: the same nearest triangle with the same t, u, v, Ng\n and ids, the same occlusion and all-hits lists, except that where a ray meets an\n edge or vertex shared by several triangles at the same t either may be reported.\n Only build time, trace speed and the tree's memory differ.\n\n CORAY_BUILD_QUALITY_LOW: binned SAH at every node, and triangles straddling a\n   split plane are not clipped to the child cells (each child references the\n   whole triangle's box). The cheapest build; trees take more node steps and\n   triangle tests per ray. For geometry rebuilt often (deforming meshes, every\n   frame) and for top levels whose instances move.\n CORAY_BUILD_QUALITY_MEDIUM (the default): binned SAH at the upper levels of the\n   tree, then, below a node size where it pays, the exact SAH event sweep with\n   perfect splits (straddling triangles clipped to each child cell). Between the\n   two in build time and in trace speed; the right choice unless a mesh is rebuilt\n   every frame or traced for a long time.\n CORAY_BUILD_QUALITY_HIGH: the exact O(N log N) SAH event sweep with perfect splits\n   at every node (Wald and Havran 2006). The slowest build and the fastest rays:\n   for static geometry traced many times (final renders, lighting studies).\n\n In this release the binned SAH pass is not implemented yet: MEDIUM builds as HIGH\n does, and LOW uses the exact sweep without clipping."]
+pub type CorayBuildQuality = ::core::ffi::c_uint;
 unsafe extern "C" {
     #[doc = " coray_geometry_create — CONSTRUCTOR: an empty triangle mesh owned by device.\n Its id (reported in hits as geometry_id) is given at creation: 0, 1, 2, ... in\n the order geometries are created on the device; coray_geometry_get_id() reads it.\n Errors: CORAY_ERROR_INVALID_ARGUMENT (dead device, NULL out). Thread-safe."]
     pub fn coray_geometry_create(
@@ -185,12 +191,26 @@ unsafe extern "C" {
     pub fn coray_geometry_set_flags(geometry: CorayGeometry, flags: u32) -> CorayStatus;
 }
 unsafe extern "C" {
+    #[doc = " coray_geometry_set_build_quality — METHOD: the CorayBuildQuality of the geometry's\n kd-tree (default CORAY_BUILD_QUALITY_MEDIUM). Takes effect at the next\n coray_geometry_commit(), which builds the tree at this level; the committed tree\n keeps the level it was built with until then (CorayGeometryInfo.build_quality).\n Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle or a value that is not a\n   CorayBuildQuality (\"quality = 7 is not a CorayBuildQuality (0 low, 1 medium,\n   2 high)\"); the previous value stays.\n Not thread-safe for the same geometry (serialize with its other changes and\n commits)."]
+    pub fn coray_geometry_set_build_quality(
+        geometry: CorayGeometry,
+        quality: CorayBuildQuality,
+    ) -> CorayStatus;
+}
+unsafe extern "C" {
+    #[doc = " coray_geometry_get_build_quality — METHOD: the pending CorayBuildQuality, as last\n set (CORAY_BUILD_QUALITY_MEDIUM if never set), into *out_quality.\n Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handle, NULL out_quality). Thread-safe."]
+    pub fn coray_geometry_get_build_quality(
+        geometry: CorayGeometry,
+        out_quality: *mut CorayBuildQuality,
+    ) -> CorayStatus;
+}
+unsafe extern "C" {
     #[doc = " coray_geometry_commit — METHOD: validate the buffers and build the kd-tree.\n Validation: every index < vertex count, every coordinate finite. Degenerate\n triangles (zero area, repeated indices, or too thin to intersect in float) are\n counted (CorayGeometryInfo.degenerate_count) and skipped, never an error.\n A scene sees the new state at its next commit.\n Errors: CORAY_ERROR_INVALID_ARGUMENT with the entry named (\"index buffer entry\n   4711 = 90000 >= vertex count 34835\", \"vertex 12 has y = nan\"), or for a missing\n   vertex buffer when there are triangles; CORAY_ERROR_OUT_OF_MEMORY. On any error\n   the previously committed state is kept and stays usable.\n Not thread-safe for the same geometry; commits of different geometries may run\n concurrently."]
     pub fn coray_geometry_commit(geometry: CorayGeometry) -> CorayStatus;
 }
 #[doc = " Statistics of a geometry's last successful commit."]
 #[repr(C)]
-#[derive(Debug, Default, Copy, Clone, PartialEq)]
+#[derive(Debug, Copy, Clone, PartialEq)]
 pub struct CorayGeometryInfo {
     pub struct_size: u32,
     pub geometry_id: u32,
@@ -205,10 +225,11 @@ pub struct CorayGeometryInfo {
     pub build_count: u64,
     pub committed: u32,
     pub flags: u32,
+    pub build_quality: CorayBuildQuality,
 }
 #[allow(clippy::unnecessary_operation, clippy::identity_op)]
 const _: () = {
-    ["Size of CorayGeometryInfo"][::core::mem::size_of::<CorayGeometryInfo>() - 64usize];
+    ["Size of CorayGeometryInfo"][::core::mem::size_of::<CorayGeometryInfo>() - 72usize];
     ["Alignment of CorayGeometryInfo"][::core::mem::align_of::<CorayGeometryInfo>() - 8usize];
     ["Offset of field: CorayGeometryInfo::struct_size"]
         [::core::mem::offset_of!(CorayGeometryInfo, struct_size) - 0usize];
@@ -236,7 +257,18 @@ const _: () = {
         [::core::mem::offset_of!(CorayGeometryInfo, committed) - 56usize];
     ["Offset of field: CorayGeometryInfo::flags"]
         [::core::mem::offset_of!(CorayGeometryInfo, flags) - 60usize];
+    ["Offset of field: CorayGeometryInfo::build_quality"]
+        [::core::mem::offset_of!(CorayGeometryInfo, build_quality) - 64usize];
 };
+impl Default for CorayGeometryInfo {
+    fn default() -> Self {
+        let mut s = ::core::mem::MaybeUninit::<Self>::uninit();
+        unsafe {
+            ::core::ptr::write_bytes(s.as_mut_ptr(), 0, 1);
+            s.assume_init()
+        }
+    }
+}
 unsafe extern "C" {
     #[doc = " coray_geometry_get_info — METHOD: fill *info (its struct_size first: fields beyond\n it are not written, so older callers stay compatible).\n Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handle, NULL info, struct_size < 8).\n Thread-safe with queries; not with a commit of the same geometry."]
     pub fn coray_geometry_get_info(
@@ -285,6 +317,20 @@ unsafe extern "C" {
     pub fn coray_scene_set_flags(scene: CorayScene, flags: u32) -> CorayStatus;
 }
 unsafe extern "C" {
+    #[doc = " coray_scene_set_build_quality — METHOD: the CorayBuildQuality of the scene's\n top-level tree over its instances (default CORAY_BUILD_QUALITY_MEDIUM); the\n geometries' own trees have their own level (coray_geometry_set_build_quality()).\n Takes effect at the next coray_scene_commit(), which builds the top level at this\n level, or at CORAY_BUILD_QUALITY_LOW while the scene has the CORAY_SCENE_DYNAMIC\n flag (CoraySceneInfo.top_build_quality tells which).\n Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle or a value that is not a\n   CorayBuildQuality (the message names the value); the previous value stays.\n Not thread-safe for the same scene (serialize with its other changes and commits)."]
+    pub fn coray_scene_set_build_quality(
+        scene: CorayScene,
+        quality: CorayBuildQuality,
+    ) -> CorayStatus;
+}
+unsafe extern "C" {
+    #[doc = " coray_scene_get_build_quality — METHOD: the pending CorayBuildQuality of the top\n level, as last set (CORAY_BUILD_QUALITY_MEDIUM if never set), into *out_quality;\n CORAY_SCENE_DYNAMIC does not change what it reads.\n Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handle, NULL out_quality). Thread-safe."]
+    pub fn coray_scene_get_build_quality(
+        scene: CorayScene,
+        out_quality: *mut CorayBuildQuality,
+    ) -> CorayStatus;
+}
+unsafe extern "C" {
     #[doc = " coray_scene_attach_instance — METHOD: add an instance (retained by the scene).\n *out_instance_id receives its id in this scene, reported in hits: the lowest id\n not in use, starting at 0. One instance may be attached to several scenes, and\n more than once to one scene (each attachment gets its own id).\n Errors: CORAY_ERROR_INVALID_ARGUMENT (dead handles, another device's instance).\n Not thread-safe for the same scene (serialize with its other changes and commits)."]
     pub fn coray_scene_attach_instance(
         scene: CorayScene,
@@ -302,7 +348,7 @@ unsafe extern "C" {
 }
 #[doc = " Statistics of a scene's committed state."]
 #[repr(C)]
-#[derive(Debug, Default, Copy, Clone, PartialEq)]
+#[derive(Debug, Copy, Clone, PartialEq)]
 pub struct CoraySceneInfo {
     pub struct_size: u32,
     pub instance_count: u32,
@@ -315,10 +361,11 @@ pub struct CoraySceneInfo {
     pub commit_count: u64,
     pub committed: u32,
     pub flags: u32,
+    pub top_build_quality: CorayBuildQuality,
 }
 #[allow(clippy::unnecessary_operation, clippy::identity_op)]
 const _: () = {
-    ["Size of CoraySceneInfo"][::core::mem::size_of::<CoraySceneInfo>() - 72usize];
+    ["Size of CoraySceneInfo"][::core::mem::size_of::<CoraySceneInfo>() - 80usize];
     ["Alignment of CoraySceneInfo"][::core::mem::align_of::<CoraySceneInfo>() - 8usize];
     ["Offset of field: CoraySceneInfo::struct_size"]
         [::core::mem::offset_of!(CoraySceneInfo, struct_size) - 0usize];
@@ -342,7 +389,18 @@ const _: () = {
         [::core::mem::offset_of!(CoraySceneInfo, committed) - 64usize];
     ["Offset of field: CoraySceneInfo::flags"]
         [::core::mem::offset_of!(CoraySceneInfo, flags) - 68usize];
+    ["Offset of field: CoraySceneInfo::top_build_quality"]
+        [::core::mem::offset_of!(CoraySceneInfo, top_build_quality) - 72usize];
 };
+impl Default for CoraySceneInfo {
+    fn default() -> Self {
+        let mut s = ::core::mem::MaybeUninit::<Self>::uninit();
+        unsafe {
+            ::core::ptr::write_bytes(s.as_mut_ptr(), 0, 1);
+            s.assume_init()
+        }
+    }
+}
 unsafe extern "C" {
     #[doc = " coray_scene_get_info — METHOD: as coray_geometry_get_info(), for a scene.\n Thread-safe with queries; not with changes or commits of the same scene."]
     pub fn coray_scene_get_info(scene: CorayScene, info: *mut CoraySceneInfo) -> CorayStatus;

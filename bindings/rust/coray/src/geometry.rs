@@ -43,6 +43,54 @@ impl BitOr for GeometryFlags {
     }
 }
 
+/// How much work a kd-tree build does for the speed of the rays that later traverse
+/// it (`CorayBuildQuality`): a geometry's own tree ([`Geometry::set_build_quality`])
+/// or a scene's top-level tree over its instances
+/// ([`Scene::set_build_quality`](crate::Scene::set_build_quality)).
+///
+/// Every level gives the same query results (only where a ray meets an edge shared by
+/// triangles at the same t may another of them be reported); only build time, trace
+/// speed and the tree's memory differ. In this release the binned SAH pass is not
+/// implemented yet: `Medium` builds as `High` does, and `Low` uses the exact sweep
+/// without clipping.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum BuildQuality {
+    /// Binned SAH at every node, straddling triangles not clipped: the cheapest build,
+    /// slower rays. For geometry rebuilt often and top levels whose instances move.
+    Low,
+    /// Binned SAH at the upper levels, the exact event sweep with perfect splits
+    /// below (the default): between the two in build time and trace speed.
+    #[default]
+    Medium,
+    /// The exact O(N log N) SAH sweep with perfect splits at every node: the slowest
+    /// build, the fastest rays. For static geometry traced many times.
+    High,
+    /// A raw value this binding does not know (the library rejects it unless newer).
+    Unknown(u32),
+}
+
+impl BuildQuality {
+    /// The build quality of a raw `CorayBuildQuality`.
+    pub fn from_raw(raw: sys::CorayBuildQuality) -> BuildQuality {
+        match raw {
+            sys::CORAY_BUILD_QUALITY_LOW => BuildQuality::Low,
+            sys::CORAY_BUILD_QUALITY_MEDIUM => BuildQuality::Medium,
+            sys::CORAY_BUILD_QUALITY_HIGH => BuildQuality::High,
+            other => BuildQuality::Unknown(other),
+        }
+    }
+
+    /// The raw `CorayBuildQuality`.
+    pub fn to_raw(self) -> sys::CorayBuildQuality {
+        match self {
+            BuildQuality::Low => sys::CORAY_BUILD_QUALITY_LOW,
+            BuildQuality::Medium => sys::CORAY_BUILD_QUALITY_MEDIUM,
+            BuildQuality::High => sys::CORAY_BUILD_QUALITY_HIGH,
+            BuildQuality::Unknown(raw) => raw,
+        }
+    }
+}
+
 /// Statistics of a geometry's last successful commit (`CorayGeometryInfo`).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct GeometryInfo {
@@ -66,6 +114,8 @@ pub struct GeometryInfo {
     pub committed: bool,
     /// Flags of the committed state.
     pub flags: GeometryFlags,
+    /// The level the committed tree was built with (`Low` before the first commit).
+    pub build_quality: BuildQuality,
 }
 
 /// Buffers handed over in shared mode, kept alive while any handle of the geometry
@@ -271,6 +321,39 @@ impl Geometry {
         self.set_flags(if transparent { GeometryFlags::TRANSPARENT } else { GeometryFlags::OPAQUE })
     }
 
+    /// Sets the [`BuildQuality`] of the kd-tree (`coray_geometry_set_build_quality`;
+    /// default `Medium`); it takes effect at the next [`commit`](Geometry::commit)
+    /// ([`GeometryInfo::build_quality`] tells the level of the committed tree).
+    /// Errors: [`Status::InvalidArgument`] for an unknown value, which leaves the
+    /// previous one.
+    ///
+    /// ```
+    /// use coray::BuildQuality;
+    /// let device = coray::Device::with_defaults()?;
+    /// let mut g = coray::Geometry::new(&device)?;
+    /// assert_eq!(g.build_quality()?, BuildQuality::Medium);
+    /// g.set_build_quality(BuildQuality::High)?;
+    /// assert!(g.set_build_quality(BuildQuality::Unknown(9)).is_err());
+    /// assert_eq!(g.build_quality()?, BuildQuality::High);
+    /// g.commit()?;
+    /// assert_eq!(g.info()?.build_quality, BuildQuality::High);
+    /// # Ok::<(), coray::Error>(())
+    /// ```
+    pub fn set_build_quality(&mut self, quality: BuildQuality) -> Result<()> {
+        let _state = lock(&self.state);
+        // SAFETY: live handle.
+        check(unsafe { sys::coray_geometry_set_build_quality(self.raw.as_ptr(), quality.to_raw()) })
+    }
+
+    /// The pending [`BuildQuality`], as last set (`coray_geometry_get_build_quality`).
+    pub fn build_quality(&self) -> Result<BuildQuality> {
+        let _state = lock(&self.state);
+        let mut raw = sys::CORAY_BUILD_QUALITY_MEDIUM;
+        // SAFETY: live handle, valid out pointer.
+        check(unsafe { sys::coray_geometry_get_build_quality(self.raw.as_ptr(), &mut raw) })?;
+        Ok(BuildQuality::from_raw(raw))
+    }
+
     /// Validates the buffers and builds the kd-tree. On error the previously
     /// committed state is kept and stays usable.
     ///
@@ -311,6 +394,7 @@ impl Geometry {
             build_count: info.build_count,
             committed: info.committed != 0,
             flags: GeometryFlags(info.flags),
+            build_quality: BuildQuality::from_raw(info.build_quality),
         })
     }
 }

@@ -84,7 +84,7 @@ pub use daylight::{daylight_compute, DaylightDesc, DaylightInfo};
 pub use device::{check_version, version, version_number, Device, Isa};
 pub use error::{Error, Result, Status};
 pub use framebuffer::{Aovs, ExrFlags, Framebuffer, PlanePixel, PlaneView, PlaneViewMut};
-pub use geometry::{Geometry, GeometryFlags, GeometryInfo};
+pub use geometry::{BuildQuality, Geometry, GeometryFlags, GeometryInfo};
 pub use instance::{Instance, IDENTITY};
 pub use light::{Light, LightDesc, LightType};
 pub use material::{Material, MaterialDesc, MaterialType};

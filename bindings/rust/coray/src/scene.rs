@@ -10,6 +10,7 @@ use coray_sys as sys;
 use crate::daylight::DaylightDesc;
 use crate::device::{Device, DeviceShared};
 use crate::error::{check, Error, Result, Status};
+use crate::geometry::BuildQuality;
 use crate::handle::{handle_impls, lock};
 use crate::instance::Instance;
 use crate::light::Light;
@@ -25,7 +26,8 @@ impl SceneFlags {
     pub const DEFAULT: SceneFlags = SceneFlags(sys::CORAY_SCENE_DEFAULT);
     /// Watertight triangle test (Woop, Benthin, Wald 2013).
     pub const ROBUST: SceneFlags = SceneFlags(sys::CORAY_SCENE_ROBUST);
-    /// Instances move often: the top-level tree is built for build speed.
+    /// Instances move often: the top-level tree is built for build speed, at
+    /// [`BuildQuality::Low`] whatever [`Scene::set_build_quality`] says.
     pub const DYNAMIC: SceneFlags = SceneFlags(sys::CORAY_SCENE_DYNAMIC);
 
     /// The flags of raw bits.
@@ -65,6 +67,9 @@ pub struct SceneInfo {
     pub commit_count: u64,
     pub committed: bool,
     pub flags: SceneFlags,
+    /// The level the committed top-level tree was built with: the scene's build
+    /// quality, or `Low` under [`SceneFlags::DYNAMIC`] (`Low` before the first commit).
+    pub top_build_quality: BuildQuality,
 }
 
 /// How an equirectangular panorama surrounds a scene (`CorayEnvironmentDesc`), for
@@ -186,6 +191,43 @@ impl Scene {
         check(unsafe { sys::coray_scene_set_flags(self.raw.as_ptr(), flags.bits()) })
     }
 
+    /// Sets the [`BuildQuality`] of the top-level tree over the instances
+    /// (`coray_scene_set_build_quality`; default `Medium`); the geometries' trees have
+    /// their own ([`Geometry::set_build_quality`](crate::Geometry::set_build_quality)).
+    /// It takes effect at the next [`commit`](Scene::commit), which builds the top
+    /// level at this level, or at `Low` under [`SceneFlags::DYNAMIC`]
+    /// ([`SceneInfo::top_build_quality`] tells which). Errors:
+    /// [`Status::InvalidArgument`] for an unknown value, which leaves the previous one.
+    ///
+    /// ```
+    /// use coray::{BuildQuality, SceneFlags};
+    /// let device = coray::Device::with_defaults()?;
+    /// let mut scene = coray::Scene::new(&device)?;
+    /// scene.set_build_quality(BuildQuality::High)?;
+    /// scene.commit()?;
+    /// assert_eq!(scene.info()?.top_build_quality, BuildQuality::High);
+    /// scene.set_flags(SceneFlags::DYNAMIC)?;
+    /// scene.commit()?;
+    /// assert_eq!(scene.info()?.top_build_quality, BuildQuality::Low);
+    /// assert_eq!(scene.build_quality()?, BuildQuality::High);
+    /// # Ok::<(), coray::Error>(())
+    /// ```
+    pub fn set_build_quality(&mut self, quality: BuildQuality) -> Result<()> {
+        let _state = lock(&self.state);
+        // SAFETY: live handle.
+        check(unsafe { sys::coray_scene_set_build_quality(self.raw.as_ptr(), quality.to_raw()) })
+    }
+
+    /// The pending [`BuildQuality`] of the top level, as last set
+    /// (`coray_scene_get_build_quality`); [`SceneFlags::DYNAMIC`] does not change it.
+    pub fn build_quality(&self) -> Result<BuildQuality> {
+        let _state = lock(&self.state);
+        let mut raw = sys::CORAY_BUILD_QUALITY_MEDIUM;
+        // SAFETY: live handle, valid out pointer.
+        check(unsafe { sys::coray_scene_get_build_quality(self.raw.as_ptr(), &mut raw) })?;
+        Ok(BuildQuality::from_raw(raw))
+    }
+
     /// Attaches an instance (the scene keeps it alive) and returns its id in this
     /// scene, reported in hits: the lowest id not in use, from 0. An instance may be
     /// attached several times; each attachment gets its own id.
@@ -280,6 +322,7 @@ impl Scene {
             commit_count: info.commit_count,
             committed: info.committed != 0,
             flags: SceneFlags(info.flags),
+            top_build_quality: BuildQuality::from_raw(info.top_build_quality),
         })
     }
 
