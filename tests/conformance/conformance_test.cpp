@@ -149,6 +149,16 @@ CorayAaMode aa_mode(const json& j) {
 CorayTextureWrap wrap_mode(const json& j) {
   return enum_from<CorayTextureWrap>(j, {{"repeat", CORAY_TEXTURE_WRAP_REPEAT}, {"clamp", CORAY_TEXTURE_WRAP_CLAMP}});
 }
+constexpr std::pair<const char*, CorayBuildQuality> kBuildQualities[] = {
+    {"low", CORAY_BUILD_QUALITY_LOW}, {"medium", CORAY_BUILD_QUALITY_MEDIUM}, {"high", CORAY_BUILD_QUALITY_HIGH}};
+CorayBuildQuality build_quality(const json& j) {
+  return enum_from<CorayBuildQuality>(j, {kBuildQualities[0], kBuildQualities[1], kBuildQualities[2]});
+}
+std::string build_quality_name(CorayBuildQuality q) {
+  for (const auto& [name, value] : kBuildQualities)
+    if (value == q) return name;
+  return std::to_string(int64_t(q));
+}
 
 uint32_t aov_bits(const json& list) {
   uint32_t bits = 0;
@@ -584,11 +594,21 @@ void check_render(const json& step, CorayFramebuffer fb, const CorayRenderStats&
 
 fs::path g_conformance_dir;  // scene_load paths are relative to it
 
+// A build quality read back (a get op or an info field) against the expected name.
+void expect_build_quality(CorayBuildQuality got, const json& want, const std::string& what, const std::string& where) {
+  if (build_quality_name(got) != want.get<std::string>())
+    case_fail(where + ": " + what + " = " + build_quality_name(got) + ", expected " + want.get<std::string>());
+}
+
 template <class Info>
 void check_info(const json& expect, const Info& info, const std::string& where) {
   for (auto& [key, value] : expect.items()) {
     uint64_t got;
     if constexpr (std::is_same_v<Info, CorayGeometryInfo>) {
+      if (key == "build_quality") {
+        expect_build_quality(info.build_quality, value, key, where);
+        continue;
+      }
       if (key == "triangle_count") got = info.triangle_count;
       else if (key == "degenerate_count") got = info.degenerate_count;
       else if (key == "vertex_count") got = info.vertex_count;
@@ -596,6 +616,10 @@ void check_info(const json& expect, const Info& info, const std::string& where) 
       else if (key == "build_count") got = info.build_count;
       else case_fail(where + ": unknown geometry info field " + key);
     } else {
+      if (key == "top_build_quality") {
+        expect_build_quality(info.top_build_quality, value, key, where);
+        continue;
+      }
       if (key == "instance_count") got = info.instance_count;
       else if (key == "triangle_count") got = info.triangle_count;
       else if (key == "committed") got = info.committed;
@@ -641,6 +665,15 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
     return coray_geometry_set_flags(static_cast<CorayGeometry>(h.get(step, "geometry")),
                                     flags_from(step.at("flags"), false));
   if (op == "geometry_commit") return coray_geometry_commit(static_cast<CorayGeometry>(h.get(step, "geometry")));
+  if (op == "geometry_set_build_quality")
+    return coray_geometry_set_build_quality(static_cast<CorayGeometry>(h.get(step, "geometry")),
+                                            build_quality(step.at("quality")));
+  if (op == "geometry_get_build_quality") {
+    CorayBuildQuality q = CORAY_BUILD_QUALITY_FORCE32;
+    CorayStatus s = coray_geometry_get_build_quality(static_cast<CorayGeometry>(h.get(step, "geometry")), &q);
+    if (s == CORAY_OK) expect_build_quality(q, step.at("expect"), "build quality", where);
+    return s;
+  }
   if (op == "geometry_info") {
     CorayGeometryInfo info = CORAY_GEOMETRY_INFO_INIT;
     CorayStatus s = coray_geometry_get_info(static_cast<CorayGeometry>(h.get(step, "geometry")), &info);
@@ -667,6 +700,13 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
   }
   CorayScene scene = step.contains("scene") ? static_cast<CorayScene>(h.get(step, "scene")) : nullptr;
   if (op == "scene_set_flags") return coray_scene_set_flags(scene, flags_from(step.at("flags"), true));
+  if (op == "scene_set_build_quality") return coray_scene_set_build_quality(scene, build_quality(step.at("quality")));
+  if (op == "scene_get_build_quality") {
+    CorayBuildQuality q = CORAY_BUILD_QUALITY_FORCE32;
+    CorayStatus s = coray_scene_get_build_quality(scene, &q);
+    if (s == CORAY_OK) expect_build_quality(q, step.at("expect"), "build quality", where);
+    return s;
+  }
   if (op == "scene_attach_instance") {
     uint32_t id = 0;
     CorayStatus s = coray_scene_attach_instance(scene, static_cast<CorayInstance>(h.get(step, "instance")), &id);

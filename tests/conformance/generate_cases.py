@@ -1956,6 +1956,81 @@ def case_render_adaptive_aa():
            "(render.aa) and the loader refuses an unknown one.", "steps": steps})
 
 
+def case_build_quality():
+    """One mesh at each build quality, as a geometry and as a scene property: the same
+    rays give the same hits (one brute-force expectation for all three levels), the
+    getters and the info structs read back what was set, CORAY_SCENE_DYNAMIC builds the
+    top level at low, bad values are refused and leave the previous one, and scene
+    files set the levels ("build_quality")."""
+    rng = random.Random(20261214)
+    sv, si = icosphere(2)
+    c, s = math.cos(0.5), math.sin(0.5)
+    insts = [("a", "sphere", None), ("b", "sphere", [c, -s, 0, 1.2, s, c, 0, 0.3, 0, 0, 1, 0]),
+             ("c", "sphere", [0.5, 0, 0, -0.8, 0, 1.5, 0, 0, 0, 0, 1, 0.6])]
+    w = world([("sphere", sv, si, ())], insts)
+    rays, exp = random_rays(rng, 48, w, (0, 0, 0), 2.0)
+    occluded = [not e.get("miss", False) for e in exp]
+    steps = [{"op": "device_create", "as": "d"},
+             {"op": "geometry_create", "device": "d", "as": "sphere"},
+             {"op": "geometry_get_build_quality", "geometry": "sphere", "expect": "medium"},
+             {"op": "geometry_set_vertices", "geometry": "sphere", "vertices": sv},
+             {"op": "geometry_set_indices", "geometry": "sphere", "indices": si},
+             {"op": "scene_create", "device": "d", "as": "s"},
+             {"op": "scene_get_build_quality", "scene": "s", "expect": "medium"}]
+    for k, (name, gname, m) in enumerate(insts):
+        steps.append({"op": "instance_create", "device": "d", "geometry": gname, "as": name})
+        if m is not None:
+            steps.append({"op": "instance_set_transform", "instance": name, "transform": m})
+        steps.append({"op": "scene_attach_instance", "scene": "s", "instance": name, "expect_id": k})
+    for k, level in enumerate(("low", "medium", "high"), 1):
+        steps += [{"op": "geometry_set_build_quality", "geometry": "sphere", "quality": level},
+                  {"op": "geometry_get_build_quality", "geometry": "sphere", "expect": level},
+                  {"op": "geometry_commit", "geometry": "sphere"},
+                  {"op": "geometry_info", "geometry": "sphere",
+                   "expect": {"build_quality": level, "build_count": k, "triangle_count": len(si)}},
+                  {"op": "scene_set_build_quality", "scene": "s", "quality": level},
+                  {"op": "scene_get_build_quality", "scene": "s", "expect": level},
+                  {"op": "scene_commit", "scene": "s"},
+                  {"op": "scene_info", "scene": "s", "expect": {"top_build_quality": level, "commit_count": k}},
+                  {"op": "intersect_stream", "scene": "s", "rays": rays, "expect_hits": exp, "record": level},
+                  {"op": "occluded_stream", "scene": "s", "rays": rays, "expect_occluded": occluded}]
+    steps += [
+        # The level is set, not built, until the next commit.
+        {"op": "geometry_set_build_quality", "geometry": "sphere", "quality": "low"},
+        {"op": "geometry_info", "geometry": "sphere", "expect": {"build_quality": "high"}},
+        {"op": "geometry_set_build_quality", "geometry": "sphere", "quality": "high"},
+        # DYNAMIC: the top level at low whatever the property says, which reads back unchanged.
+        {"op": "scene_set_flags", "scene": "s", "flags": ["dynamic"]},
+        {"op": "scene_commit", "scene": "s"},
+        {"op": "scene_info", "scene": "s", "expect": {"top_build_quality": "low"}},
+        {"op": "scene_get_build_quality", "scene": "s", "expect": "high"},
+        {"op": "intersect_stream", "scene": "s", "rays": rays, "expect_hits": exp},
+        {"op": "scene_set_flags", "scene": "s", "flags": []},
+        {"op": "scene_commit", "scene": "s"},
+        {"op": "scene_info", "scene": "s", "expect": {"top_build_quality": "high"}},
+        # Bad values are named and leave the previous level.
+        {"op": "geometry_set_build_quality", "geometry": "sphere", "quality": "ultra",
+         "expect_status": "CORAY_ERROR_INVALID_ARGUMENT",
+         "expect_message": "quality = 1073741824 is not a CorayBuildQuality (0 low, 1 medium, 2 high)"},
+        {"op": "geometry_get_build_quality", "geometry": "sphere", "expect": "high"},
+        {"op": "scene_set_build_quality", "scene": "s", "quality": "ultra",
+         "expect_status": "CORAY_ERROR_INVALID_ARGUMENT",
+         "expect_message": "quality = 1073741824 is not a CorayBuildQuality"},
+        {"op": "scene_get_build_quality", "scene": "s", "expect": "high"},
+        # Scene files: the top level's build_quality, and each mesh's.
+        {"op": "scene_load", "device": "d", "path": "data/build_quality.json", "as": "loaded"},
+        {"op": "scene_get_build_quality", "scene": "loaded", "expect": "high"},
+        {"op": "scene_info", "scene": "loaded", "expect": {"top_build_quality": "high", "instance_count": 2}},
+        {"op": "scene_load", "device": "d", "path": "data/bad_build_quality.json", "as": "never",
+         "expect_status": "CORAY_ERROR_PARSE",
+         "expect_message": "/meshes/0/build_quality: expected one of \"low\", \"medium\", \"high\", got \"best\""}]
+    write({"name": "build_quality", "description": "Build quality levels (low, medium, high) of a geometry's "
+           "kd-tree and a scene's top level: the same rays give the same hits (one brute-force expectation) at "
+           "every level, the getters and info read back the level set and built, CORAY_SCENE_DYNAMIC builds the "
+           "top level at low, bad values are refused naming the value and keep the previous level, and scene "
+           "files set the levels.", "steps": steps})
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     rng = random.Random(20261213)
@@ -1981,6 +2056,7 @@ def main():
     case_render_tabulated()
     case_daylight()
     case_render_adaptive_aa()
+    case_build_quality()
 
 
 if __name__ == "__main__":

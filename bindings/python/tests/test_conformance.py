@@ -42,6 +42,8 @@ LIGHT_TYPES = {"omni": coray.LightType.OMNI, "spot": coray.LightType.SPOT,
                "rectangle": coray.LightType.RECTANGLE, "goniometric": coray.LightType.GONIOMETRIC}
 CAMERA_TYPES = {"pinhole": coray.CameraType.PINHOLE, "thin_lens": coray.CameraType.THIN_LENS}
 WRAP_MODES = {"repeat": coray.TextureWrap.REPEAT, "clamp": coray.TextureWrap.CLAMP}
+BUILD_QUALITIES = {"low": coray.BuildQuality.LOW, "medium": coray.BuildQuality.MEDIUM,
+                   "high": coray.BuildQuality.HIGH}
 # Descriptor fields by kind: vectors (with their length) and scalars.
 MATERIAL_VECTORS = {"diffuse": 3, "specular": 3, "transmission": 3, "emission": 3, "uv_scale": 2,
                     "uv_offset": 2}
@@ -165,10 +167,20 @@ def expect_equal(got: Any, want: Any, what: str, where: str) -> None:
         raise CaseFailure(f"{where}: {what} = {got}, expected {f32(number(want))}")
 
 
+def expect_build_quality(got: Any, want: str, what: str, where: str) -> None:
+    """A build quality read back (a property or an info field) against the expected name."""
+    name = next((n for n, v in BUILD_QUALITIES.items() if v == got), repr(got))
+    if name != want:
+        raise CaseFailure(f"{where}: {what} = {name}, expected {want}")
+
+
 def check_info(expect: dict, info: Any, fields: set[str], where: str) -> None:
     for key, want in expect.items():
         if key not in fields:
             raise CaseFailure(f"{where}: unknown info field {key!r}")
+        if key in ("build_quality", "top_build_quality"):
+            expect_build_quality(getattr(info, key), want, key, where)
+            continue
         got = int(getattr(info, key))
         if got != int(want):
             raise CaseFailure(f"{where}: {key} = {got}, expected {int(want)}")
@@ -234,7 +246,15 @@ class Runner:
     def op_geometry_info(self, step: dict, where: str) -> None:
         info = self.get(step, "geometry", coray.Geometry).info
         check_info(step["expect"], info, {"triangle_count", "degenerate_count", "vertex_count",
-                                          "committed", "build_count"}, where)
+                                          "committed", "build_count", "build_quality"}, where)
+
+    def op_geometry_set_build_quality(self, step: dict, where: str) -> None:
+        self.get(step, "geometry", coray.Geometry).build_quality = \
+            enum_from(step["quality"], BUILD_QUALITIES, where)
+
+    def op_geometry_get_build_quality(self, step: dict, where: str) -> None:
+        expect_build_quality(self.get(step, "geometry", coray.Geometry).build_quality, step["expect"],
+                             "build quality", where)
 
     def op_instance_create(self, step: dict, where: str) -> None:
         self.bind(step, coray.Instance(self.get(step, "device", coray.Device),
@@ -267,7 +287,14 @@ class Runner:
     def op_scene_info(self, step: dict, where: str) -> None:
         info = self.get(step, "scene", coray.Scene).info
         check_info(step["expect"], info, {"instance_count", "triangle_count", "committed",
-                                          "commit_count"}, where)
+                                          "commit_count", "top_build_quality"}, where)
+
+    def op_scene_set_build_quality(self, step: dict, where: str) -> None:
+        self.get(step, "scene", coray.Scene).build_quality = enum_from(step["quality"], BUILD_QUALITIES, where)
+
+    def op_scene_get_build_quality(self, step: dict, where: str) -> None:
+        expect_build_quality(self.get(step, "scene", coray.Scene).build_quality, step["expect"],
+                             "build quality", where)
 
     def op_release(self, step: dict, where: str) -> None:
         obj = self.get(step, "handle", object)

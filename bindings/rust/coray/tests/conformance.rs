@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use coray::sys;
 use coray::{
-    AaMode, Aovs, Camera, CameraDesc, CameraType, Device, Framebuffer, Geometry, GeometryFlags, Hit, HitPacket, Instance,
+    AaMode, Aovs, BuildQuality, Camera, CameraDesc, CameraType, Device, Framebuffer, Geometry, GeometryFlags, Hit, HitPacket, Instance,
     DaylightDesc, EnvironmentDesc, Light, LightDesc, LightType, Material, MaterialDesc, MaterialType, Ray, RayPacket, RenderSettings, Scene,
     SceneFlags, Status, Texture, TextureWrap,
 };
@@ -255,7 +255,11 @@ fn check_info(expect: &Value, get: impl Fn(&str) -> Option<u64>, where_: &str) -
     let expect = expect.as_object().ok_or_else(|| format!("{where_}: 'expect' is not an object"))?;
     for (key, value) in expect {
         let got = get(key).ok_or_else(|| format!("{where_}: unknown info field {key}"))?;
-        let want = value.as_u64().ok_or_else(|| format!("{where_}: {key} is not a count"))?;
+        // A name is an enumerator (the build qualities), compared by its raw value.
+        let want = match value.as_str() {
+            Some(_) => u64::from(quality_from(value)?.to_raw()),
+            None => value.as_u64().ok_or_else(|| format!("{where_}: {key} is not a count"))?,
+        };
         if got != want {
             return Err(format!("{where_}: {key} = {got}, expected {want}"));
         }
@@ -294,12 +298,13 @@ fn handle_fields(op: &str) -> &'static [&'static str] {
     match op {
         "geometry_create" | "scene_create" => &["device"],
         "geometry_set_vertices" | "geometry_set_indices" | "geometry_set_flags" | "geometry_commit"
-        | "geometry_info" => &["geometry"],
+        | "geometry_info" | "geometry_set_build_quality" | "geometry_get_build_quality" => &["geometry"],
         "instance_create" => &["device", "geometry"],
         "instance_set_transform" => &["instance"],
         "scene_attach_instance" => &["scene", "instance"],
         "release" => &["handle"],
-        "scene_set_flags" | "scene_detach_instance" | "scene_commit" | "scene_info" | "intersect1" | "occluded1"
+        "scene_set_flags" | "scene_set_build_quality" | "scene_get_build_quality" | "scene_detach_instance"
+        | "scene_commit" | "scene_info" | "intersect1" | "occluded1"
         | "intersect_packet" | "occluded_packet" | "intersect_stream" | "occluded_stream" | "intersect_all1"
         | "scene_detach_light" | "illuminance" => &["scene"],
         "scene_set_environment" => &["scene", "texture"],
@@ -374,6 +379,20 @@ fn run_raw_step(op: &str, step: &Value, h: &mut Handles) -> Result<Outcome, Fail
             }
             "geometry_set_flags" => sys::coray_geometry_set_flags(s(h, "geometry")?.cast(), flags_from(field(step, "flags")?, false)?),
             "geometry_commit" => sys::coray_geometry_commit(s(h, "geometry")?.cast()),
+            "geometry_set_build_quality" => {
+                sys::coray_geometry_set_build_quality(s(h, "geometry")?.cast(), quality_from(field(step, "quality")?)?.to_raw())
+            }
+            "geometry_get_build_quality" => {
+                let mut q = sys::CORAY_BUILD_QUALITY_MEDIUM;
+                sys::coray_geometry_get_build_quality(s(h, "geometry")?.cast(), &mut q)
+            }
+            "scene_set_build_quality" => {
+                sys::coray_scene_set_build_quality(s(h, "scene")?.cast(), quality_from(field(step, "quality")?)?.to_raw())
+            }
+            "scene_get_build_quality" => {
+                let mut q = sys::CORAY_BUILD_QUALITY_MEDIUM;
+                sys::coray_scene_get_build_quality(s(h, "scene")?.cast(), &mut q)
+            }
             "geometry_info" => {
                 let mut info = sys::CorayGeometryInfo { struct_size: std::mem::size_of::<sys::CorayGeometryInfo>() as u32, ..Default::default() };
                 sys::coray_geometry_get_info(s(h, "geometry")?.cast(), &mut info)
@@ -742,6 +761,28 @@ fn run_step(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<O
             Ok(live!(h, step, "geometry", Geometry).set_flags(f).err())
         }
         "geometry_commit" => Ok(live!(h, step, "geometry", Geometry).commit().err()),
+        "geometry_set_build_quality" => {
+            let q = quality_from(field(step, "quality")?)?;
+            Ok(live!(h, step, "geometry", Geometry).set_build_quality(q).err())
+        }
+        "geometry_get_build_quality" => {
+            let (out, q) = outcome(live!(h, step, "geometry", Geometry).build_quality());
+            if let Some(q) = q {
+                expect_quality(q, field(step, "expect")?, where_)?;
+            }
+            Ok(out)
+        }
+        "scene_set_build_quality" => {
+            let q = quality_from(field(step, "quality")?)?;
+            Ok(live!(h, step, "scene", Scene).set_build_quality(q).err())
+        }
+        "scene_get_build_quality" => {
+            let (out, q) = outcome(live!(h, step, "scene", Scene).build_quality());
+            if let Some(q) = q {
+                expect_quality(q, field(step, "expect")?, where_)?;
+            }
+            Ok(out)
+        }
         "geometry_info" => {
             let (out, info) = outcome(live!(h, step, "geometry", Geometry).info());
             if let Some(i) = info {
@@ -753,6 +794,7 @@ fn run_step(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<O
                         "vertex_count" => Some(i.vertex_count as u64),
                         "committed" => Some(i.committed as u64),
                         "build_count" => Some(i.build_count),
+                        "build_quality" => Some(u64::from(i.build_quality.to_raw())),
                         _ => None,
                     },
                     where_,
@@ -808,6 +850,7 @@ fn run_step(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<O
                         "triangle_count" => Some(i.triangle_count),
                         "committed" => Some(i.committed as u64),
                         "commit_count" => Some(i.commit_count),
+                        "top_build_quality" => Some(u64::from(i.top_build_quality.to_raw())),
                         _ => None,
                     },
                     where_,
@@ -1418,6 +1461,23 @@ fn wrap_from(v: &Value) -> Result<TextureWrap, Fail> {
         "clamp" => TextureWrap::Clamp,
         _ => TextureWrap::Unknown(UNKNOWN_ENUM),
     })
+}
+
+fn quality_from(v: &Value) -> Result<BuildQuality, Fail> {
+    Ok(match v.as_str().ok_or("a build quality is not a name")? {
+        "low" => BuildQuality::Low,
+        "medium" => BuildQuality::Medium,
+        "high" => BuildQuality::High,
+        _ => BuildQuality::Unknown(UNKNOWN_ENUM),
+    })
+}
+
+/// A build quality read back against the expected name.
+fn expect_quality(got: BuildQuality, want: &Value, where_: &str) -> Result<(), Fail> {
+    if got != quality_from(want)? {
+        return Err(format!("{where_}: build quality = {got:?}, expected {want}"));
+    }
+    Ok(())
 }
 
 fn aovs_from(v: &Value) -> Result<Aovs, Fail> {
