@@ -67,6 +67,17 @@ CoraySceneInfo scene_info(CorayScene s) {
   return info;
 }
 
+// An older caller's Info struct of `size` bytes (struct_size = size): the get call
+// writes nothing beyond them.
+template <class Info, class GetInfo>
+void older_info_gets_nothing_beyond(uint32_t size, GetInfo&& get_info) {
+  unsigned char buffer[sizeof(Info)];
+  std::memset(buffer, 0xAB, sizeof buffer);
+  std::memcpy(buffer, &size, 4);
+  CHECK_OK(get_info(reinterpret_cast<Info*>(buffer)));
+  for (size_t i = size; i < sizeof buffer; ++i) assert_int_equal(buffer[i], 0xAB);
+}
+
 void defaults_are_medium(void** state) {
   auto* f = static_cast<Fixture*>(*state);
   CorayGeometry g = nullptr;
@@ -134,12 +145,8 @@ void geometry_level_takes_effect_at_commit(void** state) {
   assert_int_equal(geometry_info(f->box).build_quality, CORAY_BUILD_QUALITY_LOW);
   assert_int_equal(geometry_quality(f->box), CORAY_BUILD_QUALITY_HIGH);
   // An older caller's CorayGeometryInfo, ending before build_quality, does not receive it.
-  unsigned char buffer[sizeof(CorayGeometryInfo)];
-  std::memset(buffer, 0xAB, sizeof buffer);
-  const uint32_t size = offsetof(CorayGeometryInfo, build_quality);
-  std::memcpy(buffer, &size, 4);
-  CHECK_OK(coray_geometry_get_info(f->box, reinterpret_cast<CorayGeometryInfo*>(buffer)));
-  for (size_t i = size; i < sizeof buffer; ++i) assert_int_equal(buffer[i], 0xAB);
+  older_info_gets_nothing_beyond<CorayGeometryInfo>(
+      offsetof(CorayGeometryInfo, build_quality), [&](CorayGeometryInfo* info) { return coray_geometry_get_info(f->box, info); });
 }
 
 void scene_level_and_dynamic_take_effect_at_commit(void** state) {
@@ -175,12 +182,8 @@ void scene_level_and_dynamic_take_effect_at_commit(void** state) {
   CHECK_STATUS(CORAY_ERROR_INVALID_OPERATION, coray_scene_commit(f->scene));
   assert_int_equal(scene_info(f->scene).top_build_quality, CORAY_BUILD_QUALITY_HIGH);
   // An older caller's CoraySceneInfo, ending before top_build_quality, does not receive it.
-  unsigned char buffer[sizeof(CoraySceneInfo)];
-  std::memset(buffer, 0xAB, sizeof buffer);
-  const uint32_t size = offsetof(CoraySceneInfo, top_build_quality);
-  std::memcpy(buffer, &size, 4);
-  CHECK_OK(coray_scene_get_info(f->scene, reinterpret_cast<CoraySceneInfo*>(buffer)));
-  for (size_t i = size; i < sizeof buffer; ++i) assert_int_equal(buffer[i], 0xAB);
+  older_info_gets_nothing_beyond<CoraySceneInfo>(
+      offsetof(CoraySceneInfo, top_build_quality), [&](CoraySceneInfo* info) { return coray_scene_get_info(f->scene, info); });
   CHECK_OK(coray_release(raw_inst));
   CHECK_OK(coray_release(raw));
   CHECK_OK(coray_release(inst));
