@@ -285,22 +285,26 @@ typedef enum CorayGeometryFlags {
  * edge or vertex shared by several triangles at the same t either may be reported.
  * Only build time, trace speed and the tree's memory differ.
  *
- * CORAY_BUILD_QUALITY_LOW: binned SAH at every node, and triangles straddling a
- *   split plane are not clipped to the child cells (each child references the
- *   whole triangle's box). The cheapest build; trees take more node steps and
- *   triangle tests per ray. For geometry rebuilt often (deforming meshes, every
- *   frame) and for top levels whose instances move.
- * CORAY_BUILD_QUALITY_MEDIUM (the default): binned SAH at the upper levels of the
- *   tree, then, below a node size where it pays, the exact SAH event sweep with
- *   perfect splits (straddling triangles clipped to each child cell). Between the
- *   two in build time and in trace speed; the right choice unless a mesh is rebuilt
- *   every frame or traced for a long time.
+ * CORAY_BUILD_QUALITY_LOW: binned SAH (a fixed number of candidate planes per axis,
+ *   O(n) per node), and triangles straddling a split plane are not clipped to the
+ *   child cells (each child references the whole triangle's box). The cheapest
+ *   build; the trees take more node steps and triangle tests per ray. For geometry
+ *   rebuilt often (deforming meshes, every frame) and for top levels whose instances
+ *   move.
+ * CORAY_BUILD_QUALITY_MEDIUM (the default): binned SAH with perfect splits
+ *   (straddling triangles clipped to each child cell, so leaves hold fewer
+ *   references). The clipping makes the build dearer than LOW's and the rays
+ *   faster; the right choice unless a mesh is rebuilt every frame or traced for a
+ *   long time.
  * CORAY_BUILD_QUALITY_HIGH: the exact O(N log N) SAH event sweep with perfect splits
- *   at every node (Wald and Havran 2006). The slowest build and the fastest rays:
- *   for static geometry traced many times (final renders, lighting studies).
+ *   at every node (Wald and Havran 2006): every plane candidate weighed, not a
+ *   binned few. The slowest build and the fastest rays: for static geometry traced
+ *   many times (final renders, lighting studies).
+ * A scene's top level is built over the instances' boxes, which are never clipped:
+ * there LOW and MEDIUM build the same tree.
  *
- * In this release the binned SAH pass is not implemented yet: MEDIUM builds as HIGH
- * does, and LOW uses the exact sweep without clipping.
+ * `make bench` measures each level's build time, memory and trace speed
+ * (bench/build_bench.cpp).
  */
 typedef enum CorayBuildQuality {
   CORAY_BUILD_QUALITY_LOW = 0,

@@ -24,17 +24,14 @@ class BuildQuality(enum.IntEnum):
     or a scene's top-level tree over its instances (:attr:`coray.Scene.build_quality`).
     Every level gives the same query results (only where a ray meets an edge shared by
     triangles at the same t may another of them be reported); only build time, trace
-    speed and the tree's memory differ.
-
-    In this release the binned SAH pass is not implemented yet: MEDIUM builds as HIGH
-    does, and LOW uses the exact sweep without clipping.
+    speed and the tree's memory differ. coray.h (CorayBuildQuality) says more.
     """
 
-    #: Binned SAH at every node, straddling triangles not clipped: the cheapest build,
-    #: slower rays. For geometry rebuilt often and top levels whose instances move.
+    #: Binned SAH, straddling triangles not clipped: the cheapest build, slower rays.
+    #: For geometry rebuilt often and top levels whose instances move.
     LOW = lib.CORAY_BUILD_QUALITY_LOW
-    #: Binned SAH at the upper levels, the exact event sweep with perfect splits below
-    #: (the default): between the two in build time and trace speed.
+    #: Binned SAH with perfect splits (straddling triangles clipped to each child
+    #: cell), the default: a dearer build than LOW's, faster rays.
     MEDIUM = lib.CORAY_BUILD_QUALITY_MEDIUM
     #: The exact O(N log N) SAH sweep with perfect splits at every node: the slowest
     #: build, the fastest rays. For static geometry traced many times.

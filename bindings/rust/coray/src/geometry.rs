@@ -50,16 +50,14 @@ impl BitOr for GeometryFlags {
 ///
 /// Every level gives the same query results (only where a ray meets an edge shared by
 /// triangles at the same t may another of them be reported); only build time, trace
-/// speed and the tree's memory differ. In this release the binned SAH pass is not
-/// implemented yet: `Medium` builds as `High` does, and `Low` uses the exact sweep
-/// without clipping.
+/// speed and the tree's memory differ. `coray.h` (`CorayBuildQuality`) says more.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum BuildQuality {
-    /// Binned SAH at every node, straddling triangles not clipped: the cheapest build,
-    /// slower rays. For geometry rebuilt often and top levels whose instances move.
+    /// Binned SAH, straddling triangles not clipped: the cheapest build, slower rays.
+    /// For geometry rebuilt often and top levels whose instances move.
     Low,
-    /// Binned SAH at the upper levels, the exact event sweep with perfect splits
-    /// below (the default): between the two in build time and trace speed.
+    /// Binned SAH with perfect splits (straddling triangles clipped to each child
+    /// cell), the default: a dearer build than `Low`'s, faster rays.
     #[default]
     Medium,
     /// The exact O(N log N) SAH sweep with perfect splits at every node: the slowest
