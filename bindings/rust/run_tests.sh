@@ -42,12 +42,12 @@ step "examples build" cargo build --workspace --no-default-features --examples -
 step "cargo test" cargo test --workspace --no-default-features --quiet --color never -- --color never
 
 package_check() {
-  # A fresh target folder for the verification builds: cargo takes the packaged
-  # coray-sys for a registry crate and never rebuilds one it built before, so a
-  # shared folder would verify `coray` against an older coray-sys of the same version.
-  local verify_dir=target/package-verify
-  rm -rf "$verify_dir"
-  cargo package --workspace --no-default-features --allow-dirty --quiet --color never --target-dir "$verify_dir" || return 1
+  # cargo verifies `coray` against the packaged coray-sys, which it extracts into
+  # CARGO_HOME/registry/src/<hash of the local registry>/coray-sys-<version> and never
+  # extracts again for the same version: a copy left there by an earlier run would be
+  # verified instead of this one. Those folders only ever hold our own packages.
+  rm -rf "${CARGO_HOME:-$HOME/.cargo}"/registry/src/*/coray-sys-[0-9]* "${CARGO_HOME:-$HOME/.cargo}"/registry/src/*/coray-[0-9]*
+  cargo package --workspace --no-default-features --allow-dirty --quiet --color never || return 1
   local list
   list="$(cargo package -p coray-sys --list --allow-dirty --quiet --color never)" || return 1
   local f
