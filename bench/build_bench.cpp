@@ -40,6 +40,7 @@
 
 #include "accel/mesh_build.h"
 #include "accel/scene_build.h"
+#include "embree_memory.h"
 #include "io/mesh_file.h"
 #include "isa_kernel_lookup.h"
 
@@ -145,13 +146,6 @@ BuildResult time_coray(const Mesh& m, BuildQuality q, int threads, int repeat) {
 }
 
 #ifdef CORAY_HAVE_EMBREE
-struct EmbreeMemory {
-  std::atomic<int64_t> bytes{0};
-  static bool monitor(void* user, ssize_t bytes, bool) {
-    static_cast<EmbreeMemory*>(user)->bytes += int64_t(bytes);
-    return true;
-  }
-};
 
 BuildResult time_embree(const Mesh& m, int threads, int repeat) {
   const std::string config = "threads=" + std::to_string(threads);

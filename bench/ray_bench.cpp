@@ -59,6 +59,7 @@
 #include <tbb/parallel_for.h>
 
 #include "coray/coray.h"
+#include "embree_memory.h"
 #include "io/mesh_file.h"
 
 #ifdef CORAY_HAVE_EMBREE
@@ -878,13 +879,6 @@ std::unique_ptr<CorayWorld> make_world(CorayDevice device, CorayGeometry mesh, c
 }
 
 #ifdef CORAY_HAVE_EMBREE
-struct EmbreeMemory {
-  std::atomic<int64_t> bytes{0};
-  static bool monitor(void* user, ssize_t bytes, bool) {
-    static_cast<EmbreeMemory*>(user)->bytes += int64_t(bytes);
-    return true;
-  }
-};
 
 void embree_error_callback(void*, RTCError code, const char* message) {
   std::fprintf(stderr, "ray_bench: Embree error %d: %s\n", int(code), message ? message : "");
