@@ -32,7 +32,6 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
-#include <time.h>  // clock_gettime(CLOCK_THREAD_CPUTIME_ID)
 
 #ifdef CORAY_HAVE_EMBREE
 #include <embree3/rtcore.h>
@@ -40,6 +39,7 @@
 
 #include "accel/mesh_build.h"
 #include "accel/scene_build.h"
+#include "bench_util.h"
 #include "embree_memory.h"
 #include "io/mesh_file.h"
 #include "isa_kernel_lookup.h"
@@ -51,23 +51,12 @@ using coray::BuildQuality;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// CPU seconds of the calling thread: one-thread timings count only the time this
-// thread ran, so a busy machine disturbs them less (with one thread, oneTBB runs the
-// build on the calling thread).
-double thread_seconds() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
-// Seconds of fn(): the thread's CPU time with one thread, wall time with more.
+// Seconds of fn(): the thread's CPU time with one thread (bench_util.h; a busy machine
+// disturbs it less, and with one thread oneTBB runs the build on the calling thread),
+// wall time with more.
 template <class Fn>
 double timed(int threads, const Fn& fn) {
-  if (threads == 1) {
-    const double t0 = thread_seconds();
-    fn();
-    return thread_seconds() - t0;
-  }
+  if (threads == 1) return coray_bench::cpu_seconds(fn);
   const auto t0 = Clock::now();
   fn();
   return seconds_since(t0);

@@ -126,9 +126,10 @@ class BinnedBuilder {
     const std::size_t total = child[0].size() + child[1].size();
     const NodeState states[2] = {child_state(state, n, child[0].size(), total),
                                  child_state(state, n, child[1].size(), total)};
-    RefPool side_pool[2];
     build_pair(out, pair, parallel, [&](int side, Output& o, uint32_t index) {
-      build(std::move(child[side]), cells[side], states[side], o, index, parallel ? side_pool[side] : pool);
+      if (!parallel) return build(std::move(child[side]), cells[side], states[side], o, index, pool);
+      RefPool own;  // a task of its own: its own pool
+      build(std::move(child[side]), cells[side], states[side], o, index, own);
     });
   }
 

@@ -115,9 +115,10 @@ class ExactBuilder {
     const NodeState states[2] = {child_state(state, n, child[0].refs.size(), total),
                                  child_state(state, n, child[1].refs.size(), total)};
     const bool parallel = n >= kParallelRefs;
-    Scratch sub_scratch[2];
     build_pair(out, pair, parallel, [&](int side, Output& o, uint32_t index) {
-      build(std::move(child[side]), cells[side], states[side], o, index, parallel ? sub_scratch[side] : scratch);
+      if (!parallel) return build(std::move(child[side]), cells[side], states[side], o, index, scratch);
+      Scratch own;  // a task of its own: its own scratch space
+      build(std::move(child[side]), cells[side], states[side], o, index, own);
     });
   }
 

@@ -19,29 +19,7 @@ CorayBuildQuality bad_quality(int32_t value) {
   return q;
 }
 
-struct Fixture {
-  CorayDevice device = nullptr;
-  CorayScene scene = nullptr;
-  CorayGeometry box = nullptr;
-};
-
-int setup(void** state) {
-  auto* f = new Fixture;
-  if (coray_device_create(nullptr, &f->device) != CORAY_OK) return -1;
-  if (coray_scene_create(f->device, &f->scene) != CORAY_OK) return -1;
-  f->box = make_geometry(f->device, make_box(-1, 1));
-  *state = f;
-  return 0;
-}
-
-int teardown(void** state) {
-  auto* f = static_cast<Fixture*>(*state);
-  coray_release(f->box);
-  coray_release(f->scene);
-  coray_release(f->device);
-  delete f;
-  return 0;
-}
+using Fixture = SceneFixture;
 
 CorayBuildQuality geometry_quality(CorayGeometry g) {
   CorayBuildQuality q = bad_quality(-7);
@@ -301,11 +279,11 @@ void same_hits_at_every_level(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test_setup_teardown(defaults_are_medium, setup, teardown),
-      cmocka_unit_test_setup_teardown(set_get_and_bad_values, setup, teardown),
-      cmocka_unit_test_setup_teardown(geometry_level_takes_effect_at_commit, setup, teardown),
-      cmocka_unit_test_setup_teardown(scene_level_and_dynamic_take_effect_at_commit, setup, teardown),
-      cmocka_unit_test_setup_teardown(same_hits_at_every_level, setup, teardown),
+      cmocka_unit_test_setup_teardown(defaults_are_medium, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(set_get_and_bad_values, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(geometry_level_takes_effect_at_commit, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(scene_level_and_dynamic_take_effect_at_commit, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(same_hits_at_every_level, setup_scene_fixture, teardown_scene_fixture),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -97,6 +97,32 @@ inline CorayGeometry make_geometry(CorayDevice device, const Mesh& mesh, uint32_
   return g;
 }
 
+// A device, an empty scene and a committed box geometry (-1..1): the CMocka fixture
+// of the scene suites (setup_scene_fixture / teardown_scene_fixture).
+struct SceneFixture {
+  CorayDevice device = nullptr;
+  CorayScene scene = nullptr;
+  CorayGeometry box = nullptr;
+};
+
+inline int setup_scene_fixture(void** state) {
+  auto* f = new SceneFixture;
+  *state = f;
+  if (coray_device_create(nullptr, &f->device) != CORAY_OK) return -1;
+  if (coray_scene_create(f->device, &f->scene) != CORAY_OK) return -1;
+  f->box = make_geometry(f->device, make_box(-1, 1));
+  return 0;
+}
+
+inline int teardown_scene_fixture(void** state) {
+  auto* f = static_cast<SceneFixture*>(*state);
+  coray_release(f->box);
+  coray_release(f->scene);
+  coray_release(f->device);
+  delete f;
+  return 0;
+}
+
 inline CorayRay make_ray(float ox, float oy, float oz, float dx, float dy, float dz,
                          float tnear = 0.0f, float tfar = INFINITY) {
   CorayRay r;

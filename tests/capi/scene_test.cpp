@@ -9,29 +9,7 @@
 #include "capi/handles.h"
 #include "capi/scene.h"
 
-struct Fixture {
-  CorayDevice device = nullptr;
-  CorayScene scene = nullptr;
-  CorayGeometry box = nullptr;
-};
-
-static int setup(void** state) {
-  auto* f = new Fixture;
-  if (coray_device_create(nullptr, &f->device) != CORAY_OK) return -1;
-  if (coray_scene_create(f->device, &f->scene) != CORAY_OK) return -1;
-  f->box = make_geometry(f->device, make_box(-1, 1));
-  *state = f;
-  return 0;
-}
-
-static int teardown(void** state) {
-  auto* f = static_cast<Fixture*>(*state);
-  coray_release(f->box);
-  coray_release(f->scene);
-  coray_release(f->device);
-  delete f;
-  return 0;
-}
+using Fixture = SceneFixture;
 
 static void query_before_commit_is_invalid_operation(void** state) {
   auto* f = static_cast<Fixture*>(*state);
@@ -560,18 +538,18 @@ static void instance_set_material_checks_its_handles(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test_setup_teardown(query_before_commit_is_invalid_operation, setup, teardown),
-      cmocka_unit_test_setup_teardown(empty_scene_misses_everything, setup, teardown),
-      cmocka_unit_test_setup_teardown(moving_an_instance_rebuilds_only_the_top_level, setup, teardown),
-      cmocka_unit_test_setup_teardown(bad_transforms_are_rejected, setup, teardown),
-      cmocka_unit_test_setup_teardown(commit_with_uncommitted_geometry_keeps_previous_state, setup, teardown),
-      cmocka_unit_test_setup_teardown(query_racing_a_commit_is_reported, setup, teardown),
-      cmocka_unit_test_setup_teardown(query_arguments_are_checked, setup, teardown),
-      cmocka_unit_test_setup_teardown(packets_streams_and_all_hits_agree_with_single_rays, setup, teardown),
+      cmocka_unit_test_setup_teardown(query_before_commit_is_invalid_operation, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(empty_scene_misses_everything, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(moving_an_instance_rebuilds_only_the_top_level, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(bad_transforms_are_rejected, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(commit_with_uncommitted_geometry_keeps_previous_state, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(query_racing_a_commit_is_reported, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(query_arguments_are_checked, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(packets_streams_and_all_hits_agree_with_single_rays, setup_scene_fixture, teardown_scene_fixture),
       cmocka_unit_test(negative_tnear_misses_in_every_query),
-      cmocka_unit_test_setup_teardown(commit_snapshots_materials_and_textures, setup, teardown),
-      cmocka_unit_test_setup_teardown(materials_that_let_light_through_make_instances_transparent, setup, teardown),
-      cmocka_unit_test_setup_teardown(instance_set_material_checks_its_handles, setup, teardown),
+      cmocka_unit_test_setup_teardown(commit_snapshots_materials_and_textures, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(materials_that_let_light_through_make_instances_transparent, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(instance_set_material_checks_its_handles, setup_scene_fixture, teardown_scene_fixture),
   };
   return cmocka_run_group_tests_name("CorayScene", tests, nullptr, nullptr);
 }
