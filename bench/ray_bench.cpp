@@ -852,9 +852,11 @@ struct CorayWorld {
   }
 };
 
-std::unique_ptr<CorayWorld> make_world(CorayDevice device, CorayGeometry mesh, const SceneDesc& d, std::string* error) {
+std::unique_ptr<CorayWorld> make_world(CorayDevice device, CorayGeometry mesh, const SceneDesc& d, uint32_t flags,
+                                       std::string* error) {
   auto w = std::make_unique<CorayWorld>();
   CorayStatus st = coray_scene_create(device, &w->scene);
+  if (st == CORAY_OK) st = coray_scene_set_flags(w->scene, flags);
   for (size_t i = 0; st == CORAY_OK && i < d.transforms.size(); ++i) {
     CorayInstance inst = nullptr;
     st = coray_instance_create(device, mesh, &inst);
@@ -1096,7 +1098,7 @@ int main(int argc, char** argv) {
   double top_best_coray = -1, top_best_embree = -1;
   if (widest) {
     std::string error;
-    auto world = make_world(widest->device, widest->mesh, grid, &error);
+    auto world = make_world(widest->device, widest->mesh, grid, CORAY_SCENE_DEFAULT, &error);
     if (!world) {
       std::printf("  coray bunny64 scene: %s\n", error.c_str());
     } else {
@@ -1170,9 +1172,18 @@ int main(int argc, char** argv) {
                 (unsigned long long)desc.triangles);
 
     std::map<std::string, std::unique_ptr<CorayWorld>> worlds;  // by isa
+    // The projection test (CORAY_SCENE_FAST_TRIANGLES), engine "coray-fast": single rays,
+    // the 16-lane packets and the stream, beside the watertight default.
+    std::map<std::string, std::unique_ptr<CorayWorld>> fast_worlds;
     for (auto& d : devices) {
       std::string error;
-      auto w = make_world(d.device, d.mesh, desc, &error);
+      if (&d == dev16 || &d == widest || d.isa == "scalar") {
+        if (auto f = make_world(d.device, d.mesh, desc, CORAY_SCENE_FAST_TRIANGLES, &error))
+          fast_worlds[d.isa] = std::move(f);
+        else
+          std::printf("  coray-fast isa=%s scene build failed: %s\n", d.isa.c_str(), error.c_str());
+      }
+      auto w = make_world(d.device, d.mesh, desc, CORAY_SCENE_DEFAULT, &error);
       if (!w) {
         std::printf("  coray isa=%s scene build failed: %s\n", d.isa.c_str(), error.c_str());
         continue;
@@ -1251,6 +1262,15 @@ int main(int argc, char** argv) {
       if (CorayScene s = scene_for(device_for("avx2"))) configs.push_back(coray_packets<8>(s, set, packets.p8, "avx2"));
       if (CorayScene s = scene_for(dev16)) configs.push_back(coray_packets<16>(s, set, packets.p16, dev16->isa));
       if (CorayScene s = scene_for(widest)) configs.push_back(coray_stream(s, set, widest->native_width, widest->isa));
+      auto fast_scene = [&](const CorayDeviceSlot* d) -> CorayScene {
+        auto it = d ? fast_worlds.find(d->isa) : fast_worlds.end();
+        return it == fast_worlds.end() ? nullptr : it->second->scene;
+      };
+      const size_t first_fast = configs.size();
+      if (CorayScene s = fast_scene(device_for("scalar"))) configs.push_back(coray_single(s, set, "scalar"));
+      if (CorayScene s = fast_scene(dev16)) configs.push_back(coray_packets<16>(s, set, packets.p16, dev16->isa));
+      if (CorayScene s = fast_scene(widest)) configs.push_back(coray_stream(s, set, widest->native_width, widest->isa));
+      for (size_t i = first_fast; i < configs.size(); ++i) configs[i].engine = "coray-fast";
 #ifdef CORAY_HAVE_EMBREE
       if (use_embree) {
         for (bool flat : {false, true}) {
@@ -1340,6 +1360,14 @@ int main(int argc, char** argv) {
       if (w1 > 0)
         std::printf("  %-12s primary, %d thr: speedup over W=1: W=4 %.2fx, W=8 %.2fx, W=%s %.2fx (aim 8x: %s)\n",
                     s.c_str(), threads, w4 / w1, w8 / w1, label16.c_str(), w16 / w1, verdict(w16 / w1, 8.0));
+    }
+  for (const std::string& s : scene_names)
+    for (const char* kind : {"primary", "shadow", "incoherent"}) {
+      const double f1 = find(s, kind, "coray-fast", 1, 1), w1 = find(s, kind, "coray", 1, 1);
+      const double f16 = find(s, kind, "coray-fast", 16, 1), w16 = find(s, kind, "coray", 16, 1);
+      if (f1 > 0 && f16 > 0)
+        std::printf("  %-12s %-10s 1 thr: watertight default / projection test (FAST_TRIANGLES): W=1 %.2fx, "
+                    "W=%s %.2fx\n", s.c_str(), kind, w1 / f1, label16.c_str(), w16 / f16);
     }
   if (use_embree) {
     for (const char* kind : {"primary", "shadow", "incoherent"}) {

@@ -370,14 +370,23 @@ CORAY_API CorayStatus coray_geometry_set_build_quality(CorayGeometry geometry, C
  */
 CORAY_API CorayStatus coray_geometry_get_build_quality(CorayGeometry geometry, CorayBuildQuality* out_quality);
 
+/** The largest vertex coordinate magnitude a geometry accepts: 2^60 (about 1.15e18).
+ * Up to it the triangle test's products cannot overflow float (vertices and ray
+ * origins within 2^60 of the origin give edge functions below 2^125), so no accepted
+ * triangle yields a non-finite normal, and a watertight hit is found wherever one
+ * exists. */
+#define CORAY_MAX_COORDINATE 1152921504606846976.0f
+
 /**
  * coray_geometry_commit — METHOD: validate the buffers and build the kd-tree.
- * Validation: every index < vertex count, every coordinate finite. Degenerate
+ * Validation: every index < vertex count, every coordinate finite and of magnitude
+ * at most CORAY_MAX_COORDINATE. Degenerate
  * triangles (zero area, repeated indices, or too thin to intersect in float) are
  * counted (CorayGeometryInfo.degenerate_count) and skipped, never an error.
  * A scene sees the new state at its next commit.
  * Errors: CORAY_ERROR_INVALID_ARGUMENT with the entry named ("index buffer entry
- *   4711 = 90000 >= vertex count 34835", "vertex 12 has y = nan"), or for a missing
+ *   4711 = 90000 >= vertex count 34835", "vertex 12 has y = nan", "vertex buffer
+ *   entry 3 has x = 1e+20, beyond CORAY_MAX_COORDINATE = 2^60"), or for a missing
  *   vertex buffer when there are triangles; CORAY_ERROR_OUT_OF_MEMORY. On any error
  *   the previously committed state is kept and stays usable.
  * Not thread-safe for the same geometry; commits of different geometries may run
@@ -455,15 +464,28 @@ CORAY_API CorayStatus coray_instance_get_transform(CorayInstance instance,
 
 /** Scene flags for coray_scene_set_flags(). */
 typedef enum CoraySceneFlags {
+  /* The watertight triangle test (Woop, Benthin, Wald 2013): no ray slips through a
+     shared edge or vertex of a closed mesh, at any distance from the origin. Every
+     query of one device (single rays, packets of 4, 8 and 16, streams, all hits)
+     computes the same t, u and v bits for a ray and a triangle: they run the same
+     float operations (0 ulp apart); devices of different ISAs may differ in the last
+     bits, since only some fuse a multiply and an add. */
   CORAY_SCENE_DEFAULT = 0,
-  /* Watertight triangle test (Woop, Benthin, Wald 2013): no ray slips through a
-     shared edge or vertex of a closed mesh. Slightly slower than the default
-     projection test (Wald 2004). */
+  /* The watertight test, which is the default: accepted and kept for sources written
+     when the default was the projection test. Cannot be combined with
+     CORAY_SCENE_FAST_TRIANGLES. */
   CORAY_SCENE_ROBUST = 1,
   /* Instances move often: the top-level tree is built for build speed, at
      CORAY_BUILD_QUALITY_LOW whatever coray_scene_set_build_quality() says
      (CoraySceneInfo.top_build_quality reports the level a commit used). */
   CORAY_SCENE_DYNAMIC = 2,
+  /* Wald's projection test (2004) instead of the watertight one: about 10% of rays
+     aimed exactly at a shared edge of a closed mesh pass through it, and more far
+     from the origin; packets and single rays may differ in the last bits of t. It
+     needs 48 more bytes a triangle, built at the first commit of such a scene that
+     uses the geometry (CorayGeometryInfo.byte_size counts them from then on). Use it
+     only where a measurement shows it faster for your scene (docs/benchmarks.md). */
+  CORAY_SCENE_FAST_TRIANGLES = 4,
   CORAY_SCENE_FLAGS_FORCE32 = 0x7FFFFFFF
 } CoraySceneFlags;
 
@@ -475,7 +497,8 @@ typedef enum CoraySceneFlags {
 CORAY_API CorayStatus coray_scene_create(CorayDevice device, CorayScene* out_scene);
 
 /** coray_scene_set_flags — METHOD: CoraySceneFlags, effective at the next commit.
- * Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle or unknown bits. Not
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle, unknown bits, or
+ * CORAY_SCENE_ROBUST with CORAY_SCENE_FAST_TRIANGLES; the previous flags stay. Not
  * thread-safe for the same scene (serialize with its other changes and commits). */
 CORAY_API CorayStatus coray_scene_set_flags(CorayScene scene, uint32_t flags);
 

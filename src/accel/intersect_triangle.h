@@ -13,18 +13,15 @@
 // hit when tnear <= t <= tfar (both ends inclusive; tfar is the current closest t) and
 // t is finite.
 //
-// Note on the single-ray watertight test's precision (intersect_watertight1; the
-// W-wide test below follows the paper's float path, see its comment). The paper computes the edge functions
-// U = Cx*By - Cy*Bx, ... in float and recomputes them in double when one is exactly
-// 0. Its watertightness rests on the two triangles sharing an edge computing exactly
-// negated values. GCC contracts a*b - c*d into fma(a, b, -(c*d)) by default (also for
-// intrinsics, with -mfma), which breaks that antisymmetry. We therefore evaluate the
-// edge functions in double from the float sheared coordinates *always*: a product of
-// two floats is exact in double, so U, V, W have their exact signs whether or not the
-// compiler fuses, and the paper's "exactly 0 -> redo in double" fallback is subsumed
-// (the double result is what that fallback computes). The shear itself,
-// A[kx] - Sx*A[kz], is evaluated the same way (exact double product, then rounded to
-// float), so a shared vertex gets bit-identical sheared coordinates in every triangle.
+// Watertight precision: every form of the watertight test (one ray, a packet against one
+// triangle, one ray against a group of triangles: intersect_triangle_group.h) runs the
+// same float operations, tri_detail::watertight_core, so within one ISA a ray gets the
+// same t, u, v bits from every query. Its watertightness rests on two triangles that
+// share an edge computing exactly negated edge functions: the products are rounded
+// separately (GCC would otherwise contract a*b - c*d into one fma, which breaks the
+// antisymmetry), a shared vertex is sheared by the same instruction in every triangle,
+// and an edge function that is exactly 0 is recomputed in double from the same float
+// sheared coordinates (the paper's fallback).
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -100,46 +97,114 @@ CORAY_SIMD_INLINE WatertightRay1 make_watertight_ray1(const float org[3], const 
 }
 
 namespace tri_detail {
-// a - s*b with an exact product (float*float fits a double) and one rounding to double,
-// then to float: immune to FMA contraction, so bit-identical wherever it is evaluated.
-CORAY_SIMD_INLINE float shear(float a, float s, float b) {
-  return static_cast<float>(static_cast<double>(a) - static_cast<double>(s) * static_cast<double>(b));
+// Keeps the compiler from fusing a product into a following add/sub (an empty asm
+// that "changes" the register). A helper over the public vfloat layout; the SIMD
+// layer may later provide it.
+template <int W>
+CORAY_SIMD_INLINE void no_contract(vfloat<W>& x) {
+  if constexpr (requires { x.lo; x.hi; }) {
+    no_contract(x.lo);
+    no_contract(x.hi);
+  } else {
+    asm("" : "+v"(x.v));
+  }
+}
+
+// The watertight test from the vertices relative to the ray origin, in the ray's
+// permuted frame (A_kx = A[kx] - org[kx], ...), W lanes at once. The lanes are either
+// the rays of a packet against one triangle (intersect_watertight) or one ray against
+// W triangles (intersect_watertight_group, the single-ray kernels): the same
+// operations in the same order, and every vfloat<W> operation gives the bits of
+// vfloat<1>'s (simd/vfloat1.h), so a ray gets the same t, u, v from every query of one
+// ISA whatever the packet width.
+//
+//   * shear with one nmadd per coordinate (the same instruction for every vertex, so a
+//     shared vertex gets the same sheared coordinates in every triangle);
+//   * edge functions as two separately rounded products and one subtraction
+//     (no_contract keeps the compiler from fusing them, so the two triangles of a
+//     shared edge get exactly negated values), and, for lanes where an edge function
+//     is exactly 0, the paper's recomputation in double from the same float sheared
+//     coordinates;
+//   * t from the barycentric weights (U, V, W) / det and the scaled z coordinates,
+//     rather than the paper's (U Az + V Bz + W Cz) / det: the weights lie in [0, 1]
+//     for a hit, so t overflows only where it is itself beyond float range (the
+//     paper's numerator overflows for coordinates above about 2^42).
+// Returns the lanes of `active` that hit with tnear <= t <= tfar and t finite.
+template <int W>
+CORAY_SIMD_INLINE vmask<W> watertight_core(const vmask<W>& active, const vfloat<W>& Akx, const vfloat<W>& Aky,
+                                           const vfloat<W>& Akz, const vfloat<W>& Bkx, const vfloat<W>& Bky,
+                                           const vfloat<W>& Bkz, const vfloat<W>& Ckx, const vfloat<W>& Cky,
+                                           const vfloat<W>& Ckz, const vfloat<W>& Sx, const vfloat<W>& Sy,
+                                           const vfloat<W>& Sz, const vfloat<W>& tnear, const vfloat<W>& tfar,
+                                           vfloat<W>& t_out, vfloat<W>& u_out, vfloat<W>& v_out) {
+  using V = vfloat<W>;
+  using M = vmask<W>;
+  t_out = u_out = v_out = V(0.0f);  // defined on every return (read only where hit)
+  // Shear and scale (one nmadd each: Ax = A[kx] - Sx * A[kz]).
+  const V Ax = nmadd(Sx, Akz, Akx), Ay = nmadd(Sy, Akz, Aky);
+  const V Bx = nmadd(Sx, Bkz, Bkx), By = nmadd(Sy, Bkz, Bky);
+  const V Cx = nmadd(Sx, Ckz, Ckx), Cy = nmadd(Sy, Ckz, Cky);
+  // Edge functions: two separately rounded products, one subtraction.
+  V u0 = Cx * By, u1 = Cy * Bx, v0 = Ax * Cy, v1 = Ay * Cx, w0 = Bx * Ay, w1 = By * Ax;
+  no_contract(u0);
+  no_contract(u1);
+  no_contract(v0);
+  no_contract(v1);
+  no_contract(w0);
+  no_contract(w1);
+  V U = u0 - u1, Vb = v0 - v1, Wb = w0 - w1;
+  const V zero(0.0f);
+  const M exact_zero = active & ((U == zero) | (Vb == zero) | (Wb == zero));
+  if (any(exact_zero)) {
+    // The paper's fallback: recompute the edge functions in double (exact products)
+    // from the same float sheared coordinates, for those lanes only.
+    alignas(64) float ax[W], ay[W], bx[W], by[W], cx[W], cy[W], uu[W], vv[W], ww[W];
+    storeu(ax, Ax), storeu(ay, Ay), storeu(bx, Bx), storeu(by, By), storeu(cx, Cx), storeu(cy, Cy);
+    storeu(uu, U), storeu(vv, Vb), storeu(ww, Wb);
+    for (uint32_t bits = movemask(exact_zero); bits; bits &= bits - 1) {
+      const int i = __builtin_ctz(bits);
+      uu[i] = static_cast<float>(static_cast<double>(cx[i]) * by[i] - static_cast<double>(cy[i]) * bx[i]);
+      vv[i] = static_cast<float>(static_cast<double>(ax[i]) * cy[i] - static_cast<double>(ay[i]) * cx[i]);
+      ww[i] = static_cast<float>(static_cast<double>(bx[i]) * ay[i] - static_cast<double>(by[i]) * ax[i]);
+    }
+    U = V::loadu(uu);
+    Vb = V::loadu(vv);
+    Wb = V::loadu(ww);
+  }
+  M m = andnot(((U < zero) | (Vb < zero) | (Wb < zero)) & ((U > zero) | (Vb > zero) | (Wb > zero)), active);
+  if (none(m)) return m;
+  const V det = U + Vb + Wb;
+  m &= det != zero;
+  if (none(m)) return m;
+  const V inv_det = V(1.0f) / det;
+  const V b0 = U * inv_det, b1 = Vb * inv_det, b2 = Wb * inv_det;
+  const V t = madd(b0, Sz * Akz, madd(b1, Sz * Bkz, b2 * (Sz * Ckz)));
+  m &= (t >= tnear) & (t <= tfar) & (t < V(kInf));
+  t_out = t;
+  u_out = b1;
+  v_out = b2;
+  return m;
 }
 }  // namespace tri_detail
 
 // Watertight test, one ray. Returns true and writes t, u, v when tnear <= t <= tfar.
+// The W = 1 form of watertight_core: the same bits as any packet or group test of the
+// same ISA for this ray and triangle.
 CORAY_SIMD_INLINE bool intersect_watertight1(const TriangleVertices& tri, const WatertightRay1& r,
                                              float tnear, float tfar, float& t_out, float& u_out,
                                              float& v_out) {
-  using tri_detail::shear;
-  // Vertices relative to the ray origin.
-  const float A[3] = {tri.v0[0] - r.org[0], tri.v0[1] - r.org[1], tri.v0[2] - r.org[2]};
-  const float B[3] = {tri.v1[0] - r.org[0], tri.v1[1] - r.org[1], tri.v1[2] - r.org[2]};
-  const float C[3] = {tri.v2[0] - r.org[0], tri.v2[1] - r.org[1], tri.v2[2] - r.org[2]};
-  // Shear and scale of the vertices.
-  const float Ax = shear(A[r.kx], r.Sx, A[r.kz]);
-  const float Ay = shear(A[r.ky], r.Sy, A[r.kz]);
-  const float Bx = shear(B[r.kx], r.Sx, B[r.kz]);
-  const float By = shear(B[r.ky], r.Sy, B[r.kz]);
-  const float Cx = shear(C[r.kx], r.Sx, C[r.kz]);
-  const float Cy = shear(C[r.ky], r.Sy, C[r.kz]);
-  // Scaled barycentric coordinates (exact signs, see the header comment).
-  const double U = static_cast<double>(Cx) * By - static_cast<double>(Cy) * Bx;
-  const double V = static_cast<double>(Ax) * Cy - static_cast<double>(Ay) * Cx;
-  const double Wb = static_cast<double>(Bx) * Ay - static_cast<double>(By) * Ax;
-  if ((U < 0.0 || V < 0.0 || Wb < 0.0) && (U > 0.0 || V > 0.0 || Wb > 0.0)) return false;
-  const double det = U + V + Wb;
-  if (det == 0.0) return false;
-  const double Az = static_cast<double>(r.Sz) * A[r.kz];
-  const double Bz = static_cast<double>(r.Sz) * B[r.kz];
-  const double Cz = static_cast<double>(r.Sz) * C[r.kz];
-  const double T = U * Az + V * Bz + Wb * Cz;
-  const double inv_det = 1.0 / det;
-  const float t = static_cast<float>(T * inv_det);
-  if (!(t >= tnear && t <= tfar && t < tri_detail::kInf)) return false;
-  t_out = t;
-  u_out = static_cast<float>(V * inv_det);
-  v_out = static_cast<float>(Wb * inv_det);
+  using V = vfloat<1>;
+  const int kx = r.kx, ky = r.ky, kz = r.kz;
+  const V Akx = V(tri.v0[kx] - r.org[kx]), Aky = V(tri.v0[ky] - r.org[ky]), Akz = V(tri.v0[kz] - r.org[kz]);
+  const V Bkx = V(tri.v1[kx] - r.org[kx]), Bky = V(tri.v1[ky] - r.org[ky]), Bkz = V(tri.v1[kz] - r.org[kz]);
+  const V Ckx = V(tri.v2[kx] - r.org[kx]), Cky = V(tri.v2[ky] - r.org[ky]), Ckz = V(tri.v2[kz] - r.org[kz]);
+  V t, u, v;
+  const vmask<1> hit = tri_detail::watertight_core<1>(vmask<1>(true), Akx, Aky, Akz, Bkx, Bky, Bkz, Ckx, Cky, Ckz,
+                                                      V(r.Sx), V(r.Sy), V(r.Sz), V(tnear), V(tfar), t, u, v);
+  if (none(hit)) return false;
+  t_out = t.v;
+  u_out = u.v;
+  v_out = v.v;
   return true;
 }
 
@@ -217,21 +282,6 @@ struct WatertightPacket {
   vfloat<W> Sx, Sy, Sz;
 };
 
-namespace tri_detail {
-// Keeps the compiler from fusing a product into a following add/sub (an empty asm
-// that "changes" the register). A helper over the public vfloat layout; the SIMD
-// layer may later provide it.
-template <int W>
-CORAY_SIMD_INLINE void no_contract(vfloat<W>& x) {
-  if constexpr (requires { x.lo; x.hi; }) {
-    no_contract(x.lo);
-    no_contract(x.hi);
-  } else {
-    asm("" : "+v"(x.v));
-  }
-}
-}  // namespace tri_detail
-
 template <int W>
 inline void make_watertight_packet(WatertightPacket<W>& p, const vmask<W>& active,
                                               const vfloat<W> org[3], const vfloat<W> dir[3]) {
@@ -296,51 +346,8 @@ inline vmask<W> intersect_watertight(const TriangleVertices& tri, const Watertig
   const V Akx = V(tri.v0[kx]) - org[kx], Aky = V(tri.v0[ky]) - org[ky], Akz = V(tri.v0[kz]) - org[kz];
   const V Bkx = V(tri.v1[kx]) - org[kx], Bky = V(tri.v1[ky]) - org[ky], Bkz = V(tri.v1[kz]) - org[kz];
   const V Ckx = V(tri.v2[kx]) - org[kx], Cky = V(tri.v2[ky]) - org[ky], Ckz = V(tri.v2[kz]) - org[kz];
-  // Shear and scale (one nmadd each: Ax = A[kx] - Sx * A[kz]).
-  const V Ax = nmadd(p.Sx, Akz, Akx), Ay = nmadd(p.Sy, Akz, Aky);
-  const V Bx = nmadd(p.Sx, Bkz, Bkx), By = nmadd(p.Sy, Bkz, Bky);
-  const V Cx = nmadd(p.Sx, Ckz, Ckx), Cy = nmadd(p.Sy, Ckz, Cky);
-  // Edge functions: two separately rounded products, one subtraction.
-  V u0 = Cx * By, u1 = Cy * Bx, v0 = Ax * Cy, v1 = Ay * Cx, w0 = Bx * Ay, w1 = By * Ax;
-  tri_detail::no_contract(u0);
-  tri_detail::no_contract(u1);
-  tri_detail::no_contract(v0);
-  tri_detail::no_contract(v1);
-  tri_detail::no_contract(w0);
-  tri_detail::no_contract(w1);
-  V U = u0 - u1, Vb = v0 - v1, Wb = w0 - w1;
-  const V zero(0.0f);
-  const M exact_zero = active & ((U == zero) | (Vb == zero) | (Wb == zero));
-  if (any(exact_zero)) {
-    // The paper's fallback: recompute the edge functions in double (exact products)
-    // from the same float sheared coordinates, for those lanes only.
-    alignas(64) float ax[W], ay[W], bx[W], by[W], cx[W], cy[W], uu[W], vv[W], ww[W];
-    storeu(ax, Ax), storeu(ay, Ay), storeu(bx, Bx), storeu(by, By), storeu(cx, Cx), storeu(cy, Cy);
-    storeu(uu, U), storeu(vv, Vb), storeu(ww, Wb);
-    for (uint32_t bits = movemask(exact_zero); bits; bits &= bits - 1) {
-      const int i = __builtin_ctz(bits);
-      uu[i] = static_cast<float>(static_cast<double>(cx[i]) * by[i] - static_cast<double>(cy[i]) * bx[i]);
-      vv[i] = static_cast<float>(static_cast<double>(ax[i]) * cy[i] - static_cast<double>(ay[i]) * cx[i]);
-      ww[i] = static_cast<float>(static_cast<double>(bx[i]) * ay[i] - static_cast<double>(by[i]) * ax[i]);
-    }
-    U = V::loadu(uu);
-    Vb = V::loadu(vv);
-    Wb = V::loadu(ww);
-  }
-  M m = andnot(((U < zero) | (Vb < zero) | (Wb < zero)) & ((U > zero) | (Vb > zero) | (Wb > zero)), active);
-  if (none(m)) return m;
-  const V det = U + Vb + Wb;
-  m &= det != zero;
-  if (none(m)) return m;
-  const V Az = p.Sz * Akz, Bz = p.Sz * Bkz, Cz = p.Sz * Ckz;
-  const V T = madd(U, Az, madd(Vb, Bz, Wb * Cz));
-  const V inv_det = V(1.0f) / det;
-  const V t = T * inv_det;
-  m &= (t >= tnear) & (t <= tfar) & (t < V(tri_detail::kInf));
-  t_out = t;
-  u_out = Vb * inv_det;
-  v_out = Wb * inv_det;
-  return m;
+  return tri_detail::watertight_core<W>(active, Akx, Aky, Akz, Bkx, Bky, Bkz, Ckx, Cky, Ckz, p.Sx, p.Sy, p.Sz, tnear,
+                                        tfar, t_out, u_out, v_out);
 }
 
 CORAY_ISA_END

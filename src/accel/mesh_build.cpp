@@ -52,7 +52,6 @@ namespace {
 
 // The records of triangles [begin, end) that are not degenerate, in order.
 struct RecordChunk {
-  std::vector<ProjectionTriangle> projection;
   std::vector<TriangleVertices> vertices;
   std::vector<uint32_t> primitive_ids;
   uint32_t degenerate = 0;
@@ -63,7 +62,6 @@ void make_records(const MeshInput& input, std::size_t begin, std::size_t end, Re
   const auto* ibytes = reinterpret_cast<const unsigned char*>(input.indices);
   const std::size_t vstride = input.vertex_stride_bytes ? input.vertex_stride_bytes : 12;
   const std::size_t istride = input.index_stride_bytes ? input.index_stride_bytes : 12;
-  out.projection.reserve(end - begin);
   out.vertices.reserve(end - begin);
   out.primitive_ids.reserve(end - begin);
   for (std::size_t i = begin; i < end; ++i) {
@@ -77,12 +75,11 @@ void make_records(const MeshInput& input, std::size_t begin, std::size_t end, Re
     std::memcpy(tv.v0, vbytes + idx[0] * vstride, 12);
     std::memcpy(tv.v1, vbytes + idx[1] * vstride, 12);
     std::memcpy(tv.v2, vbytes + idx[2] * vstride, 12);
-    ProjectionTriangle pt;
+    ProjectionTriangle pt;  // decides degeneracy for both tests; kept only on demand
     if (!make_projection_triangle(tv.v0, tv.v1, tv.v2, &pt)) {
       ++out.degenerate;
       continue;
     }
-    out.projection.push_back(pt);
     out.vertices.push_back(tv);
     out.primitive_ids.push_back(uint32_t(i));
   }
@@ -110,22 +107,36 @@ std::shared_ptr<MeshAccel> build_mesh_accel(const MeshInput& input, const BspBui
     kept += part.vertices.size();
     degenerate += part.degenerate;
   }
-  mesh->projection.resize(kept);
   mesh->vertices.resize(kept);
   mesh->primitive_ids.resize(kept);
   std::vector<std::size_t> offset(chunks + 1, 0);
   for (std::size_t c = 0; c < chunks; ++c) offset[c + 1] = offset[c] + parts[c].vertices.size();
   tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
     RecordChunk& part = parts[c];
-    std::copy(part.projection.begin(), part.projection.end(), mesh->projection.begin() + offset[c]);
     std::copy(part.vertices.begin(), part.vertices.end(), mesh->vertices.begin() + offset[c]);
     std::copy(part.primitive_ids.begin(), part.primitive_ids.end(), mesh->primitive_ids.begin() + offset[c]);
     part = RecordChunk{};
   });
   mesh->degenerate_count = degenerate;
+  if (degenerate == 0) mesh->primitive_ids = {};  // the identity: caller_index() needs no table
   mesh->tree = build_bsp_triangles(mesh->vertices.data(), uint32_t(mesh->vertices.size()), settings);
   mesh->build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return mesh;
+}
+
+const AlignedVector<ProjectionTriangle>& MeshAccel::projection_records() const {
+  if (projection_ready_.load(std::memory_order_acquire)) return projection_;
+  std::lock_guard<std::mutex> lock(projection_mutex_);
+  if (projection_ready_.load(std::memory_order_relaxed)) return projection_;
+  AlignedVector<ProjectionTriangle> records(vertices.size());
+  tbb::parallel_for(std::size_t(0), vertices.size(), [&](std::size_t i) {
+    const TriangleVertices& tv = vertices[i];
+    // Commit kept exactly the triangles whose record is finite (make_records).
+    make_projection_triangle(tv.v0, tv.v1, tv.v2, &records[i]);
+  });
+  projection_ = std::move(records);
+  projection_ready_.store(true, std::memory_order_release);
+  return projection_;
 }
 
 }  // namespace coray

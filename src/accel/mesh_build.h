@@ -19,7 +19,7 @@ struct MeshInput {
 // coordinate finite, triangle_count < 2^32.
 // Skips degenerate triangles (a repeated index, zero area, or a normal whose
 // precomputed projection data is not finite in float) and counts them; fills
-// projection, vertices, primitive_ids, tree, triangle_count, degenerate_count and
+// vertices, primitive_ids (empty when none is skipped), tree, triangle_count, degenerate_count and
 // build_seconds (records and tree). Compact triangle i is caller triangle
 // primitive_ids[i], with A = v0, B = v1, C = v2 of its index triple; the projection
 // record's beta weighs B and gamma weighs C (hit = A + beta (B-A) + gamma (C-A)).

@@ -3,8 +3,10 @@
 // SceneAccel per committed scene (instances plus a top-level kd-tree over their world
 // bounds). Plain data shared between all ISA kernels.
 #pragma once
+#include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "accel/aligned_vector.h"
@@ -26,18 +28,45 @@ struct MeshShading {
 
 struct MeshAccel {
   BspTree tree;                                // leaves reference compact triangle indices
-  AlignedVector<ProjectionTriangle> projection;  // per compact triangle
   AlignedVector<TriangleVertices> vertices;      // per compact triangle (object space)
-  std::vector<uint32_t> primitive_ids;         // compact index -> caller's triangle index
+  // Compact index -> caller's triangle index; empty when no triangle was skipped
+  // (the map is then the identity): read it through caller_index().
+  std::vector<uint32_t> primitive_ids;
   uint32_t triangle_count = 0;                 // as given by the caller
   uint32_t degenerate_count = 0;               // skipped at commit
   double build_seconds = 0.0;
   MeshShading shading;                         // filled by the C API when the geometry has
                                                // normals or texture coordinates
-  std::size_t byte_size() const {
-    return tree.byte_size() + projection.size() * sizeof(ProjectionTriangle) +
-           vertices.size() * sizeof(TriangleVertices) + primitive_ids.size() * sizeof(uint32_t);
+
+  MeshAccel() = default;
+  MeshAccel(const MeshAccel&) = delete;
+  MeshAccel& operator=(const MeshAccel&) = delete;
+
+  uint32_t caller_index(uint32_t compact) const {
+    return primitive_ids.empty() ? compact : primitive_ids[compact];
   }
+
+  // The projection test's records (per compact triangle), which only scenes with
+  // CORAY_SCENE_FAST_TRIANGLES read: built from `vertices` on the first call, once,
+  // thread-safe (a committed mesh is shared by scenes committing concurrently).
+  // Throws std::bad_alloc; a later call tries again.
+  const AlignedVector<ProjectionTriangle>& projection_records() const;
+  // The records if projection_records() has built them, else nullptr.
+  const ProjectionTriangle* projection_if_built() const {
+    return projection_ready_.load(std::memory_order_acquire) ? projection_.data() : nullptr;
+  }
+
+  std::size_t byte_size() const {
+    const std::size_t projection_bytes =
+        projection_ready_.load(std::memory_order_acquire) ? projection_.size() * sizeof(ProjectionTriangle) : 0;
+    return tree.byte_size() + projection_bytes + vertices.size() * sizeof(TriangleVertices) +
+           primitive_ids.size() * sizeof(uint32_t);
+  }
+
+ private:
+  mutable std::mutex projection_mutex_;
+  mutable std::atomic<bool> projection_ready_{false};
+  mutable AlignedVector<ProjectionTriangle> projection_;
 };
 
 struct InstanceRecord {
@@ -62,7 +91,8 @@ struct SceneAccel {
   // Keeps every referenced MeshAccel alive as long as this committed state exists.
   std::vector<std::shared_ptr<const MeshAccel>> mesh_owners;
   Box3 bounds{{0, 0, 0}, {0, 0, 0}};
-  bool robust = false;                   // watertight triangle test
+  bool robust = true;                    // watertight triangle test (else the projection
+                                         // test: CORAY_SCENE_FAST_TRIANGLES)
   bool any_transparent = false;
 };
 

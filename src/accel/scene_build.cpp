@@ -34,7 +34,10 @@ std::unique_ptr<SceneAccel> build_scene_accel(const InstanceInput* instances, st
     rec.geometry_id = in.geometry_id;
     rec.transparent = in.transparent ? 1u : 0u;
     scene->any_transparent = scene->any_transparent || in.transparent;
-    if (in.mesh && seen.insert(in.mesh.get()).second) scene->mesh_owners.push_back(in.mesh);
+    if (in.mesh && seen.insert(in.mesh.get()).second) {
+      scene->mesh_owners.push_back(in.mesh);
+      if (!robust) in.mesh->projection_records();  // the projection test reads them
+    }
     const bool empty = !in.mesh || in.mesh->tree.empty();
     rec.world_bounds = empty ? Box3{{0, 0, 0}, {0, 0, 0}}
                      : rec.identity ? in.mesh->tree.bounds

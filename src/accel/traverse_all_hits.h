@@ -95,7 +95,7 @@ inline uint32_t intersect_all1_impl(const SceneAccel& scene, const CorayRay& r, 
     o.Ng_y = ng[1];
     o.Ng_z = ng[2];
     o.geometry_id = inst.geometry_id;
-    o.primitive_id = inst.mesh->primitive_ids[h.prim];
+    o.primitive_id = inst.mesh->caller_index(h.prim);
     o.instance_id = inst.instance_id;
   }
   return kept;

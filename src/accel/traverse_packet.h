@@ -191,7 +191,7 @@ inline void traverse_mesh_packet(const MeshAccel& mesh, const vmask<W>& active, 
   WatertightPacket<W> wpacket;
   if constexpr (Robust) make_watertight_packet(wpacket, active, ray.org, ray.dir);
   const uint32_t* refs = mesh.tree.prim_refs.data();
-  const ProjectionTriangle* proj = mesh.projection.data();
+  const ProjectionTriangle* proj = mesh.projection_if_built();
   const TriangleVertices* verts = mesh.vertices.data();
   traverse_bsp_packet<W, CommonOrigin>(
       mesh.tree, active, ray, org_s, sign, hit.limit, [&](uint32_t first, uint32_t count, M lanes) {
@@ -401,7 +401,7 @@ inline void intersect_packet_impl(const SceneAccel& scene, const int32_t* valid,
     out.Ng[1][i] = ng[1];
     out.Ng[2][i] = ng[2];
     out.geometry_id[i] = rec.geometry_id;
-    out.primitive_id[i] = rec.mesh->primitive_ids[static_cast<uint32_t>(prim[i])];
+    out.primitive_id[i] = rec.mesh->caller_index(static_cast<uint32_t>(prim[i]));
     out.instance_id[i] = rec.instance_id;
   }
 }

@@ -30,7 +30,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "accel/intersect_triangle.h"
+#include "accel/intersect_triangle_group.h"
 #include "accel/scene_accel.h"
 #include "coray/coray.h"
 
@@ -209,19 +209,21 @@ inline bool traverse_mesh1(const MeshAccel& mesh, const Ray1& ray, float& limit,
   WatertightRay1 wray;
   if constexpr (Robust) wray = make_watertight_ray1(ray.org, ray.dir);
   const uint32_t* refs = mesh.tree.prim_refs.data();
+  // Built at the commit of every scene that uses the projection test (scene_build.cpp).
+  const ProjectionTriangle* projection = Robust ? nullptr : mesh.projection_if_built();
   return traverse_bsp1(mesh.tree, ray, limit, [&](uint32_t first, uint32_t count) {
-    for (uint32_t j = 0; j < count; ++j) {
-      const uint32_t prim = refs[first + j];
-      float t, u, v;
-      bool hit;
-      if constexpr (Robust) {
-        hit = intersect_watertight1(mesh.vertices[prim], wray, ray.tnear, limit, t, u, v);
-      } else {
-        hit = intersect_projection1(mesh.projection[prim], ray.org, ray.dir, ray.tnear, limit, t, u, v);
+    if constexpr (Robust) {
+      return intersect_watertight_group(mesh.vertices.data(), refs + first, count, wray, ray.tnear, limit, on_hit);
+    } else {
+      for (uint32_t j = 0; j < count; ++j) {
+        const uint32_t prim = refs[first + j];
+        float t, u, v;
+        if (intersect_projection1(projection[prim], ray.org, ray.dir, ray.tnear, limit, t, u, v) &&
+            on_hit(t, u, v, prim))
+          return true;
       }
-      if (hit && on_hit(t, u, v, prim)) return true;
+      return false;
     }
-    return false;
   });
 }
 
@@ -296,7 +298,7 @@ inline void intersect1_impl(const SceneAccel& scene, const CorayRay& r, CorayHit
   hit.Ng_y = ng[1];
   hit.Ng_z = ng[2];
   hit.geometry_id = inst.geometry_id;
-  hit.primitive_id = inst.mesh->primitive_ids[best_prim];
+  hit.primitive_id = inst.mesh->caller_index(best_prim);
   hit.instance_id = inst.instance_id;
 }
 

@@ -127,10 +127,15 @@ void Geometry::validate() const {
   for (std::size_t i = 0; i < vertex_count; ++i) {
     float p[3];
     std::memcpy(p, vertices_.data() + i * vertices_.stride, sizeof p);
-    for (int a = 0; a < 3; ++a)
+    for (int a = 0; a < 3; ++a) {
       if (!std::isfinite(p[a]))
         fail(CORAY_ERROR_INVALID_ARGUMENT, "vertex buffer entry %zu has %s = %g (not finite)", i,
              axis_name(a), double(p[a]));
+      if (std::fabs(p[a]) > CORAY_MAX_COORDINATE)
+        fail(CORAY_ERROR_INVALID_ARGUMENT,
+             "vertex buffer entry %zu has %s = %g, beyond CORAY_MAX_COORDINATE = 2^60 (%g)", i, axis_name(a),
+             double(p[a]), double(CORAY_MAX_COORDINATE));
+    }
   }
   for (std::size_t i = 0; i < triangle_count; ++i) {
     uint32_t tri[3];

@@ -15,9 +15,14 @@ Scene::Scene(std::shared_ptr<Device> device) : DeviceChild(kType, std::move(devi
 Scene::~Scene() = default;
 
 void Scene::set_flags(uint32_t flags) {
-  const uint32_t known = CORAY_SCENE_ROBUST | CORAY_SCENE_DYNAMIC;
+  const uint32_t known = CORAY_SCENE_ROBUST | CORAY_SCENE_DYNAMIC | CORAY_SCENE_FAST_TRIANGLES;
   if (flags & ~known)
     fail(CORAY_ERROR_INVALID_ARGUMENT, "flags = 0x%x has unknown bits 0x%x", flags, flags & ~known);
+  if ((flags & CORAY_SCENE_ROBUST) && (flags & CORAY_SCENE_FAST_TRIANGLES))
+    fail(CORAY_ERROR_INVALID_ARGUMENT,
+         "flags = 0x%x asks for both CORAY_SCENE_ROBUST (the watertight test) and CORAY_SCENE_FAST_TRIANGLES "
+         "(the projection test)",
+         flags);
   flags_ = flags;
 }
 
@@ -150,7 +155,7 @@ void Scene::commit() {
   top.quality = (flags_ & CORAY_SCENE_DYNAMIC) ? BuildQuality::kLow : build_quality();  // coray.h, CORAY_SCENE_DYNAMIC
   std::unique_ptr<SceneAccel> built;
   device().arena().execute(
-      [&] { built = build_scene_accel(inputs.data(), inputs.size(), (flags_ & CORAY_SCENE_ROBUST) != 0, top); });
+      [&] { built = build_scene_accel(inputs.data(), inputs.size(), (flags_ & CORAY_SCENE_FAST_TRIANGLES) == 0, top); });
   render->accel = built.get();  // SceneAccel::instances[i] is inputs[i]
   finalize_render_scene(*render);
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

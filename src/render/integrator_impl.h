@@ -479,7 +479,7 @@ inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray,
     for (int i = 0; i < W; ++i) out[i] = -1;
     for (uint32_t bits = movemask(hit_mask); bits; bits &= bits - 1) {
       const int i = __builtin_ctz(bits);
-      out[i] = int32_t(rs.accel->instances[uint32_t(inst[i])].mesh->primitive_ids[uint32_t(prim[i])]);
+      out[i] = int32_t(rs.accel->instances[uint32_t(inst[i])].mesh->caller_index(uint32_t(prim[i])));
     }
     aov->primitive_id = vint<W>::loadu(out);
   }

@@ -118,7 +118,7 @@ inline void fetch_surfaces(const RenderScene& rs, const PacketHitState<W>& hit, 
     float dpdu[3] = {e1[0], e1[1], e1[2]};
     const MeshShading& sh = mesh.shading;
     if (!sh.indices.empty()) {
-      const uint32_t caller = mesh.primitive_ids[uint32_t(prim)];
+      const uint32_t caller = mesh.caller_index(uint32_t(prim));
       const uint32_t* idx = sh.indices.data() + 3 * std::size_t(caller);
       if (!sh.normals.empty()) {
         float n0[3], n1[3], n2[3];

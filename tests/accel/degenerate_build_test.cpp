@@ -116,7 +116,12 @@ std::vector<CorayRay> probe_rays(const TestMesh& m, int count, uint32_t seed) {
 // The mesh's triangles in one leaf: the brute-force reference with the very same
 // triangle test, so that any difference comes from the tree.
 std::shared_ptr<MeshAccel> single_leaf_copy(const MeshAccel& mesh) {
-  auto copy = std::make_shared<MeshAccel>(mesh);
+  auto copy = std::make_shared<MeshAccel>();
+  copy->vertices = mesh.vertices;
+  copy->primitive_ids = mesh.primitive_ids;
+  copy->triangle_count = mesh.triangle_count;
+  copy->degenerate_count = mesh.degenerate_count;
+  copy->tree.bounds = mesh.tree.bounds;
   const uint32_t n = uint32_t(mesh.vertices.size());
   copy->tree.nodes.assign(1, BspNode::make_leaf(n, 0));
   copy->tree.prim_refs.resize(n);

@@ -39,7 +39,10 @@ void mesh_degenerates_are_counted_and_skipped(void** state) {
   assert_int_equal(m->degenerate_count + m->vertices.size(), 8);
   assert_true(m->degenerate_count >= 4);
   assert_int_equal(m->primitive_ids.size(), m->vertices.size());
-  assert_int_equal(m->projection.size(), m->vertices.size());
+  // The projection records are built on demand, one per compact triangle.
+  assert_null(m->projection_if_built());
+  assert_int_equal(m->projection_records().size(), m->vertices.size());
+  assert_non_null(m->projection_if_built());
   assert_int_equal(m->primitive_ids[0], 0);
   assert_int_equal(m->primitive_ids[1], 5);
   assert_int_equal(m->primitive_ids.back(), 7);
@@ -126,8 +129,10 @@ void mesh_strides_and_tree(void** state) {
   assert_int_equal(m->triangle_count, rings * sides * 2);
   assert_int_equal(m->degenerate_count, 0);
   assert_int_equal(m->vertices.size(), rings * sides * 2);
+  assert_true(m->primitive_ids.empty());  // nothing skipped: the identity map, no table
   for (std::size_t i = 0; i < m->vertices.size(); ++i) {
-    const uint32_t* t = idx.data() + 4 * m->primitive_ids[i];
+    assert_int_equal(m->caller_index(uint32_t(i)), i);
+    const uint32_t* t = idx.data() + 4 * m->caller_index(uint32_t(i));
     assert_memory_equal(m->vertices[i].v2, v.data() + 4 * t[2], 12);
   }
   assert_true(m->tree.nodes.size() > 1);

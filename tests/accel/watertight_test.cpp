@@ -1,9 +1,17 @@
-// Watertightness: rays aimed exactly at shared edges (points lerped in float between
-// the two shared vertices) and at shared vertices of a closed icosphere, from outside
-// through the mesh. With the scene's robust flag (Woop/Benthin/Wald test) there must
-// be zero leaks (a ray that should hit the closed surface but misses); the fast
-// projection test's leak rate is printed beside it (it may leak; not asserted).
+// Watertightness of the default triangle test (Woop/Benthin/Wald; the C API's default,
+// build_scene_accel(..., robust = true) here):
+//   * rays aimed exactly at shared edges (points lerped in float between the two shared
+//     vertices) and at shared vertices of a closed icosphere, from outside through the
+//     mesh: zero leaks (a ray that should hit the closed surface but misses); the
+//     projection test's (CORAY_SCENE_FAST_TRIANGLES) leak rate is printed beside it
+//     (it may leak; not asserted);
+//   * random rays through a closed icosphere 10^6 units from the origin: zero leaks;
+//   * at every magnitude up to CORAY_MAX_COORDINATE, single rays, packets of 4, 8 and 16
+//     and streams of one ISA return the same hit with the same t bits (0 ulp), and
+//     every ray through the closed sphere hits it.
 // The default build traces >= 10^6 rays per configuration; under ASan 10^5 (noted).
+#include <cstring>
+
 #include "accel/brute_force.h"
 
 #include "test_util.h"
@@ -152,9 +160,133 @@ static void closed_icosphere_no_leaks(void**) {
   assert_int_equal(robust_leaks_total, 0);
 }
 
+
+// Rays from random points on a sphere of radius 3r around `c` towards random points
+// within 0.6r of `c`, inside the closed icosphere of radius r there: every one must
+// hit it.
+static void make_through_rays(const float c[3], float r, int count, uint32_t seed, std::vector<CorayRay>& rays) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> U(-0.6f, 0.6f);
+  rays.clear();
+  rays.reserve(count);
+  for (int i = 0; i < count; ++i) {
+    float u[3];
+    random_unit(rng, u);
+    const float o[3] = {c[0] + 3.0f * r * u[0], c[1] + 3.0f * r * u[1], c[2] + 3.0f * r * u[2]};
+    float q[3];
+    do {
+      q[0] = U(rng), q[1] = U(rng), q[2] = U(rng);
+    } while (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] > 0.36f);  // well inside the mesh
+    const float target[3] = {c[0] + r * q[0], c[1] + r * q[1], c[2] + r * q[2]};
+    const float d[3] = {target[0] - o[0], target[1] - o[1], target[2] - o[2]};
+    rays.push_back(make_ray(o, d, 0.0f, INFINITY));
+  }
+}
+
+static void random_rays_far_from_origin_no_leaks(void**) {
+  const float c[3] = {1.0e6f, -1.0e6f, 1.0e6f};
+  TestScene scene;
+  scene.meshes.push_back(make_icosphere(5, 1.0f, c));
+  TestInstance id;
+  identity(id.m);
+  id.mesh = 0, id.instance_id = 0, id.geometry_id = 0, id.transparent = false;
+  scene.instances = {id};
+  scene.build(true);
+  std::vector<CorayRay> rays;
+  make_through_rays(c, 1.0f, kRays, 7u, rays);
+  uint64_t leaks = 0;
+  for (const coray::QueryKernels* k : {coray::query_kernels_scalar(), widest_table()}) {
+    const uint64_t l1 = count_leaks_single(*k, *scene.accel, rays);
+    const uint64_t ls = count_leaks_stream(*k, *scene.accel, rays);
+    const uint64_t l8 = count_leaks_occluded8(*k, *scene.accel, rays);
+    std::printf("closed icosphere at 1e6, %zu random rays through it [%s]: leaks intersect1 %llu, stream %llu, "
+                "occluded8 %llu\n", rays.size(), k->isa_name, (unsigned long long)l1, (unsigned long long)ls,
+                (unsigned long long)l8);
+    leaks += l1 + ls + l8;
+  }
+  assert_int_equal(leaks, 0);
+}
+
+template <int N, class RayN, class HitN>
+static uint64_t packet_disagreements(const coray::QueryKernels& k, const coray::SceneAccel& s,
+                                     const std::vector<CorayRay>& rays, const std::vector<CorayHit>& single,
+                                     void (*isect)(const coray::SceneAccel&, const int32_t*, const RayN&, HitN&)) {
+  uint64_t bad = 0;
+  for (size_t base = 0; base + N <= rays.size(); base += N) {
+    alignas(64) RayN r;
+    alignas(64) HitN h;
+    alignas(64) int32_t valid[N];
+    for (int i = 0; i < N; ++i) {
+      const CorayRay& x = rays[base + i];
+      r.org_x[i] = x.org_x, r.org_y[i] = x.org_y, r.org_z[i] = x.org_z, r.tnear[i] = x.tnear;
+      r.dir_x[i] = x.dir_x, r.dir_y[i] = x.dir_y, r.dir_z[i] = x.dir_z, r.tfar[i] = x.tfar;
+      valid[i] = -1;
+    }
+    isect(s, valid, r, h);
+    for (int i = 0; i < N; ++i) {
+      const CorayHit& one = single[base + i];
+      bad += std::memcmp(&one.t, &h.t[i], sizeof(float)) != 0 || one.primitive_id != h.primitive_id[i];
+    }
+  }
+  (void)k;
+  return bad;
+}
+
+// Single rays, packets and streams of one ISA: the same primitive and the same t bits,
+// at every magnitude up to CORAY_MAX_COORDINATE; and no ray through the closed sphere
+// misses it.
+static void queries_agree_at_every_magnitude(void**) {
+  const double magnitudes[] = {1.0, 1e3, 1e6, 1e9, 1e12, 1e15, 1e17, 1.0e18};
+  std::vector<const coray::QueryKernels*> tables = {coray::query_kernels_scalar()};
+  if (coray_test_cpu_has("sse4")) tables.push_back(coray::query_kernels_sse4());
+  if (coray_test_cpu_has("avx2")) tables.push_back(coray::query_kernels_avx2());
+  if (coray_test_cpu_has("avx512") && coray::query_kernels_avx512()) tables.push_back(coray::query_kernels_avx512());
+  const int count = kReduced ? 20000 : 100000;
+  uint64_t disagreements = 0, leaks = 0;
+  for (double m : magnitudes) {
+    const float c[3] = {float(m), float(-0.5 * m), float(m / 3.0)};
+    const float r = float(m > 1.0 ? 0.01 * m : 1.0);
+    TestScene scene;
+    scene.meshes.push_back(make_icosphere(3, r, c));
+    TestInstance id;
+    identity(id.m);
+    id.mesh = 0, id.instance_id = 0, id.geometry_id = 0, id.transparent = false;
+    scene.instances = {id};
+    scene.build(true);
+    std::vector<CorayRay> rays;
+    make_through_rays(c, r, count, 11u, rays);
+    for (const coray::QueryKernels* k : tables) {
+      std::vector<CorayHit> single(rays.size()), stream(rays.size());
+      for (size_t i = 0; i < rays.size(); ++i) k->intersect1(*scene.accel, rays[i], single[i]);
+      k->intersect_stream(*scene.accel, rays.data(), stream.data(), rays.size());
+      uint64_t bad = 0, missed = 0;
+      for (size_t i = 0; i < rays.size(); ++i) {
+        missed += single[i].primitive_id == CORAY_INVALID_ID;
+        bad += std::memcmp(&single[i].t, &stream[i].t, sizeof(float)) != 0 ||
+               single[i].primitive_id != stream[i].primitive_id;
+        bad += !(std::isfinite(single[i].Ng_x) && std::isfinite(single[i].Ng_y) && std::isfinite(single[i].Ng_z));
+      }
+      bad += packet_disagreements<4>(*k, *scene.accel, rays, single, k->intersect4);
+      bad += packet_disagreements<8>(*k, *scene.accel, rays, single, k->intersect8);
+      bad += packet_disagreements<16>(*k, *scene.accel, rays, single, k->intersect16);
+      if (bad || missed)
+        std::printf("magnitude %g [%s]: %llu disagreements or non-finite normals, %llu misses of %zu rays\n", m,
+                    k->isa_name, (unsigned long long)bad, (unsigned long long)missed, rays.size());
+      disagreements += bad;
+      leaks += missed;
+    }
+  }
+  std::printf("single rays, packets 4/8/16 and streams agree bit for bit at magnitudes 1 .. 1e18 on %zu ISAs\n",
+              tables.size());
+  assert_int_equal(disagreements, 0);
+  assert_int_equal(leaks, 0);
+}
+
 int main() {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(closed_icosphere_no_leaks),
+      cmocka_unit_test(random_rays_far_from_origin_no_leaks),
+      cmocka_unit_test(queries_agree_at_every_magnitude),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -100,6 +100,7 @@ uint32_t flags_from(const json& list, bool scene) {
     if (!scene && s == "transparent") f |= CORAY_GEOMETRY_TRANSPARENT;
     else if (scene && s == "robust") f |= CORAY_SCENE_ROBUST;
     else if (scene && s == "dynamic") f |= CORAY_SCENE_DYNAMIC;
+    else if (scene && s == "fast_triangles") f |= CORAY_SCENE_FAST_TRIANGLES;
     else f |= 0x40000000u;  // unknown names become an unknown bit: the library must reject it
   }
   return f;

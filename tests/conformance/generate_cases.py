@@ -2031,6 +2031,83 @@ def case_build_quality():
            "files set the levels.", "steps": steps})
 
 
+def case_triangle_tests(rng):
+    """The default triangle test is watertight: rays aimed exactly at the shared
+    diagonal of each face of a box far from the origin, at its shared edges and at its
+    corners all hit, as single rays, packets and a stream. CORAY_SCENE_FAST_TRIANGLES
+    (the projection test) still finds clear hits; it cannot be combined with ROBUST.
+    Vertices beyond CORAY_MAX_COORDINATE (2^60) are refused at commit, naming the entry;
+    a triangle just inside it is hit with a finite normal."""
+    c = 1.0e6
+    bv, bi = box(c - 1.0, c + 1.0)
+    rays, expects = [], []
+    # A point on a shared edge or at a corner of the box, approached from outside.
+    faces = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+    for a, b, cc, d in faces:
+        for s_ in (0.25, 0.5, 0.8125):  # exactly representable: the point lies on the float diagonal
+            p = [f32(bv[a][k] + s_ * (bv[cc][k] - bv[a][k])) for k in range(3)]
+            centre = [c, c, c]
+            out = [p[k] - centre[k] for k in range(3)]
+            org = [f32(p[k] + 3.0 * out[k] + 0.375 * (k - 1)) for k in range(3)]
+            d_ = [f32(p[k] - org[k]) for k in range(3)]
+            rays.append(ray_json(org, d_))
+    for corner in (0, 3, 5, 6, 7):
+        p = bv[corner]
+        org = [f32(p[k] + 2.0 * (p[k] - c)) for k in range(3)]
+        rays.append(ray_json(org, [f32(p[k] - org[k]) for k in range(3)]))
+    for r in rays:
+        h = brute_force([(0, 0, bv, bi, IDENTITY, False)], ray_native(r))
+        assert h, "an edge ray must hit the closed box"
+        expects.append({"t": h[0][0], "t_tol": 1e-5, "geometry_id": 0, "instance_id": 0})
+    steps = scene_steps([("box", bv, bi, ())], [("i", "box", None)])
+    steps.append({"op": "intersect_stream", "scene": "s", "rays": rays, "expect_hits": expects})
+    for k, r in enumerate(rays):
+        steps.append({"op": "intersect1", "scene": "s", "ray": r, "expect_hit": expects[k]})
+    for width in (4, 8, 16):
+        steps.append({"op": "intersect_packet", "scene": "s", "width": width, "rays": rays[:width],
+                      "valid": [True] * width, "expect_hits": expects[:width]})
+    steps.append({"op": "occluded_stream", "scene": "s", "rays": rays, "expect_occluded": [True] * len(rays)})
+    # The projection test on request: clear hits (face centres) are found.
+    centre_ray = ray_json((c, c, c - 5.0), (0.0625, 0.125, 1.0))
+    h = brute_force([(0, 0, bv, bi, IDENTITY, False)], ray_native(centre_ray))
+    centre_hit = hit_expect(h[0])
+    steps += [{"op": "scene_set_flags", "scene": "s", "flags": ["robust", "fast_triangles"],
+               "expect_status": "CORAY_ERROR_INVALID_ARGUMENT", "expect_message": "asks for both"},
+              {"op": "scene_set_flags", "scene": "s", "flags": ["fast_triangles"]},
+              {"op": "scene_commit", "scene": "s"},
+              {"op": "intersect1", "scene": "s", "ray": centre_ray, "expect_hit": centre_hit},
+              {"op": "intersect_stream", "scene": "s", "rays": [centre_ray], "expect_hits": [centre_hit]},
+              {"op": "scene_set_flags", "scene": "s", "flags": ["robust"]},
+              {"op": "scene_commit", "scene": "s"},
+              {"op": "intersect1", "scene": "s", "ray": rays[1], "expect_hit": expects[1]}]
+    # Magnitudes: 2^61 refused, 2^59 accepted and hit with a finite normal.
+    big = 2.0 ** 61
+    near = 2.0 ** 59
+    steps += [{"op": "geometry_create", "device": "d", "as": "far"},
+              {"op": "geometry_set_vertices", "geometry": "far",
+               "vertices": [[0, 0, 0], [1, 0, 0], [0, big, 0]]},
+              {"op": "geometry_set_indices", "geometry": "far", "indices": [[0, 1, 2]]},
+              {"op": "geometry_commit", "geometry": "far", "expect_status": "CORAY_ERROR_INVALID_ARGUMENT",
+               "expect_message": "vertex buffer entry 2 has y = 2.30584e+18, beyond CORAY_MAX_COORDINATE"},
+              {"op": "geometry_info", "geometry": "far", "expect": {"committed": 0}},
+              {"op": "geometry_set_vertices", "geometry": "far",
+               "vertices": [[near, near, near], [-near, near, near], [near, -near, near]]},
+              {"op": "geometry_commit", "geometry": "far"},
+              {"op": "instance_create", "device": "d", "geometry": "far", "as": "fi"},
+              {"op": "scene_create", "device": "d", "as": "fs"},
+              {"op": "scene_attach_instance", "scene": "fs", "instance": "fi", "expect_id": 0}]
+    far_ray = ray_json((near / 2, near / 4, 0.0), (0.0, 0.0, 1.0))
+    fh = brute_force([(0, 1, [[near, near, near], [-near, near, near], [near, -near, near]], [[0, 1, 2]],
+                       IDENTITY, False)], ray_native(far_ray))
+    far_expect = hit_expect(fh[0])
+    far_expect["t_tol"] = 1e-6
+    steps += [{"op": "scene_commit", "scene": "fs"},
+              {"op": "intersect1", "scene": "fs", "ray": far_ray, "expect_hit": far_expect},
+              {"op": "intersect_stream", "scene": "fs", "rays": [far_ray], "expect_hits": [far_expect]}]
+    write({"name": "triangle_tests", "description": case_triangle_tests.__doc__.replace("\n    ", " ").strip(),
+           "steps": steps})
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     rng = random.Random(20261213)
@@ -2057,6 +2134,7 @@ def main():
     case_daylight()
     case_render_adaptive_aa()
     case_build_quality()
+    case_triangle_tests(random.Random(20261224))
 
 
 if __name__ == "__main__":

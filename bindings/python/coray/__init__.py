@@ -71,8 +71,8 @@ from coray.geometry import OPAQUE, TRANSPARENT, BuildQuality, Geometry, Geometry
 from coray.instance import IDENTITY, Instance  # noqa: E402
 from coray.rays import (HIT_DTYPE, INVALID_ID, MISS_RECORD, RAY_DTYPE, Hit, Ray,  # noqa: E402
                         make_rays, offset_ray_origins, rays_from)
-from coray.scene import (DEFAULT, DYNAMIC, PACKET_WIDTHS, ROBUST, HitList, Scene,  # noqa: E402
-                         SceneInfo, iter_packets)
+from coray.scene import (DEFAULT, DYNAMIC, FAST_TRIANGLES, MAX_COORDINATE, PACKET_WIDTHS,  # noqa: E402
+                         ROBUST, HitList, Scene, SceneInfo, iter_packets)
 from coray.render import (AaMode, LoadedScene, ProgressCallback, RenderSettings,  # noqa: E402
                           RenderStats, load_scene, render)
 
@@ -92,13 +92,13 @@ __version__ = version()
 
 __all__ = [
     "ALL_AOVS", "AaMode", "BuildQuality", "Camera", "CameraParams", "CameraType", "Cancelled", "CancelledError",
-    "DEFAULT", "Daylight", "DaylightInfo", "DYNAMIC", "Device", "Error", "FileNotFound", "Framebuffer", "Geometry", "GeometryInfo",
+    "DEFAULT", "Daylight", "DaylightInfo", "DYNAMIC", "Device", "Error", "FAST_TRIANGLES", "FileNotFound", "Framebuffer", "Geometry", "GeometryInfo",
     "HIT_DTYPE", "Hit", "HitList", "IDENTITY", "INVALID_ID", "ISA_AVX2", "ISA_AVX512",
     "ISA_NAMES", "ISA_SCALAR", "ISA_SSE4", "IOError", "IOError_", "Instance", "InternalError",
     "InvalidArgument", "InvalidOperation", "IoError", "IsADirectory", "Isa", "Light", "LightParams",
     "LightType", "LoadedScene", "MISS_RECORD", "Material", "MaterialParams", "MaterialType",
     "NotADirectory", "OPAQUE", "OutOfMemory", "OutputEncoding", "PACKET_WIDTHS", "ParseError", "PermissionDenied", "Plane",
-    "ProgressCallback", "RAY_DTYPE", "ROBUST", "Ray", "RenderSettings", "RenderStats",
+    "MAX_COORDINATE", "ProgressCallback", "RAY_DTYPE", "ROBUST", "Ray", "RenderSettings", "RenderStats",
     "Scene", "SceneInfo", "Status", "TRANSPARENT", "Texture", "TextureEncoding",
     "TextureWrap", "TonemapOperator", "TonemapSettings", "Unsupported", "check",
     "daylight_compute", "header_version", "header_version_number", "iter_packets", "load_scene", "make_rays",

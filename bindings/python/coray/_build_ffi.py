@@ -8,7 +8,7 @@ binding sees can never drift from the header:
   blocks that test ``__cplusplus`` (the ``extern "C" {`` wrapper) are skipped;
 * object-like ``#define`` constants become cdef constants: integer expressions as
   ``#define NAME ...`` (cffi asks the C compiler for the value), string literals as
-  ``static const char *const NAME;``; brace initialisers (``*_INIT``) and
+  ``static const char *const NAME;``, float literals as ``static const float NAME;``; brace initialisers (``*_INIT``) and
   function-like or empty macros (``CORAY_API``, ``CORAY_ALIGN(n)``) are left out;
 * ``CORAY_API`` is removed, and a struct declared ``struct CORAY_ALIGN(n) Name {...}``
   loses the attribute and gets a trailing ``...;`` so that cffi takes its size and
@@ -79,6 +79,7 @@ def _strip_comments(text: str) -> str:
     return "".join(out)
 
 
+_FLOAT_LITERAL = re.compile(r"[0-9]+\.[0-9]*(?:[eE][+-]?[0-9]+)?[fF]?")
 _DEFINE = re.compile(r"#\s*define\s+(\w+)(\(?)\s*(.*)$")
 _INTEGER_EXPR = re.compile(r"^[\w\s()+\-*/|&~<>^]+$")
 _NUMBER = re.compile(r"^(0[xX][0-9a-fA-F]+|\d+)[uUlL]*$")
@@ -105,6 +106,8 @@ def _constant_decl(name: str, function_like: str, value: str, known: set[str]) -
     if _is_integer_expression(value, known):
         known.add(name)
         return f"#define {name} ..."
+    if _FLOAT_LITERAL.fullmatch(value):
+        return f"static const float {name};"  # e.g. CORAY_MAX_COORDINATE
     return None
 
 

@@ -24,6 +24,9 @@ from coray.texture import Texture
 DEFAULT: int = lib.CORAY_SCENE_DEFAULT
 ROBUST: int = lib.CORAY_SCENE_ROBUST
 DYNAMIC: int = lib.CORAY_SCENE_DYNAMIC
+FAST_TRIANGLES: int = lib.CORAY_SCENE_FAST_TRIANGLES
+#: The largest vertex coordinate magnitude a geometry accepts (2^60, coray.h).
+MAX_COORDINATE: float = float(lib.CORAY_MAX_COORDINATE)
 
 #: Packet widths of coray_intersect4/8/16, with the alignment each packet needs.
 PACKET_WIDTHS: tuple[int, ...] = (4, 8, 16)
@@ -123,8 +126,12 @@ class Scene(Handle):
 
     Args:
         device: the owning device.
-        flags: CoraySceneFlags bits (:data:`ROBUST`, :data:`DYNAMIC`).
-        robust: set the ROBUST flag (watertight triangle test).
+        flags: CoraySceneFlags bits (:data:`ROBUST`, :data:`DYNAMIC`,
+            :data:`FAST_TRIANGLES`).
+        robust: set the ROBUST flag (the watertight triangle test, which is the
+            default anyway).
+        fast_triangles: set the FAST_TRIANGLES flag (Wald's projection test, which
+            may let rays through shared edges; see coray.h).
         dynamic: set the DYNAMIC flag (top-level tree built for build speed, at
             BuildQuality.LOW whatever :attr:`build_quality` says).
         build_quality: the top-level tree's :class:`coray.BuildQuality` (default
@@ -138,7 +145,7 @@ class Scene(Handle):
     _C_TYPE = "CorayScene"
 
     def __init__(self, device: Device, flags: int = DEFAULT, *, robust: bool = False,
-                 dynamic: bool = False, build_quality: Optional[BuildQuality | str | int] = None) -> None:
+                 dynamic: bool = False, fast_triangles: bool = False, build_quality: Optional[BuildQuality | str | int] = None) -> None:
         super().__init__()
         if not isinstance(device, Device):
             invalid_argument(f"device = {device!r} is not a coray.Device")
@@ -149,7 +156,8 @@ class Scene(Handle):
         self._instances: dict[int, Instance] = {}
         self._lights: dict[int, Light] = {}
         self._flags = DEFAULT
-        flags = int(flags) | (ROBUST if robust else 0) | (DYNAMIC if dynamic else 0)
+        flags = (int(flags) | (ROBUST if robust else 0) | (DYNAMIC if dynamic else 0)
+                 | (FAST_TRIANGLES if fast_triangles else 0))
         if flags:
             self.flags = flags
         if build_quality is not None:
@@ -187,12 +195,25 @@ class Scene(Handle):
 
     @property
     def robust(self) -> bool:
-        """The ROBUST flag: watertight triangle test (Woop, Benthin, Wald 2013)."""
+        """The ROBUST flag: the watertight triangle test (Woop, Benthin, Wald 2013),
+        which a scene uses unless :attr:`fast_triangles` is set; kept for code written
+        when it was not the default."""
         return bool(self._flags & ROBUST)
 
     @robust.setter
     def robust(self, on: bool) -> None:
         self._set_flag(ROBUST, on)
+
+    @property
+    def fast_triangles(self) -> bool:
+        """The FAST_TRIANGLES flag: Wald's projection test instead of the watertight
+        one (about 10% of rays aimed exactly at a shared edge pass through; 48 more
+        bytes a triangle). Cannot be combined with :attr:`robust` (InvalidArgument)."""
+        return bool(self._flags & FAST_TRIANGLES)
+
+    @fast_triangles.setter
+    def fast_triangles(self, on: bool) -> None:
+        self._set_flag(FAST_TRIANGLES, on)
 
     @property
     def dynamic(self) -> bool:

@@ -29,7 +29,7 @@ CASES = sorted(CASES_DIR.glob("*.json"))
 CONFORMANCE_DIR = CASES_DIR.parent  # scene_load paths are relative to it
 
 GEOMETRY_FLAGS = {"transparent": coray.TRANSPARENT}
-SCENE_FLAGS = {"robust": coray.ROBUST, "dynamic": coray.DYNAMIC}
+SCENE_FLAGS = {"robust": coray.ROBUST, "dynamic": coray.DYNAMIC, "fast_triangles": coray.FAST_TRIANGLES}
 UNKNOWN_FLAG_BIT = 0x40000000  # as the C runner: an unknown name must be rejected by the library
 UNKNOWN_ENUM = 0x40000000      # an enumerator name the runner does not know
 AOV_NAMES = {"depth": coray.Plane.DEPTH, "normal": coray.Plane.NORMAL, "albedo": coray.Plane.ALBEDO,

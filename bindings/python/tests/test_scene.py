@@ -74,6 +74,20 @@ def test_flags(device):
         scene.flags = 0x40000000
     scene.commit()
     assert scene.info.flags == coray.DYNAMIC
+    scene.fast_triangles = True
+    assert scene.fast_triangles and scene.flags == coray.DYNAMIC | coray.FAST_TRIANGLES
+    with pytest.raises(coray.InvalidArgument, match="asks for both"):
+        scene.robust = True
+    assert scene.flags == coray.DYNAMIC | coray.FAST_TRIANGLES  # the failed call changed nothing
+
+
+def test_max_coordinate(device):
+    assert coray.MAX_COORDINATE == 2.0 ** 60
+    geometry = coray.Geometry(device)
+    geometry.set_vertices(np.array([[0, 0, 0], [1, 0, 0], [0, 2.0 ** 61, 0]], dtype=np.float32))
+    geometry.set_indices(np.array([[0, 1, 2]], dtype=np.uint32))
+    with pytest.raises(coray.InvalidArgument, match="beyond CORAY_MAX_COORDINATE"):
+        geometry.commit()
 
 
 def test_build_quality(device):

@@ -7,6 +7,7 @@ pub const CORAY_VERSION_PATCH: u32 = 0;
 pub const CORAY_VERSION_NUMBER: u32 = 100;
 pub const CORAY_VERSION_STRING: &[u8; 6] = b"0.1.0\0";
 pub const CORAY_INVALID_ID: u32 = 4294967295;
+pub const CORAY_MAX_COORDINATE: f64 = 1152921504606847000.0;
 unsafe extern "C" {
     #[doc = " coray_version — the library's version string, e.g. \"0.1.0\".\n Returns a static string; never NULL. Thread-safe."]
     pub fn coray_version() -> *const ::core::ffi::c_char;
@@ -205,7 +206,7 @@ unsafe extern "C" {
     ) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_geometry_commit — METHOD: validate the buffers and build the kd-tree.\n Validation: every index < vertex count, every coordinate finite. Degenerate\n triangles (zero area, repeated indices, or too thin to intersect in float) are\n counted (CorayGeometryInfo.degenerate_count) and skipped, never an error.\n A scene sees the new state at its next commit.\n Errors: CORAY_ERROR_INVALID_ARGUMENT with the entry named (\"index buffer entry\n   4711 = 90000 >= vertex count 34835\", \"vertex 12 has y = nan\"), or for a missing\n   vertex buffer when there are triangles; CORAY_ERROR_OUT_OF_MEMORY. On any error\n   the previously committed state is kept and stays usable.\n Not thread-safe for the same geometry; commits of different geometries may run\n concurrently."]
+    #[doc = " coray_geometry_commit — METHOD: validate the buffers and build the kd-tree.\n Validation: every index < vertex count, every coordinate finite and of magnitude\n at most CORAY_MAX_COORDINATE. Degenerate\n triangles (zero area, repeated indices, or too thin to intersect in float) are\n counted (CorayGeometryInfo.degenerate_count) and skipped, never an error.\n A scene sees the new state at its next commit.\n Errors: CORAY_ERROR_INVALID_ARGUMENT with the entry named (\"index buffer entry\n   4711 = 90000 >= vertex count 34835\", \"vertex 12 has y = nan\", \"vertex buffer\n   entry 3 has x = 1e+20, beyond CORAY_MAX_COORDINATE = 2^60\"), or for a missing\n   vertex buffer when there are triangles; CORAY_ERROR_OUT_OF_MEMORY. On any error\n   the previously committed state is kept and stays usable.\n Not thread-safe for the same geometry; commits of different geometries may run\n concurrently."]
     pub fn coray_geometry_commit(geometry: CorayGeometry) -> CorayStatus;
 }
 #[doc = " Statistics of a geometry's last successful commit."]
@@ -305,6 +306,7 @@ unsafe extern "C" {
 pub const CORAY_SCENE_DEFAULT: CoraySceneFlags = 0;
 pub const CORAY_SCENE_ROBUST: CoraySceneFlags = 1;
 pub const CORAY_SCENE_DYNAMIC: CoraySceneFlags = 2;
+pub const CORAY_SCENE_FAST_TRIANGLES: CoraySceneFlags = 4;
 pub const CORAY_SCENE_FLAGS_FORCE32: CoraySceneFlags = 2147483647;
 #[doc = " Scene flags for coray_scene_set_flags()."]
 pub type CoraySceneFlags = ::core::ffi::c_uint;
@@ -313,7 +315,7 @@ unsafe extern "C" {
     pub fn coray_scene_create(device: CorayDevice, out_scene: *mut CorayScene) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_scene_set_flags — METHOD: CoraySceneFlags, effective at the next commit.\n Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle or unknown bits. Not\n thread-safe for the same scene (serialize with its other changes and commits)."]
+    #[doc = " coray_scene_set_flags — METHOD: CoraySceneFlags, effective at the next commit.\n Errors: CORAY_ERROR_INVALID_ARGUMENT for a dead handle, unknown bits, or\n CORAY_SCENE_ROBUST with CORAY_SCENE_FAST_TRIANGLES; the previous flags stay. Not\n thread-safe for the same scene (serialize with its other changes and commits)."]
     pub fn coray_scene_set_flags(scene: CorayScene, flags: u32) -> CorayStatus;
 }
 unsafe extern "C" {

@@ -98,3 +98,7 @@ pub use tonemap::{OutputEncoding, TonemapDesc, TonemapOperator};
 
 /// The header version this crate was built against (`CORAY_VERSION_NUMBER`).
 pub const HEADER_VERSION_NUMBER: u32 = coray_sys::CORAY_VERSION_NUMBER;
+
+/// The largest vertex coordinate magnitude a geometry accepts: 2^60 (`CORAY_MAX_COORDINATE`).
+/// Beyond it [`Geometry::commit`] fails with `InvalidArgument` naming the entry.
+pub const MAX_COORDINATE: f32 = coray_sys::CORAY_MAX_COORDINATE as f32;

@@ -22,13 +22,18 @@ use crate::texture::Texture;
 pub struct SceneFlags(u32);
 
 impl SceneFlags {
-    /// Default: Wald's projection triangle test, top-level tree built for speed of queries.
+    /// Default: the watertight triangle test (Woop, Benthin, Wald 2013), the same bits
+    /// from single rays, packets and streams; top-level tree built for speed of queries.
     pub const DEFAULT: SceneFlags = SceneFlags(sys::CORAY_SCENE_DEFAULT);
-    /// Watertight triangle test (Woop, Benthin, Wald 2013).
+    /// The watertight test, which is the default: kept for code written before it was.
+    /// Cannot be combined with [`SceneFlags::FAST_TRIANGLES`].
     pub const ROBUST: SceneFlags = SceneFlags(sys::CORAY_SCENE_ROBUST);
     /// Instances move often: the top-level tree is built for build speed, at
     /// [`BuildQuality::Low`] whatever [`Scene::set_build_quality`] says.
     pub const DYNAMIC: SceneFlags = SceneFlags(sys::CORAY_SCENE_DYNAMIC);
+    /// Wald's projection test instead of the watertight one: about 10% of rays aimed
+    /// exactly at a shared edge pass through, and it needs 48 more bytes a triangle.
+    pub const FAST_TRIANGLES: SceneFlags = SceneFlags(sys::CORAY_SCENE_FAST_TRIANGLES);
 
     /// The flags of raw bits.
     pub const fn from_bits(bits: u32) -> SceneFlags {

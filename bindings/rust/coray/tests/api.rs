@@ -263,6 +263,11 @@ fn scene_first_hit_occlusion_and_ids() {
     assert_eq!(s.attach(&moved).unwrap(), 1);
     s.commit().unwrap();
     assert!(s.info().unwrap().flags.contains(SceneFlags::ROBUST));
+    // The watertight default and the projection test cannot both be asked for.
+    let err = s.set_flags(SceneFlags::ROBUST | SceneFlags::FAST_TRIANGLES).unwrap_err();
+    assert_eq!(err.status(), coray::Status::InvalidArgument);
+    assert!(err.to_string().contains("asks for both"), "{err}");
+    assert_eq!(coray::MAX_COORDINATE, 2.0f32.powi(60));
     let hit = s.intersect(&down_at(5.75, 0.25)).unwrap();
     assert!(hit.is_hit());
     assert!((hit.t - 1.0).abs() < 1e-5);

@@ -191,6 +191,7 @@ fn flags_from(v: &Value, scene: bool) -> Result<u32, Fail> {
             (false, Some("transparent")) => GeometryFlags::TRANSPARENT.bits(),
             (true, Some("robust")) => SceneFlags::ROBUST.bits(),
             (true, Some("dynamic")) => SceneFlags::DYNAMIC.bits(),
+            (true, Some("fast_triangles")) => SceneFlags::FAST_TRIANGLES.bits(),
             _ => 0x4000_0000, // unknown names: an unknown bit the library must reject
         };
     }
