@@ -154,7 +154,13 @@ CORAY_SIMD_INLINE vmask<W> watertight_core(const vmask<W>& active, const vfloat<
   no_contract(w1);
   V U = u0 - u1, Vb = v0 - v1, Wb = w0 - w1;
   const V zero(0.0f);
-  const M exact_zero = active & ((U == zero) | (Vb == zero) | (Wb == zero));
+  // A nonzero float edge function has the sign of the exact one (each product is
+  // rounded monotonically), so lanes with a strictly negative and a strictly positive
+  // value miss whatever the fallback computes: test them first, which is all most
+  // triangle tests need.
+  M m = andnot(((U < zero) | (Vb < zero) | (Wb < zero)) & ((U > zero) | (Vb > zero) | (Wb > zero)), active);
+  if (none(m)) return m;
+  const M exact_zero = m & ((U == zero) | (Vb == zero) | (Wb == zero));
   if (any(exact_zero)) {
     // The paper's fallback: recompute the edge functions in double (exact products)
     // from the same float sheared coordinates, for those lanes only.
@@ -170,9 +176,9 @@ CORAY_SIMD_INLINE vmask<W> watertight_core(const vmask<W>& active, const vfloat<
     U = V::loadu(uu);
     Vb = V::loadu(vv);
     Wb = V::loadu(ww);
+    m = andnot(((U < zero) | (Vb < zero) | (Wb < zero)) & ((U > zero) | (Vb > zero) | (Wb > zero)), m);
+    if (none(m)) return m;
   }
-  M m = andnot(((U < zero) | (Vb < zero) | (Wb < zero)) & ((U > zero) | (Vb > zero) | (Wb > zero)), active);
-  if (none(m)) return m;
   const V det = U + Vb + Wb;
   m &= det != zero;
   if (none(m)) return m;
@@ -320,7 +326,8 @@ template <int W>
 inline vmask<W> intersect_watertight(const TriangleVertices& tri, const WatertightPacket<W>& p,
                                                 const vmask<W>& active, const vfloat<W> org[3],
                                                 const vfloat<W>& tnear, const vfloat<W>& tfar,
-                                                vfloat<W>& t_out, vfloat<W>& u_out, vfloat<W>& v_out) {
+                                                vfloat<W>& t_out, vfloat<W>& u_out, vfloat<W>& v_out,
+                                                const float* org_common = nullptr) {
   using V = vfloat<W>;
   using M = vmask<W>;
   if (!p.uniform) {
@@ -342,10 +349,20 @@ inline vmask<W> intersect_watertight(const TriangleVertices& tri, const Watertig
     return M::from_bits(hit_bits);
   }
   const int kx = p.kx, ky = p.ky, kz = p.kz;
-  // Vertices relative to the origin (only the permuted components are needed).
-  const V Akx = V(tri.v0[kx]) - org[kx], Aky = V(tri.v0[ky]) - org[ky], Akz = V(tri.v0[kz]) - org[kz];
-  const V Bkx = V(tri.v1[kx]) - org[kx], Bky = V(tri.v1[ky]) - org[ky], Bkz = V(tri.v1[kz]) - org[kz];
-  const V Ckx = V(tri.v2[kx]) - org[kx], Cky = V(tri.v2[ky]) - org[ky], Ckz = V(tri.v2[kz]) - org[kz];
+  // Vertices relative to the origin (only the permuted components are needed). With a
+  // common origin the subtraction is one scalar per component: the same bits as every
+  // lane's subtraction.
+  V Akx, Aky, Akz, Bkx, Bky, Bkz, Ckx, Cky, Ckz;
+  if (org_common) {
+    const float* o = org_common;
+    Akx = V(tri.v0[kx] - o[kx]), Aky = V(tri.v0[ky] - o[ky]), Akz = V(tri.v0[kz] - o[kz]);
+    Bkx = V(tri.v1[kx] - o[kx]), Bky = V(tri.v1[ky] - o[ky]), Bkz = V(tri.v1[kz] - o[kz]);
+    Ckx = V(tri.v2[kx] - o[kx]), Cky = V(tri.v2[ky] - o[ky]), Ckz = V(tri.v2[kz] - o[kz]);
+  } else {
+    Akx = V(tri.v0[kx]) - org[kx], Aky = V(tri.v0[ky]) - org[ky], Akz = V(tri.v0[kz]) - org[kz];
+    Bkx = V(tri.v1[kx]) - org[kx], Bky = V(tri.v1[ky]) - org[ky], Bkz = V(tri.v1[kz]) - org[kz];
+    Ckx = V(tri.v2[kx]) - org[kx], Cky = V(tri.v2[ky]) - org[ky], Ckz = V(tri.v2[kz]) - org[kz];
+  }
   return tri_detail::watertight_core<W>(active, Akx, Aky, Akz, Bkx, Bky, Bkz, Ckx, Cky, Ckz, p.Sx, p.Sy, p.Sz, tnear,
                                         tfar, t_out, u_out, v_out);
 }

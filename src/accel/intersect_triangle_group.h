@@ -20,6 +20,7 @@ CORAY_ISA_BEGIN
 
 inline constexpr int kLeafGroupWidth = kNativeWidth < 8 ? kNativeWidth : 8;
 
+
 // Tests refs[0 .. count) against the ray. on_hit(t, u, v, ref) is called for each hit
 // with tnear <= t <= limit (limit read at the call; on_hit may lower it) and returns
 // true to stop. Returns true when stopped.
@@ -45,7 +46,9 @@ CORAY_SIMD_INLINE bool intersect_watertight_group(const TriangleVertices* tris, 
     for (uint32_t j = 0; j < count; j += W) {
       const uint32_t n = count - j < uint32_t(W) ? count - j : uint32_t(W);
       const vmask<W> active = I::step() < I(int32_t(n));
-      // Inactive lanes read record 0 (always present when count > 0).
+      // Inactive lanes read record 0 (always present when count > 0). (Loading each
+      // record as three rows and transposing them measured only 1-2% faster than the
+      // gathers on Zen 1, so the simpler gathers stay.)
       const I idx = select(active, I::loadu(active, reinterpret_cast<const int32_t*>(refs + j)), I::zero()) * I(9);
       const V Akx = gather(base, idx + I(kx)) - ox, Aky = gather(base, idx + I(ky)) - oy;
       const V Akz = gather(base, idx + I(kz)) - oz;

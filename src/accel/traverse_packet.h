@@ -200,7 +200,9 @@ inline void traverse_mesh_packet(const MeshAccel& mesh, const vmask<W>& active, 
           V t, u, v;
           M m;
           if constexpr (Robust) {
-            m = intersect_watertight(verts[prim], wpacket, lanes, ray.org, ray.tnear, hit.limit, t, u, v);
+            if (j + 1 < count) __builtin_prefetch(&verts[refs[first + j + 1]]);
+            m = intersect_watertight(verts[prim], wpacket, lanes, ray.org, ray.tnear, hit.limit, t, u, v,
+                                     CommonOrigin ? org_s : nullptr);
           } else {
             if (j + 1 < count) __builtin_prefetch(&proj[refs[first + j + 1]]);
             if constexpr (CommonOrigin)
