@@ -1243,6 +1243,17 @@ typedef struct CorayRenderSettings {
   uint32_t width, height;      /* suggested framebuffer size (scene files set it); 640x480 */
   uint32_t aa_mode;            /* a CorayAaMode; default CORAY_AA_UNIFORM (appended field:
                                   a shorter struct_size gets the default) */
+  /* Appended (a shorter struct_size gets the defaults, 0): a window of a larger image,
+     for a frame rendered in pieces (tiles on several machines). image_width x
+     image_height (each 1..65536) is the whole image the camera spans; 0 x 0: the
+     framebuffer is the whole image (window_x, window_y must then be 0). Otherwise the
+     framebuffer holds the image's pixels from (window_x, window_y) on and must lie
+     inside the image; every pixel and AOV value is bit-identical to the same pixel of a
+     render of the whole image with the same settings, in every aa_mode. A window whose
+     corners lie on the image's 64-pixel tile grid (or its right and bottom edges) costs
+     nothing extra; the 64 x 64 tiles a window off the grid cuts are rendered whole. */
+  uint32_t image_width, image_height;
+  uint32_t window_x, window_y;
 } CorayRenderSettings;
 
 /** coray_render_settings_init — fill *settings with the defaults given at the struct.
@@ -1280,7 +1291,8 @@ typedef int (*CorayProgressCallback)(void* user_data, float fraction);
  * Errors: CORAY_ERROR_INVALID_OPERATION (scene never committed, a commit swapping,
  *   or the framebuffer in use by another render, tone mapping or write),
  *   CORAY_ERROR_INVALID_ARGUMENT (dead handles, objects of another device, bad
- *   settings named, settings or stats struct_size < 8),
+ *   settings named, a window that the framebuffer overhangs ("window_x + framebuffer
+ *   width = 960 + 128 > image_width = 1024"), settings or stats struct_size < 8),
  *   CORAY_ERROR_CANCELLED (the callback asked to stop: the framebuffer then holds the
  *   finished tiles, the others are cleared; stats are not written).
  * Renders into different framebuffers may run concurrently. The render reads the
@@ -1317,10 +1329,14 @@ CORAY_API CorayStatus coray_scene_load(CorayDevice device, const char* path,
 /* ------------------------------------------------------------------------------ */
 /* Illuminance                                                                      */
 
-/** Settings of coray_illuminance() (NULL: defaults, seed 0). */
+/** Settings of coray_illuminance() (NULL: defaults, seed 0, first index 0). */
 typedef struct CorayIlluminanceSettings {
   uint32_t struct_size; /* sizeof(CorayIlluminanceSettings) */
-  uint32_t seed;        /* area-light sampling: sensor i uses (seed, i) */
+  uint32_t seed;        /* area-light sampling: sensor i uses (seed, first_index + i) */
+  /* Appended (a shorter struct_size gets 0): the index of this call's first sensor in a
+     larger set, so that a set split into chunks (on several threads or machines) gives
+     each sensor the lux of one call over the whole set, bit for bit. */
+  uint64_t first_index;
 } CorayIlluminanceSettings;
 
 /**
@@ -1330,7 +1346,8 @@ typedef struct CorayIlluminanceSettings {
  * E = sum of I cos(theta) / r^2 over visible lights. points and normals hold three
  * floats per sensor (x, y, z), packed; a normal need not be unit length. The figure
  * a lighting designer checks on a work plane. The result for a sensor does not
- * depend on the thread count or on the other sensors.
+ * depend on the thread count or on the other sensors (only on its index,
+ * settings->first_index + i).
  * Errors: CORAY_ERROR_INVALID_OPERATION (scene never committed, or a commit running),
  *   CORAY_ERROR_INVALID_ARGUMENT (NULL arrays with count > 0, a non-finite
  *   coordinate or a zero normal, named by index: "normal 12 is (0, 0, 0)").

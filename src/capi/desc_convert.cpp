@@ -65,6 +65,8 @@ const FieldSpan kSettingsFields[] = {
     CORAY_FIELD(CorayRenderSettings, seed),              CORAY_FIELD(CorayRenderSettings, background),
     CORAY_FIELD(CorayRenderSettings, ambient),           CORAY_FIELD(CorayRenderSettings, width),
     CORAY_FIELD(CorayRenderSettings, height),            CORAY_FIELD(CorayRenderSettings, aa_mode),
+    CORAY_FIELD(CorayRenderSettings, image_width),       CORAY_FIELD(CorayRenderSettings, image_height),
+    CORAY_FIELD(CorayRenderSettings, window_x),          CORAY_FIELD(CorayRenderSettings, window_y),
 };
 const FieldSpan kTonemapFields[] = {
     CORAY_FIELD(CorayTonemapDesc, op),          CORAY_FIELD(CorayTonemapDesc, key),
@@ -272,6 +274,10 @@ RenderParams render_params_from_settings(const CorayRenderSettings& input) {
   p.height = to_int(s.height, "height");
   // Out-of-range values are kept, for check_render_params to name.
   p.aa_mode = AaMode(s.aa_mode);
+  p.image_width = to_int(s.image_width, "image_width");
+  p.image_height = to_int(s.image_height, "image_height");
+  p.window_x = to_int(s.window_x, "window_x");
+  p.window_y = to_int(s.window_y, "window_y");
   return p;
 }
 
@@ -285,6 +291,10 @@ void render_settings_from_params(const RenderParams& p, CorayRenderSettings* out
   s.width = uint32_t(p.width);
   s.height = uint32_t(p.height);
   s.aa_mode = uint32_t(p.aa_mode);
+  s.image_width = uint32_t(p.image_width);
+  s.image_height = uint32_t(p.image_height);
+  s.window_x = uint32_t(p.window_x);
+  s.window_y = uint32_t(p.window_y);
   copy_fields(*out, s, out->struct_size, kSettingsFields);
 }
 

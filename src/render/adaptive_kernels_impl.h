@@ -138,6 +138,8 @@ class AdaptiveTile {
         cam_(*job.camera),
         fb_(*job.framebuffer),
         rect_(job.rect),
+        fb_x0_(job.framebuffer_x0),
+        fb_y0_(job.framebuffer_y0),
         visibility_raster_(job.visibility_raster),
         params_(one_sample(*job.params)),
         ctx_{rs_, params_, counters_},
@@ -374,7 +376,7 @@ class AdaptiveTile {
     for (int py = 0; py < tile_height_; ++py)
       for (int px = 0; px < tile_width_; ++px) {
         const float* res = &result_[pixel_index(px, py) * 4];
-        float* dst = fb_.pixel(rect_.x0 + px, rect_.y0 + py);
+        float* dst = fb_.pixel(rect_.x0 - fb_x0_ + px, rect_.y0 - fb_y0_ + py);
         for (int c = 0; c < 3; ++c) dst[c] = std::isfinite(res[c]) ? res[c] : 0.0f;
         dst[3] = res[3];
       }
@@ -409,7 +411,7 @@ class AdaptiveTile {
       storeu(ax, aov.albedo.x), storeu(ay, aov.albedo.y), storeu(az, aov.albedo.z);
       storeu(prim, aov.primitive_id);
       for (int l = 0; l < W && i0 + l < n; ++l) {
-        const int x = rect_.x0 + (i0 + l) % tile_width_, y = rect_.y0 + (i0 + l) / tile_width_;
+        const int x = rect_.x0 - fb_x0_ + (i0 + l) % tile_width_, y = rect_.y0 - fb_y0_ + (i0 + l) / tile_width_;
         if (float* d = fb_.depth()) d[std::size_t(y) * fb_.depth_stride() + std::size_t(x)] = depth[l];
         if (float* nm = fb_.normal()) {
           float* q = nm + std::size_t(y) * fb_.normal_stride() + 3 * std::size_t(x);
@@ -467,7 +469,8 @@ class AdaptiveTile {
   const RenderScene& rs_;
   const CameraFrame& cam_;
   Framebuffer& fb_;
-  const TileRect& rect_;
+  const TileRect& rect_;       // image pixels
+  const int fb_x0_, fb_y0_;    // the image pixel at the framebuffer's (0, 0)
   const VisibilityRaster* visibility_raster_;
   const RenderParams params_;
   IntegratorCounters counters_;

@@ -12,7 +12,7 @@
 namespace coray {
 
 uint64_t illuminance_at(const RenderScene& scene, const float* points, const float* normals, std::size_t count,
-                        uint32_t seed, float* out_lux, const RenderOptions& options) {
+                        uint32_t seed, float* out_lux, const RenderOptions& options, uint64_t first_index) {
   if (!scene.accel) throw std::invalid_argument("illuminance: the scene has no committed state");
   if (count == 0) return 0;
   if (!points || !normals || !out_lux) throw std::invalid_argument("illuminance: points, normals and out must not be null");
@@ -42,7 +42,8 @@ uint64_t illuminance_at(const RenderScene& scene, const float* points, const flo
                         const std::size_t begin = c * kChunk;
                         const std::size_t n = std::min(kChunk, count - begin);
                         uint64_t rays = 0;
-                        kernels->illuminance(scene, points + 3 * begin, normals + 3 * begin, n, begin, seed,
+                        kernels->illuminance(scene, points + 3 * begin, normals + 3 * begin, n,
+                                             std::size_t(first_index) + begin, seed,
                                              out_lux + begin, rays);
                         shadow_rays.fetch_add(rays, std::memory_order_relaxed);
                       }

@@ -18,10 +18,14 @@ struct TileJob {
   const CameraFrame* camera;
   const RenderParams* params;
   Framebuffer* framebuffer;
-  TileRect rect;
+  TileRect rect;  // in image pixels (the camera frame's), which the seeds and rays follow
   // Adaptive AA: the frame's projected triangles when the visibility map is
   // rasterized (visibility_raster.h); null: the map is traced.
   const VisibilityRaster* visibility_raster = nullptr;
+  // The image pixel that is the framebuffer's pixel (0, 0): image pixel (x, y) is
+  // written at framebuffer pixel (x - framebuffer_x0, y - framebuffer_y0). Non-zero
+  // for a window of a larger image, or a scratch framebuffer of one tile.
+  int framebuffer_x0 = 0, framebuffer_y0 = 0;
 };
 
 struct TileCounters {

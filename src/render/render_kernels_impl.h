@@ -84,24 +84,25 @@ inline void render_tile(const TileJob& job, TileCounters& out) {
       storeu(prim, aov0.primitive_id);
       for (uint32_t bits = valid_bits; bits; bits &= bits - 1) {
         const int i = __builtin_ctz(bits);
-        float* p = fb.pixel(px[i], py[i]);
+        const int x = px[i] - job.framebuffer_x0, y = py[i] - job.framebuffer_y0;
+        float* p = fb.pixel(x, y);
         const float rgb[3] = {r[i], g[i], b[i]};
         for (int c = 0; c < 3; ++c) {
           const bool ok = std::isfinite(rgb[c]);
           p[c] = ok ? rgb[c] : 0.0f;
         }
         p[3] = alpha[i];
-        if (float* d = fb.depth()) d[std::size_t(py[i]) * fb.depth_stride() + px[i]] = depth[i];
+        if (float* d = fb.depth()) d[std::size_t(y) * fb.depth_stride() + std::size_t(x)] = depth[i];
         if (float* n = fb.normal()) {
-          float* q = n + std::size_t(py[i]) * fb.normal_stride() + 3 * std::size_t(px[i]);
+          float* q = n + std::size_t(y) * fb.normal_stride() + 3 * std::size_t(x);
           q[0] = nx[i], q[1] = ny[i], q[2] = nz[i];
         }
         if (float* al = fb.albedo()) {
-          float* q = al + std::size_t(py[i]) * fb.albedo_stride() + 3 * std::size_t(px[i]);
+          float* q = al + std::size_t(y) * fb.albedo_stride() + 3 * std::size_t(x);
           q[0] = ax[i], q[1] = ay[i], q[2] = az[i];
         }
         if (uint32_t* id = fb.primitive_id())
-          id[std::size_t(py[i]) * fb.primitive_id_stride() + px[i]] = uint32_t(prim[i]);
+          id[std::size_t(y) * fb.primitive_id_stride() + std::size_t(x)] = uint32_t(prim[i]);
       }
     }
   }

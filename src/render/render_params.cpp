@@ -93,7 +93,28 @@ std::string check_render_params(const RenderParams& params) {
   if (!(problem = check_render_int("samples_per_pixel", params.samples_per_pixel, 1, 65536)).empty()) return problem;
   if (!(problem = check_render_int("max_depth", params.max_depth, 0, 64)).empty()) return problem;
   if (!(problem = check_render_colour("background", params.background)).empty()) return problem;
-  return check_render_colour("ambient", params.ambient);
+  if (!(problem = check_render_colour("ambient", params.ambient)).empty()) return problem;
+  if (params.image_width == 0 && params.image_height == 0) {
+    if (params.window_x != 0 || params.window_y != 0)
+      return "window_x, window_y = " + std::to_string(params.window_x) + ", " + std::to_string(params.window_y) +
+             " need an image size (image_width, image_height are 0: the framebuffer is the whole image)";
+    return "";
+  }
+  if (!(problem = check_render_int("image_width", params.image_width, 1, 65536)).empty()) return problem;
+  if (!(problem = check_render_int("image_height", params.image_height, 1, 65536)).empty()) return problem;
+  if (!(problem = check_render_int("window_x", params.window_x, 0, params.image_width - 1)).empty()) return problem;
+  return check_render_int("window_y", params.window_y, 0, params.image_height - 1);
+}
+
+std::string check_render_window(const RenderParams& params, int fb_width, int fb_height) {
+  if (params.image_width == 0 && params.image_height == 0) return "";
+  if (int64_t(params.window_x) + fb_width > params.image_width)
+    return "window_x + framebuffer width = " + std::to_string(params.window_x) + " + " + std::to_string(fb_width) +
+           " > image_width = " + std::to_string(params.image_width);
+  if (int64_t(params.window_y) + fb_height > params.image_height)
+    return "window_y + framebuffer height = " + std::to_string(params.window_y) + " + " + std::to_string(fb_height) +
+           " > image_height = " + std::to_string(params.image_height);
+  return "";
 }
 
 }  // namespace coray

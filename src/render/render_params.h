@@ -45,6 +45,13 @@ struct RenderParams {
   float background[3] = {0.0f, 0.0f, 0.0f};  // radiance of rays that miss, cd/m^2
   float ambient[3] = {0.0f, 0.0f, 0.0f};     // constant term: adds ambient * diffuse reflectance, cd/m^2
   AaMode aa_mode = AaMode::kUniform;
+  // A window of a larger image (a tile of a frame rendered in pieces, e.g. on several
+  // machines). image_width x image_height is the whole image the camera spans; 0 x 0:
+  // the framebuffer is the whole image. Otherwise the framebuffer holds the pixels from
+  // (window_x, window_y) on, each bit-identical to the same pixel of a render of the
+  // whole image (renderer.h, render_frame).
+  int image_width = 0, image_height = 0;
+  int window_x = 0, window_y = 0;
 };
 
 // "uniform", "off", "adaptive", "adaptive_high"; null for a value outside the enum.
@@ -54,5 +61,9 @@ bool aa_mode_from_name(const char* name, AaMode& mode);
 
 // "" when valid, else a message naming the first bad field and its value.
 std::string check_render_params(const RenderParams& params);
+
+// "" when the window of params fits around a framebuffer of fb_width x fb_height
+// (no window: always), else a message naming the fields and values.
+std::string check_render_window(const RenderParams& params, int fb_width, int fb_height);
 
 }  // namespace coray

@@ -68,7 +68,11 @@ struct RenderOptions {
   LuminanceBlocks* luminance_blocks = nullptr;
 };
 
-// Renders every pixel of `framebuffer` (RGBA and its AOV planes). Throws
+// Renders every pixel of `framebuffer` (RGBA and its AOV planes): the whole image, or
+// with params.image_width/height set the window of that image from (params.window_x,
+// params.window_y) on, each pixel bit-identical to the same pixel of the whole image
+// (the tiles are always those of the whole image's 64x64 grid; a tile that a window
+// off the grid cuts is rendered whole into a scratch framebuffer). Throws
 // std::invalid_argument for bad parameters (check_camera / check_render_params
 // messages, or an ISA the CPU lacks), RenderCancelled when `progress` says stop (the
 // tiles not finished are cleared).
@@ -81,9 +85,10 @@ RenderStats render_frame(const RenderScene& scene, const CameraParams& camera, c
 // coordinate must be finite: std::invalid_argument naming the first bad entry),
 // with the lights, area sampling, shadows and transparency of a render. Runs in
 // chunks over the calling thread's oneTBB arena; the result does not depend on the
-// thread count (sensor i's samples are seeded by (seed, i)). Returns the number of
-// shadow rays traced.
+// thread count (sensor i's samples are seeded by (seed, first_index + i), so a chunk
+// of a larger set, given its first sensor's index, gives the lux of the whole set's
+// call). Returns the number of shadow rays traced.
 uint64_t illuminance_at(const RenderScene& scene, const float* points, const float* normals, std::size_t count,
-                        uint32_t seed, float* out_lux, const RenderOptions& options = {});
+                        uint32_t seed, float* out_lux, const RenderOptions& options = {}, uint64_t first_index = 0);
 
 }  // namespace coray

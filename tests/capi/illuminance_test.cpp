@@ -1,6 +1,8 @@
 // coray_illuminance: lux at sensor points against E = I cos(theta) / r^2, shadows of
 // opaque and transparent occluders, an area light against Lambert's polygon formula,
 // independence of the thread count, and argument errors.
+#include <algorithm>
+#include <cstddef>
 #include <cmath>
 #include <vector>
 
@@ -141,6 +143,24 @@ void test_area_light_and_threads(void**) {
     for (float e : lux) sum += e;
     if (first == 0.0) first = sum;
     else assert_true(sum == first);  // bit-identical at another thread count
+    // The set in chunks, each given its first sensor's index, gives the same lux bit
+    // for bit; without first_index a chunk's area samples differ.
+    for (std::size_t begin : {std::size_t(0), std::size_t(37), std::size_t(300), std::size_t(599)}) {
+      const std::size_t n = std::min<std::size_t>(211, 600 - begin);
+      std::vector<float> part(n);
+      CorayIlluminanceSettings chunk{};
+      chunk.struct_size = sizeof chunk;
+      chunk.first_index = begin;
+      CHECK_OK(coray_illuminance(scene, &points[3 * begin], &normals[3 * begin], n, part.data(), &chunk));
+      assert_memory_equal(part.data(), &lux[begin], sizeof(float) * n);
+      if (begin == 37) {
+        CorayIlluminanceSettings older{};
+        older.struct_size = offsetof(CorayIlluminanceSettings, first_index);  // before the field: 0
+        older.first_index = begin;
+        CHECK_OK(coray_illuminance(scene, &points[3 * begin], &normals[3 * begin], n, part.data(), &older));
+        assert_true(std::memcmp(part.data(), &lux[begin], sizeof(float) * n) != 0);
+      }
+    }
     coray_release(light);
     coray_release(scene);
     coray_release(device);
