@@ -1284,10 +1284,14 @@ pub struct CorayRenderSettings {
     pub width: u32,
     pub height: u32,
     pub aa_mode: u32,
+    pub image_width: u32,
+    pub image_height: u32,
+    pub window_x: u32,
+    pub window_y: u32,
 }
 #[allow(clippy::unnecessary_operation, clippy::identity_op)]
 const _: () = {
-    ["Size of CorayRenderSettings"][::core::mem::size_of::<CorayRenderSettings>() - 52usize];
+    ["Size of CorayRenderSettings"][::core::mem::size_of::<CorayRenderSettings>() - 68usize];
     ["Alignment of CorayRenderSettings"][::core::mem::align_of::<CorayRenderSettings>() - 4usize];
     ["Offset of field: CorayRenderSettings::struct_size"]
         [::core::mem::offset_of!(CorayRenderSettings, struct_size) - 0usize];
@@ -1307,6 +1311,14 @@ const _: () = {
         [::core::mem::offset_of!(CorayRenderSettings, height) - 44usize];
     ["Offset of field: CorayRenderSettings::aa_mode"]
         [::core::mem::offset_of!(CorayRenderSettings, aa_mode) - 48usize];
+    ["Offset of field: CorayRenderSettings::image_width"]
+        [::core::mem::offset_of!(CorayRenderSettings, image_width) - 52usize];
+    ["Offset of field: CorayRenderSettings::image_height"]
+        [::core::mem::offset_of!(CorayRenderSettings, image_height) - 56usize];
+    ["Offset of field: CorayRenderSettings::window_x"]
+        [::core::mem::offset_of!(CorayRenderSettings, window_x) - 60usize];
+    ["Offset of field: CorayRenderSettings::window_y"]
+        [::core::mem::offset_of!(CorayRenderSettings, window_y) - 64usize];
 };
 unsafe extern "C" {
     #[doc = " coray_render_settings_init — fill *settings with the defaults given at the struct.\n Filled within settings->struct_size as set by the caller (see \"Descriptors\" above).\n NULL: no-op. Thread-safe."]
@@ -1348,7 +1360,7 @@ pub type CorayProgressCallback = ::core::option::Option<
     unsafe extern "C" fn(user_data: *mut ::core::ffi::c_void, fraction: f32) -> ::core::ffi::c_int,
 >;
 unsafe extern "C" {
-    #[doc = " coray_render — METHOD: render the committed scene through camera into framebuffer\n (every pixel and AOV plane is written): 64x64 tiles on the device's threads, primary\n packets of the device's width, Whitted tracing with shadow, reflection and\n refraction packets. The RGBA plane receives linear RGB in cd/m^2 and coverage alpha.\n settings NULL: defaults. stats (NULL allowed) receives what the render did.\n Errors: CORAY_ERROR_INVALID_OPERATION (scene never committed, a commit swapping,\n   or the framebuffer in use by another render, tone mapping or write),\n   CORAY_ERROR_INVALID_ARGUMENT (dead handles, objects of another device, bad\n   settings named, settings or stats struct_size < 8),\n   CORAY_ERROR_CANCELLED (the callback asked to stop: the framebuffer then holds the\n   finished tiles, the others are cleared; stats are not written).\n Renders into different framebuffers may run concurrently. The render reads the\n scene's committed state for its whole duration: a coray_scene_commit() of the scene\n meanwhile waits for it to finish before swapping (refusing new queries while it\n waits), so commit between frames."]
+    #[doc = " coray_render — METHOD: render the committed scene through camera into framebuffer\n (every pixel and AOV plane is written): 64x64 tiles on the device's threads, primary\n packets of the device's width, Whitted tracing with shadow, reflection and\n refraction packets. The RGBA plane receives linear RGB in cd/m^2 and coverage alpha.\n settings NULL: defaults. stats (NULL allowed) receives what the render did.\n Errors: CORAY_ERROR_INVALID_OPERATION (scene never committed, a commit swapping,\n   or the framebuffer in use by another render, tone mapping or write),\n   CORAY_ERROR_INVALID_ARGUMENT (dead handles, objects of another device, bad\n   settings named, a window that the framebuffer overhangs (\"window_x + framebuffer\n   width = 960 + 128 > image_width = 1024\"), settings or stats struct_size < 8),\n   CORAY_ERROR_CANCELLED (the callback asked to stop: the framebuffer then holds the\n   finished tiles, the others are cleared; stats are not written).\n Renders into different framebuffers may run concurrently. The render reads the\n scene's committed state for its whole duration: a coray_scene_commit() of the scene\n meanwhile waits for it to finish before swapping (refusing new queries while it\n waits), so commit between frames."]
     pub fn coray_render(
         scene: CorayScene,
         camera: CorayCamera,
@@ -1370,26 +1382,29 @@ unsafe extern "C" {
         tonemap: *mut CorayTonemapDesc,
     ) -> CorayStatus;
 }
-#[doc = " Settings of coray_illuminance() (NULL: defaults, seed 0)."]
+#[doc = " Settings of coray_illuminance() (NULL: defaults, seed 0, first index 0)."]
 #[repr(C)]
 #[derive(Debug, Default, Copy, Clone, PartialEq)]
 pub struct CorayIlluminanceSettings {
     pub struct_size: u32,
     pub seed: u32,
+    pub first_index: u64,
 }
 #[allow(clippy::unnecessary_operation, clippy::identity_op)]
 const _: () = {
     ["Size of CorayIlluminanceSettings"]
-        [::core::mem::size_of::<CorayIlluminanceSettings>() - 8usize];
+        [::core::mem::size_of::<CorayIlluminanceSettings>() - 16usize];
     ["Alignment of CorayIlluminanceSettings"]
-        [::core::mem::align_of::<CorayIlluminanceSettings>() - 4usize];
+        [::core::mem::align_of::<CorayIlluminanceSettings>() - 8usize];
     ["Offset of field: CorayIlluminanceSettings::struct_size"]
         [::core::mem::offset_of!(CorayIlluminanceSettings, struct_size) - 0usize];
     ["Offset of field: CorayIlluminanceSettings::seed"]
         [::core::mem::offset_of!(CorayIlluminanceSettings, seed) - 4usize];
+    ["Offset of field: CorayIlluminanceSettings::first_index"]
+        [::core::mem::offset_of!(CorayIlluminanceSettings, first_index) - 8usize];
 };
 unsafe extern "C" {
-    #[doc = " coray_illuminance — METHOD: the illuminance in lux at count sensor points, each\n facing its normal, from the scene's lights with the shadows and transparent\n attenuation of a render (area lights with their own sample counts):\n E = sum of I cos(theta) / r^2 over visible lights. points and normals hold three\n floats per sensor (x, y, z), packed; a normal need not be unit length. The figure\n a lighting designer checks on a work plane. The result for a sensor does not\n depend on the thread count or on the other sensors.\n Errors: CORAY_ERROR_INVALID_OPERATION (scene never committed, or a commit running),\n   CORAY_ERROR_INVALID_ARGUMENT (NULL arrays with count > 0, a non-finite\n   coordinate or a zero normal, named by index: \"normal 12 is (0, 0, 0)\").\n Thread-safe with queries and renders of the same scene."]
+    #[doc = " coray_illuminance — METHOD: the illuminance in lux at count sensor points, each\n facing its normal, from the scene's lights with the shadows and transparent\n attenuation of a render (area lights with their own sample counts):\n E = sum of I cos(theta) / r^2 over visible lights. points and normals hold three\n floats per sensor (x, y, z), packed; a normal need not be unit length. The figure\n a lighting designer checks on a work plane. The result for a sensor does not\n depend on the thread count or on the other sensors (only on its index,\n settings->first_index + i).\n Errors: CORAY_ERROR_INVALID_OPERATION (scene never committed, or a commit running),\n   CORAY_ERROR_INVALID_ARGUMENT (NULL arrays with count > 0, a non-finite\n   coordinate or a zero normal, named by index: \"normal 12 is (0, 0, 0)\").\n Thread-safe with queries and renders of the same scene."]
     pub fn coray_illuminance(
         scene: CorayScene,
         points: *const f32,

@@ -83,6 +83,15 @@ pub struct RenderSettings {
     /// The anti-aliasing mode; a value the library does not know is refused by
     /// [`render`] ([`Status::InvalidArgument`](crate::Status::InvalidArgument)).
     pub aa_mode: AaMode,
+    /// A window of a larger image: the whole image's size (0 x 0, the default: the
+    /// framebuffer is the whole image) ...
+    pub image_width: u32,
+    pub image_height: u32,
+    /// ... and the image pixel at the framebuffer's top left. Every pixel is
+    /// bit-identical to the same pixel of a render of the whole image (see
+    /// [`window`](RenderSettings::window)).
+    pub window_x: u32,
+    pub window_y: u32,
 }
 
 impl Default for RenderSettings {
@@ -123,6 +132,28 @@ impl RenderSettings {
     pub fn aa_mode(self, aa_mode: AaMode) -> RenderSettings {
         RenderSettings { aa_mode, ..self }
     }
+    /// Rendering the window from pixel (`x`, `y`) of an image of `image_width` x
+    /// `image_height` (a tile of a frame rendered in pieces): the framebuffer's size
+    /// is the window's, and its pixels equal those of the whole image bit for bit.
+    ///
+    /// ```
+    /// use coray::*;
+    /// let device = Device::with_defaults()?;
+    /// let mut scene = Scene::new(&device)?;
+    /// scene.commit()?;
+    /// let camera = Camera::new(&device, &CameraDesc::default())?;
+    /// let mut tile = Framebuffer::new(&device, 64, 32, Aovs::NONE)?;
+    /// let settings = RenderSettings::default().background([1.0; 3]).window(64, 32, 200, 100);
+    /// assert_eq!((settings.image_width, settings.window_x), (200, 64));
+    /// render(&scene, &camera, &mut tile, &settings, None)?;
+    /// let mut too_big = Framebuffer::new(&device, 160, 32, Aovs::NONE)?;
+    /// let error = render(&scene, &camera, &mut too_big, &settings, None).unwrap_err();
+    /// assert!(error.message().contains("window_x + framebuffer width = 64 + 160 > image_width = 200"));
+    /// # Ok::<(), coray::Error>(())
+    /// ```
+    pub fn window(self, x: u32, y: u32, image_width: u32, image_height: u32) -> RenderSettings {
+        RenderSettings { image_width, image_height, window_x: x, window_y: y, ..self }
+    }
 
     /// The C struct.
     pub fn to_raw(&self) -> sys::CorayRenderSettings {
@@ -137,6 +168,10 @@ impl RenderSettings {
         s.width = self.width;
         s.height = self.height;
         s.aa_mode = self.aa_mode.to_raw();
+        s.image_width = self.image_width;
+        s.image_height = self.image_height;
+        s.window_x = self.window_x;
+        s.window_y = self.window_y;
         s
     }
 
@@ -150,6 +185,10 @@ impl RenderSettings {
             width: s.width,
             height: s.height,
             aa_mode: AaMode::from_raw(s.aa_mode),
+            image_width: s.image_width,
+            image_height: s.image_height,
+            window_x: s.window_x,
+            window_y: s.window_y,
         }
     }
 }

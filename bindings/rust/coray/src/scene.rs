@@ -400,6 +400,20 @@ impl Scene {
     /// # Ok::<(), coray::Error>(())
     /// ```
     pub fn illuminance(&self, points: &[[f32; 3]], normals: &[[f32; 3]], seed: u32) -> Result<Vec<f32>> {
+        self.illuminance_from(points, normals, seed, 0)
+    }
+
+    /// [`illuminance`](Scene::illuminance) of a chunk of a larger set of sensors whose
+    /// first is sensor `first_index` of the set (`CorayIlluminanceSettings::first_index`):
+    /// sensor i is sampled as sensor `first_index + i`, so the chunks of a set, each
+    /// given its first index, give the lux of one call over the whole set, bit for bit.
+    pub fn illuminance_from(
+        &self,
+        points: &[[f32; 3]],
+        normals: &[[f32; 3]],
+        seed: u32,
+        first_index: u64,
+    ) -> Result<Vec<f32>> {
         if points.len() != normals.len() {
             return Err(Error::new(
                 Status::InvalidArgument,
@@ -409,6 +423,7 @@ impl Scene {
         let settings = sys::CorayIlluminanceSettings {
             struct_size: std::mem::size_of::<sys::CorayIlluminanceSettings>() as u32,
             seed,
+            first_index,
         };
         let mut lux = vec![0.0f32; points.len()];
         let (p, n, out) = if points.is_empty() {

@@ -1125,6 +1125,25 @@ fn run_step(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<O
             }
             Ok(out)
         }
+        "framebuffer_compare" => {
+            known_fields(step, &["framebuffer", "reference", "x", "y"], "framebuffer_compare", where_)?;
+            let (x0, y0) = (u32_of(field(step, "x")?)?, u32_of(field(step, "y")?)?);
+            let fb = live!(h, step, "framebuffer", Framebuffer);
+            let reference = live!(h, step, "reference", Framebuffer);
+            if x0 + fb.width() > reference.width() || y0 + fb.height() > reference.height() {
+                return Err(format!("{where_}: the framebuffer does not fit the reference at (x, y)"));
+            }
+            let (got, want) = (fb.rgba().map_err(|e| e.to_string())?, reference.rgba().map_err(|e| e.to_string())?);
+            for y in 0..fb.height() {
+                let a = got.row(y);
+                let b = &want.row(y0 + y)[x0 as usize..(x0 + fb.width()) as usize];
+                let same = a.iter().zip(b).all(|(p, q)| p.iter().zip(q).all(|(u, v)| u.to_bits() == v.to_bits()));
+                if !same {
+                    return Err(format!("{where_}: row {y} differs from the reference's row {}", y0 + y));
+                }
+            }
+            Ok(None)
+        }
         "framebuffer_size" => {
             let fb = live!(h, step, "framebuffer", Framebuffer);
             let expect = field(step, "expect")?.as_object().ok_or("'expect' is not an object")?;
@@ -1260,13 +1279,15 @@ fn run_offset_ray_origins(case: &str, step: &Value, where_: &str) -> Result<Outc
 }
 
 fn run_illuminance(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<Outcome, Fail> {
-    known_fields(step, &["scene", "points", "normals", "seed", "expect_lux", "record"], "illuminance", where_)?;
+    known_fields(step, &["scene", "points", "normals", "seed", "first_index", "expect_lux", "record"], "illuminance", where_)?;
     let (points, normals) = (vec3s(field(step, "points")?)?, vec3s(field(step, "normals")?)?);
     if points.len() != normals.len() {
         return Err(format!("{where_}: points and normals differ in count"));
     }
     let seed = step.get("seed").map(u32_of).transpose()?.unwrap_or(0);
-    let (out, lux) = outcome(live!(h, step, "scene", Scene).illuminance(&points, &normals, seed));
+    let first_index = step.get("first_index").map(|v| v.as_u64().ok_or("first_index is not an integer")).transpose()?;
+    let (out, lux) =
+        outcome(live!(h, step, "scene", Scene).illuminance_from(&points, &normals, seed, first_index.unwrap_or(0)));
     let Some(lux) = lux else { return Ok(out) };
     if let Some(want) = step.get("expect_lux") {
         let want = array(want, "expect_lux")?;
@@ -1623,6 +1644,10 @@ fn render_settings_from(fields: &Value) -> Result<RenderSettings, Fail> {
             "background" => s.background = vec3(v)?,
             "ambient" => s.ambient = vec3(v)?,
             "aa_mode" => s.aa_mode = aa_mode_from(v)?,
+            "image_width" => s.image_width = u32_of(v)?,
+            "image_height" => s.image_height = u32_of(v)?,
+            "window_x" => s.window_x = u32_of(v)?,
+            "window_y" => s.window_y = u32_of(v)?,
             other => return Err(format!("unknown render settings field {other}")),
         }
     }
@@ -1742,6 +1767,10 @@ fn check_settings(expect: &Value, s: &RenderSettings, where_: &str) -> Result<()
             "seed" => integer(s.seed)?,
             "width" => integer(s.width)?,
             "height" => integer(s.height)?,
+            "image_width" => integer(s.image_width)?,
+            "image_height" => integer(s.image_height)?,
+            "window_x" => integer(s.window_x)?,
+            "window_y" => integer(s.window_y)?,
             "background" => expect_floats(&s.background, v, key, where_)?,
             "ambient" => expect_floats(&s.ambient, v, key, where_)?,
             "aa_mode" => {
