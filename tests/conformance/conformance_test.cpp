@@ -477,6 +477,10 @@ CorayRenderSettings render_settings(const json& fields, const std::string& where
     else if (key == "background") numbers_into(s.background, value, 3, where);
     else if (key == "ambient") numbers_into(s.ambient, value, 3, where);
     else if (key == "aa_mode") s.aa_mode = uint32_t(aa_mode(value));
+    else if (key == "image_width") s.image_width = value.get<uint32_t>();
+    else if (key == "image_height") s.image_height = value.get<uint32_t>();
+    else if (key == "window_x") s.window_x = value.get<uint32_t>();
+    else if (key == "window_y") s.window_y = value.get<uint32_t>();
     else case_fail(where + ": unknown render settings field " + key);
   }
   return s;
@@ -493,6 +497,10 @@ void check_settings(const CorayRenderSettings& s, const json& expect, const std:
     else if (key == "seed") integer(s.seed);
     else if (key == "width") integer(s.width);
     else if (key == "height") integer(s.height);
+    else if (key == "image_width") integer(s.image_width);
+    else if (key == "image_height") integer(s.image_height);
+    else if (key == "window_x") integer(s.window_x);
+    else if (key == "window_y") integer(s.window_y);
     else if (key == "background") expect_floats(s.background, value, 3, key, where);
     else if (key == "ambient") expect_floats(s.ambient, value, 3, key, where);
     else if (key == "aa_mode") {
@@ -1034,6 +1042,28 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
     }
     return s;
   }
+  if (op == "framebuffer_compare") {
+    for (auto& [key, value] : step.items())
+      if (key != "op" && key != "framebuffer" && key != "reference" && key != "x" && key != "y")
+        case_fail(where + ": unknown framebuffer_compare field " + key);
+    auto fb = static_cast<CorayFramebuffer>(h.get(step, "framebuffer"));
+    auto ref = static_cast<CorayFramebuffer>(h.get(step, "reference"));
+    const uint32_t x0 = step.at("x").get<uint32_t>(), y0 = step.at("y").get<uint32_t>();
+    uint32_t w = 0, hgt = 0, rw = 0, rh = 0;
+    CorayStatus s = coray_framebuffer_get_size(fb, &w, &hgt, nullptr);
+    if (s != CORAY_OK) return s;
+    if ((s = coray_framebuffer_get_size(ref, &rw, &rh, nullptr)) != CORAY_OK) return s;
+    if (x0 + w > rw || y0 + hgt > rh) case_fail(where + ": the framebuffer does not fit the reference at (x, y)");
+    void *a = nullptr, *b = nullptr;
+    size_t sa = 0, sb = 0;
+    if ((s = coray_framebuffer_map(fb, CORAY_PLANE_RGBA, &a, &sa)) != CORAY_OK) return s;
+    if ((s = coray_framebuffer_map(ref, CORAY_PLANE_RGBA, &b, &sb)) != CORAY_OK) return s;
+    for (uint32_t y = 0; y < hgt; ++y)
+      if (std::memcmp(static_cast<const uint8_t*>(a) + y * sa, static_cast<const uint8_t*>(b) + (y0 + y) * sb + 16 * x0,
+                      16 * std::size_t(w)) != 0)
+        case_fail(where + ": row " + std::to_string(y) + " differs from the reference's row " + std::to_string(y0 + y));
+    return s;
+  }
   if (op == "render") {
     for (auto& [key, value] : step.items())
       if (key != "op" && key != "scene" && key != "camera" && key != "framebuffer" && key != "settings" &&
@@ -1080,7 +1110,8 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
   if (op == "illuminance") {
     for (auto& [key, value] : step.items())
       if (key != "op" && key != "scene" && key != "points" && key != "normals" && key != "seed" &&
-          key != "expect_lux" && key != "record" && key != "expect_status" && key != "expect_message")
+          key != "first_index" && key != "expect_lux" && key != "record" && key != "expect_status" &&
+          key != "expect_message")
         case_fail(where + ": unknown illuminance field " + key);
     const std::vector<float> points = packed_vectors(step.at("points"), where);
     const std::vector<float> normals = packed_vectors(step.at("normals"), where);
@@ -1091,6 +1122,7 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
     std::memset(&settings, 0, sizeof settings);
     settings.struct_size = sizeof settings;
     settings.seed = step.value("seed", 0u);
+    settings.first_index = step.value("first_index", uint64_t(0));
     CorayStatus s = coray_illuminance(scene, count ? points.data() : nullptr, count ? normals.data() : nullptr, count,
                                       count ? lux.data() : nullptr, &settings);
     if (s != CORAY_OK) return s;

@@ -53,7 +53,8 @@ LIGHT_SCALARS = ("intensity", "inner_angle", "outer_angle", "exponent", "radius"
 LIGHT_INTS = ("samples",)
 CAMERA_VECTORS = {"position": 3, "look_at": 3, "up": 3}
 CAMERA_SCALARS = ("vertical_fov_degrees", "aperture_radius", "focus_distance")
-SETTINGS_INTS = ("samples_per_pixel", "max_depth", "seed", "width", "height")
+SETTINGS_INTS = ("samples_per_pixel", "max_depth", "seed", "width", "height", "image_width", "image_height",
+                 "window_x", "window_y")
 SETTINGS_VECTORS = ("background", "ambient")
 AA_MODES = {"uniform": coray.AaMode.UNIFORM, "off": coray.AaMode.OFF, "adaptive": coray.AaMode.ADAPTIVE,
             "adaptive_high": coray.AaMode.ADAPTIVE_HIGH}
@@ -611,6 +612,21 @@ class Runner:
             elif key not in ("width", "height"):
                 raise CaseFailure(f"{where}: unknown framebuffer field {key!r}")
 
+    def op_framebuffer_compare(self, step: dict, where: str) -> None:
+        known = {"op", "framebuffer", "reference", "x", "y"}
+        if set(step) - known:
+            raise CaseFailure(f"{where}: unknown framebuffer_compare fields {sorted(set(step) - known)}")
+        fb = self.get(step, "framebuffer", coray.Framebuffer)
+        ref = self.get(step, "reference", coray.Framebuffer)
+        x, y = int(step["x"]), int(step["y"])
+        width, height = fb.size
+        if x + width > ref.size[0] or y + height > ref.size[1]:
+            raise CaseFailure(f"{where}: the framebuffer does not fit the reference at (x, y)")
+        got, want = fb.rgba, ref.rgba[y:y + height, x:x + width]
+        for row in range(height):
+            if got[row].tobytes() != want[row].tobytes():
+                raise CaseFailure(f"{where}: row {row} differs from the reference's row {y + row}")
+
     @staticmethod
     def render_settings(fields: dict, where: str) -> coray.RenderSettings:
         values: dict[str, Any] = {}
@@ -699,12 +715,13 @@ class Runner:
     # -- illuminance and environments ---------------------------------------------------
 
     def op_illuminance(self, step: dict, where: str) -> None:
-        known = {"op", "scene", "points", "normals", "seed", "expect_lux", "record", "expect_status",
+        known = {"op", "scene", "points", "normals", "seed", "first_index", "expect_lux", "record", "expect_status",
                  "expect_message"}
         if set(step) - known:
             raise CaseFailure(f"{where}: unknown illuminance fields {sorted(set(step) - known)}")
         points, normals = vectors(step["points"]), vectors(step["normals"])
-        lux = self.get(step, "scene", coray.Scene).illuminance(points, normals, int(step.get("seed", 0)))
+        lux = self.get(step, "scene", coray.Scene).illuminance(points, normals, int(step.get("seed", 0)),
+                                                               int(step.get("first_index", 0)))
         if "expect_lux" in step:
             want = step["expect_lux"]
             if len(want) != len(lux):
