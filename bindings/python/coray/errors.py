@@ -68,6 +68,17 @@ class Error(Exception):
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.status_name}: {self.message!r})"
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Pickled (e.g. by Dask, from a worker to the client) as class, message and
+        # status, with the attributes (IOError's filename, errno): the same exception
+        # comes back, never a pickling error in its place.
+        return (_rebuild_error, (type(self), self.message, int(self.status)), dict(self.__dict__))
+
+
+def _rebuild_error(cls: type, message: str, status: int) -> "Error":
+    """The unpickling half of :meth:`Error.__reduce__`."""
+    return cls(message, status)
+
 
 class InvalidArgument(Error, ValueError):
     """CORAY_ERROR_INVALID_ARGUMENT: a NULL, dead or wrong-type handle, a bad value."""

@@ -56,6 +56,12 @@ class RenderSettings:
         aa_mode: an :class:`AaMode` (or its name, or its number); default UNIFORM. A
             value the library does not know is refused by :func:`render`
             (InvalidArgument).
+        image_width, image_height, window_x, window_y: a window of a larger image (a
+            tile of a frame rendered in pieces, :mod:`coray.distributed`). 0 x 0 (the
+            default): the framebuffer is the whole image. Otherwise the image is
+            image_width x image_height and the framebuffer holds its pixels from
+            (window_x, window_y) on, each bit-identical to the same pixel of the whole
+            image; :meth:`window` sets all four.
     """
 
     samples_per_pixel: int = int(_D.samples_per_pixel)
@@ -66,12 +72,28 @@ class RenderSettings:
     width: int = int(_D.width)
     height: int = int(_D.height)
     aa_mode: AaMode | int = enum_or_int(_D.aa_mode, AaMode)
+    image_width: int = int(_D.image_width)
+    image_height: int = int(_D.image_height)
+    window_x: int = int(_D.window_x)
+    window_y: int = int(_D.window_y)
+
+    def window(self, x: int, y: int, image_width: Optional[int] = None,
+               image_height: Optional[int] = None) -> "RenderSettings":
+        """A copy that renders the window from pixel (x, y) of an image of
+        image_width x image_height (default: this settings' width x height); the
+        framebuffer's size is the window's."""
+        return dataclasses.replace(
+            self, window_x=x, window_y=y,
+            image_width=self.width if image_width is None else image_width,
+            image_height=self.height if image_height is None else image_height)
 
     @classmethod
     def _from_c(cls, s: Any) -> "RenderSettings":
         return cls(samples_per_pixel=s.samples_per_pixel, max_depth=s.max_depth, seed=s.seed,
                    background=tuple(s.background), ambient=tuple(s.ambient), width=s.width,
-                   height=s.height, aa_mode=enum_or_int(s.aa_mode, AaMode))
+                   height=s.height, aa_mode=enum_or_int(s.aa_mode, AaMode),
+                   image_width=s.image_width, image_height=s.image_height,
+                   window_x=s.window_x, window_y=s.window_y)
 
     def _to_c(self) -> Any:
         s = _c_defaults()
@@ -83,6 +105,10 @@ class RenderSettings:
         s.width = uint32(self.width, "width")
         s.height = uint32(self.height, "height")
         s.aa_mode = uint32(enum_member(self.aa_mode, AaMode, "aa_mode"), "aa_mode")
+        s.image_width = uint32(self.image_width, "image_width")
+        s.image_height = uint32(self.image_height, "image_height")
+        s.window_x = uint32(self.window_x, "window_x")
+        s.window_y = uint32(self.window_y, "window_y")
         return s
 
 

@@ -458,7 +458,7 @@ class Scene(Handle):
 
     # -- illuminance ----------------------------------------------------------------
 
-    def illuminance(self, points: Any, normals: Any, seed: int = 0) -> np.ndarray:
+    def illuminance(self, points: Any, normals: Any, seed: int = 0, first_index: int = 0) -> np.ndarray:
         """coray_illuminance(): the illuminance in lux at sensor points, each facing its
         normal, from the scene's lights (and environment) with the shadows and
         transparent attenuation of a render: E = sum of I cos(theta) / r^2 over the
@@ -467,8 +467,10 @@ class Scene(Handle):
         points and normals are (N, 3) arrays (a normal need not be unit length);
         C-contiguous float32 arrays are passed to C as they are, others are converted
         once. seed drives area-light and environment sampling (sensor i uses
-        (seed, i)), so a sensor's result depends neither on the thread count nor on
-        the other sensors. Returns a float32 array of N lux values.
+        (seed, first_index + i)), so a sensor's result depends neither on the thread
+        count nor on the other sensors: a chunk of a larger set, given the index of its
+        first sensor in the set as first_index, gives the whole set's lux bit for bit.
+        Returns a float32 array of N lux values.
 
         Raises:
             InvalidArgument: a wrong shape or type, shapes that differ, a non-finite
@@ -483,6 +485,10 @@ class Scene(Handle):
         settings = ffi.new("CorayIlluminanceSettings *")
         settings.struct_size = ffi.sizeof("CorayIlluminanceSettings")
         settings.seed = uint32(seed, "seed")
+        if isinstance(first_index, bool) or not isinstance(first_index, (int, np.integer)) \
+                or not 0 <= int(first_index) < 2 ** 64:
+            invalid_argument(f"first_index = {first_index!r} is not an integer in [0, 2^64)")
+        settings.first_index = int(first_index)
         count = p.shape[0]
         out = np.empty(count, dtype=np.float32)
         if count == 0:

@@ -118,3 +118,23 @@ def test_message_is_the_c_message():
         coray.Device("colour=blue")
     assert "colour" in caught.value.message
     assert str(caught.value) == caught.value.message
+
+
+@pytest.mark.parametrize("cls", [coray.Error, coray.InvalidArgument, coray.InvalidOperation, coray.OutOfMemory,
+                                 coray.Unsupported, coray.IOError, coray.FileNotFound, coray.PermissionDenied,
+                                 coray.IsADirectory, coray.ParseError, coray.Cancelled, coray.InternalError])
+def test_errors_survive_pickling(cls):
+    # coray.distributed sends a worker's exception to the client by pickle: the same
+    # class, status, message (and IOError's filename and errno) come back.
+    import errno
+    import pickle
+    if issubclass(cls, coray.IOError):
+        error = cls("scene.json: cannot open", None, "scene.json", errno.ENOENT)
+    else:
+        error = cls("look_at = (0, 0, 5) equals position")
+    back = pickle.loads(pickle.dumps(error))
+    assert type(back) is cls
+    assert (back.status, back.status_name, back.message, str(back)) == \
+        (error.status, error.status_name, error.message, str(error))
+    if issubclass(cls, coray.IOError):
+        assert (back.filename, back.errno, back.strerror) == ("scene.json", errno.ENOENT, error.strerror)
