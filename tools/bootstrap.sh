@@ -22,6 +22,9 @@ APT_PACKAGES=(
 # libraries: 161 packages, 158 MB to download, 589 MB installed).
 APT_BENCH_PACKAGES=(libembree-dev assimp-testmodels povray blender)
 PYTHON_MODULES=(cffi numpy pytest matplotlib setuptools wheel scikit_build_core auditwheel)   # import names = pip names here
+# import name:pip name where they differ: Dask distributed (coray.distributed, its
+# tests on a LocalCluster and bench/distributed_bench.py) and tqdm (its progress bar).
+PYTHON_MODULES_NAMED=("dask:dask[distributed]" "distributed:dask[distributed]" "tqdm:tqdm")
 
 want_bench=1
 library_only=0
@@ -72,6 +75,12 @@ fi
 missing_py=()
 for m in "${PYTHON_MODULES[@]}"; do
   if ! "$PYTHON" -c "import $m" >/dev/null 2>&1; then missing_py+=("$m"); fi
+done
+for pair in "${PYTHON_MODULES_NAMED[@]}"; do
+  m=${pair%%:*} pip_name=${pair#*:}
+  if ! "$PYTHON" -c "import $m" >/dev/null 2>&1 && [[ " ${missing_py[*]-} " != *" $pip_name "* ]]; then
+    missing_py+=("$pip_name")
+  fi
 done
 if (( ${#missing_py[@]} )); then
   echo "bootstrap: pip installing ${missing_py[*]}"
