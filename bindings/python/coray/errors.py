@@ -72,7 +72,10 @@ class Error(Exception):
         # Pickled (e.g. by Dask, from a worker to the client) as class, message and
         # status, with the attributes (IOError's filename, errno): the same exception
         # comes back, never a pickling error in its place.
-        return (_rebuild_error, (type(self), self.message, int(self.status)), dict(self.__dict__))
+        state = dict(self.__dict__)
+        if isinstance(self, OSError):  # OSError keeps these outside __dict__
+            state.update(filename=self.filename, errno=self.errno, strerror=self.strerror)
+        return (_rebuild_error, (type(self), self.message, int(self.status)), state)
 
 
 def _rebuild_error(cls: type, message: str, status: int) -> "Error":
