@@ -210,6 +210,11 @@ def test_bad_input_reports_the_scene_error(client, scene_path, tmp_path):
             dict(scene.iter_frames([{"lights": {"0": {"intensity": -5}}}]))
         with pytest.raises(coray.InvalidArgument, match="unknown key 'camra'"):
             dict(scene.iter_frames([{"camra": {}}]))
+        # A bad daylight fails its frame; the same worker's next frames are still right.
+        with pytest.raises(coray.InvalidArgument, match="month"):
+            dict(scene.iter_frames([{"daylight": {**DAYLIGHT, "month": 13}}]))
+        fb, _ = scene.render_tiled(tile=64)
+        assert same_bits(np.array(fb.rgba), local_render(scene_path))
     # A scene that does not parse: the loader's message, with the position.
     with pytest.raises(coray.ParseError, match=r"scene\.json:1:\d+: syntax error"):
         cd.ClusterScene(client, b'{"camera": {"position": [0, 0, 1], }')

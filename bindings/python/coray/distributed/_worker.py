@@ -140,7 +140,12 @@ class _Entry:
         if patch_key != self.patch_key or (self.daylight_key is not None and daylight_key is None):
             self._load(patch_key, patch)
         if daylight_key is not None and daylight_key != self.daylight_key:
-            self._set_daylight(daylight)
+            try:
+                self._set_daylight(daylight)
+            except BaseException:
+                # Half changed (the old sun gone, say): the next frame loads afresh.
+                self.patch_key = self.daylight_key = "<unknown>"
+                raise
             self.daylight_key = daylight_key
 
     def _set_daylight(self, daylight: Mapping[str, Any]) -> None:
