@@ -22,6 +22,7 @@ import coray.distributed as cd
 from coray.distributed import _worker
 from coray.distributed.cost import CostModel
 
+import distributed
 from distributed import Client, LocalCluster  # tools/bootstrap.sh installs dask[distributed]
 
 SCENE = {
@@ -321,3 +322,17 @@ def test_frame_descriptions_load_from_json(tmp_path):
         cd.load_frames("[{]")
     with pytest.raises(coray.InvalidArgument, match="frame 0 is int"):
         cd.load_frames([3])
+
+
+def test_a_second_client_in_the_process(client, scene_path):
+    # distributed.as_completed defaults to the last client made; a ClusterScene waits on
+    # its own client's loop, so a newer client elsewhere in the process changes nothing.
+    with Client(client.scheduler.address) as other:
+        assert distributed.default_client() is other
+        with cd.ClusterScene(client, scene_path) as scene:
+            fb, _ = scene.render_tiled(tile=64)
+            lux = scene.illuminance([[0, 0.01, 0]], [[0, 1, 0]])
+        with cd.ClusterScene(other, scene_path) as scene:
+            fb_other, _ = scene.render_tiled(tile=64)
+    assert same_bits(np.array(fb.rgba), np.array(fb_other.rgba))
+    assert lux.shape == (1,) and lux[0] > 0

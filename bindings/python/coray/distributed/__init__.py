@@ -214,6 +214,11 @@ class ClusterScene:
     def workers(self) -> int:
         return max(1, len(self.client.scheduler_info()["workers"]))
 
+    def _as_completed(self, futures: list[Any]) -> Any:
+        # On this client's loop: distributed.as_completed would take the default
+        # client's (the last one made), and wait forever with two clients in a process.
+        return _distributed().as_completed(futures, with_results=True, loop=self.client.loop)
+
     def _key(self, kind: str) -> str:
         return f"coray-{kind}-{self.digest}-{uuid.uuid4().hex[:8]}"
 
@@ -228,9 +233,9 @@ class ClusterScene:
 
     def cost_model(self, frame: Optional[Mapping[str, Any]] = None, probe_pixels: int = 16384,
                    overhead: Optional[float] = None) -> CostModel:
-        """The cost model of a frame here: a probe render of about probe_pixels pixels
-        on one worker (seconds per pixel) and the per-task overhead (measured with 100
-        no-op tasks unless given)."""
+        """The cost model of a frame here: about probe_pixels pixels of the frame
+        rendered on one worker as 64 x 64 windows spread over it (seconds per pixel) and
+        the per-task overhead (measured with 100 no-op tasks unless given)."""
         frame = dict(frame or {})
         measured = self.client.submit(_worker.probe, self.digest, frame, probe_pixels, pure=False,
                                       key=self._key("probe")).result()
@@ -286,7 +291,7 @@ class ClusterScene:
         rgba = fb.rgba
         update = _bar(progress, len(futures), "coray tiles")
         done = 0
-        for _future, (x, y, pixels) in _distributed().as_completed(futures, with_results=True):
+        for _future, (x, y, pixels) in self._as_completed(futures):
             rgba[y:y + pixels.shape[0], x:x + pixels.shape[1]] = pixels
             done += 1
             update(done)
@@ -311,7 +316,7 @@ class ClusterScene:
         update = _bar(progress, len(futures), "coray frames")
         done = 0
         try:
-            for _future, (index, rgba) in _distributed().as_completed(futures, with_results=True):
+            for _future, (index, rgba) in self._as_completed(futures):
                 done += 1
                 update(done)
                 yield index, rgba
@@ -366,7 +371,7 @@ class ClusterScene:
                    for i in range(0, count, chunk)]
         out = np.empty(count, dtype=np.float32)
         update = _bar(progress, len(futures), "coray lux")
-        for done, (_f, (first, lux)) in enumerate(_distributed().as_completed(futures, with_results=True), 1):
+        for done, (_f, (first, lux)) in enumerate(self._as_completed(futures), 1):
             out[first:first + len(lux)] = lux
             update(done)
         return out
@@ -394,7 +399,7 @@ class ClusterScene:
                    for i in range(0, len(times), chunk)]
         out = np.empty((len(times), len(p)), dtype=np.float32)
         update = _bar(progress, len(futures), "coray daylight")
-        for done, (_f, (first, lux)) in enumerate(_distributed().as_completed(futures, with_results=True), 1):
+        for done, (_f, (first, lux)) in enumerate(self._as_completed(futures), 1):
             out[first:first + len(lux)] = lux
             update(done)
         return out

@@ -337,24 +337,33 @@ def daylight_chunk(digest: str, first_time: int, daylights: list[Mapping[str, An
 
 
 def probe(digest: str, frame: Mapping[str, Any], pixels: int) -> dict[str, float]:
-    """The cost model's measurement: the frame rendered at a reduced size of about
-    `pixels` pixels, timed (after the scene is loaded)."""
+    """The cost model's measurement: about `pixels` pixels of the frame at its own
+    resolution, as 64 x 64 windows spread evenly over its tile grid (so that coherence
+    and detail are those of the real tiles), timed after the scene is loaded."""
     e = entry(digest)
     with e.lock:
         e.apply(frame)
         settings = frame_settings(e, frame)
-        scale = min(1.0, (pixels / float(settings.width * settings.height)) ** 0.5)
-        w, h = max(1, round(settings.width * scale)), max(1, round(settings.height * scale))
+        columns, rows = -(-settings.width // 64), -(-settings.height // 64)
+        count = max(1, min(columns * rows, pixels // 4096))
+        picks = sorted({int((k + 0.5) * columns * rows / count) for k in range(count)})
         camera = frame_camera(e, frame)
         assert e.loaded is not None
+        seconds = 0.0
+        done = 0
         try:
-            start = time.perf_counter()
-            fb, _stats = coray.render(e.loaded.scene, camera, None, dataclasses.replace(settings, width=w, height=h))
-            seconds = time.perf_counter() - start
-            fb.release()
+            for index in picks:
+                x, y = 64 * (index % columns), 64 * (index // columns)
+                w, h = min(64, settings.width - x), min(64, settings.height - y)
+                fb = coray.Framebuffer(e.device, w, h)
+                start = time.perf_counter()
+                coray.render(e.loaded.scene, camera, fb, settings.window(x, y))
+                seconds += time.perf_counter() - start
+                done += w * h
+                fb.release()
         finally:
             camera.release()
-    return {"seconds": seconds, "pixels": float(w * h)}
+    return {"seconds": seconds, "pixels": float(done)}
 
 
 def noop(i: int) -> int:

@@ -5,8 +5,8 @@ A task of p pixels costs its worker
     t(p) = task_overhead + p * seconds_per_pixel
 
 (task_overhead: scheduling, the task's message, unpickling, the result's way back,
-measured with tasks that do nothing; seconds_per_pixel: a probe render of the frame at
-a reduced size on one worker). The client receives every result and writes it into
+measured with tasks that do nothing; seconds_per_pixel: 64 x 64 windows of the frame
+spread over it, rendered on one worker). The client receives every result and writes it into
 the framebuffer, 16 bytes a pixel at client_bytes_per_second, once whatever the tiles.
 A frame of n tiles of side s on w workers runs in waves of w tasks:
 
