@@ -48,6 +48,7 @@ PLOTS=(
 # Python scripts, run as: python3 SCRIPT --out OUT_DIR (paths from the repository root).
 SCRIPTS=(
   "bindings/python/bench_overhead.py"
+  "bench/distributed_bench.py"
 )
 
 mkdir -p "$OUT_DIR" || exit 1
