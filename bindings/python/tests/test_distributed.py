@@ -135,6 +135,15 @@ def test_the_scene_is_loaded_once_per_worker(client, scene_path):
     # close() unloads it everywhere.
     left = client.run(lambda d=digest: d in _worker._SCENES or d in _worker._SOURCES)
     assert not any(left.values())
+    # Two open on the same scene share it; it goes with the last.
+    with cd.ClusterScene(client, scene_path) as first:
+        with cd.ClusterScene(client, scene_path) as second:
+            assert first.digest == second.digest
+            first.render_tiled(tile=64)
+        fb, _ = first.render_tiled(tile=64)  # still there after the second closed
+        assert same_bits(np.array(fb.rgba), local_render(scene_path))
+    left = client.run(lambda d=digest: d in _worker._SCENES or d in _worker._SOURCES)
+    assert not any(left.values())
 
 
 def test_frames_camera_daylight_instances_lights(client, scene_path, tmp_path):

@@ -19,6 +19,7 @@ import shutil
 import tempfile
 import threading
 import time
+import uuid
 from typing import Any, Mapping, Optional
 
 import numpy as np
@@ -35,6 +36,7 @@ except ImportError:  # pragma: no cover - coray.distributed needs distributed an
 
 
 _SOURCES: dict[str, SceneSource] = {}     # digest -> files, set by the plugin
+_PLUGINS: dict[str, set[str]] = {}        # digest -> names of the plugins that hold it
 _SCENES: dict[str, "_Entry"] = {}         # digest -> the loaded scene
 _REGISTRY_LOCK = threading.Lock()
 
@@ -45,13 +47,22 @@ class ScenePlugin(WorkerPlugin):  # type: ignore[misc,valid-type]
 
     def __init__(self, source: SceneSource) -> None:
         self.source = source
-        self.name = f"coray-scene-{source.digest}"
+        # One name per ClusterScene: two open on the same scene share its loaded copy,
+        # which goes when the last of them closes.
+        self.name = f"coray-scene-{source.digest}-{uuid.uuid4().hex[:8]}"
 
     def setup(self, worker: Any = None) -> None:
         with _REGISTRY_LOCK:
             _SOURCES[self.source.digest] = self.source
+            _PLUGINS.setdefault(self.source.digest, set()).add(self.name)
 
     def teardown(self, worker: Any = None) -> None:
+        with _REGISTRY_LOCK:
+            holders = _PLUGINS.get(self.source.digest, set())
+            holders.discard(self.name)
+            if holders:
+                return
+            _PLUGINS.pop(self.source.digest, None)
         forget(self.source.digest)
 
 
