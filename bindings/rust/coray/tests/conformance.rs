@@ -1128,8 +1128,8 @@ fn run_step(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<O
         "framebuffer_compare" => {
             known_fields(step, &["framebuffer", "reference", "x", "y"], "framebuffer_compare", where_)?;
             let (x0, y0) = (u32_of(field(step, "x")?)?, u32_of(field(step, "y")?)?);
-            let fb = live!(h, step, "framebuffer", Framebuffer);
-            let reference = live!(h, step, "reference", Framebuffer);
+            let fb = live_clone!(h, step, "framebuffer", Framebuffer);
+            let reference = live_clone!(h, step, "reference", Framebuffer);
             if x0 + fb.width() > reference.width() || y0 + fb.height() > reference.height() {
                 return Err(format!("{where_}: the framebuffer does not fit the reference at (x, y)"));
             }
