@@ -1128,15 +1128,21 @@ fn run_step(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<O
         "framebuffer_compare" => {
             known_fields(step, &["framebuffer", "reference", "x", "y"], "framebuffer_compare", where_)?;
             let (x0, y0) = (u32_of(field(step, "x")?)?, u32_of(field(step, "y")?)?);
-            let fb = live_clone!(h, step, "framebuffer", Framebuffer);
-            let reference = live_clone!(h, step, "reference", Framebuffer);
-            if x0 + fb.width() > reference.width() || y0 + fb.height() > reference.height() {
+            // The reference's rows first (one live! borrow of the handles at a time).
+            let (ref_width, ref_height, want) = {
+                let reference = live!(h, step, "reference", Framebuffer);
+                let view = reference.rgba().map_err(|e| e.to_string())?;
+                let rows: Vec<Vec<[f32; 4]>> = view.rows().map(|r| r.to_vec()).collect();
+                (reference.width(), reference.height(), rows)
+            };
+            let fb = live!(h, step, "framebuffer", Framebuffer);
+            if x0 + fb.width() > ref_width || y0 + fb.height() > ref_height {
                 return Err(format!("{where_}: the framebuffer does not fit the reference at (x, y)"));
             }
-            let (got, want) = (fb.rgba().map_err(|e| e.to_string())?, reference.rgba().map_err(|e| e.to_string())?);
+            let got = fb.rgba().map_err(|e| e.to_string())?;
             for y in 0..fb.height() {
                 let a = got.row(y);
-                let b = &want.row(y0 + y)[x0 as usize..(x0 + fb.width()) as usize];
+                let b = &want[(y0 + y) as usize][x0 as usize..(x0 + fb.width()) as usize];
                 let same = a.iter().zip(b).all(|(p, q)| p.iter().zip(q).all(|(u, v)| u.to_bits() == v.to_bits()));
                 if !same {
                     return Err(format!("{where_}: row {y} differs from the reference's row {}", y0 + y));
