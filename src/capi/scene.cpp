@@ -21,29 +21,38 @@ void Scene::set_flags(uint32_t flags) {
   flags_ = flags;
 }
 
-namespace {
-
-// The lowest free slot of an id table (null entries are free).
+// The lowest free id: free ids wait in a min-heap (stale entries, ids reused or
+// trimmed off the end since, are dropped when met), so attach and detach are
+// O(log N) and attaching N instances is O(N log N), not O(N^2).
 template <class T>
-uint32_t insert_lowest_free(std::vector<std::shared_ptr<T>>& table, std::shared_ptr<T> item, const char* what) {
-  for (std::size_t i = 0; i < table.size(); ++i) {
-    if (!table[i]) {
-      table[i] = std::move(item);
-      return uint32_t(i);
+uint32_t IdTable<T>::insert(std::shared_ptr<T> item, const char* what) {
+  while (!free_.empty()) {
+    const uint32_t id = free_.top();
+    free_.pop();
+    if (id < items_.size() && !items_[id]) {
+      items_[id] = std::move(item);
+      return id;
     }
   }
-  if (table.size() >= CORAY_INVALID_ID - 1) fail(CORAY_ERROR_OUT_OF_MEMORY, "scene has too many %s", what);
-  table.push_back(std::move(item));
-  return uint32_t(table.size() - 1);
+  if (items_.size() >= CORAY_INVALID_ID - 1) fail(CORAY_ERROR_OUT_OF_MEMORY, "scene has too many %s", what);
+  items_.push_back(std::move(item));
+  return uint32_t(items_.size() - 1);
 }
 
 template <class T>
-void erase_id(std::vector<std::shared_ptr<T>>& table, uint32_t id, const char* argument) {
-  if (id >= table.size() || !table[id])
+void IdTable<T>::erase(uint32_t id, const char* argument) {
+  if (id >= items_.size() || !items_[id])
     fail(CORAY_ERROR_INVALID_ARGUMENT, "%s = %u is not attached to this scene", argument, id);
-  table[id].reset();
-  while (!table.empty() && !table.back()) table.pop_back();
+  items_[id].reset();
+  free_.push(id);
+  while (!items_.empty() && !items_.back()) items_.pop_back();
+  if (items_.empty()) free_ = {};
 }
+
+template class IdTable<Instance>;
+template class IdTable<Light>;
+
+namespace {
 
 // The scenes the calling thread is rendering (nested renders from progress callbacks
 // make it a stack).
@@ -59,20 +68,18 @@ void wait_for_readers(const std::atomic<int32_t>& access, int32_t committing_bit
 
 }  // namespace
 
-uint32_t Scene::attach(std::shared_ptr<Instance> instance) {
-  return insert_lowest_free(attachments_, std::move(instance), "instances");
-}
+uint32_t Scene::attach(std::shared_ptr<Instance> instance) { return attachments_.insert(std::move(instance), "instances"); }
 
-void Scene::detach(uint32_t instance_id) { erase_id(attachments_, instance_id, "instance_id"); }
+void Scene::detach(uint32_t instance_id) { attachments_.erase(instance_id, "instance_id"); }
 
 uint32_t Scene::attach_light(std::shared_ptr<Light> light) {
   for (std::size_t i = 0; i < lights_.size(); ++i)
     if (lights_[i] == light)
       fail(CORAY_ERROR_INVALID_ARGUMENT, "light is already attached to this scene (light id %zu)", i);
-  return insert_lowest_free(lights_, std::move(light), "lights");
+  return lights_.insert(std::move(light), "lights");
 }
 
-void Scene::detach_light(uint32_t light_id) { erase_id(lights_, light_id, "light_id"); }
+void Scene::detach_light(uint32_t light_id) { lights_.erase(light_id, "light_id"); }
 
 std::unique_ptr<RenderScene> Scene::snapshot_shading(std::vector<InstanceInput>& inputs,
                                                      const std::vector<std::shared_ptr<Instance>>& instances) const {
@@ -123,6 +130,14 @@ void Scene::commit() {
       fail(CORAY_ERROR_INVALID_OPERATION,
            "this thread is rendering the scene (a progress callback cannot commit it: the commit would wait for "
            "the render)");
+  // One commit of a scene at a time (coray.h, "Threading"): a second thread that
+  // starts one while another runs is refused at once rather than racing it.
+  if (commit_running_.exchange(true, std::memory_order_acquire))
+    fail(CORAY_ERROR_INVALID_OPERATION, "another thread is committing this scene; commits must be serialized");
+  struct CommitRunning {
+    std::atomic<bool>& flag;
+    ~CommitRunning() { flag.store(false, std::memory_order_release); }
+  } commit_running{commit_running_};
   auto start = std::chrono::steady_clock::now();
   std::vector<InstanceInput> inputs;
   std::vector<std::shared_ptr<Instance>> instances;  // parallel to inputs
@@ -157,20 +172,19 @@ void Scene::commit() {
 
   // Swap in: refuse new readers, wait for the running ones, swap, reopen. Readers
   // arriving meanwhile are refused.
-  int32_t before = access_.fetch_or(kCommitting, std::memory_order_acquire);
-  if (before & kCommitting)
-    fail(CORAY_ERROR_INVALID_OPERATION, "another thread is committing this scene; commits must be serialized");
+  // (commit_running_ makes this thread the only one that sets kCommitting.)
+  access_.fetch_or(kCommitting, std::memory_order_acquire);
   wait_for_readers(access_, kCommitting);
   std::unique_ptr<const SceneAccel> previous = std::move(committed_);
   std::unique_ptr<const RenderScene> previous_render = std::move(render_);
   committed_ = std::move(built);
   render_ = std::move(render);
-  access_.fetch_and(~kCommitting, std::memory_order_release);
   committed_flags_ = flags_;
   committed_top_quality_ = top.quality;
   committed_triangles_ = triangles;
   top_build_seconds_ = seconds;
   ++commit_count_;
+  access_.fetch_and(~kCommitting, std::memory_order_release);
 }
 
 void Scene::fill_info(CoraySceneInfo& out) const {

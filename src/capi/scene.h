@@ -7,7 +7,9 @@
 // (reported), so nothing ever races a commit.
 #pragma once
 #include <atomic>
+#include <functional>
 #include <memory>
+#include <queue>
 #include <vector>
 
 #include "accel/scene_build.h"
@@ -16,6 +18,22 @@
 #include "render/render_scene.h"
 
 namespace coray {
+
+// Attachments by id: index = id, null = free; a new item takes the lowest free id.
+template <class T>
+class IdTable {
+ public:
+  uint32_t insert(std::shared_ptr<T> item, const char* what);  // throws OUT_OF_MEMORY when full
+  void erase(uint32_t id, const char* argument);                 // throws INVALID_ARGUMENT naming it
+  std::size_t size() const { return items_.size(); }
+  const std::shared_ptr<T>& operator[](std::size_t id) const { return items_[id]; }
+  auto begin() const { return items_.begin(); }
+  auto end() const { return items_.end(); }
+
+ private:
+  std::vector<std::shared_ptr<T>> items_;
+  std::priority_queue<uint32_t, std::vector<uint32_t>, std::greater<uint32_t>> free_;
+};
 
 class Scene final : public DeviceChild {
  public:
@@ -74,9 +92,10 @@ class Scene final : public DeviceChild {
   std::unique_ptr<RenderScene> snapshot_shading(std::vector<InstanceInput>& inputs,
                                                 const std::vector<std::shared_ptr<Instance>>& instances) const;
 
-  std::vector<std::shared_ptr<Instance>> attachments_;  // index = instance id; null = free
-  std::vector<std::shared_ptr<Light>> lights_;
-  std::shared_ptr<const EnvironmentLight> environment_;          // index = light id; null = free
+  IdTable<Instance> attachments_;  // by instance id
+  IdTable<Light> lights_;          // by light id
+  std::shared_ptr<const EnvironmentLight> environment_;
+  std::atomic<bool> commit_running_{false};  // a commit() is running (building or swapping)
   std::atomic<int32_t> access_{0};  // number of running readers, plus kCommitting
   // Swapped together while kCommitting is set; render_->accel points at committed_.
   std::unique_ptr<const SceneAccel> committed_;

@@ -186,6 +186,95 @@ static void query_racing_a_commit_is_reported(void** state) {
   CHECK_OK(coray_release(inst));
 }
 
+
+// Issue 17: two threads committing one scene both got CORAY_OK and raced on the
+// committed state (TSan: write/write). A commit that starts while another runs is
+// refused with CORAY_ERROR_INVALID_OPERATION (coray.h, "Threading"); the scene's
+// commit count is the number of commits that succeeded.
+static void concurrent_commits_of_one_scene_are_refused_not_raced(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  std::vector<CorayInstance> instances(64);
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    CHECK_OK(coray_instance_create(f->device, f->box, &instances[i]));
+    const float m[12] = {1, 0, 0, 3.0f * float(i), 0, 1, 0, 0, 0, 0, 1, 0};
+    CHECK_OK(coray_instance_set_transform(instances[i], m));
+    uint32_t id;
+    CHECK_OK(coray_scene_attach_instance(f->scene, instances[i], &id));
+  }
+  CoraySceneInfo before = CORAY_SCENE_INFO_INIT;
+  CHECK_OK(coray_scene_get_info(f->scene, &before));
+  const int kThreads = 4, kCommits = 200;
+  std::atomic<int> ready{0};
+  std::atomic<long> ok{0}, refused{0}, other{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&] {
+      ready++;
+      while (ready.load() < kThreads) std::this_thread::yield();
+      for (int i = 0; i < kCommits; ++i) {
+        const CorayStatus s = coray_scene_commit(f->scene);
+        if (s == CORAY_OK) ok++;
+        else if (s == CORAY_ERROR_INVALID_OPERATION && std::strstr(coray_last_error(), "another thread is committing"))
+          refused++;
+        else other++;
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  std::printf("concurrent commits: %ld ok, %ld refused\n", ok.load(), refused.load());
+  assert_int_equal(other.load(), 0);
+  assert_int_equal(ok.load() + refused.load(), long(kThreads) * kCommits);
+  assert_true(ok.load() > 0);
+  CoraySceneInfo after = CORAY_SCENE_INFO_INIT;
+  CHECK_OK(coray_scene_get_info(f->scene, &after));
+  assert_int_equal(after.commit_count - before.commit_count, uint64_t(ok.load()));
+  assert_int_equal(after.instance_count, instances.size());
+  // The committed state is whole: every instance's box is hit.
+  for (std::size_t i = 0; i < instances.size(); i += 9) {
+    CorayRay ray = make_ray(3.0f * float(i), 0, -5, 0, 0, 1);
+    CorayHit hit;
+    CHECK_OK(coray_intersect1(f->scene, &ray, &hit));
+    assert_int_equal(hit.instance_id, uint32_t(i));
+  }
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    CHECK_OK(coray_scene_detach_instance(f->scene, uint32_t(i)));
+    CHECK_OK(coray_release(instances[i]));
+  }
+  CHECK_OK(coray_scene_commit(f->scene));
+}
+
+// Issue 17: attaching took O(N) per instance (0.15 / 0.63 / 2.54 s for 25k / 50k /
+// 100k). Ids stay the lowest free ones through detaches and reattaches.
+static void attach_takes_the_lowest_free_id_at_any_count(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  CorayScene scene;
+  CHECK_OK(coray_scene_create(f->device, &scene));
+  CorayInstance inst;
+  CHECK_OK(coray_instance_create(f->device, f->box, &inst));
+  const uint32_t n = 100000;
+  uint32_t id = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    CHECK_OK(coray_scene_attach_instance(scene, inst, &id));
+    if (id != i) fail_msg("attachment %u got id %u", i, id);
+  }
+  for (uint32_t i : {70000u, 5u, 99999u, 12345u, 6u}) CHECK_OK(coray_scene_detach_instance(scene, i));
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_detach_instance(scene, 5));
+  CHECK_MESSAGE("instance_id = 5 is not attached");
+  for (uint32_t expected : {5u, 6u, 12345u, 70000u, 99999u, 100000u}) {
+    CHECK_OK(coray_scene_attach_instance(scene, inst, &id));
+    if (id != expected) fail_msg("got id %u, expected the lowest free %u", id, expected);
+  }
+  // Detach everything from the end: the table shrinks, and ids start again at 0.
+  for (uint32_t i = n + 1; i-- > 0;) CHECK_OK(coray_scene_detach_instance(scene, i));
+  CHECK_OK(coray_scene_attach_instance(scene, inst, &id));
+  assert_int_equal(id, 0);
+  CHECK_OK(coray_scene_commit(scene));
+  CoraySceneInfo info = CORAY_SCENE_INFO_INIT;
+  CHECK_OK(coray_scene_get_info(scene, &info));
+  assert_int_equal(info.instance_count, 1);
+  CHECK_OK(coray_release(inst));
+  CHECK_OK(coray_release(scene));
+}
+
 static void query_arguments_are_checked(void** state) {
   auto* f = static_cast<Fixture*>(*state);
   CHECK_OK(coray_scene_commit(f->scene));
@@ -543,6 +632,10 @@ int main(void) {
       cmocka_unit_test_setup_teardown(moving_an_instance_rebuilds_only_the_top_level, setup_scene_fixture, teardown_scene_fixture),
       cmocka_unit_test_setup_teardown(bad_transforms_are_rejected, setup_scene_fixture, teardown_scene_fixture),
       cmocka_unit_test_setup_teardown(commit_with_uncommitted_geometry_keeps_previous_state, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(concurrent_commits_of_one_scene_are_refused_not_raced, setup_scene_fixture,
+                                      teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(attach_takes_the_lowest_free_id_at_any_count, setup_scene_fixture,
+                                      teardown_scene_fixture),
       cmocka_unit_test_setup_teardown(query_racing_a_commit_is_reported, setup_scene_fixture, teardown_scene_fixture),
       cmocka_unit_test_setup_teardown(query_arguments_are_checked, setup_scene_fixture, teardown_scene_fixture),
       cmocka_unit_test_setup_teardown(packets_streams_and_all_hits_agree_with_single_rays, setup_scene_fixture, teardown_scene_fixture),
