@@ -208,7 +208,9 @@ typedef enum CorayDeviceProperty {
 /**
  * Error callback: receives every failing call's status and message, on the thread
  * that made the call. The message is valid only during the callback. It must not
- * call back into coray with the same device's objects being changed.
+ * call back into coray with the same device's objects being changed. A coray call
+ * that fails inside the callback is not reported to the callback again, and once the
+ * callback returns, coray_last_error() gives the outer call's message.
  */
 typedef void (*CorayErrorCallback)(void* user_data, CorayStatus status, const char* message);
 
@@ -219,6 +221,25 @@ typedef void (*CorayErrorCallback)(void* user_data, CorayStatus status, const ch
  *                                      CPU has and this build compiled)
  *   threads=N                          worker threads (default: all cores; 0 = all)
  *   verbose=0|1|2                      print what was chosen to stderr
+ *   max_file_bytes=N, max_image_texels=N, max_mesh_triangles=N,
+ *   max_polygon_vertices=N, max_json_depth=N   the limits below
+ * Limits: what a file may make the device's calls read or allocate
+ * (coray_scene_load and every file it reads, coray_texture_create_from_file,
+ * coray_material_create_from_brdf, coray_light_create_from_ies):
+ *   max_file_bytes        any one file's size; default 2^30 (1 GiB), 1..2^40
+ *   max_image_texels      width * height of an image file, checked from its header
+ *                         before decoding (a decoded texel is 16 bytes); default 2^27,
+ *                         1..2^28
+ *   max_mesh_triangles    triangles, and vertices, of one mesh of a scene file;
+ *                         default 2^27, 1..2^31
+ *   max_polygon_vertices  corners of one OBJ face (quads split along the shorter
+ *                         diagonal, larger faces fan-triangulated); default 2^20, 3..2^31
+ *   max_json_depth        nesting of arrays and objects in JSON scene and glTF files,
+ *                         checked before parsing; default 64, 1..512
+ * A file over a limit is refused: CORAY_ERROR_IO for max_file_bytes, else
+ * CORAY_ERROR_PARSE; the message names the path, the value and the limit. Only
+ * regular files are read: a folder, FIFO or device is CORAY_ERROR_IO ("not a regular
+ * file (a FIFO)"), refused without blocking.
  * On success *out_device receives one reference the caller owns.
  * Errors: CORAY_ERROR_INVALID_ARGUMENT for a NULL out_device, an unknown key or a bad
  *   value (the message names it); CORAY_ERROR_UNSUPPORTED for an ISA this CPU lacks
@@ -530,7 +551,8 @@ CORAY_API CorayStatus coray_scene_detach_instance(CorayScene scene, uint32_t ins
  * CORAY_ERROR_INVALID_OPERATION) queries that start during the swap.
  * Errors: CORAY_ERROR_INVALID_OPERATION if an attached instance's geometry has never
  *   been committed (the message names the instance id and geometry id), or if
- *   another thread is committing the same scene; CORAY_ERROR_OUT_OF_MEMORY. On any
+ *   another thread is committing the same scene (a commit that starts while another
+ *   runs is refused at once; the running one completes); CORAY_ERROR_OUT_OF_MEMORY. On any
  *   error the previous committed state stays and queries keep working.
  */
 CORAY_API CorayStatus coray_scene_commit(CorayScene scene);

@@ -9,7 +9,7 @@
 namespace coray {
 
 Device::Device(const DeviceConfig& config, const IsaKernels* kernels, int threads)
-    : Object(kType), kernels_(kernels), threads_(threads), verbose_(config.verbose),
+    : Object(kType), kernels_(kernels), threads_(threads), verbose_(config.verbose), read_limits_(config.limits),
       arena_(threads) {}
 
 void Device::set_error_callback(CorayErrorCallback callback, void* user_data) {
@@ -26,7 +26,16 @@ void Device::report_error(CorayStatus status, const char* message) {
     callback = callback_;
     user_data = callback_user_data_;
   }
-  if (callback) callback(user_data, status, message);
+  // A call that fails inside the callback is not reported to the callback again (it
+  // would recurse without end when the callback's own call always fails).
+  static thread_local bool t_in_callback = false;
+  if (callback && !t_in_callback) {
+    t_in_callback = true;
+    struct Reset {
+      ~Reset() { t_in_callback = false; }
+    } reset;
+    callback(user_data, status, message);
+  }
   if (verbose_ >= 1) std::fprintf(stderr, "coray: error: %s\n", message);
 }
 
@@ -34,7 +43,12 @@ CorayStatus report_failure(CallContext& context, CorayStatus status, const std::
   try {
     std::string text = std::string(context.function) + ": " + message;
     set_last_error(text);
-    if (context.device) context.device->report_error(status, text.c_str());
+    if (context.device) {
+      context.device->report_error(status, text.c_str());
+      // A failing coray call inside the callback set its own message: this call's
+      // failure is the one its caller reads.
+      set_last_error(text);
+    }
   } catch (...) {
     // Out of memory while reporting: the status still gets through.
   }

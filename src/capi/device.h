@@ -25,6 +25,8 @@ class Device final : public Object {
   const IsaKernels& kernels() const { return *kernels_; }
   int threads() const { return threads_; }
   int verbose() const { return verbose_; }
+  // The limits on what files may make the library read (config string, coray.h "Limits").
+  const ReadLimits& read_limits() const { return read_limits_; }
   // Builds run inside this arena, so they use at most threads() workers.
   tbb::task_arena& arena() { return arena_; }
 
@@ -37,6 +39,7 @@ class Device final : public Object {
   const IsaKernels* kernels_;
   int threads_;
   int verbose_;
+  ReadLimits read_limits_;
   tbb::task_arena arena_;
   std::atomic<uint32_t> next_geometry_id_{0};
   std::mutex callback_mutex_;

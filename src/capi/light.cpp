@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "capi/api_call.h"
+#include "image/file_read.h"
 #include "capi/desc_convert.h"
 #include "io/ies_file.h"
 
@@ -53,7 +54,7 @@ template <typename ReadProfile>
 CorayStatus create_ies_light(const char* function, CorayDevice device, const CorayLightDesc* desc,
                              CorayLight* out_light, const ReadProfile& read) {
   return api_call(function, [&](CallContext& call) {
-    call.get<Device>(device, "device");
+    Device& d = call.get<Device>(device, "device");
     require_pointer(out_light, "out_light");
     if (desc) {
       require_struct_size(desc->struct_size, "desc", "CorayLightDesc", sizeof(CorayLightDesc));
@@ -63,6 +64,7 @@ CorayStatus create_ies_light(const char* function, CorayDevice device, const Cor
     }
     std::shared_ptr<const Photometry> photometry;
     try {
+      const ReadLimitsScope limits(d.read_limits());  // the files read (the IES file, its TILT file)
       photometry = ies_photometry(read());
     } catch (const SceneFileError& e) {
       fail(e.kind() == SceneFileError::Kind::kIo ? CORAY_ERROR_IO : CORAY_ERROR_PARSE, "%s", e.what());

@@ -1,6 +1,7 @@
 #include "capi/material.h"
 
 #include "capi/api_call.h"
+#include "image/file_read.h"
 #include "capi/desc_convert.h"
 #include "io/brdf_file.h"
 
@@ -120,6 +121,7 @@ CorayStatus create_brdf_material(const char* function, CorayDevice device, const
     }
     std::shared_ptr<const BrdfTable> table;
     try {
+      const ReadLimitsScope limits(d.read_limits());
       table = read();
     } catch (const SceneFileError& e) {
       fail(e.kind() == SceneFileError::Kind::kIo ? CORAY_ERROR_IO : CORAY_ERROR_PARSE, "%s", e.what());

@@ -15,6 +15,7 @@
 #include "capi/camera.h"
 #include "capi/desc_convert.h"
 #include "capi/scene.h"
+#include "image/file_read.h"
 #include "io/scene_description.h"
 
 using namespace coray;
@@ -186,6 +187,7 @@ extern "C" CORAY_API CorayStatus coray_scene_load(CorayDevice device, const char
     if (tonemap) require_struct_size(tonemap->struct_size, "tonemap", "CorayTonemapDesc", sizeof(CorayTonemapDesc));
     std::shared_ptr<Device> owner = call.get_shared<Device>(device, "device");
 
+    const ReadLimitsScope limits(owner->read_limits());  // every file this load reads
     SceneDescription desc;
     try {
       desc = load_scene_file(path);
@@ -207,6 +209,15 @@ extern "C" CORAY_API CorayStatus coray_scene_load(CorayDevice device, const char
       camera = framing_camera(info, desc.render);
     }
     const std::string problem = check_camera(camera);
+    if (!problem.empty() && !desc.has_camera) {
+      CoraySceneInfo info = CORAY_SCENE_INFO_INIT;
+      loaded.scene->fill_info(info);
+      fail(CORAY_ERROR_PARSE,
+           "%s: the file has no camera, and none can frame the scene: its bounds [%g, %g, %g] .. [%g, %g, %g] are too "
+           "large or too far from the origin for float coordinates (%s); add a camera",
+           path, double(info.bounds_lo[0]), double(info.bounds_lo[1]), double(info.bounds_lo[2]),
+           double(info.bounds_hi[0]), double(info.bounds_hi[1]), double(info.bounds_hi[2]), problem.c_str());
+    }
     if (!problem.empty()) fail(CORAY_ERROR_PARSE, "%s: camera: %s", path, problem.c_str());
     auto camera_object = std::make_shared<Camera>(owner, camera);
 

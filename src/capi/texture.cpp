@@ -10,6 +10,7 @@
 
 #include "capi/api_call.h"
 #include "capi/desc_convert.h"
+#include "image/file_read.h"
 #include "image/image_read.h"
 
 namespace coray {
@@ -44,19 +45,15 @@ using namespace coray;
 
 namespace {
 
-// The whole file, or ApiFailure(CORAY_ERROR_IO) naming the path and the reason.
+// The whole file, or ApiFailure(CORAY_ERROR_IO) naming the path and the reason:
+// regular files only (a FIFO or a device is refused without blocking), within the
+// device's max_file_bytes (image/file_read.h).
 std::vector<uint8_t> read_file_bytes(const char* path) {
-  std::FILE* file = std::fopen(path, "rb");
-  if (!file) fail(CORAY_ERROR_IO, "path = \"%s\": cannot open: %s", path, std::strerror(errno));
-  std::vector<uint8_t> bytes;
-  uint8_t chunk[1 << 16];
-  std::size_t n;
-  while ((n = std::fread(chunk, 1, sizeof chunk, file)) > 0) bytes.insert(bytes.end(), chunk, chunk + n);
-  const bool failed = std::ferror(file) != 0;
-  const int error = errno;
-  std::fclose(file);
-  if (failed) fail(CORAY_ERROR_IO, "path = \"%s\": cannot read: %s", path, std::strerror(error));
-  return bytes;
+  try {
+    return read_regular_file(path, "image file");
+  } catch (const FileReadError& e) {
+    fail(CORAY_ERROR_IO, "path: %s", e.what());  // the message starts with the path
+  }
 }
 
 WrapMode wrap_from_c(const CorayTextureWrap& wrap, const char* argument) {  // by reference: see enum_value()
@@ -88,6 +85,7 @@ extern "C" CORAY_API CorayStatus coray_texture_create_from_file(CorayDevice devi
     if (encoding_value != CORAY_TEXTURE_SRGB && encoding_value != CORAY_TEXTURE_LINEAR)
       fail(CORAY_ERROR_INVALID_ARGUMENT, "encoding = %d is not a CorayTextureEncoding (0 srgb, 1 linear)",
            encoding_value);
+    const ReadLimitsScope limits(d.read_limits());  // the file's size, the image's texels
     std::vector<uint8_t> bytes = read_file_bytes(path);
     ImageRGBA image;
     try {

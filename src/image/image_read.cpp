@@ -1,8 +1,10 @@
 #include "image/image_read.h"
+#include "image/file_read.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -41,8 +43,88 @@ namespace {
 
 void check_size(const std::string& name, long long width, long long height) {
   if (width <= 0 || height <= 0) fail(name, "empty image (" + std::to_string(width) + " x " + std::to_string(height) + ")");
-  if (width > (1 << 24) || height > (1 << 24) || std::size_t(width) * std::size_t(height) > kMaxImageTexels)
-    fail(name, "image too large (" + std::to_string(width) + " x " + std::to_string(height) + ")");
+  const uint64_t limit = std::min<uint64_t>(current_read_limits().max_image_texels, kMaxImageTexels);
+  if (width > (1 << 24) || height > (1 << 24) || uint64_t(width) * uint64_t(height) > limit)
+    fail(name, "image too large (" + std::to_string(width) + " x " + std::to_string(height) +
+                   " texels, over the limit max_image_texels = " + std::to_string(limit) + ", device config)");
+}
+
+uint32_t load_be32(const uint8_t* p) {
+  return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | uint32_t(p[3]);
+}
+
+// The PNG header's size, checked before stb_image sees the file: stb_image's info call
+// reports a too-large header as "unknown image type" and its decoder reserves the
+// header's size before it reads any pixel data. Deflate expands at most 1032:1, so a
+// file too short to hold its header's pixels is refused as damaged (a 119-byte file
+// cannot make the decoder reserve gigabytes).
+void check_png_header(const uint8_t* data, std::size_t size, const std::string& name) {
+  if (size < 33 || std::memcmp(data + 12, "IHDR", 4) != 0) fail(name, "cannot decode PNG: no IHDR header");
+  const uint32_t width = load_be32(data + 16), height = load_be32(data + 20);
+  check_size(name, width, height);
+  const unsigned bits = data[24], colour = data[25];
+  const unsigned channels = colour == 2 ? 3 : colour == 4 ? 2 : colour == 6 ? 4 : 1;
+  const uint64_t row_bytes = 1 + (uint64_t(width) * channels * std::max(bits, 1u) + 7) / 8;
+  const uint64_t raw_bytes = row_bytes * height;
+  if (raw_bytes > uint64_t(size) * 1032 + 65536)
+    fail(name, "cannot decode PNG: the file (" + std::to_string(size) + " bytes) is too short for its " +
+                   std::to_string(width) + " x " + std::to_string(height) +
+                   " header (damaged or truncated; deflate expands at most 1032:1)");
+}
+
+// Radiance HDR: walks the scanlines as stb_image decodes them (flat RGBE or the new
+// run-length form) and refuses a file whose data ends early: stb_image reads past the
+// end as zeros and would return a partly black image without a word.
+void check_hdr_complete(const uint8_t* data, std::size_t size, const std::string& name) {
+  // The header: lines up to an empty one, then the resolution line.
+  std::size_t pos = 0;
+  const auto next_line = [&](std::string& line) {
+    const uint8_t* end = static_cast<const uint8_t*>(std::memchr(data + pos, '\n', size - pos));
+    if (!end) return false;
+    line.assign(reinterpret_cast<const char*>(data + pos), std::size_t(end - (data + pos)));
+    pos = std::size_t(end - data) + 1;
+    return true;
+  };
+  std::string line;
+  do {
+    if (!next_line(line)) return;  // stb_image reports the damaged header
+  } while (!line.empty());
+  int height = 0, width = 0;
+  if (!next_line(line) || std::sscanf(line.c_str(), "-Y %d +X %d", &height, &width) != 2 || width <= 0 || height <= 0)
+    return;
+  check_size(name, width, height);
+  const auto truncated = [&](int y) {
+    fail(name, "truncated HDR: the pixel data ends in scanline " + std::to_string(y) + " of " + std::to_string(height) +
+                   " (" + std::to_string(size) + " bytes)");
+  };
+  for (int y = 0; y < height; ++y) {
+    const bool rle_possible = width >= 8 && width < 32768;
+    if (rle_possible && size - pos < 4) truncated(y);
+    if (!rle_possible || data[pos] != 2 || data[pos + 1] != 2 || (data[pos + 2] & 0x80)) {
+      // Flat from here to the end of the image (stb_image decodes the rest so).
+      const uint64_t needed = (uint64_t(height - y) * uint64_t(width)) * 4;
+      if (needed > size - pos) truncated(y);
+      return;
+    }
+    if ((int(data[pos + 2]) << 8 | data[pos + 3]) != width) return;  // stb_image reports the bad length
+    pos += 4;
+    for (int component = 0; component < 4; ++component) {
+      for (int x = 0; x < width;) {
+        if (pos >= size) truncated(y);
+        int count = data[pos++];
+        if (count > 128) {
+          count -= 128;
+          if (pos >= size) truncated(y);
+          ++pos;
+        } else {
+          if (std::size_t(count) > size - pos) truncated(y);
+          pos += std::size_t(count);
+        }
+        if (count == 0 || count > width - x) return;  // stb_image reports the bad run
+        x += count;
+      }
+    }
+  }
 }
 
 bool starts_with(const uint8_t* data, std::size_t size, const char* magic, std::size_t n) {
@@ -58,6 +140,8 @@ struct StbFree {
 ImageRGBA read_stb(const uint8_t* data, std::size_t size, const std::string& name, ImageFileFormat format) {
   if (size > std::size_t(std::numeric_limits<int>::max())) fail(name, "file too large");
   const int len = static_cast<int>(size);
+  if (format == ImageFileFormat::kPng) check_png_header(data, size, name);
+  if (format == ImageFileFormat::kHdr) check_hdr_complete(data, size, name);
   int w = 0, h = 0, channels = 0;
   if (!stbi_info_from_memory(data, len, &w, &h, &channels))
     fail(name, std::string("cannot decode ") + (format == ImageFileFormat::kHdr ? "HDR" : format == ImageFileFormat::kPng ? "PNG" : "JPEG") +
@@ -185,13 +269,7 @@ ImageRGBA read_image_memory(const uint8_t* data, std::size_t size, const std::st
 }
 
 ImageRGBA read_image(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) fail(path, "cannot open file");
-  const std::streamoff size = in.tellg();
-  if (size < 0) fail(path, "cannot read file");
-  std::vector<uint8_t> bytes(static_cast<std::size_t>(size));
-  in.seekg(0);
-  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size)) fail(path, "cannot read file");
+  const std::vector<uint8_t> bytes = read_regular_file(path, "image file");  // FileReadError names the path
   return read_image_memory(bytes.data(), bytes.size(), path);
 }
 

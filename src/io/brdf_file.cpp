@@ -1,4 +1,5 @@
 #include "io/brdf_file.h"
+#include "io/scene_path.h"
 #include "math/constants.h"
 #include "math/number_text.h"
 
@@ -22,14 +23,8 @@ constexpr const char* kTextMagic = "coray_brdf_text";
   throw SceneFileError(SceneFileError::Kind::kParse, where + ": " + message);
 }
 
-std::string read_whole_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneFileError(SceneFileError::Kind::kIo, path + ": cannot open: " + std::strerror(errno));
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw SceneFileError(SceneFileError::Kind::kIo, path + ": read error");
-  return s.str();
-}
+// Regular files only, within max_file_bytes (a folder, FIFO or device is kIo naming it).
+std::string read_whole_file(const std::string& path) { return read_file_text(path, "BRDF file"); }
 
 std::string degrees_text(double rad) {
   std::ostringstream s;

@@ -1,4 +1,5 @@
 #include "io/ies_file.h"
+#include "io/scene_path.h"
 #include "math/number_text.h"
 
 #include <algorithm>
@@ -479,19 +480,10 @@ IesProfile parse_impl(const std::string& text, const std::string& name, const Ti
 }
 
 std::string read_whole_file(const std::string& path, const std::string& what) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw SceneFileError(SceneFileError::Kind::kIo, path + ": cannot open " + what + " (it is a folder)");
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw SceneFileError(SceneFileError::Kind::kIo, path + ": cannot open " + what + " (" + std::strerror(errno) + ")");
-  f.seekg(0, std::ios::end);
-  const std::streamoff size = f.tellg();
-  if (size < 0) throw SceneFileError(SceneFileError::Kind::kIo, path + ": cannot read " + what);
-  if (std::size_t(size) > kMaxFileBytes)
-    throw SceneFileError(SceneFileError::Kind::kParse, path + ": " + what + " of " + std::to_string(size) + " bytes is larger than 256 MiB");
-  f.seekg(0, std::ios::beg);
-  std::string text(std::size_t(size), '\0');
-  if (size > 0 && !f.read(text.data(), size)) throw SceneFileError(SceneFileError::Kind::kIo, path + ": cannot read " + what);
+  std::string text = read_file_text(path, what.c_str());  // regular files only, within max_file_bytes
+  if (text.size() > kMaxFileBytes)
+    throw SceneFileError(SceneFileError::Kind::kParse, path + ": " + what + " of " + std::to_string(text.size()) +
+                                                           " bytes is larger than 256 MiB");
   return text;
 }
 

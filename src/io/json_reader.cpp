@@ -6,6 +6,7 @@
 #include <regex>
 #include <unordered_set>
 
+#include "image/file_read.h"
 #include "io/scene_description.h"
 
 namespace coray {
@@ -15,18 +16,6 @@ using Json = nlohmann::json;
 
 [[noreturn]] void fail_json(const std::string& message) {
   throw SceneFileError(SceneFileError::Kind::kParse, message);
-}
-
-// "line:column" (1-based) of the byte at `offset` (0-based; the end of the text is allowed).
-std::string json_line_column(const std::string& text, std::size_t offset) {
-  offset = std::min(offset, text.size());
-  std::size_t line = 1, line_start = 0;
-  for (std::size_t i = 0; i < offset; ++i)
-    if (text[i] == '\n') {
-      ++line;
-      line_start = i + 1;
-    }
-  return std::to_string(line) + ":" + std::to_string(offset - line_start + 1);
 }
 
 // nlohmann's message without its "[json.exception...] parse error at line 1, column 2: "
@@ -72,6 +61,37 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 }  // namespace
 
+std::string json_line_column(std::string_view text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  std::size_t line = 1, line_start = 0;
+  for (std::size_t i = 0; i < offset; ++i)
+    if (text[i] == '\n') {
+      ++line;
+      line_start = i + 1;
+    }
+  return std::to_string(line) + ":" + std::to_string(offset - line_start + 1);
+}
+
+std::size_t json_depth_exceeded_at(std::string_view text, uint32_t max_depth) {
+  uint64_t depth = 0;
+  bool in_string = false, escaped = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_depth) return i;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return std::string_view::npos;
+}
+
 std::string format_float(float v) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
@@ -92,38 +112,70 @@ std::string json_pointer_child(const std::string& pointer, std::size_t index) {
   return pointer + "/" + std::to_string(index);
 }
 
-Json parse_json_text(const std::string& text, const std::string& file_name) {
-  std::vector<OpenJsonContainer> open;
-  auto note_child = [&open] {
-    if (!open.empty() && !open.back().is_object) ++open.back().index;
-  };
-  const Json::parser_callback_t callback = [&](int, Json::parse_event_t event, Json& parsed) -> bool {
-    switch (event) {
-      case Json::parse_event_t::object_start:
-      case Json::parse_event_t::array_start:
-        note_child();
-        if (open.size() >= std::size_t(kMaxJsonDepth))
-          fail_json(file_name + ": " + open_containers_pointer(open, open.size()) + ": nesting deeper than " +
-                     std::to_string(kMaxJsonDepth) + " levels");
-        open.push_back({event == Json::parse_event_t::object_start, -1, {}, {}});
-        break;
-      case Json::parse_event_t::key: {
-        OpenJsonContainer& object = open.back();
-        const std::string& key = parsed.get_ref<const std::string&>();
-        if (!object.keys.insert(key).second)
-          fail_json(file_name + ": " + json_pointer_child(open_containers_pointer(open, open.size() - 1), key) +
-                     ": duplicate key \"" + key + "\"");
-        object.key = key;
-        break;
-      }
-      case Json::parse_event_t::value: note_child(); break;
-      case Json::parse_event_t::object_end:
-      case Json::parse_event_t::array_end: open.pop_back(); break;
-    }
+// A SAX pass before the DOM is built: nesting deeper than the limit and duplicate
+// keys fail, with the JSON pointer of where they are. (nlohmann's callback parser
+// would do this in one pass, but it scans an object's parent at the end of every
+// object: quadratic in an array of objects, seconds for 80k instances.)
+class JsonStructureCheck {
+ public:
+  using number_integer_t = Json::number_integer_t;
+  using number_unsigned_t = Json::number_unsigned_t;
+  using number_float_t = Json::number_float_t;
+  using string_t = Json::string_t;
+  using binary_t = Json::binary_t;
+
+  JsonStructureCheck(const std::string& file_name, std::size_t max_depth) : file_name_(file_name), max_depth_(max_depth) {}
+
+  bool null() { return value(); }
+  bool boolean(bool) { return value(); }
+  bool number_integer(number_integer_t) { return value(); }
+  bool number_unsigned(number_unsigned_t) { return value(); }
+  bool number_float(number_float_t, const string_t&) { return value(); }
+  bool string(string_t&) { return value(); }
+  bool binary(binary_t&) { return value(); }
+  bool start_object(std::size_t) { return open(true); }
+  bool start_array(std::size_t) { return open(false); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool key(string_t& key) {
+    OpenJsonContainer& object = open_.back();
+    if (!object.keys.insert(key).second)
+      fail_json(file_name_ + ": " + json_pointer_child(open_containers_pointer(open_, open_.size() - 1), key) +
+                ": duplicate key \"" + key + "\"");
+    object.key = key;
     return true;
-  };
+  }
+  // A syntax error ends the pass; the DOM parse that follows reports it.
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) { return false; }
+
+ private:
+  bool value() {
+    if (!open_.empty() && !open_.back().is_object) ++open_.back().index;
+    return true;
+  }
+  bool open(bool is_object) {
+    value();
+    if (open_.size() >= max_depth_)
+      fail_json(file_name_ + ": " + open_containers_pointer(open_, open_.size()) + ": nesting deeper than " +
+                std::to_string(max_depth_) + " levels (the limit max_json_depth, device config)");
+    open_.push_back({is_object, -1, {}, {}});
+    return true;
+  }
+  bool close() {
+    open_.pop_back();
+    return true;
+  }
+
+  const std::string& file_name_;
+  std::size_t max_depth_;
+  std::vector<OpenJsonContainer> open_;
+};
+
+Json parse_json_text(const std::string& text, const std::string& file_name) {
+  JsonStructureCheck check(file_name, current_read_limits().max_json_depth);
+  Json::sax_parse(text, &check, nlohmann::detail::input_format_t::json, /*strict=*/true, /*ignore_comments=*/false);
   try {
-    return Json::parse(text, callback, /*allow_exceptions=*/true, /*ignore_comments=*/false);
+    return Json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/false);
   } catch (const Json::parse_error& e) {
     // e.byte counts from 1 and points at the offending character.
     fail_json(file_name + ":" + json_line_column(text, e.byte == 0 ? 0 : e.byte - 1) + ": " + strip_nlohmann_prefix(e.what()));

@@ -13,6 +13,7 @@
 #include <initializer_list>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -22,9 +23,18 @@ namespace coray {
 
 // Parses JSON text (RFC 8259, UTF-8). Throws SceneFileError kParse naming
 // `file_name` and the line:column of a syntax error, or the pointer of a duplicate
-// key. Nesting deeper than kMaxJsonDepth is rejected (no recursion can overflow).
-constexpr int kMaxJsonDepth = 64;
+// key. Nesting deeper than the max_json_depth limit in effect (image/file_read.h,
+// default 64) is rejected before any value is built (no recursion can overflow).
 nlohmann::json parse_json_text(const std::string& text, const std::string& file_name);
+
+// The byte offset of the first '[' or '{' that opens a container deeper than
+// max_depth levels, scanning text as JSON (brackets inside strings do not count), or
+// npos when none does. Linear, no recursion, no allocation: a guard for parsers that
+// recurse (tinygltf's).
+std::size_t json_depth_exceeded_at(std::string_view text, uint32_t max_depth);
+
+// "line:column" (1-based) of the byte at `offset` of text.
+std::string json_line_column(std::string_view text, std::size_t offset);
 
 // The shortest decimal that reads back as the same float ("1.5", "inf"), for messages.
 std::string format_float(float v);

@@ -1,4 +1,5 @@
 #include "io/mesh_file.h"
+#include "image/file_read.h"
 
 #include <stdexcept>
 
@@ -11,7 +12,13 @@ TriangleMeshData load_obj_mesh(const std::string& path) {
   config.triangulate = true;
   config.vertex_color = false;
   tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(path, config)) {
+  std::string text;
+  try {
+    text = read_regular_file_text(path, "OBJ file");  // regular files only, within max_file_bytes
+  } catch (const FileReadError& e) {
+    throw std::runtime_error(e.what());
+  }
+  if (!reader.ParseFromString(text, "", config)) {
     std::string why = reader.Error().empty() ? "cannot be parsed" : reader.Error();
     while (!why.empty() && (why.back() == '\n' || why.back() == '\r')) why.pop_back();
     throw std::runtime_error(path + ": " + why);

@@ -63,7 +63,7 @@ MeshData make_box(const float lo[3], const float hi[3]) {
   for (int axis = 0; axis < 3; ++axis) {
     for (int side = 0; side < 2; ++side) {
       float center[3], normal[3] = {0, 0, 0}, u_axis[3] = {0, 0, 0}, corners[4][3];
-      for (int i = 0; i < 3; ++i) center[i] = 0.5f * (lo[i] + hi[i]);
+      for (int i = 0; i < 3; ++i) center[i] = float(0.5 * (double(lo[i]) + double(hi[i])));  // no overflow near 3e38
       center[axis] = side ? hi[axis] : lo[axis];
       normal[axis] = side ? 1.0f : -1.0f;
       // A unit quad gives the face's orientation (its in-plane axes are world axes for an
@@ -72,7 +72,11 @@ MeshData make_box(const float lo[3], const float hi[3]) {
       for (auto& corner : corners)
         for (int i = 0; i < 3; ++i)
           if (i != axis) corner[i] = corner[i] < center[i] ? lo[i] : hi[i];
-      append_mesh(box, make_quad(corners, uv_repeat));
+      MeshData face = make_quad(corners, uv_repeat);
+      // The face's normal is the axis: exact, whatever the box's magnitude.
+      for (std::size_t v = 0; v < face.normals.size(); v += 3)
+        for (int i = 0; i < 3; ++i) face.normals[v + i] = normal[i];
+      append_mesh(box, std::move(face));
     }
   }
   return box;
@@ -81,7 +85,16 @@ MeshData make_box(const float lo[3], const float hi[3]) {
 MeshData make_quad(const float corners[4][3], const float uv_repeat[2]) {
   MeshData mesh;
   const Vec3f p0 = generator_vec(corners[0]), p1 = generator_vec(corners[1]), p2 = generator_vec(corners[2]), p3 = generator_vec(corners[3]);
-  const Vec3f n = normalize(cross(p2 - p0, p3 - p1));
+  // The diagonals' cross product in double: float would overflow for corners beyond
+  // about 1e19 and give a NaN normal.
+  double d[2][3], c[3];
+  for (int i = 0; i < 3; ++i) {
+    d[0][i] = double(corners[2][i]) - double(corners[0][i]);
+    d[1][i] = double(corners[3][i]) - double(corners[1][i]);
+  }
+  for (int i = 0; i < 3; ++i) c[i] = d[0][(i + 1) % 3] * d[1][(i + 2) % 3] - d[0][(i + 2) % 3] * d[1][(i + 1) % 3];
+  const double length = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+  const Vec3f n(float(c[0] / length), float(c[1] / length), float(c[2] / length));
   for (const Vec3f& p : {p0, p1, p2, p3}) {
     push_vec3(mesh.positions, p);
     push_vec3(mesh.normals, n);

@@ -4,11 +4,12 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <optional>
 
+#include "image/file_read.h"
 #include "io/gltf_accessor.h"
+#include "io/json_reader.h"
 #include "io/gltf_material.h"
 #include "io/scene_path.h"
 #include "io/scene_transform.h"
@@ -25,7 +26,9 @@ namespace {
 
 struct LoadState {
   std::map<int, std::vector<uint8_t>> embedded_images;
-  std::string missing_file;
+  std::string folder;        // the glTF file's folder ("." for none): external files are looked up there only
+  std::string missing_file;  // the first external file that could not be found
+  std::string read_error;    // the message of the first one that could not be read
 };
 
 bool keep_image_bytes(tinygltf::Image*, const int image_index, std::string*, std::string*, int, int,
@@ -34,24 +37,44 @@ bool keep_image_bytes(tinygltf::Image*, const int image_index, std::string*, std
   return true;
 }
 
+// tinygltf looks for a buffer's URI in the glTF file's folder, then in ".": only the
+// first is accepted (a file of that name in the current folder is not the one meant).
 bool file_exists(const std::string& path, void* user) {
+  auto& state = *static_cast<LoadState*>(user);
+  const std::string prefix = state.folder.back() == '/' ? state.folder : state.folder + "/";
+  const bool in_folder = path.rfind(prefix, 0) == 0;
   std::error_code ec;
-  const bool exists = std::filesystem::is_regular_file(path, ec);
-  if (!exists) static_cast<LoadState*>(user)->missing_file = path;
+  const bool exists = in_folder && std::filesystem::exists(path, ec);
+  if (!exists && state.missing_file.empty() && in_folder) state.missing_file = path;
   return exists;
 }
 
 std::string expand_file_path(const std::string& path, void*) { return path; }  // no ~ or $VAR expansion
 
+// Regular files only, within max_file_bytes (image/file_read.h).
 bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    static_cast<LoadState*>(user)->missing_file = path;
-    if (err) *err += "cannot open " + path + "\n";
+  auto& state = *static_cast<LoadState*>(user);
+  try {
+    *out = read_regular_file(path, "buffer file");
+    return true;
+  } catch (const FileReadError& e) {
+    if (state.read_error.empty()) state.read_error = e.what();
+    if (err) *err += std::string(e.what()) + "\n";
     return false;
   }
-  out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return !in.bad();
+}
+
+// The JSON text of a .gltf, or the JSON chunk of a .glb (empty when the GLB header is
+// damaged: tinygltf reports that).
+std::string_view gltf_json_text(const uint8_t* data, std::size_t size, bool binary) {
+  if (!binary) return std::string_view(reinterpret_cast<const char*>(data), size);
+  if (size < 20) return {};
+  const auto u32 = [&](std::size_t at) {
+    return uint32_t(data[at]) | uint32_t(data[at + 1]) << 8 | uint32_t(data[at + 2]) << 16 | uint32_t(data[at + 3]) << 24;
+  };
+  const uint64_t chunk_length = u32(12);
+  if (u32(16) != 0x4E4F534Au || chunk_length > size - 20) return {};  // "JSON"
+  return std::string_view(reinterpret_cast<const char*>(data) + 20, std::size_t(chunk_length));
 }
 
 bool write_whole_file(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
@@ -336,24 +359,35 @@ SceneDescription parse_scene_gltf(const uint8_t* data, std::size_t size, const s
                                   const std::string& folder) {
   if (size > std::size_t(UINT32_MAX))
     throw SceneFileError(SceneFileError::Kind::kParse, file_name + ": larger than 4 GiB");
+  const bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
+  // tinygltf parses JSON recursively: its nesting is bounded before it sees the text.
+  const uint32_t max_depth = current_read_limits().max_json_depth;
+  const std::string_view json = gltf_json_text(data, size, binary);
+  if (const std::size_t at = json_depth_exceeded_at(json, max_depth); at != std::string_view::npos)
+    throw SceneFileError(SceneFileError::Kind::kParse,
+                         file_name + (binary ? ": JSON chunk" : "") + ":" + json_line_column(json, at) +
+                             ": nesting deeper than " + std::to_string(max_depth) +
+                             " levels (the limit max_json_depth, device config)");
   LoadState state;
+  state.folder = folder.empty() ? "." : folder;
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&keep_image_bytes, &state);
   loader.SetFsCallbacks({&file_exists, &expand_file_path, &read_whole_file, &write_whole_file, &state});
   tinygltf::Model model;
   std::string error, warning;
-  const bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
   bool ok = false;
   try {
-    ok = binary ? loader.LoadBinaryFromMemory(&model, &error, &warning, data, unsigned(size), folder)
+    ok = binary ? loader.LoadBinaryFromMemory(&model, &error, &warning, data, unsigned(size), state.folder)
                 : loader.LoadASCIIFromString(&model, &error, &warning, reinterpret_cast<const char*>(data),
-                                             unsigned(size), folder);
+                                             unsigned(size), state.folder);
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception& e) {
     throw SceneFileError(SceneFileError::Kind::kParse, file_name + ": " + e.what());
   }
   if (!ok) {
+    if (!state.read_error.empty())
+      throw SceneFileError(SceneFileError::Kind::kIo, state.read_error + " (named by " + file_name + ")");
     if (!state.missing_file.empty())
       throw SceneFileError(SceneFileError::Kind::kIo, state.missing_file + ": cannot open buffer file (named by " +
                                                           file_name + "): no such file");

@@ -102,13 +102,23 @@ class SceneJsonReader {
     const JsonObject o(value, {"width", "height", "spp", "aa", "max_depth", "seed", "background", "ambient", "tonemap"},
                        "render settings");
     RenderParams& r = scene_.render;
-    // int range here (the value must fit); the meaningful ranges are check_render_params'.
-    if (auto v = o.find("width")) r.width = int(v->integer(INT32_MIN, INT32_MAX));
-    if (auto v = o.find("height")) r.height = int(v->integer(INT32_MIN, INT32_MAX));
-    if (auto v = o.find("spp")) r.samples_per_pixel = int(v->integer(INT32_MIN, INT32_MAX));
+    // The documented ranges (check_render_params'), so that a message names the
+    // setting and the range that matters, not the range of an int.
+    const auto read_int = [](const JsonValue& v, const char* name, int lo, int hi) {
+      if (!v.json().is_number()) v.fail(std::string("expected an integer, got ") + v.type_description());
+      const double d = v.number();
+      if (d != std::floor(d)) v.fail("expected an integer, got " + v.json().dump());
+      if (!(d >= lo && d <= hi))
+        v.fail(std::string(name) + " = " + v.json().dump() + " is outside [" + std::to_string(lo) + ", " +
+               std::to_string(hi) + "]");
+      return int(d);
+    };
+    if (auto v = o.find("width")) r.width = read_int(*v, "width", 1, 65536);
+    if (auto v = o.find("height")) r.height = read_int(*v, "height", 1, 65536);
+    if (auto v = o.find("spp")) r.samples_per_pixel = read_int(*v, "samples_per_pixel", 1, 65536);
     // The choice's index is the AaMode value.
     if (auto v = o.find("aa")) r.aa_mode = AaMode(v->choice({"uniform", "off", "adaptive", "adaptive_high"}));
-    if (auto v = o.find("max_depth")) r.max_depth = int(v->integer(INT32_MIN, INT32_MAX));
+    if (auto v = o.find("max_depth")) r.max_depth = read_int(*v, "max_depth", 0, 64);
     if (auto v = o.find("seed")) r.seed = uint32_t(v->integer(0, UINT32_MAX));
     o.get_rgb("background", r.background);
     o.get_rgb("ambient", r.ambient);

@@ -1,4 +1,5 @@
 #include "io/scene_json_geometry.h"
+#include "image/file_read.h"
 
 #include <algorithm>
 #include <cctype>
@@ -79,6 +80,11 @@ void read_sphere(const JsonValue& value, MeshData& mesh) {
   if (!(radius > 0.0f)) radius_value.fail("radius = " + radius_value.json().dump() + " must be > 0");
   const int segments = o.has("segments") ? int(o.at("segments").integer(3, 4096)) : 48;
   const int rings = o.has("rings") ? int(o.at("rings").integer(2, 4096)) : 24;
+  const uint64_t limit = current_read_limits().max_mesh_triangles, triangles = 2 * uint64_t(segments) * uint64_t(rings);
+  if (triangles > limit)
+    o.fail("segments * rings = " + std::to_string(segments) + " * " + std::to_string(rings) + " makes " +
+           std::to_string(triangles) + " triangles, over the limit max_mesh_triangles = " + std::to_string(limit) +
+           " (device config)");
   MeshData generated = make_sphere(center, radius, segments, rings);
   mesh.positions = std::move(generated.positions);
   mesh.normals = std::move(generated.normals);

@@ -1,8 +1,11 @@
 #include "io/scene_obj.h"
 
 #include <algorithm>
+#include <charconv>
+#include <climits>
 #include <cmath>
-#include <fstream>
+#include <cstdint>
+#include <cstdlib>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -10,6 +13,7 @@
 
 #include <tiny_obj_loader.h>
 
+#include "image/file_read.h"
 #include "io/scene_path.h"
 #include "io/scene_validate.h"
 #include "io/texture_file.h"
@@ -23,7 +27,7 @@ namespace {
 
 // Reads the .mtl files that `mtllib` names, relative to the OBJ's folder, and
 // remembers which folder each material came from (texture paths are relative to
-// the .mtl). A missing file is remembered and reported as kIo after parsing.
+// the .mtl). A file that cannot be read is remembered and reported as kIo after parsing.
 class MtlFileReader : public tinyobj::MaterialReader {
  public:
   MtlFileReader(std::string folder, bool read_files) : folder_(std::move(folder)), read_files_(read_files) {}
@@ -32,17 +36,21 @@ class MtlFileReader : public tinyobj::MaterialReader {
                   std::map<std::string, int>* material_map, std::string* warn, std::string* err) override {
     if (!read_files_) return true;
     const std::string path = resolve_scene_path(folder_, name);
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-      if (missing_.empty()) missing_ = path;
+    std::string text;
+    try {
+      text = read_file_text(path, "material library");  // regular files only, within max_file_bytes
+    } catch (const SceneFileError& e) {
+      if (unreadable_.empty()) unreadable_ = e.what();
       return false;
     }
+    std::istringstream in(text);
     tinyobj::LoadMtl(material_map, materials, &in, warn, err);
     material_folders_.resize(materials->size(), folder_of(path));
     return true;
   }
 
-  const std::string& missing() const { return missing_; }
+  // The message of the first material library that could not be read ("" if none).
+  const std::string& unreadable() const { return unreadable_; }
   std::string material_folder(std::size_t material) const {
     return material < material_folders_.size() ? material_folders_[material] : folder_;
   }
@@ -50,7 +58,7 @@ class MtlFileReader : public tinyobj::MaterialReader {
  private:
   std::string folder_;
   bool read_files_;
-  std::string missing_;
+  std::string unreadable_;
   std::vector<std::string> material_folders_;
 };
 
@@ -61,28 +69,140 @@ struct ParsedObj {
   std::string warnings;
 };
 
-// tinyobjloader's "... (line 12.)" becomes "<path>:12: ...".
-std::string obj_located_message(const std::string& path, std::string message) {
+// tinyobjloader's "... (line 12.)" becomes "<path>:12: ..."; original_line maps the
+// line numbers of the text it parsed back to the file's (empty: the same).
+std::string obj_located_message(const std::string& path, std::string message, const std::vector<int>& original_line) {
   while (!message.empty() && (message.back() == '\n' || message.back() == '\r')) message.pop_back();
   const std::size_t first_line_end = message.find('\n');
   if (first_line_end != std::string::npos) message.resize(first_line_end);
   static const std::regex line_number("line:? ([0-9]+)");
   std::smatch match;
-  if (std::regex_search(message, match, line_number)) return path + ":" + match[1].str() + ": " + message;
+  if (std::regex_search(message, match, line_number)) {
+    long line = std::strtol(match[1].str().c_str(), nullptr, 10);
+    if (line >= 1 && std::size_t(line) <= original_line.size()) line = original_line[std::size_t(line) - 1];
+    return path + ":" + std::to_string(line) + ": " + message;
+  }
   return path + ": " + message;
 }
 
+// The OBJ text as tinyobjloader gets it, and for each of its lines the file's line.
+struct PreparedObj {
+  std::string text;
+  std::vector<int> original_line;  // empty: the file's text, unchanged
+};
+
+// Checks the file's text before tinyobjloader parses it, and splits large polygons:
+// - tinyobjloader reads a bad number ("nan", "1x5") as 0 and wraps a face index that
+//   does not fit an int; so every number of the vertex and face lines is checked, and
+//   the line with a bad one is named;
+// - its triangulation of a face of more than 4 corners is quadratic in the corners
+//   (and it counts a face's corners in a byte when it does not triangulate), so such a
+//   face becomes its fan of triangles here, one "f" line each: (0, k, k + 1), O(n).
+//   Quads stay (tinyobjloader splits them along the shorter diagonal). A face of more
+//   than max_polygon_vertices corners is refused.
+PreparedObj prepare_obj_text(const std::string& path, std::string text) {
+  const uint64_t max_corners = current_read_limits().max_polygon_vertices;
+  const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
+  PreparedObj prepared;
+  bool rewritten = false;
+  std::size_t line_start = 0;
+  for (int line = 1; line_start < text.size(); ++line) {
+    std::size_t line_end = text.find('\n', line_start);
+    if (line_end == std::string::npos) line_end = text.size();
+    const std::string_view whole(text.data() + line_start, line_end - line_start);
+    std::string_view rest = whole;
+    line_start = line_end + 1;
+    const auto keep_line = [&] {
+      if (!rewritten) return;
+      prepared.text.append(whole);
+      prepared.text += '\n';
+      prepared.original_line.push_back(line);
+    };
+    if (const std::size_t hash = rest.find('#'); hash != std::string_view::npos) rest = rest.substr(0, hash);
+    std::vector<std::string_view> tokens;
+    for (std::size_t i = 0; i < rest.size();) {
+      while (i < rest.size() && is_space(rest[i])) ++i;
+      const std::size_t start = i;
+      while (i < rest.size() && !is_space(rest[i])) ++i;
+      if (i > start) tokens.push_back(rest.substr(start, i - start));
+    }
+    if (tokens.empty()) {
+      keep_line();
+      continue;
+    }
+    const std::string_view keyword = tokens[0];
+    const auto where = [&] { return path + ":" + std::to_string(line) + ": " + std::string(keyword) + ": "; };
+    if (keyword == "v" || keyword == "vn" || keyword == "vt") {
+      const std::size_t needed = keyword == "vt" ? 1 : 3;
+      if (tokens.size() - 1 < needed)
+        fail_obj(where() + std::to_string(tokens.size() - 1) + " numbers, expected at least " + std::to_string(needed));
+      for (std::size_t t = 1; t < tokens.size(); ++t) {
+        double value = 0.0;
+        const auto [end, error] = std::from_chars(tokens[t].data(), tokens[t].data() + tokens[t].size(), value);
+        if (error != std::errc() || end != tokens[t].data() + tokens[t].size())
+          fail_obj(where() + "'" + std::string(tokens[t]) + "' is not a number");
+        if (!std::isfinite(value) || !std::isfinite(float(value)))
+          fail_obj(where() + "'" + std::string(tokens[t]) + "' is not a finite float");
+      }
+    } else if (keyword == "f" || keyword == "l" || keyword == "p") {
+      for (std::size_t t = 1; t < tokens.size(); ++t) {
+        std::string_view corner = tokens[t];
+        while (!corner.empty()) {
+          const std::size_t slash = corner.find('/');
+          const std::string_view part = corner.substr(0, slash);
+          corner = slash == std::string_view::npos ? std::string_view() : corner.substr(slash + 1);
+          if (part.empty()) continue;  // "1//2": no texture coordinate
+          long long value = 0;
+          const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
+          if (error == std::errc::result_out_of_range ||
+              (error == std::errc() && (value > INT32_MAX || value < -INT32_MAX)))
+            fail_obj(where() + "index " + std::string(part) + " is out of range (OBJ indices are at most " +
+                     std::to_string(INT32_MAX) + " in magnitude)");
+          if (error != std::errc() || end != part.data() + part.size())
+            fail_obj(where() + "'" + std::string(tokens[t]) + "' is not a vertex reference (v, v/vt, v//vn or v/vt/vn)");
+          if (value == 0) fail_obj(where() + "index 0 in '" + std::string(tokens[t]) + "' (OBJ indices count from 1)");
+        }
+      }
+      const std::size_t corners = tokens.size() - 1;
+      if (keyword == "f" && corners > max_corners)
+        fail_obj(where() + "a face of " + std::to_string(corners) + " corners, over the limit max_polygon_vertices = " +
+                 std::to_string(max_corners) + " (device config)");
+      if (keyword == "f" && corners > 4) {
+        if (!rewritten) {  // the lines before this one, unchanged
+          rewritten = true;
+          prepared.text.assign(text.data(), std::size_t(whole.data() - text.data()));
+          for (int l = 1; l < line; ++l) prepared.original_line.push_back(l);
+        }
+        for (std::size_t k = 2; k < corners; ++k) {
+          prepared.text += "f ";
+          prepared.text.append(tokens[1]);
+          prepared.text += ' ';
+          prepared.text.append(tokens[k]);
+          prepared.text += ' ';
+          prepared.text.append(tokens[k + 1]);
+          prepared.text += '\n';
+          prepared.original_line.push_back(line);
+        }
+        continue;
+      }
+    }
+    keep_line();
+  }
+  if (!rewritten) prepared.text = std::move(text);
+  return prepared;
+}
+
 ParsedObj parse_obj(const std::string& path, MtlFileReader& mtl_reader) {
-  const std::vector<uint8_t> bytes = read_file_bytes(path, "OBJ file");
-  std::istringstream stream(std::string(bytes.begin(), bytes.end()));
+  const PreparedObj prepared = prepare_obj_text(path, read_file_text(path, "OBJ file"));
+  std::istringstream stream(prepared.text);
   ParsedObj obj;
   std::string error;
   const bool ok = tinyobj::LoadObj(&obj.attrib, &obj.shapes, &obj.materials, &obj.warnings, &error, &stream,
                                    &mtl_reader, /*triangulate=*/true, /*default_vcols_fallback=*/false);
-  if (!mtl_reader.missing().empty())
-    throw SceneFileError(SceneFileError::Kind::kIo,
-                         mtl_reader.missing() + ": cannot open material library (named by " + path + "): no such file");
-  if (!ok || !error.empty()) fail_obj(obj_located_message(path, error.empty() ? "cannot be parsed" : error));
+  if (!mtl_reader.unreadable().empty())
+    throw SceneFileError(SceneFileError::Kind::kIo, mtl_reader.unreadable() + " (named by " + path + ")");
+  if (!ok || !error.empty())
+    fail_obj(obj_located_message(path, error.empty() ? "cannot be parsed" : error, prepared.original_line));
   return obj;
 }
 
@@ -151,15 +271,21 @@ ObjVertexKey checked_key(const std::string& path, const tinyobj::attrib_t& attri
   return {index.vertex_index, index.normal_index, index.texcoord_index};
 }
 
-// Calls visit(shape, face, material_id, keys[3]) for every triangle.
+// Calls visit(shape, material_id, keys[3]) for every triangle (tinyobjloader has
+// split quads, prepare_obj_text larger faces); refuses more than max_mesh_triangles
+// triangles in all (the limit in effect).
 template <typename Visit>
 void for_each_triangle(const std::string& path, const ParsedObj& obj, Visit&& visit) {
+  const uint64_t limit = current_read_limits().max_mesh_triangles;
+  uint64_t triangles = 0;
   for (const tinyobj::shape_t& shape : obj.shapes) {
     std::size_t offset = 0;
     for (std::size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
       const std::size_t n = shape.mesh.num_face_vertices[f];
       if (offset + n > shape.mesh.indices.size()) fail_obj(path + ": shape \"" + shape.name + "\" is truncated");
       if (n == 3) {
+        if (++triangles > limit)
+          fail_obj(path + ": more than max_mesh_triangles = " + std::to_string(limit) + " triangles (device config)");
         ObjVertexKey keys[3];
         for (std::size_t k = 0; k < 3; ++k) keys[k] = checked_key(path, obj.attrib, shape, f, shape.mesh.indices[offset + k]);
         const int material = f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f] : -1;

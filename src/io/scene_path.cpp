@@ -1,10 +1,8 @@
 #include "io/scene_path.h"
 
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 
+#include "image/file_read.h"
 #include "io/scene_description.h"
 
 namespace coray {
@@ -20,24 +18,27 @@ std::string resolve_scene_path(const std::string& folder, const std::string& pat
 }
 
 void require_readable_file(const std::string& path, const char* what) {
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (ec || !fs::exists(status))
-    throw SceneFileError(SceneFileError::Kind::kIo, path + ": cannot open " + what + ": no such file");
-  if (!fs::is_regular_file(status))
-    throw SceneFileError(SceneFileError::Kind::kIo, path + ": cannot open " + what + ": not a regular file");
-  std::ifstream probe(path, std::ios::binary);
-  if (!probe)
-    throw SceneFileError(SceneFileError::Kind::kIo,
-                         path + ": cannot open " + what + ": " + std::strerror(errno ? errno : EACCES));
+  try {
+    check_regular_file(path, what);
+  } catch (const FileReadError& e) {
+    throw SceneFileError(SceneFileError::Kind::kIo, e.what());
+  }
 }
 
 std::vector<uint8_t> read_file_bytes(const std::string& path, const char* what) {
-  require_readable_file(path, what);
-  std::ifstream in(path, std::ios::binary);
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw SceneFileError(SceneFileError::Kind::kIo, path + ": cannot read " + what);
-  return bytes;
+  try {
+    return read_regular_file(path, what);
+  } catch (const FileReadError& e) {
+    throw SceneFileError(SceneFileError::Kind::kIo, e.what());
+  }
+}
+
+std::string read_file_text(const std::string& path, const char* what) {
+  try {
+    return read_regular_file_text(path, what);
+  } catch (const FileReadError& e) {
+    throw SceneFileError(SceneFileError::Kind::kIo, e.what());
+  }
 }
 
 }  // namespace coray

@@ -1,4 +1,5 @@
 #include "io/scene_validate.h"
+#include "image/file_read.h"
 #include "math/number_text.h"
 
 #include <charconv>
@@ -31,6 +32,10 @@ std::string check_mesh_data(const MeshData& mesh) {
   const std::size_t vertex_count = mesh.positions.size() / 3;
   if (vertex_count == 0) return "no vertices";
   if (vertex_count > std::size_t(UINT32_MAX)) return "more than 2^32 - 1 vertices";
+  const uint64_t limit = current_read_limits().max_mesh_triangles;
+  if (vertex_count > limit || mesh.indices.size() / 3 > limit)
+    return std::to_string(vertex_count) + " vertices and " + std::to_string(mesh.indices.size() / 3) +
+           " triangles: over the limit max_mesh_triangles = " + std::to_string(limit) + " (device config)";
   if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
     return "normals has " + std::to_string(mesh.normals.size()) + " floats for " + std::to_string(vertex_count) +
            " vertices (3 per vertex)";

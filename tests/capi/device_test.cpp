@@ -68,6 +68,79 @@ static void bad_config_is_rejected_with_the_value(void**) {
   assert_null(d);
 }
 
+
+// Issue 17: a 1 MiB config string gave a 1 MiB message; each shown value is cut to 64
+// characters and its length given.
+static void long_config_text_is_cut_in_messages(void**) {
+  CorayDevice d = nullptr;
+  const std::string value(1 << 20, '7');
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_device_create(("threads=" + value).c_str(), &d));
+  CHECK_MESSAGE("config threads=7777777777777777777777777777777777777777777777777777777777777777... (1048576 characters)");
+  assert_true(std::strlen(coray_last_error()) < 300);
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_device_create((std::string(1 << 20, 'k') + "=1").c_str(), &d));
+  assert_true(std::strlen(coray_last_error()) < 400);
+  CHECK_MESSAGE("(1048576 characters)");
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_device_create(std::string(1 << 20, 'x').c_str(), &d));
+  assert_true(std::strlen(coray_last_error()) < 300);
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_device_create(("isa=" + value).c_str(), &d));
+  assert_true(std::strlen(coray_last_error()) < 300);
+  assert_null(d);
+}
+
+// The limits of coray.h "Limits" are config keys; bad values name the key and range.
+static void config_sets_the_read_limits(void**) {
+  CorayDevice d = nullptr;
+  CHECK_OK(coray_device_create("max_file_bytes=1000, max_image_texels=64,max_mesh_triangles=10,"
+                               "max_polygon_vertices=5,max_json_depth=8",
+                               &d));
+  CHECK_OK(coray_release(d));
+  d = nullptr;
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_device_create("max_file_bytes=0", &d));
+  CHECK_MESSAGE("config max_file_bytes=0: expected an integer in [1, 1099511627776]");
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_device_create("max_image_texels=268435457", &d));
+  CHECK_MESSAGE("max_image_texels=268435457: expected an integer in [1, 268435456]");
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_device_create("max_polygon_vertices=2", &d));
+  CHECK_MESSAGE("max_polygon_vertices=2: expected an integer in [3, ");
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_device_create("max_json_depth=513", &d));
+  CHECK_MESSAGE("max_json_depth=513: expected an integer in [1, 512]");
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_device_create("max_mesh_triangles=1x", &d));
+  CHECK_MESSAGE("max_mesh_triangles=1x");
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_device_create("max_files=1", &d));
+  CHECK_MESSAGE("expected isa, threads, verbose, max_file_bytes, max_image_texels, max_mesh_triangles");
+  assert_null(d);
+}
+
+// Issue 17: after an error callback that made a failing call, coray_last_error()
+// returned the inner call's message; and the inner failure is not passed to the
+// callback again (a callback whose own call always fails would recurse forever).
+struct NestedLog {
+  CorayDevice device = nullptr;
+  int calls = 0;
+  std::string inner_message;
+};
+
+static void nested_failure_in_callback_keeps_the_outer_message(void**) {
+  NestedLog log;
+  CHECK_OK(coray_device_create(nullptr, &log.device));
+  CHECK_OK(coray_device_set_error_callback(
+      log.device,
+      [](void* user, CorayStatus, const char*) {
+        auto* l = static_cast<NestedLog*>(user);
+        ++l->calls;
+        int64_t value = 0;
+        if (coray_device_get_property(l->device, CorayDeviceProperty(999), &value) != CORAY_OK)
+          l->inner_message = coray_last_error();
+      },
+      &log));
+  int64_t value = 0;
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_device_get_property(log.device, CORAY_DEVICE_PROPERTY_ISA, nullptr));
+  assert_int_equal(log.calls, 1);
+  assert_true(log.inner_message.find("property = 999 is unknown") != std::string::npos);
+  CHECK_MESSAGE("coray_device_get_property: out_value is NULL");
+  CHECK_OK(coray_device_get_property(log.device, CORAY_DEVICE_PROPERTY_ISA, &value));
+  CHECK_OK(coray_release(log.device));
+}
+
 struct CallbackLog {
   int calls = 0;
   CorayStatus status = CORAY_OK;
@@ -204,6 +277,9 @@ int main(void) {
       cmocka_unit_test(default_device_picks_widest_isa),
       cmocka_unit_test(config_selects_each_supported_isa),
       cmocka_unit_test(bad_config_is_rejected_with_the_value),
+      cmocka_unit_test(long_config_text_is_cut_in_messages),
+      cmocka_unit_test(config_sets_the_read_limits),
+      cmocka_unit_test(nested_failure_in_callback_keeps_the_outer_message),
       cmocka_unit_test(error_callback_receives_failures),
       cmocka_unit_test(last_error_is_per_thread),
       cmocka_unit_test(release_twice_and_use_after_release_are_reported),

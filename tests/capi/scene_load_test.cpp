@@ -2,8 +2,12 @@
 // or one framing the scene), render and tone mapping settings; errors are IO or PARSE
 // with the file named, and no handle is left behind on any error.
 #include <cstddef>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <vector>
+
+#include <sys/stat.h>
 
 #include "capi/capi_fixtures.h"
 #include "capi/handles.h"
@@ -206,6 +210,130 @@ void check_load_fails(CorayDevice device, const char* path, CorayStatus status, 
   assert_int_equal(settings.seed, 4242);
 }
 
+
+// A FIFO at `name` in the test folder (replacing what was there).
+std::string make_fifo(const std::string& name) {
+  const std::string path = test_file(name);
+  std::remove(path.c_str());
+  assert_int_equal(mkfifo(path.c_str(), 0600), 0);
+  return path;
+}
+
+// Issue 17: textures, BRDF tables (also a scene's "brdf"), IES files and OBJ mtllib
+// were not checked to be regular files: a FIFO blocked forever and /dev/zero was read
+// until memory ran out. Every file the library opens is refused unless regular, with
+// the path named, and nothing is left behind.
+void special_files_are_refused_without_blocking(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  const std::string fifo_scene = make_fifo("fifo_scene.json");
+  check_load_fails(f->device, fifo_scene.c_str(), CORAY_ERROR_IO, "fifo_scene.json: cannot open scene file: not a regular file (a FIFO)");
+  make_fifo("fifo_texture.png");
+  const std::string texture_scene = write_text("fifo_texture_scene.json", R"({
+  "textures": [{"name": "t", "file": "fifo_texture.png"}],
+  "materials": [{"name": "m", "diffuse_texture": "t"}],
+  "meshes": [{"name": "b", "material": "m", "box": {"min": [0, 0, 0], "max": [1, 1, 1]}}]
+})");
+  check_load_fails(f->device, texture_scene.c_str(), CORAY_ERROR_IO, "fifo_texture.png: cannot open texture file: not a regular file (a FIFO)");
+  make_fifo("fifo.brdf");
+  const std::string brdf_scene = write_text("fifo_brdf_scene.json", R"({
+  "materials": [{"name": "m", "type": "tabulated", "brdf": "fifo.brdf"}],
+  "meshes": [{"name": "b", "material": "m", "box": {"min": [0, 0, 0], "max": [1, 1, 1]}}]
+})");
+  check_load_fails(f->device, brdf_scene.c_str(), CORAY_ERROR_IO, "fifo.brdf: cannot open BRDF file: not a regular file (a FIFO)");
+  // A BRDF path that is a folder said "not a coray BRDF table".
+  const std::string folder = test_file("brdf_folder.brdf");
+  std::filesystem::create_directories(folder);
+  CorayMaterial material = nullptr;
+  CHECK_STATUS(CORAY_ERROR_IO, coray_material_create_from_brdf(f->device, folder.c_str(), nullptr, &material));
+  CHECK_MESSAGE("brdf_folder.brdf: cannot open BRDF file: not a regular file (a folder)");
+  const std::string fifo_brdf = test_file("fifo.brdf");
+  CHECK_STATUS(CORAY_ERROR_IO, coray_material_create_from_brdf(f->device, fifo_brdf.c_str(), nullptr, &material));
+  CHECK_MESSAGE("not a regular file (a FIFO)");
+  assert_null(material);
+  const std::string fifo_ies = make_fifo("fifo.ies");
+  CorayLight light = nullptr;
+  CHECK_STATUS(CORAY_ERROR_IO, coray_light_create_from_ies(f->device, fifo_ies.c_str(), nullptr, &light));
+  CHECK_MESSAGE("fifo.ies: cannot open IES file: not a regular file (a FIFO)");
+  assert_null(light);
+  CorayTexture texture = nullptr;
+  const std::string fifo_png = test_file("fifo_texture.png");
+  CHECK_STATUS(CORAY_ERROR_IO, coray_texture_create_from_file(f->device, fifo_png.c_str(), CORAY_TEXTURE_SRGB, &texture));
+  CHECK_MESSAGE("fifo_texture.png: cannot open image file: not a regular file (a FIFO)");
+  assert_null(texture);
+  for (const char* name : {"fifo_scene.json", "fifo_texture.png", "fifo.brdf", "fifo.ies"}) std::remove(test_file(name).c_str());
+}
+
+// The device config's limits reach every file a load reads; the messages name them.
+void config_limits_bound_what_a_load_reads(void**) {
+  const std::string good = plane_scene_json();
+  CorayDevice small = nullptr;
+  CHECK_OK(coray_device_create("max_file_bytes=100", &small));
+  check_load_fails(small, good.c_str(), CORAY_ERROR_IO, "bytes is over the limit max_file_bytes = 100 (device config)");
+  CHECK_OK(coray_release(small));
+  CHECK_OK(coray_device_create("max_image_texels=15", &small));  // its texture is 4 x 4
+  check_load_fails(small, good.c_str(), CORAY_ERROR_PARSE, "image too large (4 x 4 texels, over the limit max_image_texels = 15");
+  CorayTexture texture = nullptr;
+  const std::string png = test_file("scene_load_texture.png");
+  CHECK_STATUS(CORAY_ERROR_PARSE, coray_texture_create_from_file(small, png.c_str(), CORAY_TEXTURE_SRGB, &texture));
+  CHECK_MESSAGE("over the limit max_image_texels = 15");
+  CHECK_OK(coray_release(small));
+  CHECK_OK(coray_device_create("max_json_depth=3", &small));
+  check_load_fails(small, good.c_str(), CORAY_ERROR_PARSE, "nesting deeper than 3 levels (the limit max_json_depth");
+  CHECK_OK(coray_release(small));
+  CHECK_OK(coray_device_create("max_mesh_triangles=1", &small));
+  check_load_fails(small, good.c_str(), CORAY_ERROR_PARSE, "over the limit max_mesh_triangles = 1 (device config)");
+  CHECK_OK(coray_release(small));
+  CHECK_OK(coray_device_create("max_polygon_vertices=4", &small));
+  const std::string pentagon = write_text("pentagon.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0.5 1.5 0\nv 0 1 0\nf 1 2 3 4 5\n");
+  check_load_fails(small, pentagon.c_str(), CORAY_ERROR_PARSE, "pentagon.obj:6: f: a face of 5 corners, over the limit max_polygon_vertices = 4");
+  CHECK_OK(coray_release(small));
+  // With the defaults both load; the pentagon is a fan of 3 triangles.
+  CorayDevice device = nullptr;
+  CHECK_OK(coray_device_create(nullptr, &device));
+  CorayScene scene = nullptr;
+  CHECK_OK(coray_scene_load(device, pentagon.c_str(), &scene, nullptr, nullptr, nullptr));
+  CoraySceneInfo info = CORAY_SCENE_INFO_INIT;
+  CHECK_OK(coray_scene_get_info(scene, &info));
+  assert_int_equal(info.triangle_count, 3);
+  CHECK_OK(coray_release(scene));
+  CHECK_OK(coray_release(device));
+}
+
+// Issue 17: with no camera in the file and a scene too far out for a framing camera,
+// the message was "camera: position[2] = inf is not finite".
+void missing_camera_message_names_the_cause(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  const std::string far = write_text("far.obj", "v 1e38 1e38 1e38\nv 3e38 1e38 1e38\nv 1e38 3e38 1e38\nf 1 2 3\n");
+  check_load_fails(f->device, far.c_str(), CORAY_ERROR_PARSE, "far.obj: the file has no camera, and none can frame the scene");
+  CHECK_MESSAGE("add a camera");
+}
+
+// Issue 17: "spp": 4294967295 said "is outside [-2147483648, 2147483647]".
+void render_settings_name_their_documented_range(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  const std::string spp = write_text("spp_range.json", R"({"render": {"spp": 4294967295},
+  "meshes": [{"name": "b", "box": {"min": [0, 0, 0], "max": [1, 1, 1]}}]})");
+  check_load_fails(f->device, spp.c_str(), CORAY_ERROR_PARSE, "/render/spp: samples_per_pixel = 4294967295 is outside [1, 65536]");
+}
+
+// Issue 17: a JSON scene of 80k instances took 5.4 s (nlohmann's callback parser is
+// quadratic in an array of objects, and attach was O(N) per instance); 100k load now.
+void many_instances_load(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  std::string text = R"({"meshes": [{"name": "b", "box": {"min": [0, 0, 0], "max": [1, 1, 1]}}], "instances": [)";
+  const int n = 100000;
+  for (int i = 0; i < n; ++i)
+    text += std::string(i ? "," : "") + "{\"mesh\": \"b\", \"transform\": {\"translate\": [" + std::to_string(2 * i) + ", 0, 0]}}";
+  text += "]}";
+  const std::string path = write_text("many_instances.json", text);
+  CorayScene scene = nullptr;
+  CHECK_OK(coray_scene_load(f->device, path.c_str(), &scene, nullptr, nullptr, nullptr));
+  CoraySceneInfo info = CORAY_SCENE_INFO_INIT;
+  CHECK_OK(coray_scene_get_info(scene, &info));
+  assert_int_equal(info.instance_count, n);
+  CHECK_OK(coray_release(scene));
+}
+
 void errors_are_io_or_parse_and_leave_nothing(void** state) {
   auto* f = static_cast<Fixture*>(*state);
   const std::string missing = test_file("no_such_scene.json");
@@ -256,6 +384,11 @@ int main(void) {
       cmocka_unit_test_setup_teardown(obj_scene_with_its_mtl, setup, teardown),
       cmocka_unit_test_setup_teardown(older_output_structs_are_written_within_their_size, setup, teardown),
       cmocka_unit_test_setup_teardown(errors_are_io_or_parse_and_leave_nothing, setup, teardown),
+      cmocka_unit_test_setup_teardown(special_files_are_refused_without_blocking, setup, teardown),
+      cmocka_unit_test(config_limits_bound_what_a_load_reads),
+      cmocka_unit_test_setup_teardown(missing_camera_message_names_the_cause, setup, teardown),
+      cmocka_unit_test_setup_teardown(render_settings_name_their_documented_range, setup, teardown),
+      cmocka_unit_test_setup_teardown(many_instances_load, setup, teardown),
   };
   return cmocka_run_group_tests_name("coray_scene_load", tests, nullptr, nullptr);
 }

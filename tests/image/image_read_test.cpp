@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "image/file_read.h"
 #include "image/image_io.h"
 #include "image/image_read.h"
 
@@ -169,6 +170,65 @@ void ImageRead_truncated_files_throw(void** state) {
   check_truncations(file_bytes(make_png(bytes8)), "truncated.png");
   std::vector<float> rgba;
   check_truncations(file_bytes(make_exr(rgba, ExrPixelType::kHalf, "t.exr")), "truncated.exr");
+  // Issue 17: stb_image read a truncated HDR's missing pixels as zeros.
+  std::vector<float> rgb(std::size_t(kW) * kH * 3);
+  for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = 0.25f + 0.01f * float(i % 97);
+  const fs::path p = temp_dir() / "truncated.hdr";
+  assert_true(stbi_write_hdr(p.string().c_str(), kW, kH, 3, rgb.data()) != 0);
+  const std::vector<uint8_t> hdr = file_bytes(p);
+  assert_int_equal(read_image_memory(hdr.data(), hdr.size(), "whole.hdr").width, kW);
+  check_truncations(hdr, "truncated.hdr");
+  const std::string e = [&] {
+    try {
+      read_image_memory(hdr.data(), hdr.size() - 10, "cut.hdr");
+    } catch (const std::runtime_error& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  }();
+  assert_true(e.find("cut.hdr: truncated HDR: the pixel data ends in scanline 6 of 7") == 0);
+}
+
+// A PNG of a signature and an IHDR chunk declaring width x height (8-bit RGBA), then
+// a tiny IDAT and IEND (CRCs are not checked by stb_image).
+std::vector<uint8_t> png_header_only(uint32_t width, uint32_t height) {
+  std::vector<uint8_t> b = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R'};
+  for (uint32_t v : {width, height})
+    for (int shift = 24; shift >= 0; shift -= 8) b.push_back(uint8_t(v >> shift));
+  b.insert(b.end(), {8, 6, 0, 0, 0, 0, 0, 0, 0});  // depth, colour type, methods, CRC
+  const uint8_t idat[] = {0, 0, 0, 8, 'I', 'D', 'A', 'T', 0x78, 0x9c, 0x63, 0, 0, 0, 0, 1, 0, 0, 0, 0};
+  b.insert(b.end(), std::begin(idat), std::end(idat));
+  const uint8_t iend[] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+  b.insert(b.end(), std::begin(iend), std::end(iend));
+  return b;
+}
+
+std::string memory_error_of(const std::vector<uint8_t>& bytes, const char* name) {
+  try {
+    read_image_memory(bytes.data(), bytes.size(), name);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Issue 17: a PNG header of 100000 x 100000 said "unknown image type", and a small
+// PNG with a large header made stb_image reserve gigabytes before reading its data.
+void ImageRead_png_header_is_checked_before_decoding(void** state) {
+  std::string e = memory_error_of(png_header_only(100000, 100000), "big.png");
+  assert_true(e.find("big.png: image too large (100000 x 100000 texels, over the limit max_image_texels = ") == 0);
+  e = memory_error_of(png_header_only(16384, 8192), "bomb.png");
+  assert_true(e.find("bomb.png: cannot decode PNG: the file (") == 0);
+  assert_true(e.find("is too short for its 16384 x 8192 header") != std::string::npos);
+  // Within the limit a decodable PNG decodes; the device's limit refuses it, named.
+  std::vector<uint8_t> bytes8;
+  const std::vector<uint8_t> png = file_bytes(make_png(bytes8));
+  assert_true(memory_error_of(png, "ok.png").empty());
+  ReadLimits limits;
+  limits.max_image_texels = 90;  // kW * kH = 91
+  const ReadLimitsScope scope(limits);
+  e = memory_error_of(png, "small_limit.png");
+  assert_true(e.find("small_limit.png: image too large (13 x 7 texels, over the limit max_image_texels = 90") == 0);
 }
 
 // Random byte flips: any outcome but a crash (or a sanitizer report) is fine.
@@ -216,6 +276,7 @@ int main() {
       cmocka_unit_test(ImageRead_hdr_round_trip_within_rgbe_precision),
       cmocka_unit_test(ImageRead_errors_name_the_file),
       cmocka_unit_test(ImageRead_truncated_files_throw),
+      cmocka_unit_test(ImageRead_png_header_is_checked_before_decoding),
       cmocka_unit_test(ImageRead_byte_flips_never_crash),
   };
   return cmocka_run_group_tests(tests, nullptr, remove_temp_dir);

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <sys/stat.h>
 
 #include "io/scene_description.h"
 #include "io/scene_gltf.h"
@@ -378,6 +379,92 @@ static void mutated_files_never_crash(void**) {
   assert_int_equal(loaded + rejected, rounds);
 }
 
+
+static void write_file(const fs::path& p, const std::vector<uint8_t>& bytes) {
+  std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+}
+
+static std::string load_error(const fs::path& p, SceneFileError::Kind* kind = nullptr) {
+  try {
+    load_scene_gltf(p.string());
+  } catch (const SceneFileError& e) {
+    if (kind) *kind = e.kind();
+    return e.what();
+  }
+  return "";
+}
+
+// Issue 17: extras nested 16,937 deep overflowed the stack in tinygltf's recursive JSON
+// parse; the nesting is bounded (max_json_depth) before tinygltf sees the text, in
+// .gltf and in a .glb's JSON chunk.
+static void deep_nesting_is_refused_before_parsing(void**) {
+  const int depth = 20000;
+  json doc = scene_document();
+  std::string text = doc.dump();
+  text.pop_back();  // the closing brace
+  text += ",\"extras\":" + std::string(depth, '[') + std::string(depth, ']') + "}";
+  try {
+    parse_scene_gltf(reinterpret_cast<const uint8_t*>(text.data()), text.size(), "deep.gltf", kDataDir);
+    fail_msg("a glTF nested %d deep loaded", depth);
+  } catch (const SceneFileError& e) {
+    assert_int_equal(int(e.kind()), int(SceneFileError::Kind::kParse));
+    if (!contains(e.what(), "deep.gltf:1:") || !contains(e.what(), "nesting deeper than 64 levels (the limit max_json_depth"))
+      fail_msg("message: %s", e.what());
+  }
+  // Brackets inside strings do not count.
+  doc["extras"] = {{"text", std::string(depth, '[')}};
+  check_scene(parse(doc));
+  // The same in a GLB's JSON chunk.
+  std::vector<uint8_t> glb;
+  while (text.size() % 4) text += ' ';
+  append<uint32_t>(glb, {0x46546C67u, 2u, uint32_t(12 + 8 + text.size())});
+  append<uint32_t>(glb, {uint32_t(text.size()), 0x4E4F534Au});
+  glb.insert(glb.end(), text.begin(), text.end());
+  try {
+    parse_scene_gltf(glb.data(), glb.size(), "deep.glb", kDataDir);
+    fail_msg("a GLB nested %d deep loaded", depth);
+  } catch (const SceneFileError& e) {
+    if (!contains(e.what(), "deep.glb: JSON chunk:1:") || !contains(e.what(), "nesting deeper than 64 levels"))
+      fail_msg("message: %s", e.what());
+  }
+}
+
+// Issue 17: a buffer missing beside the glTF file was looked up in the current folder
+// and loaded from there; the message named ./buf.bin.
+static void buffers_are_found_beside_the_gltf_only(void**) {
+  const fs::path root = fs::temp_directory_path() / "coray_scene_gltf_buffers";
+  fs::remove_all(root);
+  fs::create_directories(root / "scene");
+  write_file(root / "buf.bin", quad_buffer());  // in the current folder, not beside the glTF
+  json doc = scene_document();
+  doc["buffers"][0]["uri"] = "buf.bin";
+  const std::string text = doc.dump();
+  write_file(root / "scene" / "a.gltf", std::vector<uint8_t>(text.begin(), text.end()));
+  const fs::path previous = fs::current_path();
+  fs::current_path(root);
+  SceneFileError::Kind kind = SceneFileError::Kind::kParse;
+  const std::string e = load_error("scene/a.gltf", &kind);
+  const std::string e_absolute = load_error(root / "scene" / "a.gltf");
+  // Beside the glTF it loads, whether the glTF is named with a folder or without.
+  write_file(root / "scene" / "buf.bin", quad_buffer());
+  const std::string e_beside = load_error("scene/a.gltf");
+  fs::current_path(root / "scene");
+  const std::string e_here = load_error("a.gltf");
+  fs::current_path(previous);
+  assert_int_equal(int(kind), int(SceneFileError::Kind::kIo));
+  if (e.find("scene/buf.bin: cannot open buffer file (named by scene/a.gltf): no such file") != 0) fail_msg("message: %s", e.c_str());
+  if (e_absolute.find((root / "scene" / "buf.bin").string() + ": cannot open buffer file") != 0)
+    fail_msg("message: %s", e_absolute.c_str());
+  if (!e_beside.empty() || !e_here.empty()) fail_msg("beside: %s; here: %s", e_beside.c_str(), e_here.c_str());
+  // A buffer that is a FIFO is refused without blocking.
+  fs::remove(root / "scene" / "buf.bin");
+  assert_int_equal(mkfifo((root / "scene" / "buf.bin").c_str(), 0600), 0);
+  const std::string e_fifo = load_error(root / "scene" / "a.gltf", &kind);
+  assert_int_equal(int(kind), int(SceneFileError::Kind::kIo));
+  if (!contains(e_fifo, "buf.bin: cannot open buffer file: not a regular file (a FIFO)")) fail_msg("message: %s", e_fifo.c_str());
+  fs::remove_all(root);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(embedded_scene_gives_expected_description),
@@ -385,6 +472,8 @@ int main(void) {
       cmocka_unit_test(textures_from_files_and_data_uris),
       cmocka_unit_test(errors_name_the_gltf_object),
       cmocka_unit_test(mutated_files_never_crash),
+      cmocka_unit_test(deep_nesting_is_refused_before_parsing),
+      cmocka_unit_test(buffers_are_found_beside_the_gltf_only),
   };
   return cmocka_run_group_tests_name("SceneGltf", tests, nullptr, nullptr);
 }

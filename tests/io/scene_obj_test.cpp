@@ -14,6 +14,9 @@
 #include <random>
 #include <string>
 
+#include <sys/stat.h>
+
+#include "image/file_read.h"
 #include "io/scene_description.h"
 #include "io/scene_obj.h"
 #include "test_util.h"
@@ -173,7 +176,7 @@ static void errors_name_the_file(void**) {
   expect_error(temp_file("zero_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"), SceneFileError::Kind::kParse,
                {"zero_index.obj:4: "});
   expect_error(temp_file("huge.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n"), SceneFileError::Kind::kParse,
-               {"huge.obj: ", "positions[3] = inf is not finite"});
+               {"huge.obj:2: v: '1e39' is not a finite float"});
   expect_error(fs::path("/nonexistent/dir/none.obj"), SceneFileError::Kind::kIo, {"/nonexistent/dir/none.obj: cannot open OBJ file"});
   expect_error(temp_file("no_mtl.obj", "mtllib missing.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), SceneFileError::Kind::kIo,
                {"missing.mtl: cannot open material library", "no_mtl.obj"});
@@ -234,6 +237,75 @@ static void mutated_files_never_crash(void**) {
   assert_int_equal(loaded + rejected, rounds);
 }
 
+
+// Issue 17: numbers tinyobjloader read as 0 or wrapped are refused, naming the line.
+static void bad_numbers_name_the_line(void**) {
+  expect_error(temp_file("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"), SceneFileError::Kind::kParse,
+               {"nan.obj:2: v: 'nan' is not a finite float"});
+  expect_error(temp_file("1x5.obj", "v 0 0 0\nv 1x5 0 0\nv 0 1 0\nf 1 2 3\n"), SceneFileError::Kind::kParse,
+               {"1x5.obj:2: v: '1x5' is not a number"});
+  expect_error(temp_file("short_v.obj", "v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), SceneFileError::Kind::kParse,
+               {"short_v.obj:1: v: 2 numbers, expected at least 3"});
+  expect_error(temp_file("vn_inf.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 inf\nf 1//1 2//1 3//1\n"),
+               SceneFileError::Kind::kParse, {"vn_inf.obj:4: vn: 'inf' is not a finite float"});
+  expect_error(temp_file("big_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999\n"), SceneFileError::Kind::kParse,
+               {"big_index.obj:4: f: index 99999999999 is out of range"});
+  expect_error(temp_file("bad_corner.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3x\n"), SceneFileError::Kind::kParse,
+               {"bad_corner.obj:4: f: '3x' is not a vertex reference"});
+  // Comments and numbers in other statements are not checked.
+  const SceneDescription ok = load_scene_obj(
+      temp_file("comment.obj", "# v nan\nv 0 0 0 # 1x5\nv 1 0 0\nv 0 1 0\ns off\nf 1 2 3\n").string());
+  assert_int_equal(ok.meshes.size(), 1);
+}
+
+// Issue 17: a face of 200,000 corners took minutes in tinyobjloader's triangulation;
+// it is fan-triangulated in O(n) now (n - 2 triangles, all sharing corner 0), and an
+// error after it still names the file's line.
+static void large_polygon_is_fanned_in_linear_time(void**) {
+  const int n = 200000;
+  std::string text;
+  text.reserve(std::size_t(n) * 40);
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * M_PI * i / n;
+    text += "v " + std::to_string(std::cos(a)) + " " + std::to_string(std::sin(a)) + " 0\n";
+  }
+  text += "f";
+  for (int i = 1; i <= n; ++i) text += " " + std::to_string(i);
+  text += "\n";
+  const SceneDescription s = load_scene_obj(temp_file("polygon.obj", text).string());
+  assert_int_equal(s.meshes.size(), 1);
+  const MeshData& mesh = s.meshes[0];
+  assert_int_equal(mesh.indices.size(), 3 * std::size_t(n - 2));
+  for (std::size_t t = 0; t < mesh.indices.size(); t += 3) {
+    if (mesh.indices[t] != mesh.indices[0]) fail_msg("triangle %zu does not share the fan's corner", t / 3);
+    if (t > 0 && mesh.indices[t + 1] != mesh.indices[t - 1]) fail_msg("triangle %zu does not follow the fan", t / 3);
+  }
+  expect_error(temp_file("polygon_then_bad.obj", text + "f 1 2 0\n"), SceneFileError::Kind::kParse,
+               {"polygon_then_bad.obj:200002: f: index 0"});
+  // The polygon limit of the device config refuses it, naming the limit.
+  ReadLimits limits;
+  limits.max_polygon_vertices = 1000;
+  const ReadLimitsScope scope(limits);
+  expect_error(temp_file("polygon.obj", text), SceneFileError::Kind::kParse,
+               {"polygon.obj:200001: f: a face of 200000 corners, over the limit max_polygon_vertices = 1000"});
+}
+
+// Issue 17: an mtllib that is a FIFO was opened blocking (forever without a writer).
+static void special_material_library_is_refused(void**) {
+  const fs::path dir = fs::temp_directory_path() / "coray_scene_obj_test";
+  fs::create_directories(dir);
+  const fs::path fifo = dir / "fifo.mtl";
+  fs::remove(fifo);
+  assert_int_equal(mkfifo(fifo.c_str(), 0600), 0);
+  expect_error(temp_file("fifo_mtl.obj", "mtllib fifo.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
+               SceneFileError::Kind::kIo,
+               {"fifo.mtl: cannot open material library: not a regular file (a FIFO)", "(named by "});
+  fs::remove(fifo);
+  fs::create_directories(dir / "folder.mtl");
+  expect_error(temp_file("dir_mtl.obj", "mtllib folder.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
+               SceneFileError::Kind::kIo, {"folder.mtl: cannot open material library: not a regular file (a folder)"});
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(two_materials_give_two_deindexed_meshes),
@@ -241,6 +313,9 @@ int main(void) {
       cmocka_unit_test(geometry_only_merges_every_shape),
       cmocka_unit_test(errors_name_the_file),
       cmocka_unit_test(mutated_files_never_crash),
+      cmocka_unit_test(bad_numbers_name_the_line),
+      cmocka_unit_test(large_polygon_is_fanned_in_linear_time),
+      cmocka_unit_test(special_material_library_is_refused),
   };
   return cmocka_run_group_tests_name("SceneObj", tests, nullptr, nullptr);
 }
