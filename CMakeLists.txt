@@ -9,6 +9,8 @@ option(CORAY_BUILD_BENCH "Build the benchmark programs" ON)
 option(CORAY_BUILD_CLI "Build the coray program" ON)
 option(CORAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CORAY_UNITY "Unity build of the library sources" OFF)
+option(CORAY_TSAN "Build with ThreadSanitizer (devices default to threads=1: oneTBB is not instrumented)" OFF)
+option(CORAY_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; with CORAY_SANITIZE for ASan+UBSan)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -36,6 +38,30 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(CORAY_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(CORAY_SANITIZE)
+  # stb_image copies a zero-length first IDAT chunk (legal PNG) with memcpy(NULL, src,
+  # 0): no byte moves, but UBSan's nonnull-attribute check stops the process (found by
+  # tests/fuzz/fuzz_texture; regression png_empty_first_idat). Only stb_image's unit
+  # leaves out that check.
+  set_source_files_properties(src/image/image_read.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=nonnull-attribute)
+endif()
+if(CORAY_TSAN)
+  if(CORAY_SANITIZE)
+    message(FATAL_ERROR "CORAY_TSAN and CORAY_SANITIZE cannot be combined")
+  endif()
+  # Everything but the ISA kernel families (coray_isa_objects: pure computation on the
+  # caller's data, the same objects as the release build's, so ccache reuses them):
+  # the library's synchronisation, builders and C API, and the suites.
+  add_compile_options("$<$<NOT:$<BOOL:$<TARGET_PROPERTY:CORAY_ISA_KERNELS>>>:-fsanitize=thread;-fno-omit-frame-pointer>")
+  add_link_options(-fsanitize=thread)
+endif()
+if(CORAY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CORAY_FUZZ needs clang (libFuzzer): configure with the fuzz preset")
+  endif()
+  # Coverage instrumentation everywhere; the targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # The CPU-independent code must not use instructions newer than the x86-64
@@ -74,6 +100,7 @@ function(coray_isa_objects prefix)
   set(objects "")
   foreach(isa scalar sse4 avx2 avx512)
     add_library(${prefix}_${isa} OBJECT ${ARG_SOURCES})
+    set_target_properties(${prefix}_${isa} PROPERTIES CORAY_ISA_KERNELS ON)
     target_include_directories(${prefix}_${isa} PRIVATE
       ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/generated)
     target_compile_options(${prefix}_${isa} PRIVATE ${CORAY_ISA_FLAGS_${isa}})
@@ -127,10 +154,18 @@ add_library(coray_objects OBJECT ${CORAY_SOURCES})
 target_include_directories(coray_objects PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/generated)
 target_compile_definitions(coray_objects PRIVATE CORAY_BUILDING_LIBRARY=1)
+if(CORAY_TSAN)
+  target_compile_definitions(coray_objects PRIVATE CORAY_TSAN_BUILD=1)  # src/capi/device.cpp
+endif()
 target_link_libraries(coray_objects PUBLIC TBB::tbb Threads::Threads)
 target_link_libraries(coray_objects PRIVATE tinyobjloader::tinyobjloader OpenEXR::OpenEXR nlohmann_json::nlohmann_json)
 if(CORAY_UNITY)
   set_target_properties(coray_objects PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
+  # The units that compile a header-only library's implementation (TINYGLTF_, STB_IMAGE_
+  # and STB_IMAGE_WRITE_IMPLEMENTATION) stay alone: in a batch the header may already be
+  # included without it, and its guard would skip the implementation.
+  set_source_files_properties(src/io/tinygltf_impl.cpp src/image/image_read.cpp src/image/image_io.cpp
+    PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 coray_isa_objects(coray_kernels SOURCES ${CORAY_ISA_KERNEL_SOURCES} DEFINITIONS CORAY_BUILDING_LIBRARY=1)
 set(CORAY_LIBRARY_OBJECTS $<TARGET_OBJECTS:coray_objects> ${coray_kernels_OBJECTS})
@@ -147,7 +182,12 @@ add_library(coray SHARED ${CORAY_LIBRARY_OBJECTS})
 target_include_directories(coray PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(coray PRIVATE TBB::tbb Threads::Threads tinyobjloader::tinyobjloader OpenEXR::OpenEXR)
-target_link_options(coray PRIVATE "LINKER:--version-script=${CORAY_MAP}" "LINKER:--no-undefined")
+target_link_options(coray PRIVATE "LINKER:--version-script=${CORAY_MAP}")
+# clang links the sanitizer runtimes into executables only, so a sanitized shared
+# library has undefined __asan_*/__tsan_* symbols that the program resolves.
+if(NOT (CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND (CORAY_SANITIZE OR CORAY_TSAN OR CORAY_FUZZ)))
+  target_link_options(coray PRIVATE "LINKER:--no-undefined")
+endif()
 set_target_properties(coray PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${CORAY_SOVERSION} LINK_DEPENDS ${CORAY_MAP})
 

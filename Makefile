@@ -1,7 +1,7 @@
 # coray — the two set-up commands are `make demo` and `make test`; both bootstrap
 # (install what is missing), build, and then render or test.
-.PHONY: all bootstrap bootstrap-bench bootstrap-library build demo test test-native sanitize bench python \
-  install wheel abi-baseline rust-bundled-check clean
+.PHONY: all bootstrap bootstrap-bench bootstrap-library build demo test test-native sanitize tsan fuzz-build fuzz \
+  test-clang bench python install wheel abi-baseline rust-bundled-check clean
 
 JOBS ?= $(shell nproc)
 PREFIX ?= $(CURDIR)/build/install
@@ -40,6 +40,30 @@ sanitize: bootstrap
 	@cmake --build --preset sanitize -j $(JOBS)
 	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --preset sanitize
+
+# ThreadSanitizer build (gcc) of the concurrency suites: API calls from many threads
+# (commits, queries, renders, error messages, texture wrap changes). Devices default to
+# threads=1 in this build: oneTBB's own synchronisation is not instrumented.
+TSAN_SUITES := capi_scene_test capi_device_test capi_render_test capi_texture_test
+tsan: bootstrap
+	@cmake --preset tsan >/dev/null
+	@cmake --build --preset tsan -j $(JOBS) --target $(TSAN_SUITES)
+	@TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest --preset tsan
+
+# clang build with ASan + UBSan (unity build of the library) and the libFuzzer targets
+# of tests/fuzz; `make test-clang` runs the native suites in it, `make fuzz` each fuzz
+# target for FUZZ_SECONDS (tests/fuzz/run_fuzz.sh; fails on any finding).
+FUZZ_SECONDS ?= 60
+fuzz-build: bootstrap
+	@cmake --preset fuzz >/dev/null
+	@cmake --build --preset fuzz -j $(JOBS)
+
+fuzz: fuzz-build
+	@bash tests/fuzz/run_fuzz.sh build/fuzz $(FUZZ_SECONDS)
+
+test-clang: fuzz-build
+	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --preset fuzz
 
 # The Python binding installed into python3 as a user installs it (the wheel compiles
 # libcoray into the package; ccache makes it quick after a build).

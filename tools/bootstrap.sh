@@ -10,10 +10,12 @@ APT_LIBRARY_PACKAGES=(
   libtbb-dev libopenexr-dev libstb-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev
 )
 # Tests and the rest of the build: CMocka, Google Benchmark, clang and libclang (the
-# Rust bindings' bindgen), libabigail (the ABI check), the demo's optional bunny.
+# Rust bindings' bindgen; the clang build), clang's runtimes (libFuzzer and the
+# sanitizers: make fuzz, make test-clang), libabigail (the ABI check), the demo's
+# optional bunny.
 APT_PACKAGES=(
   "${APT_LIBRARY_PACKAGES[@]}"
-  clang libcmocka-dev libbenchmark-dev libclang-dev abigail-tools
+  clang libclang-rt-dev libcmocka-dev libbenchmark-dev libclang-dev abigail-tools
   glmark2-data
 )
 # Peers measured by `make bench` only; the library never links them.

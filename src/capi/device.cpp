@@ -80,6 +80,12 @@ extern "C" CORAY_API CorayStatus coray_device_create(const char* config, CorayDe
                                    : "SSE4.2 with POPCNT",
            cpu_isa_list().c_str());
     int threads = parsed.threads;
+#ifdef CORAY_TSAN_BUILD
+    // The ThreadSanitizer build (make tsan): oneTBB's own synchronisation is not
+    // instrumented, so its worker threads would give false reports; the device's work
+    // runs on the calling thread unless the config asks for more.
+    if (threads <= 0) threads = 1;
+#endif
     if (threads <= 0) threads = tbb::this_task_arena::max_concurrency();
     auto device = std::make_shared<Device>(parsed, kernels, threads);
     if (parsed.verbose >= 1)

@@ -1,5 +1,6 @@
 #include "image/image_read.h"
 #include "image/file_read.h"
+#include "image/jpeg_segments.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -120,7 +121,12 @@ void check_hdr_complete(const uint8_t* data, std::size_t size, const std::string
           if (std::size_t(count) > size - pos) truncated(y);
           pos += std::size_t(count);
         }
-        if (count == 0 || count > width - x) return;  // stb_image reports the bad run
+        // stb_image reports a run past the scanline's end, but loops forever on an
+        // empty one (found by tests/fuzz/fuzz_texture: regression hdr_empty_run).
+        if (count == 0)
+          fail(name, "cannot decode HDR: an empty run-length run in scanline " + std::to_string(y) + " of " +
+                         std::to_string(height));
+        if (count > width - x) return;  // stb_image reports the bad run
         x += count;
       }
     }
@@ -142,6 +148,7 @@ ImageRGBA read_stb(const uint8_t* data, std::size_t size, const std::string& nam
   const int len = static_cast<int>(size);
   if (format == ImageFileFormat::kPng) check_png_header(data, size, name);
   if (format == ImageFileFormat::kHdr) check_hdr_complete(data, size, name);
+  if (format == ImageFileFormat::kJpeg) check_jpeg_segments(data, size, name);
   int w = 0, h = 0, channels = 0;
   if (!stbi_info_from_memory(data, len, &w, &h, &channels))
     fail(name, std::string("cannot decode ") + (format == ImageFileFormat::kHdr ? "HDR" : format == ImageFileFormat::kPng ? "PNG" : "JPEG") +

@@ -92,11 +92,6 @@ std::size_t json_depth_exceeded_at(std::string_view text, uint32_t max_depth) {
   return std::string_view::npos;
 }
 
-std::string format_float(float v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
 
 std::string json_pointer_child(const std::string& pointer, const std::string& key) {
   std::string escaped;

@@ -36,8 +36,6 @@ std::size_t json_depth_exceeded_at(std::string_view text, uint32_t max_depth);
 // "line:column" (1-based) of the byte at `offset` of text.
 std::string json_line_column(std::string_view text, std::size_t offset);
 
-// The shortest decimal that reads back as the same float ("1.5", "inf"), for messages.
-std::string format_float(float v);
 
 // A JSON pointer (RFC 6901) one level down: escapes '~' and '/' in a key.
 std::string json_pointer_child(const std::string& pointer, const std::string& key);

@@ -10,6 +10,7 @@
 #include "io/scene_obj.h"
 #include "io/scene_path.h"
 #include "io/scene_transform.h"
+#include "math/number_text.h"
 
 namespace coray {
 namespace {
@@ -99,8 +100,8 @@ void read_box(const JsonValue& value, MeshData& mesh) {
   o.at("max").floats(hi, 3);
   for (int i = 0; i < 3; ++i)
     if (!(lo[i] < hi[i]))
-      o.at("max").fail("max[" + std::to_string(i) + "] = " + format_float(hi[i]) + " must be greater than min[" +
-                       std::to_string(i) + "] = " + format_float(lo[i]));
+      o.at("max").fail("max[" + std::to_string(i) + "] = " + number_text(hi[i]) + " must be greater than min[" +
+                       std::to_string(i) + "] = " + number_text(lo[i]));
   MeshData generated = make_box(lo, hi);
   mesh.positions = std::move(generated.positions);
   mesh.normals = std::move(generated.normals);
@@ -234,7 +235,7 @@ void read_json_transform(const JsonValue& value, float m[12]) {
                      double(m[1]) * (double(m[4]) * m[10] - double(m[6]) * m[8]) +
                      double(m[2]) * (double(m[4]) * m[9] - double(m[5]) * m[8]);
   if (!(std::fabs(det) > 1e-30) || !std::isfinite(det))
-    value.fail("the transform is singular (determinant " + format_float(float(det)) + "): it would flatten the mesh");
+    value.fail("the transform is singular (determinant " + number_text(float(det)) + "): it would flatten the mesh");
 }
 
 }  // namespace coray

@@ -13,22 +13,25 @@ namespace {
 constexpr CorayBuildQuality kLevels[] = {CORAY_BUILD_QUALITY_LOW, CORAY_BUILD_QUALITY_MEDIUM,
                                          CORAY_BUILD_QUALITY_HIGH};
 
+// A value that is no enumerator, as a C caller may pass. In C++ it must stay inside the
+// enum's range (0 .. 2^31 - 1, set by CORAY_BUILD_QUALITY_FORCE32): loading a negative
+// one is undefined behaviour, and clang's UBSan (make test-clang) reports it.
 CorayBuildQuality bad_quality(int32_t value) {
   CorayBuildQuality q;
-  std::memcpy(&q, &value, sizeof q);  // a value outside the enum, as a C caller may pass
+  std::memcpy(&q, &value, sizeof q);
   return q;
 }
 
 using Fixture = SceneFixture;
 
 CorayBuildQuality geometry_quality(CorayGeometry g) {
-  CorayBuildQuality q = bad_quality(-7);
+  CorayBuildQuality q = bad_quality(7);
   CHECK_OK(coray_geometry_get_build_quality(g, &q));
   return q;
 }
 
 CorayBuildQuality scene_quality(CorayScene s) {
-  CorayBuildQuality q = bad_quality(-7);
+  CorayBuildQuality q = bad_quality(7);
   CHECK_OK(coray_scene_get_build_quality(s, &q));
   return q;
 }
@@ -83,8 +86,8 @@ void set_get_and_bad_values(void** state) {
   // A bad value is named and leaves the previous one (HIGH).
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_geometry_set_build_quality(f->box, bad_quality(3)));
   CHECK_MESSAGE("quality = 3 is not a CorayBuildQuality (0 low, 1 medium, 2 high)");
-  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_geometry_set_build_quality(f->box, bad_quality(-1)));
-  CHECK_MESSAGE("quality = -1 is not a CorayBuildQuality");
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_geometry_set_build_quality(f->box, bad_quality(1 << 30)));
+  CHECK_MESSAGE("quality = 1073741824 is not a CorayBuildQuality");
   assert_int_equal(geometry_quality(f->box), CORAY_BUILD_QUALITY_HIGH);
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_set_build_quality(f->scene, CORAY_BUILD_QUALITY_FORCE32));
   CHECK_MESSAGE("quality = 2147483647 is not a CorayBuildQuality");

@@ -107,7 +107,9 @@ void an_older_struct_from_init_is_accepted(void**) {
   CHECK_OK(coray_device_create("threads=1", &device));
   const uint32_t old_size = uint32_t(offsetof(CorayCameraDesc, aperture_radius));
   auto* camera_desc = reinterpret_cast<CorayCameraDesc*>(new unsigned char[old_size]);
-  camera_desc->struct_size = old_size;
+  // Written as bytes: a member access through the pointer to a smaller allocation is
+  // what clang's UBSan (object-size) reports when it sees the allocation.
+  std::memcpy(camera_desc, &old_size, sizeof old_size);
   coray_camera_desc_init(camera_desc);
   CorayCamera camera = nullptr;
   CHECK_OK(coray_camera_create(device, camera_desc, &camera));

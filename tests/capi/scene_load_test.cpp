@@ -1,6 +1,7 @@
 // coray_scene_load: JSON and OBJ scenes become committed scenes, cameras (the file's
 // or one framing the scene), render and tone mapping settings; errors are IO or PARSE
 // with the file named, and no handle is left behind on any error.
+#include <cmath>
 #include <cstddef>
 #include <cstdio>
 #include <filesystem>
@@ -300,12 +301,26 @@ void config_limits_bound_what_a_load_reads(void**) {
 }
 
 // Issue 17: with no camera in the file and a scene too far out for a framing camera,
-// the message was "camera: position[2] = inf is not finite".
+// the message was "camera: position[2] = inf is not finite". Vertices that far out are
+// now refused at the geometry commit (CORAY_MAX_COORDINATE = 2^60), before any camera
+// is framed, and the message names the file, the mesh and the coordinate; every scene
+// within the bound can be framed in float.
 void missing_camera_message_names_the_cause(void** state) {
   auto* f = static_cast<Fixture*>(*state);
   const std::string far = write_text("far.obj", "v 1e38 1e38 1e38\nv 3e38 1e38 1e38\nv 1e38 3e38 1e38\nf 1 2 3\n");
-  check_load_fails(f->device, far.c_str(), CORAY_ERROR_PARSE, "far.obj: the file has no camera, and none can frame the scene");
-  CHECK_MESSAGE("add a camera");
+  check_load_fails(f->device, far.c_str(), CORAY_ERROR_PARSE,
+                   "far.obj: mesh 0 ('shape0'): vertex buffer entry 0 has x = 1e+38, beyond CORAY_MAX_COORDINATE");
+  // The farthest scene the bound allows loads, and its framing camera is finite.
+  const std::string edge = write_text("edge.obj", "v 1e18 1e18 1e18\nv 1.1e18 1e18 1e18\nv 1e18 1.1e18 1e18\nf 1 2 3\n");
+  CorayScene scene = nullptr;
+  CorayCamera camera = nullptr;
+  CHECK_OK(coray_scene_load(f->device, edge.c_str(), &scene, &camera, nullptr, nullptr));
+  CorayCameraDesc got{};
+  coray_camera_desc_init(&got);
+  CHECK_OK(coray_camera_get(camera, &got));
+  for (float p : got.position) assert_true(std::isfinite(p));
+  CHECK_OK(coray_release(camera));
+  CHECK_OK(coray_release(scene));
 }
 
 // Issue 17: "spp": 4294967295 said "is outside [-2147483648, 2147483647]".

@@ -488,7 +488,10 @@ CorayRenderSettings render_settings(const json& fields, const std::string& where
 }
 
 void check_settings(const CorayRenderSettings& s, const json& expect, const std::string& where) {
-  for (auto& [key, value] : expect.items()) {
+  for (auto& item : expect.items()) {
+    // Named copies, not a structured binding: clang 14 cannot capture those in a lambda.
+    const std::string key = item.key();
+    const json& value = item.value();
     auto integer = [&](uint32_t got) {
       if (got != value.get<uint32_t>())
         case_fail(where + ": settings " + key + " = " + std::to_string(got) + ", expected " + value.dump());

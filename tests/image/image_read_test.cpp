@@ -1,6 +1,7 @@
 // read_image: round trips (PNG 8/16-bit exact, EXR float exact and half within half
 // precision, HDR within RGBE precision), errors naming the file, truncated and
-// byte-flipped files rejected without crashing (run under ASan+UBSan too).
+// byte-flipped files rejected without crashing (run under ASan+UBSan too), damaged JPEG
+// Huffman tables refused before stb_image sees them.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -261,6 +262,50 @@ void ImageRead_byte_flips_never_crash(void** state) {
   fuzz(file_bytes(p), "fuzz.hdr", 4, 300);
 }
 
+// Issue 17 (found by tests/fuzz/fuzz_texture): a JPEG Huffman table that declares more
+// than 256 codes made stb_image 2.27 write past its size table; it is refused with the
+// count named, and the JPEG it was made from still reads.
+void ImageRead_jpeg_huffman_table_over_256_codes_is_refused(void** state) {
+  std::vector<uint8_t> rgb(std::size_t(kW) * kH * 3);
+  for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = uint8_t(i * 7);
+  const fs::path p = temp_dir() / "huffman.jpg";
+  assert_true(stbi_write_jpg(p.string().c_str(), kW, kH, 3, rgb.data(), 90) != 0);
+  std::vector<uint8_t> jpeg = file_bytes(p);
+  assert_int_equal(read_image_memory(jpeg.data(), jpeg.size(), "whole.jpg").width, kW);
+  std::size_t dht = 0;
+  for (std::size_t i = 2; i + 1 < jpeg.size() && !dht; ++i)
+    if (jpeg[i] == 0xFF && jpeg[i + 1] == 0xC4) dht = i;
+  assert_true(dht > 0);
+  for (int i = 0; i < 16; ++i) jpeg[dht + 5 + i] = 20;  // 320 codes in the first table
+  const std::string e = [&] {
+    try {
+      read_image_memory(jpeg.data(), jpeg.size(), "huffman.jpg");
+    } catch (const std::runtime_error& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  }();
+  assert_true(e.find("huffman.jpg: cannot decode JPEG: Huffman table 0 declares 320 codes (at most 256)") == 0);
+}
+
+// Issue 17 (found by tests/fuzz/fuzz_texture): a run-length HDR scanline with an empty
+// run made stb_image loop forever; it is refused with the scanline named.
+void ImageRead_hdr_empty_run_is_refused(void** state) {
+  std::string text = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 16\n";
+  text += std::string("\x02\x02\x00\x10", 4);
+  text += std::string(1, '\0');  // a run of no pixels
+  text += std::string(200, '\x01');
+  const std::string e = [&] {
+    try {
+      read_image_memory(reinterpret_cast<const uint8_t*>(text.data()), text.size(), "empty_run.hdr");
+    } catch (const std::runtime_error& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  }();
+  assert_true(e.find("empty_run.hdr: cannot decode HDR: an empty run-length run in scanline 0 of 2") == 0);
+}
+
 int remove_temp_dir(void** state) {
   std::error_code ec;
   fs::remove_all(temp_dir(), ec);
@@ -278,6 +323,8 @@ int main() {
       cmocka_unit_test(ImageRead_truncated_files_throw),
       cmocka_unit_test(ImageRead_png_header_is_checked_before_decoding),
       cmocka_unit_test(ImageRead_byte_flips_never_crash),
+      cmocka_unit_test(ImageRead_jpeg_huffman_table_over_256_codes_is_refused),
+      cmocka_unit_test(ImageRead_hdr_empty_run_is_refused),
   };
   return cmocka_run_group_tests(tests, nullptr, remove_temp_dir);
 }
