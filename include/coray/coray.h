@@ -564,6 +564,20 @@ CORAY_API CorayStatus coray_scene_attach_instance(CorayScene scene, CorayInstanc
 CORAY_API CorayStatus coray_scene_detach_instance(CorayScene scene, uint32_t instance_id);
 
 /**
+ * coray_scene_get_instance — CONSTRUCTOR: a new handle (one reference, the caller
+ * releases it) to the instance attached with this id, e.g. one that
+ * coray_scene_load() made. Through it the instance can be changed as if the caller
+ * had made it (coray_instance_set_transform, coray_instance_set_material): the
+ * changes reach every scene it is attached to at that scene's next commit. Each call
+ * returns a new handle; several handles of one instance may be live at once.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT (dead scene handle, NULL out_instance, or
+ * "instance_id = N is not attached to this scene"); *out_instance is then untouched.
+ * Not thread-safe with attach/detach of the same scene.
+ */
+CORAY_API CorayStatus coray_scene_get_instance(CorayScene scene, uint32_t instance_id,
+                                               CorayInstance* out_instance);
+
+/**
  * coray_scene_commit — METHOD: take the current transforms, flags and committed
  * geometries of all attached instances and build the top-level tree. Geometry trees
  * are never rebuilt here. For coray_render() it also copies the current parameters of
@@ -1112,6 +1126,19 @@ CORAY_API CorayStatus coray_scene_attach_light(CorayScene scene, CorayLight ligh
 /** coray_scene_detach_light — METHOD: remove it from the next commit on (its id may be
  * reused). Errors: CORAY_ERROR_INVALID_ARGUMENT for an id not attached. */
 CORAY_API CorayStatus coray_scene_detach_light(CorayScene scene, uint32_t light_id);
+
+/**
+ * coray_scene_get_light — CONSTRUCTOR: a new handle (one reference, the caller
+ * releases it) to the light attached with this id, e.g. one that coray_scene_load()
+ * made (file order: the file's lights get ids 0, 1, ... before a daylight's sun).
+ * coray_light_get/coray_light_set work on it as on a light the caller made; a change
+ * reaches every scene the light is attached to at that scene's next commit. Each call
+ * returns a new handle.
+ * Errors: CORAY_ERROR_INVALID_ARGUMENT (dead scene handle, NULL out_light, or
+ * "light_id = N is not attached to this scene"); *out_light is then untouched.
+ * Not thread-safe with attach/detach of the same scene.
+ */
+CORAY_API CorayStatus coray_scene_get_light(CorayScene scene, uint32_t light_id, CorayLight* out_light);
 
 /* ------------------------------------------------------------------------------ */
 /* Camera                                                                           */

@@ -54,6 +54,13 @@ void IdTable<T>::erase(uint32_t id, const char* argument) {
   if (items_.empty()) free_ = {};
 }
 
+template <class T>
+const std::shared_ptr<T>& IdTable<T>::at(uint32_t id, const char* argument) const {
+  if (id >= items_.size() || !items_[id])
+    fail(CORAY_ERROR_INVALID_ARGUMENT, "%s = %u is not attached to this scene", argument, id);
+  return items_[id];
+}
+
 template class IdTable<Instance>;
 template class IdTable<Light>;
 
@@ -281,6 +288,15 @@ extern "C" CORAY_API CorayStatus coray_scene_detach_instance(CorayScene scene, u
                   [&](CallContext& call) { call.get<Scene>(scene, "scene").detach(instance_id); });
 }
 
+extern "C" CORAY_API CorayStatus coray_scene_get_instance(CorayScene scene, uint32_t instance_id,
+                                                          CorayInstance* out_instance) {
+  return api_call("coray_scene_get_instance", [&](CallContext& call) {
+    Scene& s = call.get<Scene>(scene, "scene");
+    require_pointer(out_instance, "out_instance");
+    *out_instance = static_cast<CorayInstance>(handle_create(s.instance(instance_id)));
+  });
+}
+
 extern "C" CORAY_API CorayStatus coray_scene_commit(CorayScene scene) {
   return api_call("coray_scene_commit", [&](CallContext& call) { call.get<Scene>(scene, "scene").commit(); });
 }
@@ -311,4 +327,12 @@ extern "C" CORAY_API CorayStatus coray_scene_attach_light(CorayScene scene, Cora
 extern "C" CORAY_API CorayStatus coray_scene_detach_light(CorayScene scene, uint32_t light_id) {
   return api_call("coray_scene_detach_light",
                   [&](CallContext& call) { call.get<Scene>(scene, "scene").detach_light(light_id); });
+}
+
+extern "C" CORAY_API CorayStatus coray_scene_get_light(CorayScene scene, uint32_t light_id, CorayLight* out_light) {
+  return api_call("coray_scene_get_light", [&](CallContext& call) {
+    Scene& s = call.get<Scene>(scene, "scene");
+    require_pointer(out_light, "out_light");
+    *out_light = static_cast<CorayLight>(handle_create(s.light(light_id)));
+  });
 }

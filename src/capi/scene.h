@@ -25,6 +25,7 @@ class IdTable {
  public:
   uint32_t insert(std::shared_ptr<T> item, const char* what);  // throws OUT_OF_MEMORY when full
   void erase(uint32_t id, const char* argument);                 // throws INVALID_ARGUMENT naming it
+  const std::shared_ptr<T>& at(uint32_t id, const char* argument) const;  // likewise, for an id not in use
   std::size_t size() const { return items_.size(); }
   const std::shared_ptr<T>& operator[](std::size_t id) const { return items_[id]; }
   auto begin() const { return items_.begin(); }
@@ -48,6 +49,10 @@ class Scene final : public DeviceChild {
   void detach(uint32_t instance_id);
   uint32_t attach_light(std::shared_ptr<Light> light);  // throws if already attached
   void detach_light(uint32_t light_id);
+  // The attached instance or light with this id; throw INVALID_ARGUMENT naming an id
+  // not in use.
+  std::shared_ptr<Instance> instance(uint32_t instance_id) const { return attachments_.at(instance_id, "instance_id"); }
+  std::shared_ptr<Light> light(uint32_t light_id) const { return lights_.at(light_id, "light_id"); }
   // The environment the next commit uses (null: none). Built (validated, its sampling
   // tables computed) by the caller, so a commit only copies the pointer.
   void set_environment(std::shared_ptr<const EnvironmentLight> environment) { environment_ = std::move(environment); }

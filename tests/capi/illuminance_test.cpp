@@ -180,7 +180,7 @@ void test_errors(void**) {
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_illuminance(w.scene, nullptr, n, 1, &e, nullptr));
   CHECK_MESSAGE("points");
   CHECK_OK(coray_illuminance(w.scene, nullptr, nullptr, 0, nullptr, nullptr));
-  CorayIlluminanceSettings s{0, 0};
+  CorayIlluminanceSettings s{0, 0, 0};
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_illuminance(w.scene, p, n, 1, &e, &s));
   CorayScene fresh = nullptr;
   CHECK_OK(coray_scene_create(w.device, &fresh));

@@ -625,6 +625,73 @@ static void instance_set_material_checks_its_handles(void** state) {
   CHECK_OK(coray_release(inst));
 }
 
+// coray_scene_get_instance / coray_scene_get_light: a new handle each call (one
+// reference, released by the caller) to the attached object, also after the caller
+// released its own; changes through it show at the next commit; bad ids, NULL
+// outputs and dead scenes are refused with *out untouched.
+static void get_instance_and_light_return_new_handles(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  CorayInstance a = nullptr;
+  CHECK_OK(coray_instance_create(f->device, f->box, &a));
+  uint32_t id = 99;
+  CHECK_OK(coray_scene_attach_instance(f->scene, a, &id));
+  CHECK_OK(coray_release(a));  // the scene keeps it
+  const uint64_t live = coray::handle_live_count();
+  CorayInstance got = nullptr, again = nullptr;
+  CHECK_OK(coray_scene_get_instance(f->scene, id, &got));
+  CHECK_OK(coray_scene_get_instance(f->scene, id, &again));
+  assert_ptr_not_equal(got, again);
+  assert_int_equal(coray::handle_live_count(), live + 2);
+  float m[12];
+  translation(m, 0, 0, 3);
+  CHECK_OK(coray_instance_set_transform(got, m));
+  float read[12];
+  CHECK_OK(coray_instance_get_transform(again, read));  // one instance behind both
+  assert_memory_equal(read, m, sizeof m);
+  CHECK_OK(coray_scene_commit(f->scene));
+  CorayRay ray = make_ray(0.2f, 0.3f, -5, 0, 0, 1);
+  CorayHit hit;
+  CHECK_OK(coray_intersect1(f->scene, &ray, &hit));
+  assert_float_equal(hit.t, 7.0f, 1e-5f);
+  CHECK_OK(coray_release(got));
+  CHECK_OK(coray_release(again));
+  assert_int_equal(coray::handle_live_count(), live);
+
+  CorayInstance untouched = reinterpret_cast<CorayInstance>(uintptr_t(0x1234));
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_get_instance(f->scene, 1, &untouched));
+  CHECK_MESSAGE("instance_id = 1 is not attached to this scene");
+  assert_ptr_equal(untouched, reinterpret_cast<CorayInstance>(uintptr_t(0x1234)));
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_get_instance(f->scene, id, nullptr));
+  CHECK_MESSAGE("out_instance");
+
+  CorayLightDesc desc;
+  coray_light_desc_init(CORAY_LIGHT_OMNI, &desc);
+  desc.intensity = 7.0f;
+  CorayLight light = nullptr;
+  CHECK_OK(coray_light_create(f->device, &desc, &light));
+  uint32_t light_id = 99;
+  CHECK_OK(coray_scene_attach_light(f->scene, light, &light_id));
+  CHECK_OK(coray_release(light));
+  CorayLight got_light = nullptr;
+  CHECK_OK(coray_scene_get_light(f->scene, light_id, &got_light));
+  CorayLightDesc back;
+  coray_light_desc_init(CORAY_LIGHT_OMNI, &back);
+  CHECK_OK(coray_light_get(got_light, &back));
+  assert_float_equal(back.intensity, 7.0f, 0.0f);
+  CHECK_OK(coray_release(got_light));
+  CorayLight untouched_light = reinterpret_cast<CorayLight>(uintptr_t(0x5678));
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_get_light(f->scene, light_id + 1, &untouched_light));
+  CHECK_MESSAGE("light_id = 1 is not attached to this scene");
+  assert_ptr_equal(untouched_light, reinterpret_cast<CorayLight>(uintptr_t(0x5678)));
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_get_light(f->scene, light_id, nullptr));
+
+  CorayScene dead = nullptr;
+  CHECK_OK(coray_scene_create(f->device, &dead));
+  CHECK_OK(coray_release(dead));
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_get_instance(dead, 0, &got));
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_get_light(dead, 0, &got_light));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test_setup_teardown(query_before_commit_is_invalid_operation, setup_scene_fixture, teardown_scene_fixture),
@@ -643,6 +710,7 @@ int main(void) {
       cmocka_unit_test_setup_teardown(commit_snapshots_materials_and_textures, setup_scene_fixture, teardown_scene_fixture),
       cmocka_unit_test_setup_teardown(materials_that_let_light_through_make_instances_transparent, setup_scene_fixture, teardown_scene_fixture),
       cmocka_unit_test_setup_teardown(instance_set_material_checks_its_handles, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(get_instance_and_light_return_new_handles, setup_scene_fixture, teardown_scene_fixture),
   };
   return cmocka_run_group_tests_name("CorayScene", tests, nullptr, nullptr);
 }

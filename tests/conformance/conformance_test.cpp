@@ -819,6 +819,18 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
     return s;
   }
   if (op == "scene_detach_light") return coray_scene_detach_light(scene, step.at("id").get<uint32_t>());
+  if (op == "scene_get_instance") {
+    CorayInstance i = nullptr;
+    CorayStatus s = coray_scene_get_instance(scene, step.at("id").get<uint32_t>(), &i);
+    if (s == CORAY_OK) h.bind(step, i);
+    return s;
+  }
+  if (op == "scene_get_light") {
+    CorayLight l = nullptr;
+    CorayStatus s = coray_scene_get_light(scene, step.at("id").get<uint32_t>(), &l);
+    if (s == CORAY_OK) h.bind(step, l);
+    return s;
+  }
   if (op == "geometry_set_material")
     return coray_geometry_set_material(static_cast<CorayGeometry>(h.get(step, "geometry")),
                                        static_cast<CorayMaterial>(h.get_optional(step, "material")));

@@ -2108,6 +2108,63 @@ def case_triangle_tests(rng):
            "steps": steps})
 
 
+def case_scene_objects():
+    """coray_scene_get_instance and coray_scene_get_light: a new handle to an attached
+    instance or light, also after the caller released its own, and of a loaded scene;
+    changes through it show at the next commit; an id not attached is refused, naming
+    it; releasing the obtained handle leaves the attachment."""
+    bv, bi = box(-1.0, 1.0)
+    steps = scene_steps([("box", bv, bi, ())], [("a", "box", None), ("b", "box", [1, 0, 0, 5, 0, 1, 0, 0, 0, 0, 1, 0])])
+    probe = ray_json((5.2, 0.3, -5), (0, 0, 1))
+    moved = ray_json((5.2, 3.3, -5), (0, 0, 1))
+    steps += [
+        {"op": "release", "handle": "b"},
+        {"op": "scene_get_instance", "scene": "s", "id": 1, "as": "b2"},
+        {"op": "intersect1", "scene": "s", "ray": probe, "expect_hit": {"t": 4.0, "instance_id": 1}},
+        {"op": "instance_set_transform", "instance": "b2", "transform": [1, 0, 0, 5, 0, 1, 0, 3, 0, 0, 1, 0]},
+        # Pending until the commit.
+        {"op": "intersect1", "scene": "s", "ray": probe, "expect_hit": {"t": 4.0, "instance_id": 1}},
+        {"op": "scene_commit", "scene": "s"},
+        {"op": "intersect1", "scene": "s", "ray": probe, "expect_hit": {"miss": True}},
+        {"op": "intersect1", "scene": "s", "ray": moved, "expect_hit": {"t": 4.0, "instance_id": 1, "geometry_id": 0}},
+        {"op": "scene_get_instance", "scene": "s", "id": 2, "expect_status": "CORAY_ERROR_INVALID_ARGUMENT",
+         "expect_message": "instance_id = 2 is not attached to this scene", "as": "none"},
+        {"op": "release", "handle": "b2"},
+        {"op": "scene_commit", "scene": "s"},
+        {"op": "intersect1", "scene": "s", "ray": moved, "expect_hit": {"t": 4.0, "instance_id": 1}},
+        {"op": "scene_detach_instance", "scene": "s", "id": 0},
+        {"op": "scene_get_instance", "scene": "s", "id": 0, "expect_status": "CORAY_ERROR_INVALID_ARGUMENT",
+         "expect_message": "instance_id = 0 is not attached to this scene", "as": "gone"},
+        # Lights.
+        {"op": "light_create", "device": "d", "fields": {"type": "omni", "position": [0, 3, 0], "intensity": 10},
+         "as": "l"},
+        {"op": "scene_attach_light", "scene": "s", "light": "l", "expect_id": 0},
+        {"op": "release", "handle": "l"},
+        {"op": "scene_get_light", "scene": "s", "id": 0, "as": "l2"},
+        {"op": "light_get", "light": "l2", "expect": {"type": "omni", "position": [0, 3, 0], "intensity": 10}},
+        {"op": "light_set", "light": "l2", "fields": {"type": "omni", "position": [0, 4, 0], "intensity": 20}},
+        {"op": "scene_get_light", "scene": "s", "id": 0, "as": "l3"},
+        {"op": "light_get", "light": "l3", "expect": {"position": [0, 4, 0], "intensity": 20}},
+        {"op": "scene_get_light", "scene": "s", "id": 1, "expect_status": "CORAY_ERROR_INVALID_ARGUMENT",
+         "expect_message": "light_id = 1 is not attached to this scene", "as": "none2"},
+        {"op": "release", "handle": "l2"},
+        {"op": "scene_commit", "scene": "s"},
+        # A loaded scene's instance and light (data/lit_box.json: one box, one omni light).
+        {"op": "scene_load", "device": "d", "path": "data/lit_box.json", "as": "ls"},
+        {"op": "scene_get_instance", "scene": "ls", "id": 0, "as": "li"},
+        {"op": "intersect1", "scene": "ls", "ray": ray_json((0.2, 0.3, -5), (0, 0, 1)),
+         "expect_hit": {"t": 4.0, "instance_id": 0}},
+        {"op": "instance_set_transform", "instance": "li", "transform": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 2]},
+        {"op": "scene_commit", "scene": "ls"},
+        {"op": "intersect1", "scene": "ls", "ray": ray_json((0.2, 0.3, -5), (0, 0, 1)),
+         "expect_hit": {"t": 6.0, "instance_id": 0}},
+        {"op": "scene_get_light", "scene": "ls", "id": 0, "as": "ll"},
+        {"op": "light_get", "light": "ll", "expect": {"type": "omni", "position": [0, 3, 2], "intensity": 50}},
+    ]
+    write({"name": "scene_objects", "description": case_scene_objects.__doc__.replace("\n    ", " ").strip(),
+           "steps": steps})
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     rng = random.Random(20261213)
@@ -2135,6 +2192,7 @@ def main():
     case_render_adaptive_aa()
     case_build_quality()
     case_triangle_tests(random.Random(20261224))
+    case_scene_objects()
 
 
 if __name__ == "__main__":

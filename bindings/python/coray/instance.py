@@ -61,17 +61,32 @@ class Instance(Handle):
         check(lib.coray_instance_create(device.handle, geometry.handle, out))
         self._adopt(out[0])
         self.device: Device = device
-        self.geometry: Geometry = geometry
+        self.geometry: Optional[Geometry] = geometry
         self._material: Optional[Material] = None
         if transform is not None:
             self.transform = transform
         if material is not None:
             self.material = material
 
+    @classmethod
+    def _adopt_raw(cls, device: Device, raw: Any) -> "Instance":
+        """An Instance owning the reference coray_scene_get_instance() returned: one
+        a scene holds (a loaded scene's, say). Its geometry lives in C only
+        (:attr:`geometry` is None) and :attr:`material` reads None until set from
+        Python; :attr:`transform` reads and sets the C instance's."""
+        instance = cls.__new__(cls)
+        Handle.__init__(instance)
+        instance._adopt(raw)
+        instance.device = device
+        instance.geometry = None
+        instance._material = None
+        return instance
+
     @property
     def material(self) -> Optional[Material]:
         """The instance's own material, overriding its geometry's (None: use the
-        geometry's); setting calls coray_instance_set_material(), effective at the
+        geometry's, or, for an instance from :meth:`coray.Scene.instance`, not set
+        from Python); setting calls coray_instance_set_material(), effective at the
         next scene commit. Raises InvalidArgument for a dead material or one of
         another device."""
         return self._material

@@ -170,6 +170,15 @@ class Light(Handle):
         self._adopt(out[0])
         self.device: Device = device
 
+    @classmethod
+    def _adopt_raw(cls, device: Device, raw: Any) -> "Light":
+        """A Light owning the reference coray_scene_get_light() returned."""
+        light = cls.__new__(cls)
+        Handle.__init__(light)
+        light._adopt(raw)
+        light.device = device
+        return light
+
     @staticmethod
     def _ies_desc(owner: str, device: Any, params: Optional[LightParams],
                   fields: dict[str, Any]) -> Any:

@@ -271,8 +271,23 @@ class Scene(Handle):
 
     @property
     def instances(self) -> Mapping[int, Instance]:
-        """The attached instances by attachment id (a copy)."""
+        """The attached instances by attachment id (a copy): those attached from
+        Python (:meth:`instance` reaches the others, e.g. a loaded scene's)."""
         return dict(self._instances)
+
+    def instance(self, instance_id: int) -> Instance:
+        """coray_scene_get_instance(): the instance attached with this id, also one
+        the scene was loaded with (ids in file order from 0): the attached object for
+        one attached from Python (while it is not released), else an :class:`Instance`
+        on a new handle; setting its :attr:`~Instance.transform` or
+        :attr:`~Instance.material` shows at the next :meth:`commit` of every scene
+        holding it. Raises InvalidArgument for an id not attached."""
+        known = self._instances.get(int(instance_id))
+        if known is not None and not known.released:
+            return known
+        out = ffi.new("CorayInstance *")
+        check(lib.coray_scene_get_instance(self._ptr, int(instance_id) & 0xFFFFFFFF, out))
+        return Instance._adopt_raw(self.device, out[0])
 
     def attach_light(self, light: Light) -> int:
         """coray_scene_attach_light(): add a light (the scene keeps it); it lights the
@@ -297,8 +312,22 @@ class Scene(Handle):
 
     @property
     def lights(self) -> Mapping[int, Light]:
-        """The attached lights by light id (a copy)."""
+        """The attached lights by light id (a copy): those attached from Python
+        (:meth:`light` reaches the others, e.g. a loaded scene's)."""
         return dict(self._lights)
+
+    def light(self, light_id: int) -> Light:
+        """coray_scene_get_light(): the light attached with this id, also one the
+        scene was loaded with (the file's lights from id 0, then a daylight's sun): the
+        attached object for one attached from Python (while it is not released), else
+        a :class:`Light` on a new handle; a change to its fields shows at the
+        next :meth:`commit`. Raises InvalidArgument for an id not attached."""
+        known = self._lights.get(int(light_id))
+        if known is not None and not known.released:
+            return known
+        out = ffi.new("CorayLight *")
+        check(lib.coray_scene_get_light(self._ptr, int(light_id) & 0xFFFFFFFF, out))
+        return Light._adopt_raw(self.device, out[0])
 
     def commit(self) -> None:
         """coray_scene_commit(): take the attached instances' transforms, flags and

@@ -588,6 +588,12 @@ class Runner:
     def op_scene_detach_light(self, step: dict, where: str) -> None:
         self.get(step, "scene", coray.Scene).detach_light(int(step["id"]))
 
+    def op_scene_get_instance(self, step: dict, where: str) -> None:
+        self.bind(step, self.get(step, "scene", coray.Scene).instance(int(step["id"])))
+
+    def op_scene_get_light(self, step: dict, where: str) -> None:
+        self.bind(step, self.get(step, "scene", coray.Scene).light(int(step["id"])))
+
     # -- framebuffers and rendering ---------------------------------------------------
 
     def op_framebuffer_create(self, step: dict, where: str) -> None:

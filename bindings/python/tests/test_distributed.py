@@ -186,6 +186,38 @@ def test_frames_camera_daylight_instances_lights(client, scene_path, tmp_path):
     assert (tmp_path / "out" / "frame_000.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_transform_and_light_frames_keep_the_scene_loaded(client, scene_path, tmp_path):
+    """Frames that only move instances and change lights are applied to the loaded
+    scene in place (coray_scene_get_instance / coray_scene_get_light, one commit), on
+    every worker, and back to the file's state; a material change reloads."""
+    moves = [{"instances": {"ball": {"transform": {"translate": [0.1 * k, 0.5, 0.2 * k]}}},
+              "lights": {"0": {"intensity": 10 + 10 * k}, "1": {"position": [2, 3, 2 - k]}}}
+             for k in range(4)]
+    frames = {"defaults": {"render": {"width": 64, "height": 48}}, "frames": moves + [{}]}
+    with cd.ClusterScene(client, scene_path) as scene:
+        got = dict(scene.iter_frames(frames))
+        loads = client.run(lambda digest=scene.digest: _worker._SCENES[digest].loads
+                           if digest in _worker._SCENES else 0)
+        assert max(loads.values()) == 1, loads
+        recoloured = dict(scene.iter_frames({"frames": [{"instances": {"ball": {"material": "floor"}},
+                                                         "render": {"width": 32, "height": 24}}]}))
+        loads = client.run(lambda digest=scene.digest: _worker._SCENES[digest].loads
+                           if digest in _worker._SCENES else 0)
+        assert max(loads.values()) == 2, loads
+    small = {"width": 64, "height": 48}
+    for k in range(4):
+        patched = copy.deepcopy(SCENE)
+        patched["instances"][0]["transform"] = {"translate": [0.1 * k, 0.5, 0.2 * k]}
+        patched["lights"][0]["intensity"] = 10 + 10 * k
+        patched["lights"][1]["position"] = [2, 3, 2 - k]
+        assert same_bits(got[k], local_render(write_scene(tmp_path, patched, f"moved{k}.json"), **small)), k
+    assert same_bits(got[4], local_render(scene_path, **small))
+    patched = copy.deepcopy(SCENE)
+    patched["instances"][0]["material"] = "floor"
+    assert same_bits(recoloured[0], local_render(write_scene(tmp_path, patched, "recoloured.json"),
+                                                 width=32, height=24))
+
+
 def test_illuminance_chunks_and_daylight_series(client, scene_path):
     rng = np.random.default_rng(5)
     points = np.column_stack([rng.uniform(-2, 2, 3000), np.full(3000, 0.01), rng.uniform(-2, 2, 3000)])

@@ -148,8 +148,13 @@ class _Entry:
         patch_key = json.dumps(patch, sort_keys=True) if patch else None
         daylight = frame.get("daylight")
         daylight_key = json.dumps(daylight, sort_keys=True) if daylight else None
-        if patch_key != self.patch_key or (self.daylight_key is not None and daylight_key is None):
-            self._load(patch_key, patch)
+        if self.daylight_key is not None and daylight_key is None:
+            self._load(patch_key, patch)  # the sky and sun go: the file's own state again
+        elif patch_key != self.patch_key:
+            if self.patch_key != "<unknown>" and in_place_patch(self.source.main_bytes(), patch):
+                self._apply_in_place(patch_key, patch)
+            else:
+                self._load(patch_key, patch)
         if daylight_key is not None and daylight_key != self.daylight_key:
             try:
                 self._set_daylight(daylight)
@@ -158,6 +163,43 @@ class _Entry:
                 self.patch_key = self.daylight_key = "<unknown>"
                 raise
             self.daylight_key = daylight_key
+
+    def _apply_in_place(self, patch_key: Optional[str], patch: Mapping[str, Any]) -> None:
+        """Bring the loaded scene to the file's transforms and lights with `patch`
+        merged in, without loading it again: a probe of the patched file (its meshes
+        as unit boxes, no materials, textures or environment) is loaded, which parses
+        every transform and light as a load does, and each instance's transform and
+        each of the file's lights is copied from it (coray_scene_get_instance /
+        coray_scene_get_light), then one commit rebuilds the top level only."""
+        assert self.loaded is not None
+        text = probe_scene(self.source.main_bytes(), patch)
+        written = os.path.join(os.path.dirname(self.main_path),
+                               f".coray-probe-{hashlib.sha256(text).hexdigest()[:12]}-{os.getpid()}.json")
+        with open(written, "wb") as f:
+            f.write(text)
+        try:
+            probe = coray.load_scene(written, device=self.device)
+        finally:
+            os.unlink(written)
+        scene = self.loaded.scene
+        try:
+            self.patch_key = "<unknown>"  # until every change is in: a failure reloads next time
+            info = probe.scene.info
+            for i in range(info.instance_count):
+                target = scene.instance(i)
+                target.transform = probe.scene.instance(i).transform
+                if target is not scene.instances.get(i):
+                    target.release()
+            for j in range(len(json.loads(text).get("lights", []))):
+                source, target = probe.scene.light(j), scene.light(j)
+                target.params = source.params
+                source.release()
+                if target is not scene.lights.get(j):
+                    target.release()
+            scene.commit()
+            self.patch_key = patch_key
+        finally:
+            probe.close()
 
     def _set_daylight(self, daylight: Mapping[str, Any]) -> None:
         assert self.loaded is not None
@@ -275,6 +317,44 @@ def patch_scene(text: bytes, patch: Mapping[str, Any]) -> bytes:
             invalid_argument(f"lights[{key!r}] is not an object of light keys")
         lights[int(key)].update(change)
     return json.dumps(data).encode("utf-8")
+
+
+def in_place_patch(text: bytes, patch: Mapping[str, Any]) -> bool:
+    """Whether the loaded scene can take `patch` (and drop the previous one) in place:
+    no mesh is ``optional``, instance changes touch only ``transform``, light changes leave a light's ``type``
+    and ``ies`` photometry as the file has them (a goniometric light keeps its
+    photometry through coray_light_set)."""
+    if any(set(change) - {"transform"} for change in (patch.get("instances") or {}).values()
+           if isinstance(change, Mapping)):
+        return False
+    data = json.loads(text)
+    if any(m.get("optional") for m in data.get("meshes", [])):
+        return False  # a missing optional mesh shifts the ids; the probe would have it
+    lights = data.get("lights", [])
+    for key, change in (patch.get("lights") or {}).items():
+        if not isinstance(change, Mapping) or not str(key).isdigit() or int(key) >= len(lights):
+            return False  # patch_scene reports it
+        base = lights[int(key)]
+        if any(k in change and change[k] != base.get(k) for k in ("type", "ies")):
+            return False
+    return True
+
+
+def probe_scene(text: bytes, patch: Mapping[str, Any]) -> bytes:
+    """The patched scene (patch_scene) reduced to what places instances and defines
+    lights: each mesh a unit box keeping its name and transform, the instances
+    without materials, the lights whole; no materials, textures, environment,
+    daylight or camera. Loading it assigns the instance and light ids of the file."""
+    data = json.loads(patch_scene(text, patch))
+    probe: dict[str, Any] = {k: data[k] for k in ("format", "version") if k in data}
+    probe["meshes"] = [{**{k: m[k] for k in ("name", "transform") if k in m},
+                        "box": {"min": [0, 0, 0], "max": [1, 1, 1]}} for m in data.get("meshes", [])]
+    if "instances" in data:
+        probe["instances"] = [{k: i[k] for k in ("mesh", "name", "transform") if k in i}
+                              for i in data["instances"]]
+    if "lights" in data:
+        probe["lights"] = data["lights"]
+    return json.dumps(probe).encode("utf-8")
 
 
 # -- tasks ---------------------------------------------------------------------------

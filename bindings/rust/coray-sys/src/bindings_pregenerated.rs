@@ -345,6 +345,14 @@ unsafe extern "C" {
     pub fn coray_scene_detach_instance(scene: CorayScene, instance_id: u32) -> CorayStatus;
 }
 unsafe extern "C" {
+    #[doc = " coray_scene_get_instance — CONSTRUCTOR: a new handle (one reference, the caller\n releases it) to the instance attached with this id, e.g. one that\n coray_scene_load() made. Through it the instance can be changed as if the caller\n had made it (coray_instance_set_transform, coray_instance_set_material): the\n changes reach every scene it is attached to at that scene's next commit. Each call\n returns a new handle; several handles of one instance may be live at once.\n Errors: CORAY_ERROR_INVALID_ARGUMENT (dead scene handle, NULL out_instance, or\n \"instance_id = N is not attached to this scene\"); *out_instance is then untouched.\n Not thread-safe with attach/detach of the same scene."]
+    pub fn coray_scene_get_instance(
+        scene: CorayScene,
+        instance_id: u32,
+        out_instance: *mut CorayInstance,
+    ) -> CorayStatus;
+}
+unsafe extern "C" {
     #[doc = " coray_scene_commit — METHOD: take the current transforms, flags and committed\n geometries of all attached instances and build the top-level tree. Geometry trees\n are never rebuilt here. For coray_render() it also copies the current parameters of\n the instances' materials (and their textures' wrap modes) and of the attached\n lights; later changes to them show at the next commit.\n While it builds, queries keep using the previous state; to swap in the new one it\n waits for the queries (and renders) already running to finish, and refuses (with\n CORAY_ERROR_INVALID_OPERATION) queries that start during the swap.\n Errors: CORAY_ERROR_INVALID_OPERATION if an attached instance's geometry has never\n   been committed (the message names the instance id and geometry id), or if\n   another thread is committing the same scene (a commit that starts while another\n   runs is refused at once; the running one completes); CORAY_ERROR_OUT_OF_MEMORY. On any\n   error the previous committed state stays and queries keep working."]
     pub fn coray_scene_commit(scene: CorayScene) -> CorayStatus;
 }
@@ -1071,6 +1079,14 @@ unsafe extern "C" {
 unsafe extern "C" {
     #[doc = " coray_scene_detach_light — METHOD: remove it from the next commit on (its id may be\n reused). Errors: CORAY_ERROR_INVALID_ARGUMENT for an id not attached."]
     pub fn coray_scene_detach_light(scene: CorayScene, light_id: u32) -> CorayStatus;
+}
+unsafe extern "C" {
+    #[doc = " coray_scene_get_light — CONSTRUCTOR: a new handle (one reference, the caller\n releases it) to the light attached with this id, e.g. one that coray_scene_load()\n made (file order: the file's lights get ids 0, 1, ... before a daylight's sun).\n coray_light_get/coray_light_set work on it as on a light the caller made; a change\n reaches every scene the light is attached to at that scene's next commit. Each call\n returns a new handle.\n Errors: CORAY_ERROR_INVALID_ARGUMENT (dead scene handle, NULL out_light, or\n \"light_id = N is not attached to this scene\"); *out_light is then untouched.\n Not thread-safe with attach/detach of the same scene."]
+    pub fn coray_scene_get_light(
+        scene: CorayScene,
+        light_id: u32,
+        out_light: *mut CorayLight,
+    ) -> CorayStatus;
 }
 pub const CORAY_CAMERA_PINHOLE: CorayCameraType = 0;
 pub const CORAY_CAMERA_THIN_LENS: CorayCameraType = 1;

@@ -51,9 +51,13 @@ impl Instance {
         let mut raw: sys::CorayInstance = ptr::null_mut();
         // SAFETY: live handles, valid out pointer.
         check(unsafe { sys::coray_instance_create(device.as_raw(), geometry.as_raw(), &mut raw) })?;
-        let raw = NonNull::new(raw)
-            .ok_or_else(|| Error::new(Status::Internal, "coray_instance_create gave NULL"))?;
-        Ok(Instance { raw, state: Arc::default(), device: device.shared.clone() })
+        Instance::adopt_shared(raw, device.shared.clone(), "coray_instance_create")
+    }
+
+    /// Owns the one reference a CONSTRUCTOR returned (also `coray_scene_get_instance`).
+    pub(crate) fn adopt_shared(raw: sys::CorayInstance, device: Arc<DeviceShared>, what: &str) -> Result<Instance> {
+        let raw = NonNull::new(raw).ok_or_else(|| Error::new(Status::Internal, format!("{what} gave NULL")))?;
+        Ok(Instance { raw, state: Arc::default(), device })
     }
 
     /// Sets `world_from_object`, a row-major 3x4 matrix (`p_world = M * p_object + t`,

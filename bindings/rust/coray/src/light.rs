@@ -322,8 +322,13 @@ impl Light {
     }
 
     fn adopt(raw: sys::CorayLight, device: &Device, what: &str) -> Result<Light> {
+        Light::adopt_shared(raw, device.shared.clone(), what)
+    }
+
+    /// Owns the one reference a CONSTRUCTOR returned (also `coray_scene_get_light`).
+    pub(crate) fn adopt_shared(raw: sys::CorayLight, device: Arc<DeviceShared>, what: &str) -> Result<Light> {
         let raw = NonNull::new(raw).ok_or_else(|| Error::new(Status::Internal, format!("{what} gave NULL")))?;
-        Ok(Light { raw, state: Arc::default(), device: device.shared.clone() })
+        Ok(Light { raw, state: Arc::default(), device })
     }
 
     /// The sun of `daylight` as a parallel light (`coray_light_create_sun`: direction

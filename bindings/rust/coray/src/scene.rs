@@ -244,6 +244,20 @@ impl Scene {
         Ok(id)
     }
 
+    /// The instance attached with this id (`coray_scene_get_instance`), also one the
+    /// scene was loaded with (ids in file order from 0), on a new handle: setting its
+    /// transform or material shows at the next commit of every scene holding it.
+    /// (The C instance serializes its own changes, so handles of one instance obtained
+    /// separately may change it from several threads.) Errors:
+    /// [`Status::InvalidArgument`] for an id not attached.
+    pub fn instance(&self, instance_id: u32) -> Result<Instance> {
+        let _state = lock(&self.state);
+        let mut raw: sys::CorayInstance = ptr::null_mut();
+        // SAFETY: live handle, valid out pointer.
+        check(unsafe { sys::coray_scene_get_instance(self.raw.as_ptr(), instance_id, &mut raw) })?;
+        Instance::adopt_shared(raw, self.device.clone(), "coray_scene_get_instance")
+    }
+
     /// Removes the attachment with this id, effective at the next commit.
     pub fn detach(&mut self, instance_id: u32) -> Result<()> {
         let _state = lock(&self.state);
@@ -261,6 +275,18 @@ impl Scene {
         // SAFETY: live handles, valid out pointer.
         check(unsafe { sys::coray_scene_attach_light(self.raw.as_ptr(), light.as_raw(), &mut id) })?;
         Ok(id)
+    }
+
+    /// The light attached with this id (`coray_scene_get_light`), also one the scene
+    /// was loaded with (the file's lights from id 0, then a daylight's sun), on a new
+    /// handle: a [`Light::set`] shows at the next commit. Errors:
+    /// [`Status::InvalidArgument`] for an id not attached.
+    pub fn light(&self, light_id: u32) -> Result<Light> {
+        let _state = lock(&self.state);
+        let mut raw: sys::CorayLight = ptr::null_mut();
+        // SAFETY: live handle, valid out pointer.
+        check(unsafe { sys::coray_scene_get_light(self.raw.as_ptr(), light_id, &mut raw) })?;
+        Light::adopt_shared(raw, self.device.clone(), "coray_scene_get_light")
     }
 
     /// Removes the light with this id from the next commit on (the id may be reused).

@@ -307,7 +307,7 @@ fn handle_fields(op: &str) -> &'static [&'static str] {
         "scene_set_flags" | "scene_set_build_quality" | "scene_get_build_quality" | "scene_detach_instance"
         | "scene_commit" | "scene_info" | "intersect1" | "occluded1"
         | "intersect_packet" | "occluded_packet" | "intersect_stream" | "occluded_stream" | "intersect_all1"
-        | "scene_detach_light" | "illuminance" => &["scene"],
+        | "scene_detach_light" | "illuminance" | "scene_get_instance" | "scene_get_light" => &["scene"],
         "scene_set_environment" => &["scene", "texture"],
         "geometry_set_normals" | "geometry_set_texcoords" => &["geometry"],
         "geometry_set_material" => &["geometry", "material"],
@@ -570,6 +570,18 @@ fn run_raw_step(op: &str, step: &Value, h: &mut Handles) -> Result<Outcome, Fail
             }
             "scene_attach_light" => sys::coray_scene_attach_light(s(h, "scene")?.cast(), s(h, "light")?.cast(), &mut u32_out),
             "scene_detach_light" => sys::coray_scene_detach_light(s(h, "scene")?.cast(), u32_of(field(step, "id")?)?),
+            "scene_get_instance" => {
+                let mut i = std::ptr::null_mut();
+                let st = sys::coray_scene_get_instance(s(h, "scene")?.cast(), u32_of(field(step, "id")?)?, &mut i);
+                sys::coray_release(i.cast());
+                st
+            }
+            "scene_get_light" => {
+                let mut l = std::ptr::null_mut();
+                let st = sys::coray_scene_get_light(s(h, "scene")?.cast(), u32_of(field(step, "id")?)?, &mut l);
+                sys::coray_release(l.cast());
+                st
+            }
             "render" => {
                 let settings = step.get("settings").map(render_settings_from).transpose()?.map(|r| r.to_raw());
                 let sp = settings.as_ref().map_or(std::ptr::null(), |r| r as *const sys::CorayRenderSettings);
@@ -1180,6 +1192,22 @@ fn run_step(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<O
         "scene_detach_light" => {
             let id = u32_of(field(step, "id")?)?;
             Ok(live!(h, step, "scene", Scene).detach_light(id).err())
+        }
+        "scene_get_instance" => {
+            let id = u32_of(field(step, "id")?)?;
+            let (out, i) = outcome(live!(h, step, "scene", Scene).instance(id));
+            if let Some(i) = i {
+                h.bind(step, Obj::Instance(i))?;
+            }
+            Ok(out)
+        }
+        "scene_get_light" => {
+            let id = u32_of(field(step, "id")?)?;
+            let (out, l) = outcome(live!(h, step, "scene", Scene).light(id));
+            if let Some(l) = l {
+                h.bind(step, Obj::Light(l))?;
+            }
+            Ok(out)
         }
         "render" => run_render(case, step, h, where_),
         "scene_load" => {
