@@ -183,15 +183,21 @@ static void make_through_rays(const float c[3], float r, int count, uint32_t see
   }
 }
 
-static void random_rays_far_from_origin_no_leaks(void**) {
-  const float c[3] = {1.0e6f, -1.0e6f, 1.0e6f};
-  TestScene scene;
-  scene.meshes.push_back(make_icosphere(5, 1.0f, c));
+// `scene` as one icosphere (`subdivisions`, radius r, centre c), placed once by the
+// identity, built with the watertight test.
+static void one_sphere_scene(TestScene& scene, int subdivisions, float r, const float c[3]) {
+  scene.meshes.push_back(make_icosphere(subdivisions, r, c));
   TestInstance id;
   identity(id.m);
   id.mesh = 0, id.instance_id = 0, id.geometry_id = 0, id.transparent = false;
   scene.instances = {id};
   scene.build(true);
+}
+
+static void random_rays_far_from_origin_no_leaks(void**) {
+  const float c[3] = {1.0e6f, -1.0e6f, 1.0e6f};
+  TestScene scene;
+  one_sphere_scene(scene, 5, 1.0f, c);
   std::vector<CorayRay> rays;
   make_through_rays(c, 1.0f, kRays, 7u, rays);
   uint64_t leaks = 0;
@@ -247,12 +253,7 @@ static void queries_agree_at_every_magnitude(void**) {
     const float c[3] = {float(m), float(-0.5 * m), float(m / 3.0)};
     const float r = float(m > 1.0 ? 0.01 * m : 1.0);
     TestScene scene;
-    scene.meshes.push_back(make_icosphere(3, r, c));
-    TestInstance id;
-    identity(id.m);
-    id.mesh = 0, id.instance_id = 0, id.geometry_id = 0, id.transparent = false;
-    scene.instances = {id};
-    scene.build(true);
+    one_sphere_scene(scene, 3, r, c);
     std::vector<CorayRay> rays;
     make_through_rays(c, r, count, 11u, rays);
     for (const coray::QueryKernels* k : tables) {

@@ -17,14 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("coray_file_read_test_" + std::to_string(getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
+fs::path temp_dir() { return test_temp_dir("coray_file_read_test"); }
 
 // The FileReadError message of reading `path`, and its kind; "" when it read.
 std::string error_of(const fs::path& path, FileReadError::Kind* kind = nullptr) {
