@@ -589,8 +589,11 @@ CORAY_API CorayStatus coray_scene_get_instance(CorayScene scene, uint32_t instan
  * Errors: CORAY_ERROR_INVALID_OPERATION if an attached instance's geometry has never
  *   been committed (the message names the instance id and geometry id), or if
  *   another thread is committing the same scene (a commit that starts while another
- *   runs is refused at once; the running one completes); CORAY_ERROR_OUT_OF_MEMORY. On any
- *   error the previous committed state stays and queries keep working.
+ *   runs is refused at once; the running one completes); CORAY_ERROR_INVALID_ARGUMENT
+ *   if an instance's transform puts its geometry's bounds beyond CORAY_MAX_COORDINATE
+ *   or scales areas beyond float (its hit normals would be infinite; the message names
+ *   the instance); CORAY_ERROR_OUT_OF_MEMORY. On any error the previous committed
+ *   state stays and queries keep working.
  */
 CORAY_API CorayStatus coray_scene_commit(CorayScene scene);
 

@@ -1,6 +1,7 @@
 #include "capi/scene.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <thread>
 #include <unordered_map>
@@ -8,6 +9,7 @@
 #include "accel/scene_build.h"
 #include "capi/api_call.h"
 #include "capi/desc_convert.h"
+#include "math/affine.h"
 
 namespace coray {
 
@@ -76,6 +78,35 @@ void wait_for_readers(const std::atomic<int32_t>& access, int32_t committing_bit
     if (spins < 1000) std::this_thread::yield();
     else std::this_thread::sleep_for(std::chrono::microseconds(100));
   }
+}
+
+// An instance's world-space vertices stay within CORAY_MAX_COORDINATE and the cofactor
+// matrix that carries its normals to world space stays finite in float, so that no hit
+// on it has a non-finite point or normal (a geometry's vertices are bounded at its own
+// commit, in object space; its placement is checked here). Throws INVALID_ARGUMENT
+// naming the instance.
+void check_world_placement(std::size_t instance_id, uint32_t geometry_id, const float m[12], const MeshAccel& mesh) {
+  if (mesh.tree.empty()) return;
+  const Box3& b = mesh.tree.bounds;
+  for (int corner = 0; corner < 8; ++corner) {
+    const double p[3] = {corner & 1 ? b.hi[0] : b.lo[0], corner & 2 ? b.hi[1] : b.lo[1], corner & 4 ? b.hi[2] : b.lo[2]};
+    for (int r = 0; r < 3; ++r) {
+      const double w = double(m[4 * r]) * p[0] + double(m[4 * r + 1]) * p[1] + double(m[4 * r + 2]) * p[2] + m[4 * r + 3];
+      if (!(std::fabs(w) <= double(CORAY_MAX_COORDINATE)))
+        fail(CORAY_ERROR_INVALID_ARGUMENT,
+             "instance %zu (geometry %u): its transform puts the mesh's bounds at %c = %g, beyond "
+             "CORAY_MAX_COORDINATE = 2^60 (%g)",
+             instance_id, geometry_id, "xyz"[r], w, double(CORAY_MAX_COORDINATE));
+    }
+  }
+  float normal_matrix[9];
+  cofactor_matrix(m, normal_matrix);
+  for (float c : normal_matrix)
+    if (!std::isfinite(c))
+      fail(CORAY_ERROR_INVALID_ARGUMENT,
+           "instance %zu (geometry %u): its transform scales areas beyond float (a normal matrix entry overflows), "
+           "so hit normals would be infinite",
+           instance_id, geometry_id);
 }
 
 }  // namespace
@@ -165,6 +196,7 @@ void Scene::commit() {
     if (!input.mesh)
       fail(CORAY_ERROR_INVALID_OPERATION,
            "instance %zu uses geometry %u, which has not been committed", i, geometry.id());
+    check_world_placement(i, geometry.id(), input.world_from_object, *input.mesh);
     input.instance_id = uint32_t(i);
     input.geometry_id = geometry.id();
     input.transparent = (geometry.flags() & CORAY_GEOMETRY_TRANSPARENT) != 0;

@@ -109,6 +109,55 @@ static void bad_transforms_are_rejected(void** state) {
   CHECK_OK(coray_release(inst));
 }
 
+// A transform that puts a geometry beyond CORAY_MAX_COORDINATE, or scales areas
+// beyond float (a tiny mesh scaled up: world size fine, normal matrix overflowing), is
+// refused at the scene commit, naming the instance; the previous state stays. A large
+// transform inside the bound commits and its hits have finite normals.
+static void instance_placements_beyond_float_are_refused_at_commit(void** state) {
+  auto* f = static_cast<Fixture*>(*state);
+  CorayInstance inst = nullptr;
+  CHECK_OK(coray_instance_create(f->device, f->box, &inst));
+  uint32_t id = 0;
+  CHECK_OK(coray_scene_attach_instance(f->scene, inst, &id));
+  float big[12] = {1e15f, 0, 0, 0, 0, 1e15f, 0, 0, 0, 0, 1e15f, 0};  // the box to +-1e15 < 2^60
+  CHECK_OK(coray_instance_set_transform(inst, big));
+  CHECK_OK(coray_scene_commit(f->scene));
+  CorayRay ray = make_ray(0.25e15f, 0.5e15f, -5e15f, 0, 0, 1);
+  CorayHit hit;
+  CHECK_OK(coray_intersect1(f->scene, &ray, &hit));
+  assert_int_equal(hit.instance_id, id);
+  assert_true(std::isfinite(hit.Ng_x) && std::isfinite(hit.Ng_y) && std::isfinite(hit.Ng_z) && hit.Ng_z != 0.0f);
+  float beyond[12] = {1e20f, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+  CHECK_OK(coray_instance_set_transform(inst, beyond));
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_commit(f->scene));
+  CHECK_MESSAGE("instance 0 (geometry");
+  CHECK_MESSAGE("its transform puts the mesh's bounds at x = -1e+20, beyond CORAY_MAX_COORDINATE");
+  CHECK_OK(coray_intersect1(f->scene, &ray, &hit));  // the previous state answers
+  assert_int_equal(hit.instance_id, id);
+
+  // A triangle of size 1e-15 scaled by 1e20: world size 1e5, but the normal matrix
+  // (1e40 an entry) overflows float.
+  Mesh tiny;
+  tiny.vertices = {0, 0, 0, 1e-15f, 0, 0, 0, 1e-15f, 0};
+  tiny.indices = {0, 1, 2};
+  CorayGeometry g = make_geometry(f->device, tiny);
+  CorayInstance scaled = nullptr;
+  CHECK_OK(coray_instance_create(f->device, g, &scaled));
+  float up[12] = {1e20f, 0, 0, 0, 0, 1e20f, 0, 0, 0, 0, 1e20f, 0};
+  CHECK_OK(coray_instance_set_transform(scaled, up));
+  CHECK_OK(coray_instance_set_transform(inst, big));
+  uint32_t scaled_id = 0;
+  CHECK_OK(coray_scene_attach_instance(f->scene, scaled, &scaled_id));
+  CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_commit(f->scene));
+  CHECK_MESSAGE("instance 1 (geometry");
+  CHECK_MESSAGE("scales areas beyond float");
+  CHECK_OK(coray_scene_detach_instance(f->scene, scaled_id));
+  CHECK_OK(coray_scene_commit(f->scene));
+  CHECK_OK(coray_release(scaled));
+  CHECK_OK(coray_release(g));
+  CHECK_OK(coray_release(inst));
+}
+
 static void commit_with_uncommitted_geometry_keeps_previous_state(void** state) {
   auto* f = static_cast<Fixture*>(*state);
   CorayInstance good = nullptr;
@@ -698,6 +747,8 @@ int main(void) {
       cmocka_unit_test_setup_teardown(empty_scene_misses_everything, setup_scene_fixture, teardown_scene_fixture),
       cmocka_unit_test_setup_teardown(moving_an_instance_rebuilds_only_the_top_level, setup_scene_fixture, teardown_scene_fixture),
       cmocka_unit_test_setup_teardown(bad_transforms_are_rejected, setup_scene_fixture, teardown_scene_fixture),
+      cmocka_unit_test_setup_teardown(instance_placements_beyond_float_are_refused_at_commit, setup_scene_fixture,
+                                      teardown_scene_fixture),
       cmocka_unit_test_setup_teardown(commit_with_uncommitted_geometry_keeps_previous_state, setup_scene_fixture, teardown_scene_fixture),
       cmocka_unit_test_setup_teardown(concurrent_commits_of_one_scene_are_refused_not_raced, setup_scene_fixture,
                                       teardown_scene_fixture),

@@ -2037,7 +2037,8 @@ def case_triangle_tests(rng):
     corners all hit, as single rays, packets and a stream. CORAY_SCENE_FAST_TRIANGLES
     (the projection test) still finds clear hits; it cannot be combined with ROBUST.
     Vertices beyond CORAY_MAX_COORDINATE (2^60) are refused at commit, naming the entry;
-    a triangle just inside it is hit with a finite normal."""
+    a triangle just inside it is hit with a finite normal; an instance transform that
+    takes it beyond is refused at the scene commit."""
     c = 1.0e6
     bv, bi = box(c - 1.0, c + 1.0)
     rays, expects = [], []
@@ -2104,6 +2105,13 @@ def case_triangle_tests(rng):
     steps += [{"op": "scene_commit", "scene": "fs"},
               {"op": "intersect1", "scene": "fs", "ray": far_ray, "expect_hit": far_expect},
               {"op": "intersect_stream", "scene": "fs", "rays": [far_ray], "expect_hits": [far_expect]}]
+    # An instance transform that takes the mesh beyond the bound is refused at the
+    # scene commit (naming the instance); the previous state stays.
+    steps += [{"op": "instance_set_transform", "instance": "fi", "transform": [4, 0, 0, 0, 0, 4, 0, 0, 0, 0, 4, 0]},
+              {"op": "scene_commit", "scene": "fs", "expect_status": "CORAY_ERROR_INVALID_ARGUMENT",
+               "expect_message": "instance 0 (geometry 1): its transform puts the mesh's bounds at x = -2.30584e+18, "
+                                 "beyond CORAY_MAX_COORDINATE"},
+              {"op": "intersect1", "scene": "fs", "ray": far_ray, "expect_hit": far_expect}]
     write({"name": "triangle_tests", "description": case_triangle_tests.__doc__.replace("\n    ", " ").strip(),
            "steps": steps})
 

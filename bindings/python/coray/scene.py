@@ -338,7 +338,11 @@ class Scene(Handle):
         Raises:
             InvalidOperation: an attached instance's geometry was never committed
                 (the message names the instance and geometry ids), or queries are
-                running on this scene. OutOfMemory. The previous state stays.
+                running on this scene.
+            InvalidArgument: an instance's transform puts its geometry beyond
+                MAX_COORDINATE or scales areas beyond float (the message names the
+                instance).
+            OutOfMemory. The previous state stays.
         """
         check(lib.coray_scene_commit(self._ptr))
 

@@ -299,8 +299,11 @@ impl Scene {
     /// Takes the current transforms, flags and committed geometries of all attached
     /// instances and builds the top-level tree; for rendering it also copies the
     /// current parameters of the instances' materials (and their textures' wrap
-    /// modes) and of the attached lights. On error the previous committed state stays
-    /// and queries keep working.
+    /// modes) and of the attached lights. Errors: [`Status::InvalidOperation`] for an
+    /// instance whose geometry was never committed; [`Status::InvalidArgument`] for an
+    /// instance whose transform puts its geometry beyond [`MAX_COORDINATE`](crate::MAX_COORDINATE)
+    /// or scales areas beyond float (named). On error the previous committed state
+    /// stays and queries keep working.
     pub fn commit(&mut self) -> Result<()> {
         let _state = lock(&self.state);
         // SAFETY: live handle.
