@@ -713,7 +713,7 @@ static void get_instance_and_light_return_new_handles(void** state) {
   CHECK_STATUS(CORAY_ERROR_INVALID_ARGUMENT, coray_scene_get_instance(f->scene, id, nullptr));
   CHECK_MESSAGE("out_instance");
 
-  CorayLightDesc desc;
+  CorayLightDesc desc{};  // struct_size 0: desc_init fills the whole struct
   coray_light_desc_init(CORAY_LIGHT_OMNI, &desc);
   desc.intensity = 7.0f;
   CorayLight light = nullptr;
@@ -723,7 +723,7 @@ static void get_instance_and_light_return_new_handles(void** state) {
   CHECK_OK(coray_release(light));
   CorayLight got_light = nullptr;
   CHECK_OK(coray_scene_get_light(f->scene, light_id, &got_light));
-  CorayLightDesc back;
+  CorayLightDesc back{};
   coray_light_desc_init(CORAY_LIGHT_OMNI, &back);
   CHECK_OK(coray_light_get(got_light, &back));
   assert_float_equal(back.intensity, 7.0f, 0.0f);
