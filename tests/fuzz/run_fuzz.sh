@@ -6,7 +6,9 @@
 # under ASan+UBSan with a 10 s per-input timeout and a 2 GiB memory limit. Prints each
 # target's executions, coverage and findings; exits 1 if any target found a crash,
 # leak, timeout or out-of-memory (the input is under BUILD_DIR/fuzz-findings/<target>/;
-# add it to tests/fuzz/regressions/<target>/ with the fix).
+# add it to tests/fuzz/regressions/<target>/ with the fix). FUZZ_SEED (environment)
+# fixes libFuzzer's random seed, so that a run (CI's) can be repeated input for input;
+# unset, every run explores anew.
 set -uo pipefail
 build=${1:?usage: run_fuzz.sh BUILD_DIR SECONDS [TARGET...]}
 seconds=${2:?usage: run_fuzz.sh BUILD_DIR SECONDS [TARGET...]}
@@ -32,8 +34,10 @@ for t in "${targets[@]}"; do
   done < <(grep -E '^[a-z_]+ ' "$root/tests/fuzz/seeds.txt")
   [[ -d $root/tests/fuzz/regressions/$t ]] && cp "$root/tests/fuzz/regressions/$t"/* "$corpus/" 2>/dev/null
   log="$build/fuzz-findings/$t.log"
+  seed_flag=()
+  [[ -n ${FUZZ_SEED:-} ]] && seed_flag=(-seed="$FUZZ_SEED")
   (cd "$findings" && "$binary" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
-    -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" >"$log" 2>&1)
+    "${seed_flag[@]}" -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" >"$log" 2>&1)
   status=$?
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1 | grep -oE '[0-9]+')

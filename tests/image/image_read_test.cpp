@@ -257,8 +257,9 @@ void ImageRead_byte_flips_never_crash(void** state) {
 
 // Issue 17 (found by tests/fuzz/fuzz_texture): a JPEG Huffman table that declares more
 // than 256 codes made stb_image 2.27 write past its size table; it is refused with the
-// count named, and the JPEG it was made from still reads.
-void ImageRead_jpeg_huffman_table_over_256_codes_is_refused(void** state) {
+// count named, and the JPEG it was made from still reads. Likewise a scan that uses a
+// table no DHT defined.
+void ImageRead_jpeg_damaged_huffman_tables_are_refused(void** state) {
   std::vector<uint8_t> rgb(std::size_t(kW) * kH * 3);
   for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = uint8_t(i * 7);
   const fs::path p = temp_dir() / "huffman.jpg";
@@ -279,6 +280,24 @@ void ImageRead_jpeg_huffman_table_over_256_codes_is_refused(void** state) {
     return std::string();
   }();
   assert_true(e.find("huffman.jpg: cannot decode JPEG: Huffman table 0 declares 320 codes (at most 256)") == 0);
+  // A scan naming a table no DHT defined (stb_image would decode with uninitialized
+  // tables; found by tests/fuzz/fuzz_environment).
+  std::vector<uint8_t> undefined = file_bytes(p);
+  std::size_t sos = 0;
+  for (std::size_t i = 2; i + 1 < undefined.size() && !sos; ++i)
+    if (undefined[i] == 0xFF && undefined[i + 1] == 0xDA) sos = i;
+  assert_true(sos > 0);
+  undefined[sos + 6] = 0x22;  // the first component's DC and AC tables: 2 and 2
+  const std::string u = [&] {
+    try {
+      read_image_memory(undefined.data(), undefined.size(), "undefined.jpg");
+    } catch (const std::runtime_error& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  }();
+  assert_true(u.find("undefined.jpg: cannot decode JPEG: scan 0 uses Huffman table DC 2, which no DHT segment before it "
+                     "defines") == 0);
 }
 
 // Issue 17 (found by tests/fuzz/fuzz_texture): a run-length HDR scanline with an empty
@@ -316,7 +335,7 @@ int main() {
       cmocka_unit_test(ImageRead_truncated_files_throw),
       cmocka_unit_test(ImageRead_png_header_is_checked_before_decoding),
       cmocka_unit_test(ImageRead_byte_flips_never_crash),
-      cmocka_unit_test(ImageRead_jpeg_huffman_table_over_256_codes_is_refused),
+      cmocka_unit_test(ImageRead_jpeg_damaged_huffman_tables_are_refused),
       cmocka_unit_test(ImageRead_hdr_empty_run_is_refused),
   };
   return cmocka_run_group_tests(tests, nullptr, remove_temp_dir);
