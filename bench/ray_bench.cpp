@@ -660,7 +660,10 @@ Config embree_packets(RTCDevice device, RTCScene scene, bool flat, const RaySet&
       RTCIntersectContext ctx;
       init_context(ctx, set.coherent);
       for (size_t p = b; p < e; ++p) {
-        const int* valid = packets.valid[p].data();
+        // Embree reads the valid mask with aligned vector loads (its AVX-512 kernels
+        // fault on a 4-byte-aligned one): copy it to the packet's alignment.
+        alignas(64) int valid[W];
+        std::copy(packets.valid[p].begin(), packets.valid[p].end(), valid);
         HitRec* o = out->data() + packets.base[p];
         if (set.occlusion) {
           typename E::Ray r;
