@@ -19,7 +19,10 @@ targets=("$@")
 if (( ${#targets[@]} == 0 )); then
   for f in "$root"/tests/fuzz/fuzz_*.cpp; do n=$(basename "$f" .cpp); targets+=("${n#fuzz_}"); done
 fi
-export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1:abort_on_error=0
+# ASan's quarantine of freed memory is capped at 64 MB: uncapped it held 2 GB of an
+# EXR campaign's freed chunks and passed libFuzzer's RSS limit with 26 MB live
+# (regression exr_quarantine_rss).
+export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1:abort_on_error=0:quarantine_size_mb=64
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 failed=()
 printf '%-12s %10s %8s %8s %s\n' target executions cov ft result
