@@ -212,7 +212,36 @@ class MemoryIStream final : public Imf::IStream {
   std::size_t pos_ = 0;
 };
 
+// The OpenEXR header's attributes (name, type, a 32-bit size, the value; an empty name
+// ends the header), walked before OpenEXR reads it: OpenEXR allocates an attribute's
+// declared size before it finds the file too short (a 2 kB file made it reserve 1.9 GB;
+// found by tests/fuzz/fuzz_environment, regression exr_quarantine_rss). A size past the
+// end of the file is refused; anything else is left to OpenEXR.
+void check_exr_header(const uint8_t* data, std::size_t size, const std::string& name) {
+  std::size_t at = 8;  // magic and version
+  // Single-part files have one header; a multi-part file's headers follow each other,
+  // ended by an empty one: walk until the first empty name, which ends either.
+  for (int attribute = 0; at < size; ++attribute) {
+    if (data[at] == 0) return;  // the end of the header
+    const uint8_t* name_end = static_cast<const uint8_t*>(std::memchr(data + at, 0, size - at));
+    if (!name_end) return;
+    const std::size_t type_at = std::size_t(name_end - data) + 1;
+    if (type_at >= size) return;
+    const uint8_t* type_end = static_cast<const uint8_t*>(std::memchr(data + type_at, 0, size - type_at));
+    if (!type_end) return;
+    const std::size_t size_at = std::size_t(type_end - data) + 1;
+    if (size_at + 4 > size) return;
+    const uint32_t declared = uint32_t(data[size_at]) | uint32_t(data[size_at + 1]) << 8 |
+                              uint32_t(data[size_at + 2]) << 16 | uint32_t(data[size_at + 3]) << 24;
+    if (declared > size - (size_at + 4))
+      fail(name, "cannot decode EXR: header attribute " + std::to_string(attribute) + " declares " +
+                     std::to_string(declared) + " bytes, more than the file holds (" + std::to_string(size) + " bytes)");
+    at = size_at + 4 + declared;
+  }
+}
+
 ImageRGBA read_exr(const uint8_t* data, std::size_t size, const std::string& name) {
+  check_exr_header(data, size, name);
   ImageRGBA image;
   image.format = ImageFileFormat::kExr;
   try {
