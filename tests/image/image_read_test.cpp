@@ -318,6 +318,27 @@ void ImageRead_hdr_empty_run_is_refused(void** state) {
   assert_true(e.find("empty_run.hdr: cannot decode HDR: an empty run-length run in scanline 0 of 2") == 0);
 }
 
+// Issue 17 (found by tests/fuzz/fuzz_environment): an EXR header attribute declaring
+// more bytes than the file holds made OpenEXR reserve them first (1.9 GB for 2 kB);
+// it is refused before OpenEXR reads the header.
+void ImageRead_exr_attribute_beyond_the_file_is_refused(void** state) {
+  std::vector<float> rgba;
+  std::vector<uint8_t> exr = file_bytes(make_exr(rgba, ExrPixelType::kHalf, "attribute.exr"));
+  assert_true(exr.size() > 32 && std::string(reinterpret_cast<const char*>(exr.data()) + 8) == "channels");
+  const std::size_t size_at = 8 + sizeof "channels" + sizeof "chlist";
+  exr[size_at] = 0xff, exr[size_at + 1] = 0xff, exr[size_at + 2] = 0xff, exr[size_at + 3] = 0x7f;
+  const std::string e = [&] {
+    try {
+      read_image_memory(exr.data(), exr.size(), "attribute.exr");
+    } catch (const std::runtime_error& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  }();
+  assert_true(e.find("attribute.exr: cannot decode EXR: header attribute 0 declares 2147483647 bytes, more than the "
+                     "file holds") == 0);
+}
+
 int remove_temp_dir(void** state) {
   std::error_code ec;
   fs::remove_all(temp_dir(), ec);
@@ -337,6 +358,7 @@ int main() {
       cmocka_unit_test(ImageRead_byte_flips_never_crash),
       cmocka_unit_test(ImageRead_jpeg_damaged_huffman_tables_are_refused),
       cmocka_unit_test(ImageRead_hdr_empty_run_is_refused),
+      cmocka_unit_test(ImageRead_exr_attribute_beyond_the_file_is_refused),
   };
   return cmocka_run_group_tests(tests, nullptr, remove_temp_dir);
 }
