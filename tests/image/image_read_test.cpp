@@ -50,6 +50,16 @@ std::string error_of(const std::string& path) {
   return "";
 }
 
+// The same for bytes in memory (read_image_memory).
+std::string memory_error_of(const std::vector<uint8_t>& bytes, const char* name) {
+  try {
+    read_image_memory(bytes.data(), bytes.size(), name);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 const int kW = 13, kH = 7;
 
 fs::path make_png(std::vector<uint8_t>& bytes8) {
@@ -172,14 +182,7 @@ void ImageRead_truncated_files_throw(void** state) {
   const std::vector<uint8_t> hdr = file_bytes(p);
   assert_int_equal(read_image_memory(hdr.data(), hdr.size(), "whole.hdr").width, kW);
   check_truncations(hdr, "truncated.hdr");
-  const std::string e = [&] {
-    try {
-      read_image_memory(hdr.data(), hdr.size() - 10, "cut.hdr");
-    } catch (const std::runtime_error& error) {
-      return std::string(error.what());
-    }
-    return std::string();
-  }();
+  const std::string e = memory_error_of(std::vector<uint8_t>(hdr.begin(), hdr.end() - 10), "cut.hdr");
   assert_true(e.find("cut.hdr: truncated HDR: the pixel data ends in scanline 6 of 7") == 0);
 }
 
@@ -195,15 +198,6 @@ std::vector<uint8_t> png_header_only(uint32_t width, uint32_t height) {
   const uint8_t iend[] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
   b.insert(b.end(), std::begin(iend), std::end(iend));
   return b;
-}
-
-std::string memory_error_of(const std::vector<uint8_t>& bytes, const char* name) {
-  try {
-    read_image_memory(bytes.data(), bytes.size(), name);
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 // Issue 17: a PNG header of 100000 x 100000 said "unknown image type", and a small
@@ -271,14 +265,7 @@ void ImageRead_jpeg_damaged_huffman_tables_are_refused(void** state) {
     if (jpeg[i] == 0xFF && jpeg[i + 1] == 0xC4) dht = i;
   assert_true(dht > 0);
   for (int i = 0; i < 16; ++i) jpeg[dht + 5 + i] = 20;  // 320 codes in the first table
-  const std::string e = [&] {
-    try {
-      read_image_memory(jpeg.data(), jpeg.size(), "huffman.jpg");
-    } catch (const std::runtime_error& error) {
-      return std::string(error.what());
-    }
-    return std::string();
-  }();
+  const std::string e = memory_error_of(jpeg, "huffman.jpg");
   assert_true(e.find("huffman.jpg: cannot decode JPEG: Huffman table 0 declares 320 codes (at most 256)") == 0);
   // A scan naming a table no DHT defined (stb_image would decode with uninitialized
   // tables; found by tests/fuzz/fuzz_environment).
@@ -288,14 +275,7 @@ void ImageRead_jpeg_damaged_huffman_tables_are_refused(void** state) {
     if (undefined[i] == 0xFF && undefined[i + 1] == 0xDA) sos = i;
   assert_true(sos > 0);
   undefined[sos + 6] = 0x22;  // the first component's DC and AC tables: 2 and 2
-  const std::string u = [&] {
-    try {
-      read_image_memory(undefined.data(), undefined.size(), "undefined.jpg");
-    } catch (const std::runtime_error& error) {
-      return std::string(error.what());
-    }
-    return std::string();
-  }();
+  const std::string u = memory_error_of(undefined, "undefined.jpg");
   assert_true(u.find("undefined.jpg: cannot decode JPEG: scan 0 uses Huffman table DC 2, which no DHT segment before it "
                      "defines") == 0);
 }
@@ -307,14 +287,7 @@ void ImageRead_hdr_empty_run_is_refused(void** state) {
   text += std::string("\x02\x02\x00\x10", 4);
   text += std::string(1, '\0');  // a run of no pixels
   text += std::string(200, '\x01');
-  const std::string e = [&] {
-    try {
-      read_image_memory(reinterpret_cast<const uint8_t*>(text.data()), text.size(), "empty_run.hdr");
-    } catch (const std::runtime_error& error) {
-      return std::string(error.what());
-    }
-    return std::string();
-  }();
+  const std::string e = memory_error_of(std::vector<uint8_t>(text.begin(), text.end()), "empty_run.hdr");
   assert_true(e.find("empty_run.hdr: cannot decode HDR: an empty run-length run in scanline 0 of 2") == 0);
 }
 
@@ -327,14 +300,7 @@ void ImageRead_exr_attribute_beyond_the_file_is_refused(void** state) {
   assert_true(exr.size() > 32 && std::string(reinterpret_cast<const char*>(exr.data()) + 8) == "channels");
   const std::size_t size_at = 8 + sizeof "channels" + sizeof "chlist";
   exr[size_at] = 0xff, exr[size_at + 1] = 0xff, exr[size_at + 2] = 0xff, exr[size_at + 3] = 0x7f;
-  const std::string e = [&] {
-    try {
-      read_image_memory(exr.data(), exr.size(), "attribute.exr");
-    } catch (const std::runtime_error& error) {
-      return std::string(error.what());
-    }
-    return std::string();
-  }();
+  const std::string e = memory_error_of(exr, "attribute.exr");
   assert_true(e.find("attribute.exr: cannot decode EXR: header attribute 0 declares 2147483647 bytes, more than the "
                      "file holds") == 0);
 }
