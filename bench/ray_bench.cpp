@@ -655,10 +655,16 @@ Config embree_packets(RTCDevice device, RTCScene scene, bool flat, const RaySet&
   using E = EmbreePacket<W>;
   auto out = std::make_shared<std::vector<HitRec>>(set.slot_count);
   Config c{flat ? "embree-flat" : "embree", W, "embree", nullptr, nullptr};
-  c.run = [device, scene, flat, &set, &packets, out](bool parallel) {
+  // Embree 3.13.5's coherent occlusion kernel for 16-ray packets never returns on
+  // AVX-512 CPUs (seen on an AMD EPYC with AVX-512: rtcOccluded16 spun for 14 minutes
+  // on 4k shadow rays). Those packets get Embree's default (incoherent) flag, which
+  // traces them with its regular packet kernel.
+  const bool coherent = set.coherent && !(W == 16 && set.occlusion && __builtin_cpu_supports("avx512f"));
+  if (coherent != set.coherent) c.isa = "embree incoherent-flag";
+  c.run = [device, scene, flat, coherent, &set, &packets, out](bool parallel) {
     for_chunks(packets.size(), 64 / W, parallel, [&](size_t b, size_t e) {
       RTCIntersectContext ctx;
-      init_context(ctx, set.coherent);
+      init_context(ctx, coherent);
       for (size_t p = b; p < e; ++p) {
         // Embree reads the valid mask with aligned vector loads (its AVX-512 kernels
         // fault on a 4-byte-aligned one): copy it to the packet's alignment.
