@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 
 #include "accel/triangle_records.h"
 #include "simd/simd.h"
@@ -291,35 +292,49 @@ struct WatertightPacket {
 template <int W>
 inline void make_watertight_packet(WatertightPacket<W>& p, const vmask<W>& active,
                                               const vfloat<W> org[3], const vfloat<W> dir[3]) {
-  alignas(64) float o[3][W], d[3][W], sx[W], sy[W], sz[W];
+  using V = vfloat<W>;
+  using I = vint<W>;
+  // The dominant axis kz of every lane at once, by make_watertight_ray1's rule, and
+  // whether dir[kz] is negative (which swaps kx and ky). Packets whose active lanes
+  // agree on both (coherent packets almost always do) get their shear constants as
+  // three vector divisions, the same IEEE quotients as the scalar set-up; only the
+  // others fall back to one WatertightRay1 per lane.
+  const V ax = abs(dir[0]), ay = abs(dir[1]), az = abs(dir[2]);
+  const vmask<W> y_major = ay > ax;
+  const vmask<W> z_major = az > select(y_major, ay, ax);
+  const I kz_lanes = select(z_major, I(2), select(y_major, I(1), I(0)));
+  const V dz = select(z_major, dir[2], select(y_major, dir[1], dir[0]));
+  const uint32_t bits = movemask(active);
+  const int first = bits ? __builtin_ctz(bits) : 0;
+  alignas(64) int32_t kz_of[W];
+  storeu(kz_of, kz_lanes);
+  const int kz = kz_of[first];
+  const uint32_t negative = movemask(dz < V(0.0f)) & bits;
+  p.uniform = bits == 0 || ((movemask(kz_lanes == I(kz)) & bits) == bits && (negative == 0 || negative == bits));
+  if (p.uniform) {
+    int kx = kz + 1 == 3 ? 0 : kz + 1;
+    int ky = kx + 1 == 3 ? 0 : kx + 1;
+    if (negative != 0) std::swap(kx, ky);  // preserve the winding direction
+    p.kx = kx;
+    p.ky = ky;
+    p.kz = kz;
+    const V zero(0.0f);
+    p.Sx = select(active, dir[kx] / dir[kz], zero);
+    p.Sy = select(active, dir[ky] / dir[kz], zero);
+    p.Sz = select(active, V(1.0f) / dir[kz], zero);
+    return;
+  }
+  alignas(64) float o[3][W], d[3][W];
   for (int a = 0; a < 3; ++a) {
     storeu(o[a], org[a]);
     storeu(d[a], dir[a]);
   }
-  p.uniform = true;
-  int first = -1;
-  for (int i = 0; i < W; ++i) sx[i] = sy[i] = sz[i] = 0.0f;
-  for (uint32_t bits = movemask(active); bits; bits &= bits - 1) {
-    const int i = __builtin_ctz(bits);
+  for (uint32_t rest = bits; rest; rest &= rest - 1) {
+    const int i = __builtin_ctz(rest);
     const float oi[3] = {o[0][i], o[1][i], o[2][i]};
     const float di[3] = {d[0][i], d[1][i], d[2][i]};
-    const WatertightRay1 r = make_watertight_ray1(oi, di);
-    p.lane[i] = r;
-    sx[i] = r.Sx;
-    sy[i] = r.Sy;
-    sz[i] = r.Sz;
-    if (first < 0) {
-      first = i;
-      p.kx = r.kx;
-      p.ky = r.ky;
-      p.kz = r.kz;
-    } else if (r.kx != p.kx || r.ky != p.ky || r.kz != p.kz) {
-      p.uniform = false;
-    }
+    p.lane[i] = make_watertight_ray1(oi, di);
   }
-  p.Sx = vfloat<W>::loadu(sx);
-  p.Sy = vfloat<W>::loadu(sy);
-  p.Sz = vfloat<W>::loadu(sz);
 }
 
 template <int W>

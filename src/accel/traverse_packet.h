@@ -139,12 +139,15 @@ inline void traverse_bsp_packet(const BspTree& tree, vmask<W> active, const Pack
         d = V(n.split() - org_s[axis]) * ray.rdir[axis];
       else
         d = (V(n.split()) - ray.org[axis]) * ray.rdir[axis];
-      V dlo, dhi;
-      widen(d, dlo, dhi);
       const uint32_t first = n.left_child() + sign[axis];
       const uint32_t second = first ^ 1u;
-      const M need_near = andnot(dhi < tmin, active);
-      const M need_far = andnot(dlo > tmax, active);
+      // As in traverse_bsp1: tmin >= 0, so comparing d with the widened ends of the
+      // segment is the widened-d test, with the multiplications off the chain from
+      // one node to the next.
+      const M need_near = andnot(d < tmin * V(trav_detail::kWidenLo), active);
+      const M need_far = andnot(d > tmax * V(trav_detail::kWidenHi), active);
+      V dlo, dhi;
+      widen(d, dlo, dhi);
       if (none(need_far)) {
         node = first;
         tmax = select(dhi < tmax, dhi, tmax);

@@ -168,15 +168,19 @@ inline bool traverse_bsp1(const BspTree& tree, const Ray1& ray, const float& lim
     while (!n.is_leaf()) {
       const uint32_t axis = n.axis();
       const float d = (n.split() - ray.org[axis]) * ray.rdir[axis];
-      float dlo, dhi;
-      widen(d, dlo, dhi);
       const uint32_t first = n.left_child() + ray.sign[axis];
       const uint32_t second = first ^ 1u;
-      if (dhi < tmin) {
+      // The widening moves to the segment's ends, off the node-to-node dependency
+      // chain: tmin >= 0, so a negative d is always "far only", and for d >= 0
+      // d < tmin (1 - 2^-20) is the test d (1 + 2^-20) < tmin within an ulp (the
+      // margin, not its last bit, is what covers the rounding of d).
+      if (d < tmin * kWidenLo) {
         node = second;  // the plane lies before the segment: far only
-      } else if (dlo > tmax) {
+      } else if (d > tmax * kWidenHi) {
         node = first;  // the plane lies behind the segment: near only
       } else {
+        float dlo, dhi;
+        widen(d, dlo, dhi);
         stack[sp].node = second;
         stack[sp].tmin = dlo > tmin ? dlo : tmin;  // NaN -> unchanged
         stack[sp].tmax = tmax;
