@@ -338,7 +338,7 @@ inline void make_watertight_packet(WatertightPacket<W>& p, const vmask<W>& activ
 }
 
 template <int W>
-inline vmask<W> intersect_watertight(const TriangleVertices& tri, const WatertightPacket<W>& p,
+CORAY_SIMD_INLINE vmask<W> intersect_watertight(const TriangleVertices& tri, const WatertightPacket<W>& p,
                                                 const vmask<W>& active, const vfloat<W> org[3],
                                                 const vfloat<W>& tnear, const vfloat<W>& tfar,
                                                 vfloat<W>& t_out, vfloat<W>& u_out, vfloat<W>& v_out,
