@@ -183,49 +183,60 @@ inline void traverse_bsp_packet(const BspTree& tree, vmask<W> active, const Pack
   }
 }
 
+// Tests the references refs[0 .. count) of a leaf against the lanes of `lanes`,
+// lowering hit.limit (occlusion: a hit sets the lane's limit to -inf, retiring it).
+template <int W, bool Robust, bool Occlusion, bool CommonOrigin>
+CORAY_SIMD_INLINE void intersect_leaf_packet(const MeshAccel& mesh, const WatertightPacket<W>& wpacket,
+                                             const uint32_t* refs, uint32_t count, vmask<W> lanes,
+                                             const PacketRay<W>& ray, const float org_s[3], PacketHitState<W>& hit,
+                                             uint32_t inst_index) {
+  using V = vfloat<W>;
+  using M = vmask<W>;
+  const ProjectionTriangle* proj = mesh.projection_if_built();
+  const TriangleVertices* verts = mesh.vertices.data();
+  for (uint32_t j = 0; j < count; ++j) {
+    const uint32_t prim = refs[j];
+    V t, u, v;
+    M m;
+    if constexpr (Robust) {
+      if (j + 1 < count) __builtin_prefetch(&verts[refs[j + 1]]);
+      m = intersect_watertight(verts[prim], wpacket, lanes, ray.org, ray.tnear, hit.limit, t, u, v,
+                               CommonOrigin ? org_s : nullptr);
+    } else {
+      if (j + 1 < count) __builtin_prefetch(&proj[refs[j + 1]]);
+      if constexpr (CommonOrigin)
+        m = intersect_projection_common_origin(proj[prim], lanes, org_s, ray.dir, ray.tnear, hit.limit, t, u, v);
+      else
+        m = intersect_projection(proj[prim], lanes, ray.org, ray.dir, ray.tnear, hit.limit, t, u, v);
+    }
+    if (none(m)) continue;
+    if constexpr (Occlusion) {
+      hit.limit = select(m, V::neg_inf(), hit.limit);
+      lanes = andnot(m, lanes);
+      if (none(lanes)) return;
+    } else {
+      hit.limit = select(m, t, hit.limit);
+      hit.u = select(m, u, hit.u);
+      hit.v = select(m, v, hit.v);
+      hit.inst = select(m, vint<W>(static_cast<int32_t>(inst_index)), hit.inst);
+      hit.prim = select(m, vint<W>(static_cast<int32_t>(prim)), hit.prim);
+    }
+  }
+}
+
 // Traverses one mesh (object space) for the lanes of `active`. Occlusion: a hit sets
 // the lane's limit to -inf (retired).
 template <int W, bool Robust, bool Occlusion, bool CommonOrigin>
 inline void traverse_mesh_packet(const MeshAccel& mesh, const vmask<W>& active, const PacketRay<W>& ray,
                                             const float org_s[3], const uint32_t sign[3],
                                             PacketHitState<W>& hit, uint32_t inst_index) {
-  using V = vfloat<W>;
-  using M = vmask<W>;
   WatertightPacket<W> wpacket;
   if constexpr (Robust) make_watertight_packet(wpacket, active, ray.org, ray.dir);
   const uint32_t* refs = mesh.tree.prim_refs.data();
-  const ProjectionTriangle* proj = mesh.projection_if_built();
-  const TriangleVertices* verts = mesh.vertices.data();
   traverse_bsp_packet<W, CommonOrigin>(
-      mesh.tree, active, ray, org_s, sign, hit.limit, [&](uint32_t first, uint32_t count, M lanes) {
-        for (uint32_t j = 0; j < count; ++j) {
-          const uint32_t prim = refs[first + j];
-          V t, u, v;
-          M m;
-          if constexpr (Robust) {
-            if (j + 1 < count) __builtin_prefetch(&verts[refs[first + j + 1]]);
-            m = intersect_watertight(verts[prim], wpacket, lanes, ray.org, ray.tnear, hit.limit, t, u, v,
-                                     CommonOrigin ? org_s : nullptr);
-          } else {
-            if (j + 1 < count) __builtin_prefetch(&proj[refs[first + j + 1]]);
-            if constexpr (CommonOrigin)
-              m = intersect_projection_common_origin(proj[prim], lanes, org_s, ray.dir, ray.tnear, hit.limit, t, u, v);
-            else
-              m = intersect_projection(proj[prim], lanes, ray.org, ray.dir, ray.tnear, hit.limit, t, u, v);
-          }
-          if (none(m)) continue;
-          if constexpr (Occlusion) {
-            hit.limit = select(m, V::neg_inf(), hit.limit);
-            lanes = andnot(m, lanes);
-            if (none(lanes)) return;
-          } else {
-            hit.limit = select(m, t, hit.limit);
-            hit.u = select(m, u, hit.u);
-            hit.v = select(m, v, hit.v);
-            hit.inst = select(m, vint<W>(static_cast<int32_t>(inst_index)), hit.inst);
-            hit.prim = select(m, vint<W>(static_cast<int32_t>(prim)), hit.prim);
-          }
-        }
+      mesh.tree, active, ray, org_s, sign, hit.limit, [&](uint32_t first, uint32_t count, vmask<W> lanes) {
+        intersect_leaf_packet<W, Robust, Occlusion, CommonOrigin>(mesh, wpacket, refs + first, count, lanes, ray,
+                                                                  org_s, hit, inst_index);
       });
 }
 
@@ -316,6 +327,42 @@ struct HitSoAView {
 // Loads lanes [0, W) of the view, validates them (invalid rays miss) and prepares the
 // packet. Returns the lanes to trace; `requested` are the lanes the caller marked
 // active (they all get an output).
+// Writes the lanes of `requested` of a finished packet into the caller's arrays: a
+// miss for lanes without a hit, else t, u, v, world Ng and the ids.
+template <int W>
+inline void write_packet_hits(const SceneAccel& scene, const PacketHitState<W>& hit, const vmask<W>& requested,
+                              const HitSoAView& out) {
+  alignas(64) float t[W], u[W], v[W];
+  alignas(64) int32_t inst[W], prim[W];
+  storeu(t, hit.limit);
+  storeu(u, hit.u);
+  storeu(v, hit.v);
+  storeu(inst, hit.inst);
+  storeu(prim, hit.prim);
+  for (uint32_t bits = movemask(requested); bits; bits &= bits - 1) {
+    const int i = __builtin_ctz(bits);
+    if (inst[i] < 0) {
+      out.t[i] = trav_detail::kInf;
+      out.u[i] = out.v[i] = 0.0f;
+      out.Ng[0][i] = out.Ng[1][i] = out.Ng[2][i] = 0.0f;
+      out.geometry_id[i] = out.primitive_id[i] = out.instance_id[i] = CORAY_INVALID_ID;
+      continue;
+    }
+    const InstanceRecord& rec = scene.instances[static_cast<uint32_t>(inst[i])];
+    out.t[i] = t[i];
+    out.u[i] = u[i];
+    out.v[i] = v[i];
+    float ng[3];
+    trav_detail::world_normal(rec, static_cast<uint32_t>(prim[i]), ng);
+    out.Ng[0][i] = ng[0];
+    out.Ng[1][i] = ng[1];
+    out.Ng[2][i] = ng[2];
+    out.geometry_id[i] = rec.geometry_id;
+    out.primitive_id[i] = rec.mesh->caller_index(static_cast<uint32_t>(prim[i]));
+    out.instance_id[i] = rec.instance_id;
+  }
+}
+
 template <int W>
 inline vmask<W> load_packet(const int32_t* valid, const RaySoAView& in, PacketRay<W>& ray,
                                        vfloat<W>& tfar, vmask<W>& requested) {
@@ -380,35 +427,7 @@ inline void intersect_packet_impl(const SceneAccel& scene, const int32_t* valid,
   hit.inst = vint<W>(-1);
   hit.prim = vint<W>(0);
   trace_packet_valid<W, Robust, false>(scene, ok, ray, hit);
-  alignas(64) float t[W], u[W], v[W];
-  alignas(64) int32_t inst[W], prim[W];
-  storeu(t, hit.limit);
-  storeu(u, hit.u);
-  storeu(v, hit.v);
-  storeu(inst, hit.inst);
-  storeu(prim, hit.prim);
-  for (uint32_t bits = movemask(requested); bits; bits &= bits - 1) {
-    const int i = __builtin_ctz(bits);
-    if (inst[i] < 0) {
-      out.t[i] = trav_detail::kInf;
-      out.u[i] = out.v[i] = 0.0f;
-      out.Ng[0][i] = out.Ng[1][i] = out.Ng[2][i] = 0.0f;
-      out.geometry_id[i] = out.primitive_id[i] = out.instance_id[i] = CORAY_INVALID_ID;
-      continue;
-    }
-    const InstanceRecord& rec = scene.instances[static_cast<uint32_t>(inst[i])];
-    out.t[i] = t[i];
-    out.u[i] = u[i];
-    out.v[i] = v[i];
-    float ng[3];
-    trav_detail::world_normal(rec, static_cast<uint32_t>(prim[i]), ng);
-    out.Ng[0][i] = ng[0];
-    out.Ng[1][i] = ng[1];
-    out.Ng[2][i] = ng[2];
-    out.geometry_id[i] = rec.geometry_id;
-    out.primitive_id[i] = rec.mesh->caller_index(static_cast<uint32_t>(prim[i]));
-    out.instance_id[i] = rec.instance_id;
-  }
+  write_packet_hits<W>(scene, hit, requested, out);
 }
 
 template <int W, bool Robust>

@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "accel/traverse_frustum.h"
 #include "accel/traverse_packet.h"
 #include "accel/traverse_ray1.h"
 
@@ -114,36 +115,102 @@ CORAY_SIMD_INLINE void gather_packet(PacketSoA<W>& p, const CorayRay* rays, cons
 }
 }  // namespace stream_detail
 
+namespace stream_detail {
+// Sorted rays are traced kFrustumRays at a time (K packets of W lanes) as a frustum
+// when they share an origin and an octant (traverse_frustum.h), else packet by packet.
+inline constexpr int kFrustumRays = 64;
+
+// Gathers and loads packet k of the group starting at order[0] (n rays left).
+template <int W>
+CORAY_SIMD_INLINE vmask<W> load_group_packet(PacketSoA<W>& soa, const CorayRay* rays, const uint64_t* order,
+                                             std::size_t n, int k, PacketRay<W>& ray, PacketHitState<W>& hit,
+                                             vmask<W>& requested) {
+  const std::size_t begin = std::size_t(k) * W;
+  gather_packet<W>(soa, rays, order + std::min(begin, n), begin < n ? std::min<std::size_t>(W, n - begin) : 0);
+  const vmask<W> ok = load_packet<W>(soa.valid, soa.view(), ray, hit.limit, requested);
+  hit.u = hit.v = vfloat<W>(0.0f);
+  hit.inst = vint<W>(-1);
+  hit.prim = vint<W>(0);
+  return ok;
+}
+
+// True when the chunk's own order is already coherent: every run of kFrustumRays
+// consecutive rays (the last may be shorter) has one origin and one direction octant
+// (a camera's tiles or rows, a light's shadow rays). Such a chunk is traced in the
+// caller's order: no sort, and the gathers and hit writes run through memory in order.
+inline bool coherent_order(const CorayRay* rays, std::size_t n) {
+  for (std::size_t g = 0; g < n; g += kFrustumRays) {
+    const CorayRay& a = rays[g];
+    const bool sx = std::signbit(a.dir_x), sy = std::signbit(a.dir_y), sz = std::signbit(a.dir_z);
+    const std::size_t end = std::min<std::size_t>(n, g + kFrustumRays);
+    for (std::size_t i = g + 1; i < end; ++i) {
+      const CorayRay& r = rays[i];
+      if (r.org_x != a.org_x || r.org_y != a.org_y || r.org_z != a.org_z || std::signbit(r.dir_x) != sx ||
+          std::signbit(r.dir_y) != sy || std::signbit(r.dir_z) != sz)
+        return false;
+    }
+  }
+  return true;
+}
+
+// The chunk's tracing order: its own when coherent, else sorted by ray_key.
+inline void order_chunk(const CorayRay* rays, std::size_t n, uint64_t* order, uint64_t* scratch) {
+  if (coherent_order(rays, n)) {
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    return;
+  }
+  sort_chunk(rays, n, order, scratch);
+}
+
+template <int W, int K, bool Occlusion>
+CORAY_SIMD_INLINE void trace_group(const SceneAccel& scene, const PacketRay<W>* ray, const vmask<W>* ok,
+                                   PacketHitState<W>* hit) {
+  if (scene.robust)
+    trace_frustum_valid<W, K, true, Occlusion>(scene, ray, ok, hit);
+  else
+    trace_frustum_valid<W, K, false, Occlusion>(scene, ray, ok, hit);
+}
+}  // namespace stream_detail
+
 template <int W>
 inline void intersect_stream(const SceneAccel& scene, const CorayRay* rays, CorayHit* hits, std::size_t count) {
   if constexpr (W == 1) {
     for (std::size_t i = 0; i < count; ++i) intersect1(scene, rays[i], hits[i]);
   } else {
     using namespace stream_detail;
+    constexpr int K = kFrustumRays / W;
     uint64_t order[kStreamChunk], scratch[kStreamChunk];
-    PacketSoA<W> p;
+    PacketSoA<W> soa;
+    PacketRay<W> ray[K];
+    PacketHitState<W> hit[K];
+    vmask<W> ok[K], requested[K];
     alignas(64) float t[W], u[W], v[W], ng[3][W];
     alignas(64) uint32_t geom[W], prim[W], inst[W];
     const HitSoAView out{t, u, v, {ng[0], ng[1], ng[2]}, geom, prim, inst};
     for (std::size_t base = 0; base < count; base += kStreamChunk) {
       const std::size_t n = std::min(kStreamChunk, count - base);
       const CorayRay* chunk = rays + base;
-      sort_chunk(chunk, n, order, scratch);
-      for (std::size_t i = 0; i < n; i += W) {
-        const std::size_t m = std::min<std::size_t>(W, n - i);
-        gather_packet<W>(p, chunk, order + i, m);
-        intersect_packet<W>(scene, p.valid, p.view(), out);
-        for (std::size_t j = 0; j < m; ++j) {
-          CorayHit& h = hits[base + static_cast<uint32_t>(order[i + j])];
-          h.t = t[j];
-          h.u = u[j];
-          h.v = v[j];
-          h.Ng_x = ng[0][j];
-          h.Ng_y = ng[1][j];
-          h.Ng_z = ng[2][j];
-          h.geometry_id = geom[j];
-          h.primitive_id = prim[j];
-          h.instance_id = inst[j];
+      order_chunk(chunk, n, order, scratch);
+      for (std::size_t i = 0; i < n; i += std::size_t(K) * W) {
+        for (int k = 0; k < K; ++k) ok[k] = load_group_packet<W>(soa, chunk, order + i, n - i, k, ray[k], hit[k], requested[k]);
+        trace_group<W, K, false>(scene, ray, ok, hit);
+        for (int k = 0; k < K; ++k) {
+          const std::size_t begin = i + std::size_t(k) * W;
+          if (begin >= n) break;
+          write_packet_hits<W>(scene, hit[k], requested[k], out);
+          const std::size_t m = std::min<std::size_t>(W, n - begin);
+          for (std::size_t j = 0; j < m; ++j) {
+            CorayHit& h = hits[base + static_cast<uint32_t>(order[begin + j])];
+            h.t = t[j];
+            h.u = u[j];
+            h.v = v[j];
+            h.Ng_x = ng[0][j];
+            h.Ng_y = ng[1][j];
+            h.Ng_z = ng[2][j];
+            h.geometry_id = geom[j];
+            h.primitive_id = prim[j];
+            h.instance_id = inst[j];
+          }
         }
       }
     }
@@ -156,17 +223,26 @@ inline void occluded_stream(const SceneAccel& scene, const CorayRay* rays, uint8
     for (std::size_t i = 0; i < count; ++i) occluded[i] = occluded1(scene, rays[i]) ? 1 : 0;
   } else {
     using namespace stream_detail;
+    constexpr int K = kFrustumRays / W;
     uint64_t order[kStreamChunk], scratch[kStreamChunk];
-    PacketSoA<W> p;
+    PacketSoA<W> soa;
+    PacketRay<W> ray[K];
+    PacketHitState<W> hit[K];
+    vmask<W> ok[K], requested[K];
     for (std::size_t base = 0; base < count; base += kStreamChunk) {
       const std::size_t n = std::min(kStreamChunk, count - base);
       const CorayRay* chunk = rays + base;
-      sort_chunk(chunk, n, order, scratch);
-      for (std::size_t i = 0; i < n; i += W) {
-        const std::size_t m = std::min<std::size_t>(W, n - i);
-        gather_packet<W>(p, chunk, order + i, m);
-        const uint32_t bits = occluded_packet<W>(scene, p.valid, p.view());
-        for (std::size_t j = 0; j < m; ++j) occluded[base + static_cast<uint32_t>(order[i + j])] = (bits >> j) & 1u;
+      order_chunk(chunk, n, order, scratch);
+      for (std::size_t i = 0; i < n; i += std::size_t(K) * W) {
+        for (int k = 0; k < K; ++k) ok[k] = load_group_packet<W>(soa, chunk, order + i, n - i, k, ray[k], hit[k], requested[k]);
+        trace_group<W, K, true>(scene, ray, ok, hit);
+        for (int k = 0; k < K; ++k) {
+          const std::size_t begin = i + std::size_t(k) * W;
+          if (begin >= n) break;
+          const uint32_t bits = movemask(ok[k] & (hit[k].limit == vfloat<W>::neg_inf()));
+          const std::size_t m = std::min<std::size_t>(W, n - begin);
+          for (std::size_t j = 0; j < m; ++j) occluded[base + static_cast<uint32_t>(order[begin + j])] = (bits >> j) & 1u;
+        }
       }
     }
   }
