@@ -780,6 +780,36 @@ CORAY_API CorayStatus coray_occluded16(const int32_t* valid, CorayScene scene,
                                        const CorayRay16* rays, int32_t* occluded);
 
 /**
+ * coray_intersect_packets16 — METHOD: first hits of `count` packets of 16 rays, the
+ * large coherent packets of the API. Every run of four consecutive packets (64 rays:
+ * an 8x8 pixel tile as four 4x4 packets, the shadow rays of 64 points towards one
+ * light when traced from the light) whose active lanes share one origin and one
+ * direction octant walks the kd-tree once, as a frustum: each node is decided for
+ * all 64 rays with interval arithmetic, and at a leaf only the lanes whose segment
+ * meets the leaf's cell test its triangles. Other runs are traced packet by packet.
+ * Order the packets so that neighbours are coherent (4x4 pixel packets in Morton or
+ * row order of 8x8 tiles); incoherent input costs no more than coray_intersect16 on
+ * each packet.
+ *
+ * valid holds 16 entries per packet (lane i of packet p at valid[16 p + i], nonzero:
+ * active); rays and hits are arrays of count packets, 64-byte aligned. Inactive lanes
+ * of hits are not written. The results equal coray_intersect16's lane by lane, with
+ * its caveat on rays through a shared edge or vertex. count may be 0 (the pointers may
+ * then be NULL). Thread-safe like every query: many threads may trace one committed
+ * scene at once.
+ */
+CORAY_API CorayStatus coray_intersect_packets16(const int32_t* valid, CorayScene scene,
+                                                const CorayRay16* rays, CorayHit16* hits, size_t count);
+
+/**
+ * coray_occluded_packets16 — METHOD: occlusion of `count` packets of 16 rays, traced
+ * as in coray_intersect_packets16; occluded[16 p + i] = 1 or 0 for each active lane i
+ * of packet p (inactive lanes are not written).
+ */
+CORAY_API CorayStatus coray_occluded_packets16(const int32_t* valid, CorayScene scene,
+                                               const CorayRay16* rays, int32_t* occluded, size_t count);
+
+/**
  * coray_intersect_stream — METHOD: first hits of count arbitrary rays (AoS). The
  * library sorts them into coherent packets of its native width internally; hits[i]
  * belongs to rays[i]. count may be 0 (rays and hits may then be NULL).

@@ -25,6 +25,13 @@ struct QueryKernels {
   void (*occluded8)(const SceneAccel&, const int32_t* valid, const CorayRay8&, int32_t* occluded);
   void (*occluded16)(const SceneAccel&, const int32_t* valid, const CorayRay16&, int32_t* occluded);
 
+  // count packets of 16 (valid: 16 per packet), traced four at a time as a frustum
+  // where their active lanes share an origin and an octant (traverse_packet_array.h).
+  void (*intersect_packets16)(const SceneAccel&, const int32_t* valid, const CorayRay16* rays, CorayHit16* hits,
+                              std::size_t count);
+  void (*occluded_packets16)(const SceneAccel&, const int32_t* valid, const CorayRay16* rays, int32_t* occluded,
+                             std::size_t count);
+
   // Arbitrary rays, regrouped internally into coherent packets of native_width.
   void (*intersect_stream)(const SceneAccel&, const CorayRay* rays, CorayHit* hits, std::size_t count);
   void (*occluded_stream)(const SceneAccel&, const CorayRay* rays, uint8_t* occluded, std::size_t count);

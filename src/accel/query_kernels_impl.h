@@ -10,6 +10,8 @@
 //   avx2   (Native 8): 4 with SSE vfloat<4>; 8 native; 16 as one packet of vfloat<16>
 //                      = 2 x 8 lanes;
 //   avx512 (Native 16): 4 and 8 with the SSE/AVX2 types; 16 native.
+// Arrays of 16-ray packets (intersect_packets16) are traced four packets at a time as
+// K sub-packets of P16 lanes, one frustum where coherent.
 // The robust (watertight) or fast (projection) triangle test is chosen once per query
 // from SceneAccel::robust (a template parameter inside).
 #pragma once
@@ -19,6 +21,7 @@
 #include "accel/query_kernels.h"
 #include "accel/traverse_all_hits.h"
 #include "accel/traverse_packet.h"
+#include "accel/traverse_packet_array.h"
 #include "accel/traverse_ray1.h"
 #include "accel/traverse_stream.h"
 
@@ -110,6 +113,20 @@ inline QueryKernels make_query_kernels(const char* isa_name) {
   k.occluded8 = [](const SceneAccel& s, const int32_t* v, const CorayRay8& r, int32_t* o) { occluded_as<8, P8>(s, v, r, o); };
   k.occluded16 = [](const SceneAccel& s, const int32_t* v, const CorayRay16& r, int32_t* o) {
     occluded_as<16, P16>(s, v, r, o);
+  };
+  k.intersect_packets16 = [](const SceneAccel& s, const int32_t* v, const CorayRay16* r, CorayHit16* h, std::size_t n) {
+    if constexpr (P16 == 1) {
+      for (std::size_t c = 0; c < n; ++c) intersect_lanes1<16>(s, v + 16 * c, r[c], h[c]);
+    } else {
+      intersect_packet_array<P16>(s, v, r, h, n);
+    }
+  };
+  k.occluded_packets16 = [](const SceneAccel& s, const int32_t* v, const CorayRay16* r, int32_t* o, std::size_t n) {
+    if constexpr (P16 == 1) {
+      for (std::size_t c = 0; c < n; ++c) occluded_lanes1<16>(s, v + 16 * c, r[c], o + 16 * c);
+    } else {
+      occluded_packet_array<P16>(s, v, r, o, n);
+    }
   };
   k.intersect_stream = [](const SceneAccel& s, const CorayRay* r, CorayHit* h, std::size_t n) {
     intersect_stream<Native>(s, r, h, n);

@@ -71,6 +71,32 @@ CORAY_PACKET_QUERIES(4, 16)
 CORAY_PACKET_QUERIES(8, 32)
 CORAY_PACKET_QUERIES(16, 64)
 
+extern "C" CORAY_API CorayStatus coray_intersect_packets16(const int32_t* valid, CorayScene scene,
+                                                           const CorayRay16* rays, CorayHit16* hits, size_t count) {
+  return query("coray_intersect_packets16", scene, [&](Scene& s) {
+    if (count > 0) {
+      require_pointer(valid, "valid");
+      require_aligned<64>(rays, "rays");
+      require_aligned<64>(hits, "hits");
+    }
+    Scene::Reader reader(s);
+    if (count > 0) s.device().kernels().query->intersect_packets16(reader.accel(), valid, rays, hits, count);
+  });
+}
+
+extern "C" CORAY_API CorayStatus coray_occluded_packets16(const int32_t* valid, CorayScene scene,
+                                                          const CorayRay16* rays, int32_t* occluded, size_t count) {
+  return query("coray_occluded_packets16", scene, [&](Scene& s) {
+    if (count > 0) {
+      require_pointer(valid, "valid");
+      require_aligned<64>(rays, "rays");
+      require_pointer(occluded, "occluded");
+    }
+    Scene::Reader reader(s);
+    if (count > 0) s.device().kernels().query->occluded_packets16(reader.accel(), valid, rays, occluded, count);
+  });
+}
+
 extern "C" CORAY_API CorayStatus coray_intersect_stream(CorayScene scene, const CorayRay* rays,
                                                         CorayHit* hits, size_t count) {
   return query("coray_intersect_stream", scene, [&](Scene& s) {
