@@ -21,10 +21,11 @@ import numpy as np  # noqa: E402
 ENGINE_COLORS = {
     "coray": "#1f77b4",
     "coray-stream": "#17becf",
+    "coray-packets": "#2ca02c",
     "embree": "#ff7f0e",
     "embree-flat": "#b0b0b0",
 }
-LANE = {"coray-stream": "coray"}
+LANE = {"coray-stream": "coray", "coray-packets": "coray"}
 SCENE_ORDER = ["bunny", "bunny64", "bunny16ring"]
 KIND_ORDER = ["primary", "shadow", "incoherent"]
 
@@ -45,6 +46,8 @@ def width_slot(row):
     """x position label of a row: packet width, or 'stream'."""
     if row["engine"] == "coray-stream":
         return "stream"
+    if row["engine"] == "coray-packets":
+        return "packets"
     w = row["width"]
     if w == "16" and row["engine"] == "coray" and row.get("isa", "") not in ("", "avx512"):
         return "16"  # 2x8 on AVX2; noted in the title
@@ -74,7 +77,7 @@ def plot_rays(out_dir, rows):
     scenes = ordered([r["scene"] for r in rows], SCENE_ORDER)
     kinds = ordered([r["ray_kind"] for r in rows], KIND_ORDER)
     engines = ordered([r["engine"] for r in rows], list(ENGINE_COLORS))
-    slots = ["1", "4", "8", "16", "stream"]
+    slots = ["1", "4", "8", "16", "packets", "stream"]
     threads = sorted({int(r["threads"]) for r in rows})
     panels = [threads[0]] + ([threads[-1]] if len(threads) > 1 else [])
     avx512 = any(r["engine"] == "coray" and r["width"] == "16" and r.get("isa") == "avx512" for r in rows)
@@ -89,7 +92,7 @@ def plot_rays(out_dir, rows):
                 ax = axes[i][j]
                 sel = [r for r in rows if r["scene"] == scene and r["ray_kind"] == kind and int(r["threads"]) == nthreads]
                 present = [e for e in engines if any(r["engine"] == e for r in sel)]
-                # coray and coray-stream share a lane: the stream has only the last slot.
+                # coray, coray-packets and coray-stream share a lane: each has its own slots.
                 lanes = list(dict.fromkeys(LANE.get(e, e) for e in present))
                 bar_w = 0.8 / max(len(lanes), 1)
                 x = np.arange(len(slots))
@@ -102,7 +105,7 @@ def plot_rays(out_dir, rows):
                     ax.bar(x - 0.4 + bar_w * (k + 0.5), vals, bar_w, label=engine,
                            color=ENGINE_COLORS.get(engine, None))
                 ax.set_xticks(x)
-                ax.set_xticklabels(["1", "4", "8", "16" if avx512 else "16\n(2x8)", "stream"], fontsize=8)
+                ax.set_xticklabels(["1", "4", "8", "16" if avx512 else "16\n(2x8)", "16 x 4\nfrustum", "stream"], fontsize=8)
                 ax.set_title("{} / {}".format(scene, kind), fontsize=10)
                 if j == 0:
                     ax.set_ylabel("Mrays/s")

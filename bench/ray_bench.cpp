@@ -22,8 +22,10 @@
 //
 // Engines: coray W=1 (isa=scalar, coray_intersect1), W=4 (isa=sse4, coray_intersect4),
 // W=8 (isa=avx2, coray_intersect8), W=16 (isa=avx512, or isa=avx2 running 16-lane
-// packets as 2x8), coray-stream (coray_intersect_stream / coray_occluded_stream at
-// the widest ISA, 4096 rays a call); embree (rtcIntersect1/4/8/16, rtcOccluded1/4/8/16
+// packets as 2x8), coray-packets (coray_intersect_packets16 / coray_occluded_packets16
+// on the W=16 device, each task's packets in one call: runs of four packets, an 8x8
+// tile, traced as one frustum), coray-stream (coray_intersect_stream /
+// coray_occluded_stream at the widest ISA, 4096 rays a call); embree (rtcIntersect1/4/8/16, rtcOccluded1/4/8/16
 // on the same instanced scene); embree-flat (bunny only: the mesh directly in the
 // scene, no instance level: Embree's best case).
 //
@@ -541,6 +543,35 @@ Config coray_packets(CorayScene scene, const RaySet& set, const PacketSet<W>& pa
   return c;
 }
 
+// coray_intersect_packets16 / coray_occluded_packets16: each task's packets in one
+// call, so that runs of four (an 8x8 tile) are traced as one frustum.
+Config coray_packet_array(CorayScene scene, const RaySet& set, const PacketSet<16>& packets, const std::string& isa) {
+  auto hits = std::make_shared<std::vector<CorayHit16>>(packets.size());
+  auto occ = std::make_shared<std::vector<std::array<int32_t, 16>>>(packets.size());
+  Config c{"coray-packets", 16, isa, nullptr, nullptr};
+  c.run = [scene, &set, &packets, hits, occ](bool parallel) {
+    ErrorSink sink;
+    for_chunks(packets.size(), 4, parallel, [&](size_t b, size_t e) {
+      if (!sink.ok() || b == e) return;
+      CorayStatus st = set.occlusion
+                           ? coray_occluded_packets16(packets.valid[b].data(), scene, &packets.rays[b], (*occ)[b].data(), e - b)
+                           : coray_intersect_packets16(packets.valid[b].data(), scene, &packets.rays[b], &(*hits)[b], e - b);
+      if (st != CORAY_OK) sink.report(set.occlusion ? "coray_occluded_packets16" : "coray_intersect_packets16", st);
+    });
+    return sink.message;
+  };
+  c.collect = [&set, &packets, hits, occ](std::vector<HitRec>& out) {
+    for (size_t p = 0; p < packets.size(); ++p)
+      for (int i = 0; i < 16; ++i) {
+        if (!packets.valid[p][i]) continue;
+        const auto& h = (*hits)[p];
+        out[packets.base[p] + i] = set.occlusion ? HitRec{0, uint32_t((*occ)[p][i] != 0), 0}
+                                                 : HitRec{h.t[i], h.primitive_id[i], h.instance_id[i]};
+      }
+  };
+  return c;
+}
+
 Config coray_stream(CorayScene scene, const RaySet& set, int native_width, const std::string& isa) {
   auto hits = std::make_shared<std::vector<CorayHit>>(set.rays());
   auto occ = std::make_shared<std::vector<uint8_t>>(set.rays());
@@ -757,6 +788,7 @@ std::string csv_safe(std::string s) {
 
 std::string width_label(const Row& r) {
   if (r.engine == "coray-stream") return "stream (" + r.isa + ")";
+  if (r.engine == "coray-packets") return "16 x 4 frustum (" + r.isa + ")";
   if (r.engine == "coray" && r.width == 16 && r.isa != "avx512") return "16 (2x8 on AVX2)";
   return std::to_string(r.width);
 }
@@ -1270,6 +1302,7 @@ int main(int argc, char** argv) {
       if (CorayScene s = scene_for(device_for("sse4"))) configs.push_back(coray_packets<4>(s, set, packets.p4, "sse4"));
       if (CorayScene s = scene_for(device_for("avx2"))) configs.push_back(coray_packets<8>(s, set, packets.p8, "avx2"));
       if (CorayScene s = scene_for(dev16)) configs.push_back(coray_packets<16>(s, set, packets.p16, dev16->isa));
+      if (CorayScene s = scene_for(dev16)) configs.push_back(coray_packet_array(s, set, packets.p16, dev16->isa));
       if (CorayScene s = scene_for(widest)) configs.push_back(coray_stream(s, set, widest->native_width, widest->isa));
       auto fast_scene = [&](const CorayDeviceSlot* d) -> CorayScene {
         auto it = d ? fast_worlds.find(d->isa) : fast_worlds.end();
@@ -1366,9 +1399,12 @@ int main(int argc, char** argv) {
       double w1 = find(s, "primary", "coray", 1, threads);
       double w4 = find(s, "primary", "coray", 4, threads), w8 = find(s, "primary", "coray", 8, threads);
       double w16 = find(s, "primary", "coray", 16, threads);
+      double frustum = find(s, "primary", "coray-packets", 16, threads);
       if (w1 > 0)
-        std::printf("  %-12s primary, %d thr: speedup over W=1: W=4 %.2fx, W=8 %.2fx, W=%s %.2fx (aim 8x: %s)\n",
-                    s.c_str(), threads, w4 / w1, w8 / w1, label16.c_str(), w16 / w1, verdict(w16 / w1, 8.0));
+        std::printf("  %-12s primary, %d thr: speedup over W=1: W=4 %.2fx, W=8 %.2fx, W=%s %.2fx, packets of 16 "
+                    "as frusta of 64 %.2fx (aim 8x: %s)\n",
+                    s.c_str(), threads, w4 / w1, w8 / w1, label16.c_str(), w16 / w1, frustum / w1,
+                    verdict(std::max(w16, frustum) / w1, 8.0));
     }
   for (const std::string& s : scene_names)
     for (const char* kind : {"primary", "shadow", "incoherent"}) {
@@ -1384,10 +1420,14 @@ int main(int argc, char** argv) {
       for (const char* engine : {"embree", "embree-flat"}) {
         int cw = 0, ew = 0;
         double c = best_packet("bunny", kind, "coray", 1, &cw);
+        const double frustum = find("bunny", kind, "coray-packets", 16, 1);
+        const bool frustum_best = frustum > c;
+        c = std::max(c, frustum);
         double e = best_packet("bunny", kind, engine, 1, &ew);
         if (c > 0 && e > 0) {
-          std::printf("  bunny %-10s 1 thr: coray best packet (W=%d) %.3f / %s best (W=%d) %.3f Mrays/s = %.2fx",
-                      kind, cw, c, engine, ew, e, c / e);
+          std::printf("  bunny %-10s 1 thr: coray best packet (%s%d) %.3f / %s best (W=%d) %.3f Mrays/s = %.2fx",
+                      kind, frustum_best ? "packets16 as frusta, W=" : "W=", frustum_best ? 16 : cw, c, engine, ew, e,
+                      c / e);
           if (aim > 0) std::printf(" (aim %.1fx: %s)", aim, verdict(c / e, aim));
           std::printf("\n");
         }

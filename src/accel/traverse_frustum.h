@@ -27,9 +27,11 @@
 // packet by packet (trace_frustum_valid checks).
 #pragma once
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "accel/traverse_packet.h"
+#include "math/vec3_packet.h"
 
 CORAY_ISA_BEGIN
 
@@ -256,8 +258,45 @@ inline void traverse_scene_frustum(const SceneAccel& scene, const FrustumRays<W,
   });
 }
 
+// The widest frustum traced as one: the half-angle of the directions' bounding cone
+// (about its mean direction). The interval [tmin, tmax] of a frustum is shared by its
+// lanes, so its traversal covers the whole volume the frustum sweeps up to its
+// farthest lane; for a wide frustum that is far more than its rays' own paths (a
+// 128x96 image's 8x8 tiles, 3 degrees, over the 64 bunnies of ray_bench ran 20 to 100
+// times slower than packet by packet). Narrow frusta (an 8x8 tile of a 1024-pixel
+// wide image at 40 degrees is 0.3 degrees) keep their shared traversal.
+inline constexpr float kFrustumMaxHalfAngleCos = 0.99966f;  // cos(1.5 degrees)
+
+// True when every active lane's direction lies within kFrustumMaxHalfAngleCos of the
+// mean of the unit directions.
+template <int W, int K>
+inline bool frustum_is_narrow(const FrustumRays<W, K>& fr) {
+  using V = vfloat<W>;
+  Vec3P<W> unit[K];
+  float mean[3] = {0.0f, 0.0f, 0.0f};
+  for (int k = 0; k < K; ++k) {
+    if (none(fr.active[k])) continue;
+    const PacketRay<W>& r = fr.packet[k];
+    const V inv = V(1.0f) / sqrt(r.dir[0] * r.dir[0] + r.dir[1] * r.dir[1] + r.dir[2] * r.dir[2]);
+    for (int a = 0; a < 3; ++a) {
+      unit[k][a] = r.dir[a] * inv;
+      mean[a] += reduce_add(select(fr.active[k], unit[k][a], V(0.0f)));
+    }
+  }
+  const float len = std::sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]);
+  if (!(len > 0.0f)) return false;
+  const V mx(mean[0] / len), my(mean[1] / len), mz(mean[2] / len);
+  for (int k = 0; k < K; ++k) {
+    if (none(fr.active[k])) continue;
+    const V c = unit[k][0] * mx + unit[k][1] * my + unit[k][2] * mz;
+    if (!all(fr.active[k], c >= V(kFrustumMaxHalfAngleCos))) return false;
+  }
+  return true;
+}
+
 // Traces K loaded packets (ok: their valid lanes): as one frustum when all valid
-// lanes share one origin and one octant, else packet by packet.
+// lanes share one origin and one octant and the frustum is narrow, else packet by
+// packet.
 template <int W, int K, bool Robust, bool Occlusion>
 inline void trace_frustum_valid(const SceneAccel& scene, const PacketRay<W>* rays, const vmask<W>* ok,
                                 PacketHitState<W>* hit) {
@@ -275,7 +314,7 @@ inline void trace_frustum_valid(const SceneAccel& scene, const PacketRay<W>* ray
     for (int k = 0; k < K && coherent; ++k)
       coherent = all(ok[k], (rays[k].org[0] == vfloat<W>(fr.org[0])) & (rays[k].org[1] == vfloat<W>(fr.org[1])) &
                                 (rays[k].org[2] == vfloat<W>(fr.org[2])));
-    coherent = coherent && frustum_bounds(fr);
+    coherent = coherent && frustum_bounds(fr) && frustum_is_narrow(fr);
   }
   if (coherent) {
     traverse_scene_frustum<W, K, Robust, Occlusion>(scene, fr, hit);

@@ -4,6 +4,7 @@
 // the same lanes: the same t bits and ids), leave inactive lanes untouched, and check
 // their arguments. Every ISA the CPU runs, both triangle tests, instances that are
 // identity, rotated, scaled and mirrored, coherent tiles and runs that are not.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -60,7 +61,9 @@ void build_world(World& w, const char* isa, uint32_t flags) {
 }
 
 // An image of tiles_x x tiles_y 8x8 tiles seen from `eye`, as four 4x4-pixel packets
-// per tile (Morton order inside each packet).
+// per tile (Morton order inside each packet). The field of view is narrow enough for
+// every tile to be traced as one frustum (traverse_frustum.h traces frusta up to a
+// 1.5-degree half-angle; tile_half_angle_degrees checks that the tiles are narrower).
 std::vector<CorayRay16> camera_packets(const float eye[3], int tiles_x, int tiles_y) {
   std::vector<CorayRay16> packets(size_t(tiles_x) * tiles_y * 4);
   const int width = tiles_x * 8, height = tiles_y * 8;
@@ -72,10 +75,31 @@ std::vector<CorayRay16> camera_packets(const float eye[3], int tiles_x, int tile
       CorayRay16& p = packets[size_t(tile) * 4 + size_t(quad)];
       const float u = (float(px) + 0.5f) / float(width) * 2 - 1, v = (float(py) + 0.5f) / float(height) * 2 - 1;
       p.org_x[lane] = eye[0], p.org_y[lane] = eye[1], p.org_z[lane] = eye[2], p.tnear[lane] = 0;
-      p.dir_x[lane] = 1.6f * u - 0.1f * eye[0], p.dir_y[lane] = 1.2f * v - 0.1f * eye[1], p.dir_z[lane] = 1.0f;
+      p.dir_x[lane] = 0.6f * u - 0.1f * eye[0], p.dir_y[lane] = 0.45f * v - 0.1f * eye[1], p.dir_z[lane] = 1.0f;
       p.tfar[lane] = INFINITY;
     }
   return packets;
+}
+
+// The largest angle between a tile's ray and its tile's mean direction.
+double tile_half_angle_degrees(const std::vector<CorayRay16>& packets) {
+  double worst = 0;
+  for (size_t t = 0; t + 4 <= packets.size(); t += 4) {
+    double mean[3] = {0, 0, 0}, unit[64][3];
+    for (int k = 0; k < 64; ++k) {
+      const CorayRay16& p = packets[t + size_t(k / 16)];
+      const int i = k % 16;
+      const double d[3] = {p.dir_x[i], p.dir_y[i], p.dir_z[i]};
+      const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      for (int a = 0; a < 3; ++a) mean[a] += unit[k][a] = d[a] / len;
+    }
+    const double len = std::sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]);
+    for (int k = 0; k < 64; ++k) {
+      const double c = (unit[k][0] * mean[0] + unit[k][1] * mean[1] + unit[k][2] * mean[2]) / len;
+      worst = std::max(worst, std::acos(std::min(1.0, c)) * 180.0 / 3.14159265358979323846);
+    }
+  }
+  return worst;
 }
 
 void check_against_packets(World& w, const std::vector<CorayRay16>& rays, const std::vector<int32_t>& valid,
@@ -147,7 +171,9 @@ static void packets16_equal_packet_queries_lane_by_lane(void**) {
       build_world(w, isa, flags);
       const std::string tag = std::string(isa) + (flags ? " fast" : " robust");
       const float eye[3] = {0.2f, 0.1f, -4.0f};
-      std::vector<CorayRay16> rays = camera_packets(eye, 6, 5);  // 120 packets: whole frusta
+      std::vector<CorayRay16> rays = camera_packets(eye, 40, 30);  // 4800 packets: whole frusta
+      const double half_angle = tile_half_angle_degrees(rays);
+      if (!(half_angle < 1.2)) fail_msg("the camera's tiles span %.2f degrees: too wide for frusta", half_angle);
       std::vector<int32_t> all(16 * rays.size(), -1);
       check_against_packets(w, rays, all, (tag + " camera tiles").c_str());
 
@@ -155,18 +181,20 @@ static void packets16_equal_packet_queries_lane_by_lane(void**) {
       std::mt19937 rng(7);
       std::vector<int32_t> some(16 * rays.size());
       for (int32_t& v : some) v = (rng() % 4 == 0) ? 0 : (rng() % 2 ? -1 : 5);
-      std::vector<CorayRay16> cut(rays.begin(), rays.begin() + 39);
+      const size_t middle_row = 4 * 40 * 15 + 4 * 10;  // tile row 15, from tile 10 on: rays that hit
+      std::vector<CorayRay16> cut(rays.begin() + middle_row, rays.begin() + middle_row + 39);
       some.resize(16 * cut.size());
       check_against_packets(w, cut, some, (tag + " partial lanes, 39 packets").c_str());
 
       // Runs that are not one frustum: a packet from another origin, lanes in
       // another octant, invalid rays.
       std::vector<CorayRay16> mixed = rays;
-      for (int i = 0; i < 16; ++i) mixed[1].org_x[i] += 0.25f;
-      mixed[5].dir_x[3] = -mixed[5].dir_x[3] - 0.5f;
-      mixed[9].dir_y[0] = NAN;
-      mixed[10].tnear[2] = -1.0f;
-      mixed[13].dir_x[7] = mixed[13].dir_y[7] = mixed[13].dir_z[7] = 0.0f;
+      const size_t m = middle_row;
+      for (int i = 0; i < 16; ++i) mixed[m + 1].org_x[i] += 0.25f;
+      mixed[m + 5].dir_x[3] = -mixed[m + 5].dir_x[3] - 0.5f;
+      mixed[m + 9].dir_y[0] = NAN;
+      mixed[m + 10].tnear[2] = -1.0f;
+      mixed[m + 13].dir_x[7] = mixed[m + 13].dir_y[7] = mixed[m + 13].dir_z[7] = 0.0f;
       check_against_packets(w, mixed, all, (tag + " mixed runs").c_str());
 
       // Shadow rays from a light to the first hits.
