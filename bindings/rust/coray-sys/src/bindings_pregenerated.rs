@@ -738,6 +738,26 @@ unsafe extern "C" {
     ) -> CorayStatus;
 }
 unsafe extern "C" {
+    #[doc = " coray_intersect_packets16 — METHOD: first hits of `count` packets of 16 rays, the\n large coherent packets of the API. Every run of four consecutive packets (64 rays:\n an 8x8 pixel tile as four 4x4 packets, the shadow rays of 64 points towards one\n light when traced from the light) whose active lanes share one origin and one\n direction octant walks the kd-tree once, as a frustum: each node is decided for\n all 64 rays with interval arithmetic, and at a leaf only the lanes whose segment\n meets the leaf's cell test its triangles. Other runs are traced packet by packet.\n Order the packets so that neighbours are coherent (4x4 pixel packets in Morton or\n row order of 8x8 tiles); incoherent input costs no more than coray_intersect16 on\n each packet.\n\n valid holds 16 entries per packet (lane i of packet p at valid[16 p + i], nonzero:\n active); rays and hits are arrays of count packets, 64-byte aligned. Inactive lanes\n of hits are not written. The results equal coray_intersect16's lane by lane, with\n its caveat on rays through a shared edge or vertex. count may be 0 (the pointers may\n then be NULL). Thread-safe like every query: many threads may trace one committed\n scene at once."]
+    pub fn coray_intersect_packets16(
+        valid: *const i32,
+        scene: CorayScene,
+        rays: *const CorayRay16,
+        hits: *mut CorayHit16,
+        count: usize,
+    ) -> CorayStatus;
+}
+unsafe extern "C" {
+    #[doc = " coray_occluded_packets16 — METHOD: occlusion of `count` packets of 16 rays, traced\n as in coray_intersect_packets16; occluded[16 p + i] = 1 or 0 for each active lane i\n of packet p (inactive lanes are not written)."]
+    pub fn coray_occluded_packets16(
+        valid: *const i32,
+        scene: CorayScene,
+        rays: *const CorayRay16,
+        occluded: *mut i32,
+        count: usize,
+    ) -> CorayStatus;
+}
+unsafe extern "C" {
     #[doc = " coray_intersect_stream — METHOD: first hits of count arbitrary rays (AoS). The\n library sorts them into coherent packets of its native width internally; hits[i]\n belongs to rays[i]. count may be 0 (rays and hits may then be NULL)."]
     pub fn coray_intersect_stream(
         scene: CorayScene,
