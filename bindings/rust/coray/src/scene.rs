@@ -524,6 +524,96 @@ macro_rules! packet_queries {
     };
 }
 
+impl Scene {
+    /// First hits of an array of 16-ray packets (`coray_intersect_packets16`), the
+    /// large coherent packets of the API: each run of four consecutive packets whose
+    /// active lanes share one origin and one direction octant (an 8x8 pixel tile as
+    /// four 4x4 packets) walks the kd-tree once, as a frustum; other runs are traced
+    /// packet by packet. Order the packets so that neighbours are coherent.
+    ///
+    /// `valid[p][i]` marks lane `i` of packet `p` active; inactive lanes of `hits` are
+    /// not written. Results equal those of [`intersect16`](Scene::intersect16) on each
+    /// packet, lane by lane. The slices are passed as they are (the packet types carry
+    /// the 64-byte alignment the C API requires); only the mask is converted.
+    ///
+    /// Errors: [`Status::InvalidArgument`] when the three slices differ in length
+    /// (one mask and one hit packet per ray packet) or for a dead scene,
+    /// [`Status::InvalidOperation`] (never committed, a commit running).
+    ///
+    /// ```
+    /// use coray::{HitPacket, RayPacket};
+    /// # let device = coray::Device::with_defaults()?;
+    /// # let mut scene = coray::Scene::new(&device)?;
+    /// scene.commit()?; // empty: everything misses
+    /// let rays = vec![coray::Ray16::from_rays(&[coray::Ray::new([0.0; 3], [0.0, 0.0, 1.0]); 16]); 4];
+    /// let mut hits = vec![coray::Hit16::misses(); 4];
+    /// scene.intersect_packets16(&[[true; 16]; 4], &rays, &mut hits)?;
+    /// assert!(hits.iter().all(|p| (0..16).all(|i| !p.lane(i).is_hit())));
+    /// # Ok::<(), coray::Error>(())
+    /// ```
+    pub fn intersect_packets16(&self, valid: &[[bool; 16]], rays: &[Ray16], hits: &mut [Hit16]) -> Result<()> {
+        if valid.len() != rays.len() || hits.len() != rays.len() {
+            return Err(packets_length_mismatch("intersect_packets16", rays.len(), valid.len(), hits.len(), "hit packets"));
+        }
+        let mask = packet_masks(valid);
+        let (v, r, h) = if rays.is_empty() {
+            (ptr::null(), ptr::null(), ptr::null_mut())
+        } else {
+            (mask.as_ptr().cast::<i32>(), rays.as_ptr(), hits.as_mut_ptr())
+        };
+        // SAFETY: live handle; `mask` holds 16 entries and `rays`/`hits` one 64-byte
+        // aligned packet per packet of count (NULL with a zero count).
+        check(unsafe { sys::coray_intersect_packets16(v, self.raw.as_ptr(), r, h, rays.len()) })
+    }
+
+    /// Occlusion of an array of 16-ray packets (`coray_occluded_packets16`), traced as
+    /// in [`intersect_packets16`](Scene::intersect_packets16): `occluded[p][i]` for
+    /// each active lane `i` of packet `p` (inactive lanes untouched). Results equal
+    /// those of [`occluded16`](Scene::occluded16) on each packet.
+    ///
+    /// Errors: as for [`intersect_packets16`](Scene::intersect_packets16).
+    pub fn occluded_packets16(&self, valid: &[[bool; 16]], rays: &[Ray16], occluded: &mut [[bool; 16]]) -> Result<()> {
+        if valid.len() != rays.len() || occluded.len() != rays.len() {
+            return Err(packets_length_mismatch(
+                "occluded_packets16",
+                rays.len(),
+                valid.len(),
+                occluded.len(),
+                "occlusion results",
+            ));
+        }
+        let mask = packet_masks(valid);
+        let mut out: Vec<[i32; 16]> = occluded.iter().map(|p| p.map(i32::from)).collect();
+        let (v, r, o) = if rays.is_empty() {
+            (ptr::null(), ptr::null(), ptr::null_mut())
+        } else {
+            (mask.as_ptr().cast::<i32>(), rays.as_ptr(), out.as_mut_ptr().cast::<i32>())
+        };
+        // SAFETY: live handle; `mask` and `out` hold 16 entries and `rays` one 64-byte
+        // aligned packet per packet of count (NULL with a zero count).
+        check(unsafe { sys::coray_occluded_packets16(v, self.raw.as_ptr(), r, o, rays.len()) })?;
+        for (dst, src) in occluded.iter_mut().zip(out) {
+            *dst = src.map(|x| x != 0);
+        }
+        Ok(())
+    }
+}
+
+/// The C API's mask of packet arrays: 16 `int32_t` per packet.
+fn packet_masks(valid: &[[bool; 16]]) -> Vec<[i32; 16]> {
+    valid.iter().map(|p| p.map(i32::from)).collect()
+}
+
+fn packets_length_mismatch(what: &str, rays: usize, valid: usize, results: usize, results_name: &str) -> Error {
+    Error::new(
+        Status::InvalidArgument,
+        format!(
+            "{what}: {rays} ray packets but {valid} valid masks and room for {results} {results_name} \
+             (one of each per ray packet)"
+        ),
+    )
+}
+
 packet_queries!(4, Ray4, Hit4, intersect4, occluded4, coray_intersect4, coray_occluded4);
 packet_queries!(8, Ray8, Hit8, intersect8, occluded8, coray_intersect8, coray_occluded8);
 packet_queries!(16, Ray16, Hit16, intersect16, occluded16, coray_intersect16, coray_occluded16);

@@ -346,6 +346,75 @@ fn packets_match_single_rays_and_leave_inactive_lanes() {
 }
 
 #[test]
+fn packet_arrays_match_single_packets_and_leave_inactive_lanes() {
+    let d = device();
+    let s = quad_scene(&d);
+    // five packets from one origin: a frustum run of four and a leftover packet; then
+    // the same five with lanes spread over several origins (traced packet by packet)
+    let coherent: Vec<Ray> = (0..80)
+        .map(|k| {
+            let (x, y) = (-0.3 + 1.6 * (k % 10) as f32 / 10.0 + 0.0123, -0.2 + 1.4 * (k / 10) as f32 / 8.0 + 0.0071);
+            Ray::new([0.5, 0.5, 2.0], [x - 0.5, y - 0.5, -2.0])
+        })
+        .collect();
+    let scattered: Vec<Ray> = (0..80).map(|k| down_at(-0.213 + (k % 9) as f32 * 0.17, -0.137 + (k / 9) as f32 * 0.15)).collect();
+    for lanes in [coherent, scattered] {
+        let rays: Vec<Ray16> = lanes.chunks(16).map(Ray16::from_rays).collect();
+        let mut valid = vec![[true; 16]; rays.len()];
+        valid[0][3] = false;
+        valid[2] = [false; 16];
+        valid[4][15] = false;
+        let sentinel = Hit { t: -7.0, ..Hit::MISS };
+        let mut hits = vec![Hit16::misses(); rays.len()];
+        let mut occ = vec![[false; 16]; rays.len()];
+        for (p, packet) in hits.iter_mut().enumerate() {
+            for i in 0..16 {
+                if !valid[p][i] {
+                    packet.set_lane(i, &sentinel);
+                    occ[p][i] = true;
+                }
+            }
+        }
+        s.intersect_packets16(&valid, &rays, &mut hits).unwrap();
+        s.occluded_packets16(&valid, &rays, &mut occ).unwrap();
+        for (p, packet) in rays.iter().enumerate() {
+            let mut single = Hit16::misses();
+            s.intersect16(&valid[p], packet, &mut single).unwrap();
+            let mut single_occ = [false; 16];
+            s.occluded16(&valid[p], packet, &mut single_occ).unwrap();
+            for i in 0..16 {
+                if !valid[p][i] {
+                    assert_eq!(hits[p].lane(i), sentinel, "packet {p} lane {i}");
+                    assert!(occ[p][i], "packet {p} lane {i}");
+                    continue;
+                }
+                assert_eq!(hits[p].lane(i), single.lane(i), "packet {p} lane {i}");
+                assert_eq!(occ[p][i], single_occ[i], "packet {p} lane {i}");
+            }
+        }
+        assert!(hits.iter().any(|p| (0..16).any(|i| p.lane(i).is_hit())));
+        assert!(hits.iter().any(|p| (0..16).any(|i| p.lane(i).t.is_infinite())));
+    }
+    // empty arrays pass NULL and succeed; lengths must agree
+    s.intersect_packets16(&[], &[], &mut []).unwrap();
+    s.occluded_packets16(&[], &[], &mut []).unwrap();
+    let rays = vec![Ray16::from_rays(&[down_at(0.3, 0.2)]); 2];
+    let mut hits = vec![Hit16::misses(); 2];
+    let err = s.intersect_packets16(&[[true; 16]; 3], &rays, &mut hits).unwrap_err();
+    assert_eq!(err.status(), Status::InvalidArgument);
+    assert!(err.message().contains("2 ray packets but 3 valid masks"), "{}", err.message());
+    let err = s.intersect_packets16(&[[true; 16]; 2], &rays, &mut hits[..1]).unwrap_err();
+    assert_eq!(err.status(), Status::InvalidArgument);
+    assert!(err.message().contains("room for 1 hit packets"), "{}", err.message());
+    let err = s.occluded_packets16(&[[true; 16]; 2], &rays, &mut [[false; 16]; 3]).unwrap_err();
+    assert_eq!(err.status(), Status::InvalidArgument);
+    // a scene never committed: the library's error
+    let uncommitted = Scene::new(&d).unwrap();
+    let err = uncommitted.intersect_packets16(&[[true; 16]; 2], &rays, &mut hits).unwrap_err();
+    assert_eq!(err.status(), Status::InvalidOperation);
+}
+
+#[test]
 fn packet_alignment_and_ray_layout() {
     use std::mem::{align_of, size_of};
     assert_eq!((align_of::<Ray4>(), align_of::<Hit4>()), (16, 16));
