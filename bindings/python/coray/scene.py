@@ -102,20 +102,23 @@ class _Scratch(threading.local):
 _scratch = _Scratch()
 
 
-def aligned_new(c_type: str, alignment: int, *, force_fallback: bool = False) -> tuple[Any, Any]:
+def aligned_new(c_type: str, alignment: int, *, count: Optional[int] = None,
+                force_fallback: bool = False) -> tuple[Any, Any]:
     """A zeroed ``c_type *`` whose address is a multiple of alignment.
 
     ffi.new() aligns to the type's alignment only as far as the allocator does
     (CPython's gives 16 bytes, so CorayRay16 is often 32 bytes off 64). The address
     is checked; when it is not aligned, a char buffer is over-allocated by alignment
-    bytes and the pointer moved up. Returns (pointer, owner): keep owner alive as
-    long as pointer is used.
+    bytes and the pointer moved up. With count (> 0), the pointer is to the first of
+    count zeroed elements (an array: ``ffi.buffer(pointer, count * ffi.sizeof(c_type))``
+    covers it). Returns (pointer, owner): keep owner alive as long as pointer is used.
     """
+    size = ffi.sizeof(c_type) * (1 if count is None else count)
     if not force_fallback:
-        pointer = ffi.new(c_type + " *")
+        pointer = ffi.new(c_type + " *") if count is None else ffi.new(c_type + "[]", count)
         if int(ffi.cast("uintptr_t", pointer)) % alignment == 0:
-            return pointer, pointer
-    raw = ffi.new("char[]", ffi.sizeof(c_type) + alignment)
+            return (pointer, pointer) if count is None else (ffi.cast(c_type + " *", pointer), pointer)
+    raw = ffi.new("char[]", size + alignment)
     offset = -int(ffi.cast("uintptr_t", raw)) % alignment
     return ffi.cast(c_type + " *", raw + offset), raw
 
@@ -622,6 +625,92 @@ class Scene(Handle):
         out[:] = list(occluded)
         return out
 
+
+    # -- arrays of 16-ray packets -------------------------------------------------
+
+    @staticmethod
+    def _packet_array_rays(rays: Any, valid: Any) -> tuple[int, Any, Any, np.ndarray]:
+        """Checks rays (16 * count) and valid (one per ray) and copies the rays into
+        one 64-byte aligned ``CorayRay16[count]``: (count, (packets, owner), mask)."""
+        ray_array = rays_from(rays)
+        if ray_array.ndim != 1 or ray_array.size % 16:
+            invalid_argument(f"rays has shape {ray_array.shape}, packets of 16 need (16 * count,)")
+        count = ray_array.size // 16
+        if valid is None:
+            mask = np.ones(ray_array.size, dtype=np.int32)
+        else:
+            mask = np.asarray(valid)
+            if mask.shape != ray_array.shape:
+                invalid_argument(f"valid has shape {mask.shape}, expected {ray_array.shape} "
+                                 "(one per ray)")
+            mask = np.ascontiguousarray(mask != 0, dtype=np.int32)
+        if count == 0:
+            return 0, (ffi.NULL, None), mask
+        packets, owner = aligned_new("CorayRay16", ffi.alignof("CorayRay16"), count=count)
+        # AoS (count, 16 lanes, 8 fields) -> SoA (count, 8 fields, 16 lanes)
+        soa = np.frombuffer(ffi.buffer(packets, count * ffi.sizeof("CorayRay16")),
+                            dtype=np.float32).reshape(count, 8, 16)
+        aos = np.ascontiguousarray(ray_array).view(np.float32).reshape(count, 16, 8)
+        soa[...] = aos.transpose(0, 2, 1)
+        return count, (packets, owner), mask
+
+    def intersect_packets(self, rays: Any, valid: Any = None, *,
+                          out: Optional[np.ndarray] = None) -> np.ndarray:
+        """coray_intersect_packets16(): first hits of an array of 16-ray packets, the
+        large coherent packets: each run of four consecutive packets whose active
+        lanes share one origin and one direction octant (an 8x8 pixel tile as four
+        4x4 packets) is traced as one frustum. Results equal :meth:`intersect_packet`
+        on each packet, lane by lane.
+
+        rays: a RAY_DTYPE array (or sequence of rays) of 16 * count rays, packet p
+        being ``rays[16 p:16 p + 16]``; valid: one bool per ray (default all). The rays
+        are copied into one 64-byte aligned ``CorayRay16[count]`` (a vectorised
+        transpose, no per-ray Python work). Returns a HIT_DTYPE array of 16 * count
+        hits; inactive lanes are not written by C: they keep out's contents (default:
+        miss records). out, if given, is a C-contiguous HIT_DTYPE array of that shape,
+        updated in place.
+
+        Raises InvalidArgument (a ValueError) for a ray count that is not a multiple
+        of 16 or a valid/out of another shape, InvalidOperation before the first
+        commit.
+        """
+        count, (packets, _owner), mask = self._packet_array_rays(rays, valid)
+        if out is None:
+            out = np.repeat(MISS_RECORD, 16 * count)
+        else:
+            self._check_out(out, (16 * count,), HIT_DTYPE)
+        if count == 0:
+            check(lib.coray_intersect_packets16(ffi.NULL, self._ptr, ffi.NULL, ffi.NULL, 0))
+            return out
+        hits, _hits_owner = aligned_new("CorayHit16", ffi.alignof("CorayHit16"), count=count)
+        # HIT_DTYPE is nine 4-byte fields: moved as uint32 bits, (count, 16, 9) <-> (count, 9, 16)
+        soa = np.frombuffer(ffi.buffer(hits, count * ffi.sizeof("CorayHit16")),
+                            dtype=np.uint32).reshape(count, 9, 16)
+        aos = out.view(np.uint32).reshape(count, 16, 9)
+        soa[...] = aos.transpose(0, 2, 1)
+        check(lib.coray_intersect_packets16(ffi.from_buffer("int32_t[]", mask), self._ptr, packets,
+                                            hits, count))
+        aos[...] = soa.transpose(0, 2, 1)
+        return out
+
+    def occluded_packets(self, rays: Any, valid: Any = None, *,
+                         out: Optional[np.ndarray] = None) -> np.ndarray:
+        """coray_occluded_packets16(): occlusion of an array of 16-ray packets, traced
+        as in :meth:`intersect_packets`: one int32 per ray, 1 if blocked, 0 if not.
+        Inactive lanes are not written: they keep out's values (default 0). out, if
+        given, is a C-contiguous int32 array of 16 * count, written by C directly."""
+        count, (packets, _owner), mask = self._packet_array_rays(rays, valid)
+        if out is None:
+            out = np.zeros(16 * count, dtype=np.int32)
+        else:
+            self._check_out(out, (16 * count,), np.int32)
+        if count == 0:
+            check(lib.coray_occluded_packets16(ffi.NULL, self._ptr, ffi.NULL, ffi.NULL, 0))
+            return out
+        check(lib.coray_occluded_packets16(ffi.from_buffer("int32_t[]", mask), self._ptr, packets,
+                                           ffi.from_buffer("int32_t[]", out, require_writable=True),
+                                           count))
+        return out
 
 def iter_packets(rays: np.ndarray, width: int) -> Iterable[tuple[np.ndarray, np.ndarray]]:
     """Split a RAY_DTYPE array into packets of width rays and their valid masks

@@ -281,6 +281,80 @@ def test_packet_validation(box_scene):
     assert (hits["t"] == np.float32(1)).all()
 
 
+def _camera_rays(count: int, origin=(0.5, 0.5, 3.0)) -> np.ndarray:
+    """16 * count rays from one origin, through a grid on z = 0 that covers the unit
+    box and the box moved by +2 in x (4x4 pixels a packet, packets in row order)."""
+    k = np.arange(16 * count)
+    x = -0.4 + 3.8 * ((k % 16) % 4 + 4 * (k // 16)) / (4 * count) + 0.0137
+    y = -0.3 + 1.6 * ((k % 16) // 4) / 4 + 0.0291
+    targets = np.stack([x, y, np.zeros_like(x)], axis=1)
+    origins = np.tile(np.float32(origin), (k.size, 1))
+    return coray.make_rays(origins, targets - origins)
+
+
+@pytest.fixture
+def two_box_scene(device):
+    vertices, indices = unit_box()
+    moved = [1, 0, 0, 2, 0, 1, 0, 0, 0, 0, 1, 0]
+    return build_scene(device, vertices, indices, transforms=(None, moved))
+
+
+@pytest.mark.parametrize("coherent", [True, False])
+def test_packet_arrays_equal_single_packets(two_box_scene, rng, coherent):
+    # 5 packets: a run of 4 (one frustum when coherent) and a leftover packet
+    rays = _camera_rays(5) if coherent else random_rays(rng, 80)
+    valid = np.ones(80, bool)
+    valid[[3, 17, 18, 79]] = False
+    valid[32:48] = False  # a whole packet inactive
+    out = np.frombuffer(b"\xee" * (80 * 36), coray.HIT_DTYPE).copy()
+    hits = two_box_scene.intersect_packets(rays, valid, out=out)
+    assert hits is out
+    flags = two_box_scene.occluded_packets(rays, valid, out=np.full(80, 7, np.int32))
+    for p in range(5):
+        lanes = slice(16 * p, 16 * p + 16)
+        single = two_box_scene.intersect_packet(rays[lanes], valid[lanes])
+        single_flags = two_box_scene.occluded_packet(rays[lanes], valid[lanes])
+        active = valid[lanes]
+        assert hits[lanes][active].tobytes() == single[active].tobytes(), p
+        np.testing.assert_array_equal(flags[lanes][active], single_flags[active])
+    assert (hits[~valid].view(np.uint8) == 0xEE).all() and (flags[~valid] == 7).all()
+    if coherent:  # both boxes, misses and the instance ids are exercised
+        assert set(hits["instance_id"][valid]) == {0, 1, coray.INVALID_ID}
+    # the defaults: all lanes active, misses / zeros for a fresh result
+    all_hits = two_box_scene.intersect_packets(rays)
+    assert all_hits.shape == (80,) and all_hits.dtype == coray.HIT_DTYPE
+    np.testing.assert_array_equal(all_hits[valid], hits[valid])
+    np.testing.assert_array_equal(two_box_scene.occluded_packets(rays)[valid], flags[valid])
+    # a sequence of rays works too
+    hits = two_box_scene.intersect_packets([DOWN] * 16)
+    assert (hits["t"] == np.float32(1)).all() and (hits["instance_id"] == 0).all()
+
+
+def test_packet_arrays_validation(two_box_scene, device):
+    rays = _camera_rays(2)
+    with pytest.raises(coray.InvalidArgument, match="16"):
+        two_box_scene.intersect_packets(rays[:20])
+    with pytest.raises(ValueError, match="16"):
+        two_box_scene.occluded_packets(rays.reshape(2, 16))
+    with pytest.raises(coray.InvalidArgument, match="valid"):
+        two_box_scene.intersect_packets(rays, np.ones(16, bool))
+    with pytest.raises(coray.InvalidArgument, match="valid"):
+        two_box_scene.occluded_packets(rays, np.ones(33, bool))
+    with pytest.raises(coray.InvalidArgument, match="out"):
+        two_box_scene.intersect_packets(rays, out=np.empty(16, coray.HIT_DTYPE))
+    with pytest.raises(coray.InvalidArgument, match="out"):
+        two_box_scene.occluded_packets(rays, out=np.empty(32, np.float32))
+    with pytest.raises(coray.InvalidArgument):
+        two_box_scene.intersect_packets(np.zeros(32, np.float32))
+    # no packets: NULL pointers and a count of 0 are passed
+    assert two_box_scene.intersect_packets(rays[:0]).shape == (0,)
+    assert two_box_scene.occluded_packets([]).shape == (0,)
+    with pytest.raises(coray.InvalidOperation, match="not been committed"):
+        coray.Scene(device).intersect_packets(rays)
+    with pytest.raises(coray.InvalidOperation, match="not been committed"):
+        coray.Scene(device).occluded_packets(rays)
+
+
 @pytest.mark.parametrize("c_type, alignment", [("CorayRay4", 16), ("CorayHit8", 32), ("CorayRay16", 64),
                                                ("CorayHit16", 64)])
 def test_aligned_new_fallback(c_type, alignment):
@@ -289,6 +363,17 @@ def test_aligned_new_fallback(c_type, alignment):
             pointer, owner = coray.scene.aligned_new(c_type, alignment, force_fallback=force)
             assert address(pointer) % alignment == 0
             assert bytes(ffi.buffer(pointer)) == b"\0" * ffi.sizeof(c_type)
+            assert owner is not None
+
+
+@pytest.mark.parametrize("count", [1, 3, 5])
+def test_aligned_new_arrays(count):
+    for force in (False, True):
+        for _ in range(20):
+            pointer, owner = coray.scene.aligned_new("CorayHit16", 64, count=count, force_fallback=force)
+            assert address(pointer) % 64 == 0 and ffi.typeof(pointer) == ffi.typeof("CorayHit16 *")
+            size = count * ffi.sizeof("CorayHit16")
+            assert bytes(ffi.buffer(pointer, size)) == b"\0" * size
             assert owner is not None
 
 
