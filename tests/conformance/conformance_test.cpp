@@ -260,6 +260,67 @@ CorayStatus run_packet(const json& step, CorayScene scene, bool occlusion, const
   return CORAY_OK;
 }
 
+// intersect_packets16 / occluded_packets16: rays and valid hold 16 * count entries,
+// packet p being entries 16 p .. 16 p + 15; count 0 passes NULL arrays.
+CorayStatus run_packet_array(const json& step, CorayScene scene, bool occlusion, const std::string& where) {
+  const json& list = step.at("rays");
+  const json& valid_list = step.at("valid");
+  const json& expect = step.at(occlusion ? "expect_occluded" : "expect_hits");
+  if (list.size() % 16 != 0) case_fail(where + ": " + std::to_string(list.size()) + " rays is not 16 * count");
+  if (valid_list.size() != list.size() || expect.size() != list.size())
+    case_fail(where + ": rays, valid and expectations differ in length");
+  const std::size_t count = list.size() / 16;
+  std::vector<CorayRay16> rays(count);  // 64-byte aligned (over-aligned new)
+  std::vector<CorayHit16> hits(count);
+  std::vector<int32_t> valid(list.size()), occluded(list.size(), 0x5EED);
+  std::memset(hits.data(), 0xEE, hits.size() * sizeof(CorayHit16));
+  for (std::size_t p = 0; p < count; ++p)
+    for (int k = 0; k < 16; ++k) {
+      const std::size_t i = 16 * p + k;
+      CorayRay r = ray_from(list[i]);
+      CorayRay16& rp = rays[p];
+      rp.org_x[k] = r.org_x; rp.org_y[k] = r.org_y; rp.org_z[k] = r.org_z; rp.tnear[k] = r.tnear;
+      rp.dir_x[k] = r.dir_x; rp.dir_y[k] = r.dir_y; rp.dir_z[k] = r.dir_z; rp.tfar[k] = r.tfar;
+      valid[i] = valid_list[i].get<bool>() ? -1 : 0;
+    }
+  const int32_t* v = count ? valid.data() : nullptr;
+  const CorayRay16* r = count ? rays.data() : nullptr;
+  CorayStatus status = occlusion ? coray_occluded_packets16(v, scene, r, count ? occluded.data() : nullptr, count)
+                                 : coray_intersect_packets16(v, scene, r, count ? hits.data() : nullptr, count);
+  if (status != CORAY_OK) return status;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::size_t p = i / 16, k = i % 16;
+    std::string lane = where + " packet " + std::to_string(p) + " lane " + std::to_string(k);
+    const json& e = expect[i];
+    if (occlusion) {
+      if (e.is_null()) {
+        if (occluded[i] != 0x5EED) case_fail(lane + ": inactive lane was written");
+      } else if ((occluded[i] != 0) != e.get<bool>()) {
+        case_fail(lane + ": occlusion differs");
+      }
+    } else {
+      const CorayHit16& hp = hits[p];
+      if (e.is_null()) {
+        // the whole lane (all nine fields) must keep its 0xEE bytes
+        const float fields[6] = {hp.t[k], hp.u[k], hp.v[k], hp.Ng_x[k], hp.Ng_y[k], hp.Ng_z[k]};
+        bool untouched = hp.geometry_id[k] == 0xEEEEEEEEu && hp.primitive_id[k] == 0xEEEEEEEEu &&
+                         hp.instance_id[k] == 0xEEEEEEEEu;
+        for (float f : fields) {
+          uint32_t word;
+          std::memcpy(&word, &f, 4);
+          untouched = untouched && word == 0xEEEEEEEEu;
+        }
+        if (!untouched) case_fail(lane + ": inactive lane was written");
+      } else {
+        CorayHit h{hp.t[k], hp.u[k], hp.v[k], hp.Ng_x[k], hp.Ng_y[k], hp.Ng_z[k],
+                   hp.geometry_id[k], hp.primitive_id[k], hp.instance_id[k]};
+        check_hit(e, h, lane);
+      }
+    }
+  }
+  return CORAY_OK;
+}
+
 void record_bytes(const std::string& case_name, const std::string& name, const void* data, std::size_t size) {
   const char* dir = std::getenv("CORAY_CONFORMANCE_OUT");
   if (!dir) return;
@@ -710,7 +771,8 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
     if (s == CORAY_OK) h.bind(step, sc);
     return s;
   }
-  CorayScene scene = step.contains("scene") ? static_cast<CorayScene>(h.get(step, "scene")) : nullptr;
+  // (`"scene": null` passes NULL: the packet-array ops' error steps)
+  CorayScene scene = step.contains("scene") ? static_cast<CorayScene>(h.get_optional(step, "scene")) : nullptr;
   if (op == "scene_set_flags") return coray_scene_set_flags(scene, flags_from(step.at("flags"), true));
   if (op == "scene_set_build_quality") return coray_scene_set_build_quality(scene, build_quality(step.at("quality")));
   if (op == "scene_get_build_quality") {
@@ -763,6 +825,8 @@ CorayStatus run_step(const json& step, Handles& h, const std::string& case_name,
     if (width == 16) return run_packet<16, CorayRay16, CorayHit16>(step, scene, occlusion, where);
     case_fail(where + ": bad packet width");
   }
+  if (op == "intersect_packets16" || op == "occluded_packets16")
+    return run_packet_array(step, scene, op == "occluded_packets16", where);
   if (op == "intersect_stream" || op == "occluded_stream") {
     std::vector<CorayRay> rays;
     for (const auto& r : step.at("rays")) rays.push_back(ray_from(r));

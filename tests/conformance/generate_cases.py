@@ -2173,6 +2173,108 @@ def case_scene_objects():
            "steps": steps})
 
 
+def case_packet_arrays():
+    """Arrays of 16-ray packets (coray_intersect/occluded_packets16): camera-like rays
+    from one eye in one direction octant, so that a run of four packets is traced as
+    one frustum, and a leftover packet traced alone."""
+    bv, bi = box(-1.0, 1.0)
+    c, s = math.cos(0.5), math.sin(0.5)
+    turned = [f32(x) for x in [c, 0, s, 3.0, 0, 1, 0, 0.5, -s, 0, c, 0.25]]  # about y, moved +x
+    geoms = [("box", bv, bi, ())]
+    insts = [("i0", "box", None), ("i1", "box", turned)]
+    steps = scene_steps(geoms, insts)
+    w = world(geoms, insts)
+    eye = [-2.5, -2.25, -8.0]  # every target lies at larger x, y and z: one octant
+
+    def stable_first(r):
+        # The brute-force answer, if rays nudged a little either way agree with it
+        # (no near tie, no grazed edge), else None.
+        h, ok = safe_first(brute_force(w, ray_native(r)))
+        if not ok:
+            return False, None
+        for k in range(3):
+            for sign in (-1, 1):
+                d = list(r["dir"])
+                d[k] += sign * 2e-4 * max(abs(x) for x in d)
+                h2, _ = safe_first(brute_force(w, ray_native(dict(r, dir=d))))
+                if (h2 is None) != (h is None) or (h is not None and h2[5:7] != h[5:7]):
+                    return False, None
+        return True, h
+
+    def pixel_ray(px, py):
+        # 16 x 8 pixels over x in [-1.75, 4.85], y in [-1.5, 2.1] on the plane z = 0
+        for attempt in range(20):
+            jitter = 0.0137 * attempt
+            target = [-1.75 + 6.6 * (px + 0.5 + jitter) / 16, -1.5 + 3.6 * (py + 0.5 + 0.7 * jitter) / 8, 0.0]
+            r = ray_json(eye, [f32(x) for x in sub(target, eye)])
+            ok, h = stable_first(r)
+            if ok:
+                return r, h
+        raise RuntimeError(f"no stable ray near pixel {px}, {py}")
+
+    def packet(x0, y0):
+        # a 4x4 block of pixels, row by row
+        return [pixel_ray(x0 + k % 4, y0 + k // 4) for k in range(16)]
+
+    def packets_steps(blocks, valid, tfar_of=None):
+        lanes = [lane for b in blocks for lane in packet(*b)]
+        rays = [r for r, _ in lanes]
+        hits = [h for _, h in lanes]
+        isect = {"op": "intersect_packets16", "scene": "s", "rays": rays, "valid": valid,
+                 "expect_hits": [hit_expect(h) if v else None for h, v in zip(hits, valid)]}
+        occ_rays, occ = [], []
+        for k, (r, h) in enumerate(zip(rays, hits)):
+            tfar = tfar_of(k, h) if tfar_of else math.inf
+            occ_rays.append(ray_json(r["org"], r["dir"], 0.0, tfar))
+            occ.append(bool(brute_force(w, ray_native(occ_rays[-1]))) if valid[k] else None)
+        occl = {"op": "occluded_packets16", "scene": "s", "rays": occ_rays, "valid": valid,
+                "expect_occluded": occ}
+        return isect, occl, hits
+
+    # two packets (32 rays): an 8x4 strip, some lanes inactive
+    valid2 = [k % 7 != 5 for k in range(32)]
+    isect2, occl2, _ = packets_steps([(0, 0), (4, 0)], valid2)
+    steps += [isect2, occl2]
+    # five packets: an 8x8 tile as four 4x4 packets (one frustum) and a leftover packet
+    # from the next tile; lanes off in several packets, the tile's last packet half off
+    valid5 = [not (k in (3, 20, 37) or 56 <= k < 64 or k == 79) for k in range(80)]
+
+    def tfar_of(k, h):
+        # every third lane that hits stops halfway to its hit (not occluded), every
+        # fifth just past it (occluded); the others are unbounded
+        if h is None or k % 3 and k % 5:
+            return math.inf
+        return f32(h[0] * (0.5 if k % 3 == 0 else 1.01))
+
+    isect5, occl5, hits5 = packets_steps([(8, 0), (12, 0), (8, 4), (12, 4), (0, 4)], valid5, tfar_of)
+    steps += [isect5, occl5]
+    active = [h for h, v in zip(hits5, valid5) if v]
+    assert {h[6] for h in active if h} == {0, 1} and any(h is None for h in active)
+    assert any(o is False for o, h in zip(occl5["expect_occluded"], hits5) if h)
+    # no packets: NULL arrays with a count of 0
+    steps.append({"op": "intersect_packets16", "scene": "s", "rays": [], "valid": [], "expect_hits": []})
+    steps.append({"op": "occluded_packets16", "scene": "s", "rays": [], "valid": [], "expect_occluded": []})
+    # errors: a NULL scene, a scene never committed
+    one = isect2["rays"][:16]
+    steps.append({"op": "intersect_packets16", "scene": None, "rays": one, "valid": [True] * 16,
+                  "expect_hits": [None] * 16, "expect_status": "CORAY_ERROR_INVALID_ARGUMENT",
+                  "expect_message": "scene is NULL"})
+    steps.append({"op": "occluded_packets16", "scene": None, "rays": one, "valid": [True] * 16,
+                  "expect_occluded": [None] * 16, "expect_status": "CORAY_ERROR_INVALID_ARGUMENT",
+                  "expect_message": "scene is NULL"})
+    steps.append({"op": "scene_create", "device": "d", "as": "raw"})
+    steps.append({"op": "intersect_packets16", "scene": "raw", "rays": one, "valid": [True] * 16,
+                  "expect_hits": [None] * 16, "expect_status": "CORAY_ERROR_INVALID_OPERATION",
+                  "expect_message": "not been committed"})
+    steps.append({"op": "occluded_packets16", "scene": "raw", "rays": one, "valid": [True] * 16,
+                  "expect_occluded": [None] * 16, "expect_status": "CORAY_ERROR_INVALID_OPERATION",
+                  "expect_message": "not been committed"})
+    write({"name": "packet_arrays", "description": "Arrays of 16-ray packets (coray_intersect_packets16, "
+           "coray_occluded_packets16) on a box and a turned, moved instance of it: camera rays from one eye, "
+           "two packets, then an 8x8 tile as four packets (one frustum) and a leftover packet, with inactive "
+           "lanes left untouched, occlusion with short segments, no packets, a NULL scene and an uncommitted "
+           "one; expected hits from the double-precision brute-force intersector.", "steps": steps})
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     rng = random.Random(20261213)
@@ -2201,6 +2303,7 @@ def main():
     case_build_quality()
     case_triangle_tests(random.Random(20261224))
     case_scene_objects()
+    case_packet_arrays()
 
 
 if __name__ == "__main__":

@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 import coray
-from coray._ffi import ffi
+from coray._ffi import ffi, lib
 
 REPO = Path(__file__).resolve().parents[3]
 CASES_DIR = Path(os.environ.get("CORAY_CONFORMANCE_CASES") or REPO / "tests" / "conformance" / "cases")
@@ -342,6 +342,60 @@ class Runner:
                     raise CaseFailure(f"{where} lane {lane}: inactive lane was written")
             elif bool(occluded[lane]) != bool(expect):
                 raise CaseFailure(f"{where} lane {lane}: occluded = {occluded[lane]}")
+
+    def _packet_array(self, step: dict, expect_field: str,
+                      where: str) -> tuple[Optional[coray.Scene], np.ndarray, np.ndarray, list]:
+        rays = rays_array(step["rays"]).reshape(-1)
+        expect = step[expect_field]
+        if rays.size % 16 or len(step["valid"]) != rays.size or len(expect) != rays.size:
+            raise CaseFailure(f"{where}: 16 * count rays, valid flags and expectations are needed")
+        valid = np.array([bool(v) for v in step["valid"]], dtype=bool)
+        scene = None if step["scene"] is None else self.get(step, "scene", coray.Scene)
+        return scene, rays, valid, expect
+
+    @staticmethod
+    def _null_scene_packets(rays: np.ndarray, valid: np.ndarray, occlusion: bool) -> None:
+        """The packet-array query with a NULL scene, which the binding cannot express
+        (a Scene is never None): through the C call, with the arrays the binding builds."""
+        count, (packets, _owner), mask = coray.Scene._packet_array_rays(rays, valid)
+        c_valid = ffi.from_buffer("int32_t[]", mask) if count else ffi.NULL
+        if occlusion:
+            out = np.zeros(max(rays.size, 1), np.int32)
+            status = lib.coray_occluded_packets16(c_valid, ffi.NULL, packets,
+                                                  ffi.from_buffer("int32_t[]", out), count)
+        else:
+            hits, _hits_owner = coray.scene.aligned_new("CorayHit16", 64, count=max(count, 1))
+            status = lib.coray_intersect_packets16(c_valid, ffi.NULL, packets, hits, count)
+        coray.check(status)
+        raise CaseFailure("a NULL scene was accepted")
+
+    def op_intersect_packets16(self, step: dict, where: str) -> None:
+        scene, rays, valid, expect = self._packet_array(step, "expect_hits", where)
+        if scene is None:
+            self._null_scene_packets(rays, valid, occlusion=False)
+        out = np.frombuffer(b"\xee" * (rays.size * coray.HIT_DTYPE.itemsize), dtype=coray.HIT_DTYPE).copy()
+        sentinel = b"\xee" * coray.HIT_DTYPE.itemsize
+        hits = scene.intersect_packets(rays, valid, out=out)
+        for k, e in enumerate(expect):
+            where_lane = f"{where} packet {k // 16} lane {k % 16}"
+            if e is None:
+                if hits[k].tobytes() != sentinel:
+                    raise CaseFailure(f"{where_lane}: inactive lane was written")
+            else:
+                check_hit(e, coray.Hit.from_record(hits[k]), where_lane)
+
+    def op_occluded_packets16(self, step: dict, where: str) -> None:
+        scene, rays, valid, expect = self._packet_array(step, "expect_occluded", where)
+        if scene is None:
+            self._null_scene_packets(rays, valid, occlusion=True)
+        occluded = scene.occluded_packets(rays, valid, out=np.full(rays.size, 0x5EED, dtype=np.int32))
+        for k, e in enumerate(expect):
+            where_lane = f"{where} packet {k // 16} lane {k % 16}"
+            if e is None:
+                if occluded[k] != 0x5EED:
+                    raise CaseFailure(f"{where_lane}: inactive lane was written")
+            elif bool(occluded[k]) != bool(e):
+                raise CaseFailure(f"{where_lane}: occluded = {occluded[k]}")
 
     def op_intersect_stream(self, step: dict, where: str) -> None:
         rays = rays_array(step["rays"])

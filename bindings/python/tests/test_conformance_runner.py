@@ -64,6 +64,14 @@ def test_a_correct_case_passes(tmp_path, monkeypatch):
       "expect_hits": []}, "1 hits, expected 2"),
     ({"op": "occluded_packet", "scene": "s", "width": 4, "rays": [RAY] * 4,
       "valid": [True] * 4, "expect_occluded": [True, True, True, None]}, "inactive lane"),
+    ({"op": "intersect_packets16", "scene": "s", "rays": [RAY] * 15, "valid": [True] * 15,
+      "expect_hits": [{"t": 1}] * 15}, "16 \\* count"),
+    ({"op": "intersect_packets16", "scene": "s", "rays": [RAY] * 32, "valid": [True] * 32,
+      "expect_hits": [{"t": 1}] * 31 + [{"miss": True}]}, "packet 1 lane 15: expected a miss"),
+    ({"op": "occluded_packets16", "scene": "s", "rays": [RAY] * 16, "valid": [True] * 16,
+      "expect_occluded": [True] * 15 + [None]}, "inactive lane"),
+    ({"op": "occluded_packets16", "scene": None, "rays": [RAY] * 16, "valid": [True] * 16,
+      "expect_occluded": [None] * 16}, "raised CORAY_ERROR_INVALID_ARGUMENT"),
 ])
 def test_a_wrong_expectation_fails(tmp_path, step, reason):
     with pytest.raises(AssertionError, match=reason):

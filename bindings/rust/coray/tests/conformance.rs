@@ -306,8 +306,8 @@ fn handle_fields(op: &str) -> &'static [&'static str] {
         "release" => &["handle"],
         "scene_set_flags" | "scene_set_build_quality" | "scene_get_build_quality" | "scene_detach_instance"
         | "scene_commit" | "scene_info" | "intersect1" | "occluded1"
-        | "intersect_packet" | "occluded_packet" | "intersect_stream" | "occluded_stream" | "intersect_all1"
-        | "scene_detach_light" | "illuminance" | "scene_get_instance" | "scene_get_light" => &["scene"],
+        | "intersect_packet" | "occluded_packet" | "intersect_packets16" | "occluded_packets16"
+        | "intersect_stream" | "occluded_stream" | "intersect_all1" | "scene_detach_light" | "illuminance" | "scene_get_instance" | "scene_get_light" => &["scene"],
         "scene_set_environment" => &["scene", "texture"],
         "geometry_set_normals" | "geometry_set_texcoords" => &["geometry"],
         "geometry_set_material" => &["geometry", "material"],
@@ -432,6 +432,18 @@ fn run_raw_step(op: &str, step: &Value, h: &mut Handles) -> Result<Outcome, Fail
                     ("occluded_packet", Some(8)) => sys::coray_occluded8(valid.as_ptr(), sc, (&rays as *const coray::Ray16).cast(), occ.as_mut_ptr()),
                     ("occluded_packet", Some(16)) => sys::coray_occluded16(valid.as_ptr(), sc, &rays, occ.as_mut_ptr()),
                     _ => return Err("bad packet width".into()),
+                }
+            }
+            "intersect_packets16" | "occluded_packets16" => {
+                let valid = [-1i32; 16];
+                let rays = coray::Ray16::default();
+                let mut hits = coray::Hit16::misses();
+                let mut occ = [0i32; 16];
+                let sc = s(h, "scene")?.cast();
+                if op == "intersect_packets16" {
+                    sys::coray_intersect_packets16(valid.as_ptr(), sc, &rays, &mut hits, 1)
+                } else {
+                    sys::coray_occluded_packets16(valid.as_ptr(), sc, &rays, occ.as_mut_ptr(), 1)
                 }
             }
             "geometry_set_normals" => {
@@ -692,6 +704,104 @@ fn run_intersect_packet<R: RayPacket, H: HitPacket>(
     Ok(None)
 }
 
+/// The packets and masks of an `intersect_packets16` / `occluded_packets16` step (16 *
+/// count rays, packet p being rays 16 p .. 16 p + 15) and its expectations.
+fn packet_array_from<'a>(
+    step: &'a Value,
+    expect_field: &str,
+) -> Result<(Vec<coray::Ray16>, Vec<[bool; 16]>, &'a Vec<Value>), Fail> {
+    let rays = rays_from(field(step, "rays")?)?;
+    let valid = bools(field(step, "valid")?, "valid")?;
+    let expect = array(field(step, expect_field)?, expect_field)?;
+    if rays.len() % 16 != 0 || valid.len() != rays.len() || expect.len() != rays.len() {
+        return Err(format!(
+            "16 * count rays, valid flags and expectations are needed, not {}, {} and {}",
+            rays.len(),
+            valid.len(),
+            expect.len()
+        ));
+    }
+    let packets = rays.chunks(16).map(coray::Ray16::from_rays).collect();
+    let masks = valid.chunks(16).map(|c| <[bool; 16]>::try_from(c).expect("16 lanes")).collect();
+    Ok((packets, masks, expect))
+}
+
+/// A packet-array step on `"scene": null`, which safe Rust cannot express: the C call
+/// through coray-sys with a NULL scene (only its status and message are checked).
+fn null_scene_packets(op: &str, packets: &[coray::Ray16], masks: &[[bool; 16]]) -> Outcome {
+    let mask: Vec<i32> = masks.iter().flatten().map(|&b| i32::from(b)).collect();
+    let count = packets.len();
+    let mut hits = vec![coray::Hit16::misses(); count];
+    let mut occluded = vec![0i32; 16 * count];
+    // SAFETY: each array holds `count` packets (16 entries each for the masks and the
+    // flags), as coray_*_packets16 reads and writes; the NULL scene is the misuse.
+    let status = unsafe {
+        if op == "intersect_packets16" {
+            sys::coray_intersect_packets16(mask.as_ptr(), std::ptr::null_mut(), packets.as_ptr(), hits.as_mut_ptr(), count)
+        } else {
+            sys::coray_occluded_packets16(mask.as_ptr(), std::ptr::null_mut(), packets.as_ptr(), occluded.as_mut_ptr(), count)
+        }
+    };
+    raw_outcome(status)
+}
+
+fn run_intersect_packets16(step: &Value, h: &mut Handles, where_: &str) -> Result<Outcome, Fail> {
+    let (packets, masks, expect) = packet_array_from(step, "expect_hits")?;
+    if step.get("scene").is_some_and(Value::is_null) {
+        return Ok(null_scene_packets("intersect_packets16", &packets, &masks));
+    }
+    let poison = {
+        let mut p = coray::Hit16::misses();
+        for k in 0..16 {
+            p.set_lane(k, &poison_hit());
+        }
+        p
+    };
+    let mut hits = vec![poison; packets.len()];
+    if let Some(e) = live!(h, step, "scene", Scene).intersect_packets16(&masks, &packets, &mut hits).err() {
+        return Ok(Some(e));
+    }
+    for (k, e) in expect.iter().enumerate() {
+        let lane = format!("{where_} packet {} lane {}", k / 16, k % 16);
+        let got = hits[k / 16].lane(k % 16);
+        if e.is_null() {
+            if got.to_bytes() != poison_hit().to_bytes() {
+                return Err(format!("{lane}: inactive lane was written"));
+            }
+        } else {
+            check_hit(e, &got, &lane)?;
+        }
+    }
+    Ok(None)
+}
+
+fn run_occluded_packets16(step: &Value, h: &mut Handles, where_: &str) -> Result<Outcome, Fail> {
+    let (packets, masks, expect) = packet_array_from(step, "expect_occluded")?;
+    if step.get("scene").is_some_and(Value::is_null) {
+        return Ok(null_scene_packets("occluded_packets16", &packets, &masks));
+    }
+    let scene = live!(h, step, "scene", Scene);
+    // Run twice, inactive lanes preset to true then false: a write to one shows in one run.
+    for preset in [true, false] {
+        let mut occluded = vec![[preset; 16]; packets.len()];
+        if let Some(e) = scene.occluded_packets16(&masks, &packets, &mut occluded).err() {
+            return Ok(Some(e));
+        }
+        for (k, e) in expect.iter().enumerate() {
+            let lane = format!("{where_} packet {} lane {}", k / 16, k % 16);
+            let got = occluded[k / 16][k % 16];
+            match e {
+                Value::Null if got != preset => return Err(format!("{lane}: inactive lane was written")),
+                Value::Null => {}
+                Value::Bool(want) if got != *want => return Err(format!("{lane}: occlusion differs")),
+                Value::Bool(_) => {}
+                _ => return Err(format!("{lane}: bad expectation")),
+            }
+        }
+    }
+    Ok(None)
+}
+
 fn run_occluded_packet<R: RayPacket>(
     step: &Value,
     where_: &str,
@@ -920,6 +1030,8 @@ fn run_step(case: &str, step: &Value, h: &mut Handles, where_: &str) -> Result<O
                 _ => Err(format!("{where_}: bad packet width")),
             }
         }
+        "intersect_packets16" => run_intersect_packets16(step, h, where_),
+        "occluded_packets16" => run_occluded_packets16(step, h, where_),
         "intersect_stream" => {
             let rays = rays_from(field(step, "rays")?)?;
             let mut hits = vec![poison_hit(); rays.len()];
