@@ -187,6 +187,7 @@ int main(int argc, char** argv) {
             row.bin_refs = raster.bin_triangles.size();
           }
           RenderOptions options;
+          options.kernels = isa_kernels_named(isa);
           options.visibility = VisibilityMethod::kTrace;
           row.frame_trace = std::min(row.frame_trace, coray_bench::cpu_seconds([&] {
                                        render_frame(rs, camera, params, traced, options);

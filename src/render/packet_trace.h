@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "accel/traverse_all_hits.h"
+#include "accel/traverse_frustum.h"
 #include "accel/traverse_packet.h"
 #include "accel/traverse_ray1.h"
 #include "math/vec3_packet.h"
@@ -68,6 +69,30 @@ inline void trace_closest(const SceneAccel& scene, const vmask<W>& active, const
       trace_packet_valid<W, true, false>(scene, active, ray, hit);
     else
       trace_packet_valid<W, false, false>(scene, active, ray, hit);
+  }
+}
+
+// Closest hits of K packets at once: one frustum where their active lanes share an
+// origin and an octant and the directions are narrow (traverse_frustum.h), else packet
+// by packet. Lane by lane the same as trace_closest on each packet.
+template <int W, int K>
+inline void trace_closest_group(const SceneAccel& scene, const vmask<W>* active, const Vec3P<W>* org,
+                                const Vec3P<W>* dir, const vfloat<W>& tfar, PacketHitState<W>* hit) {
+  if constexpr (W == 1) {
+    for (int k = 0; k < K; ++k) trace_closest(scene, active[k], org[k], dir[k], tfar, hit[k]);
+  } else {
+    PacketRay<W> ray[K];
+    for (int k = 0; k < K; ++k) {
+      hit[k].limit = select(active[k], tfar, vfloat<W>(0.0f));
+      hit[k].u = hit[k].v = vfloat<W>(0.0f);
+      hit[k].inst = vint<W>(-1);
+      hit[k].prim = vint<W>(0);
+      make_packet_ray(org[k], dir[k], vfloat<W>(0.0f), ray[k]);
+    }
+    if (scene.robust)
+      trace_frustum_valid<W, K, true, false>(scene, ray, active, hit);
+    else
+      trace_frustum_valid<W, K, false, false>(scene, ray, active, hit);
   }
 }
 

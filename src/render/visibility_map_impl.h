@@ -77,40 +77,53 @@ inline bool discontinuous(const SceneAccel& scene, const VisibilityGrid& g, std:
 }  // namespace visibility_detail
 
 // Fills inst, prim and t of `g` (its samples placed for `rect`) by tracing id-only
-// packets of W rays, a grid row at a time. Returns the rays traced.
+// packets of W rays along grid rows, kVisibilityRows rows at a time: those packets
+// share the camera's origin and are traced together, as one frustum where narrow
+// (trace_closest_group). Returns the rays traced.
+inline constexpr int kVisibilityRows = 4;
+
 template <int W>
 inline uint64_t trace_visibility_grid(const SceneAccel& scene, const CameraFrame& cam, const TileRect& rect,
                                       VisibilityGrid& g) {
   using V = vfloat<W>;
+  constexpr int K = kVisibilityRows;
   const Vec3P<W> right = Vec3P<W>::broadcast(cam.right), up = Vec3P<W>::broadcast(cam.up),
                  forward = Vec3P<W>::broadcast(cam.forward), origin = Vec3P<W>::broadcast(cam.origin);
   const float sx_scale = 2.0f / float(cam.width), sy_scale = 2.0f / float(cam.height);
   uint64_t rays = 0;
-  for (int j = 0; j < g.height; ++j) {
+  for (int j0 = 0; j0 < g.height; j0 += K) {
     for (int i0 = 0; i0 < g.width; i0 += W) {
-      alignas(64) float xs[W], ys[W];
-      uint32_t valid_bits = 0;
-      for (int l = 0; l < W; ++l) {
-        const std::size_t k = std::size_t(j) * std::size_t(g.width) + std::size_t(i0 + l < g.width ? i0 + l : i0);
-        xs[l] = float(rect.x0) + g.x[k];
-        ys[l] = float(rect.y0) + g.y[k];
-        if (i0 + l < g.width) valid_bits |= 1u << l;
+      vmask<W> valid[K];
+      Vec3P<W> org[K], dir[K];
+      for (int r = 0; r < K; ++r) {
+        const int j = j0 + r < g.height ? j0 + r : j0;  // rows past the grid: no lanes
+        alignas(64) float xs[W], ys[W];
+        uint32_t valid_bits = 0;
+        for (int l = 0; l < W; ++l) {
+          const std::size_t k = std::size_t(j) * std::size_t(g.width) + std::size_t(i0 + l < g.width ? i0 + l : i0);
+          xs[l] = float(rect.x0) + g.x[k];
+          ys[l] = float(rect.y0) + g.y[k];
+          if (i0 + l < g.width && j0 + r < g.height) valid_bits |= 1u << l;
+        }
+        valid[r] = vmask<W>::from_bits(valid_bits);
+        const V ndc_x = msub(V::loadu(xs), V(sx_scale), V(1.0f)) * V(cam.tan_half_width);
+        const V ndc_y = nmadd(V::loadu(ys), V(sy_scale), V(1.0f)) * V(cam.tan_half_height);
+        dir[r] = normalize(madd(up, ndc_y, madd(right, ndc_x, forward)));
+        org[r] = origin;
       }
-      const vmask<W> valid = vmask<W>::from_bits(valid_bits);
-      const V ndc_x = msub(V::loadu(xs), V(sx_scale), V(1.0f)) * V(cam.tan_half_width);
-      const V ndc_y = nmadd(V::loadu(ys), V(sy_scale), V(1.0f)) * V(cam.tan_half_height);
-      const Vec3P<W> dir = normalize(madd(up, ndc_y, madd(right, ndc_x, forward)));
-      PacketHitState<W> hit;
-      trace_closest(scene, valid, origin, dir, V::pos_inf(), hit);
-      rays += uint64_t(popcount(valid));
-      alignas(64) int32_t inst[W], prim[W];
-      alignas(64) float t[W];
-      storeu(inst, hit.inst), storeu(prim, hit.prim), storeu(t, hit.limit);
-      for (int l = 0; l < W && i0 + l < g.width; ++l) {
-        const std::size_t k = std::size_t(j) * std::size_t(g.width) + std::size_t(i0 + l);
-        g.inst[k] = inst[l];
-        g.prim[k] = inst[l] < 0 ? 0 : prim[l];
-        g.t[k] = t[l];
+      PacketHitState<W> hit[K];
+      trace_closest_group<W, K>(scene, valid, org, dir, V::pos_inf(), hit);
+      for (int r = 0; r < K && j0 + r < g.height; ++r) {
+        rays += uint64_t(popcount(valid[r]));
+        alignas(64) int32_t inst[W], prim[W];
+        alignas(64) float t[W];
+        storeu(inst, hit[r].inst), storeu(prim, hit[r].prim), storeu(t, hit[r].limit);
+        for (int l = 0; l < W && i0 + l < g.width; ++l) {
+          const std::size_t k = std::size_t(j0 + r) * std::size_t(g.width) + std::size_t(i0 + l);
+          g.inst[k] = inst[l];
+          g.prim[k] = inst[l] < 0 ? 0 : prim[l];
+          g.t[k] = t[l];
+        }
       }
     }
   }
