@@ -187,4 +187,34 @@ CORAY_SIMD_INLINE vfloat<W> fast_atan2(const vfloat<W>& y, const vfloat<W>& x) {
   return r;
 }
 
+// fast_sincos(x, s, c): sin(x) and cos(x) together, for |x| <= 16 (radians).
+//   q = round(x * 2/pi); r = x - q pi/2 with pi/2 in three parts (Cody-Waite: the
+//   first two products are exact for |q| < 2^10), |r| <= pi/4 + rounding; sin and cos
+//   of r by the minimax polynomials of Cephes' sinf and cosf (degree 7 and 8); the
+//   quadrant q mod 4 swaps and signs them.
+//   Error: abs <= 1.2e-7 for |x| <= 16, both results (measured 9.2e-8 with and
+//   without FMA, at cos(2.37)); sin(+-0) = +0 (no sign of zero kept) and
+//   cos(+-0) = 1 exactly.
+//   Special: +-inf and NaN -> NaN. |x| > 16 is outside the tested range (the
+//   reduction's error grows with |x|).
+template <int W>
+CORAY_SIMD_INLINE void fast_sincos(const vfloat<W>& x, vfloat<W>& sin_x, vfloat<W>& cos_x) {
+  using F = vfloat<W>;
+  const F q = round(x * F(0.636619772367581343f));
+  F r = nmadd(q, F(1.5703125f), x);
+  r = nmadd(q, F(4.837512969970703125e-4f), r);
+  r = nmadd(q, F(7.54978995489188216e-8f), r);
+  const F z = r * r;
+  const F sp = madd(r * z, madd(madd(F(-1.9515295891e-4f), z, F(8.3321608736e-3f)), z, F(-1.6666654611e-1f)), r);
+  const F cp = madd(z * z, madd(madd(F(2.443315711809948e-5f), z, F(-1.388731625493765e-3f)), z,
+                                F(4.166664568298827e-2f)),
+                    nmadd(F(0.5f), z, F(1.0f)));
+  // The quadrant q mod 4 in {0, 1, 2, 3} (exact in float for these q).
+  const F quadrant = nmadd(F(4.0f), floor(q * F(0.25f)), q);
+  const vmask<W> odd = (quadrant == F(1.0f)) | (quadrant == F(3.0f));
+  const F s = select(odd, cp, sp), c = select(odd, sp, cp);
+  sin_x = select(quadrant >= F(2.0f), -s, s);
+  cos_x = select((quadrant == F(1.0f)) | (quadrant == F(2.0f)), -c, c);
+}
+
 CORAY_ISA_END

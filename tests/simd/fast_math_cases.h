@@ -60,6 +60,7 @@ constexpr double kExp2DenormAbs = 0x1p-148;
 constexpr double kPowRelA = 3.0e-7, kPowRelY = 4.0e-7, kPowRelL = 1.0e-7;
 constexpr double kAcosAbs = 5.0e-7;
 constexpr double kAtan2Abs = 4.0e-7;
+constexpr double kSinCosAbs = 1.2e-7;
 
 inline float f_of(uint32_t b) { return std::bit_cast<float>(b); }
 inline uint32_t b_of(float f) { return std::bit_cast<uint32_t>(f); }
@@ -553,10 +554,73 @@ static void pow_sweep(void**) {
   assert_int_equal(bad, 0);
 }
 
+// ---------------------------------------------------------------------------
+// sincos: every float with 2^-12 <= |x| <= 16 (exhaustive, both signs), every 61st
+// float with |x| < 2^-12, NaN for +-inf and NaN. Reference std::sin, std::cos in double.
+const auto sin_fn = [](const auto& x) { auto s = x, c = x; coray::fast_sincos(x, s, c); return s; };
+const auto cos_fn = [](const auto& x) { auto s = x, c = x; coray::fast_sincos(x, s, c); return c; };
+
+static void sincos_sweep(void**) {
+  Timer timer;
+  const uint32_t lo = 0x39800000u;  // 2^-12
+  const uint32_t hi = 0x41800001u;  // just above 16
+  const MaxErr acc = parallel_blocks<MaxErr>(hi - lo, [&](uint64_t begin, uint64_t end, MaxErr& a) {
+    alignas(64) float xs[W], sp[W], cp[W], sn[W], cn[W];
+    for (uint64_t b = begin; b < end; b += W) {
+      const vfloat<W> x = asFloat(vint<W>(static_cast<int32_t>(lo + b)) + vint<W>::step());
+      vfloat<W> s, c;
+      coray::fast_sincos(x, s, c);
+      store(sp, s), store(cp, c);
+      coray::fast_sincos(-x, s, c);
+      store(sn, s), store(cn, c);
+      store(xs, x);
+      for (int l = 0; l < W; ++l) {
+        if (xs[l] > 16.0f) continue;
+        const double xd = static_cast<double>(xs[l]), ws = std::sin(xd), wc = std::cos(xd);
+        a.add(std::fabs(sp[l] - ws), xs[l], 0, sp[l], ws);
+        a.add(std::fabs(cp[l] - wc), xs[l], 1, cp[l], wc);
+        a.add(std::fabs(sn[l] + ws), -xs[l], 0, sn[l], -ws);
+        a.add(std::fabs(cn[l] - wc), -xs[l], 1, cn[l], wc);
+      }
+      if (((b - begin) / W) % 61 == 0) {
+        a.failures += check_widths(sin_fn, xs, sp) + check_widths(cos_fn, xs, cp);
+      }
+    }
+  });
+  MaxErr total = acc;
+  uint64_t bad = total.failures;
+  for (uint32_t b = 0; b < lo; b += 61 * kStride) {
+    for (float x : {f_of(b), -f_of(b)}) {
+      vfloat<W> s, c;
+      coray::fast_sincos(vfloat<W>(x), s, c);
+      const double xd = static_cast<double>(x);
+      total.add(std::fabs(s[0] - std::sin(xd)), x, 0, s[0], std::sin(xd));
+      total.add(std::fabs(c[0] - std::cos(xd)), x, 1, c[0], std::cos(xd));
+    }
+  }
+  {
+    vfloat<W> s, c;
+    coray::fast_sincos(vfloat<W>(0.0f), s, c);
+    bad += s[0] != 0.0f || std::signbit(s[0]) || c[0] != 1.0f;
+    coray::fast_sincos(vfloat<W>(-0.0f), s, c);
+    bad += s[0] != 0.0f || c[0] != 1.0f;  // sin(-0) = +0 (fast_math.h)
+    for (float x : {INFINITY, -INFINITY, NAN}) {
+      coray::fast_sincos(vfloat<W>(x), s, c);
+      bad += !std::isnan(s[0]) + !std::isnan(c[0]);
+    }
+  }
+  printf("[%s] fast_sincos W=%d: %" PRIu64 " values, max abs err %.3g (stated %.3g) at x=%.9g (%s: got %.9g want "
+         "%.12g); special/bit failures %" PRIu64 "; %.2f s (cpu %.2f s)\n",
+         CORAY_TEST_ISA, W, total.n, total.err, kSinCosAbs, total.x, total.y == 0 ? "sin" : "cos", total.got,
+         total.want, bad, timer.s(), timer.cpu());
+  assert_true(total.err <= kSinCosAbs);
+  assert_int_equal(bad, 0);
+}
+
 inline int run_all() {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(log2_sweep), cmocka_unit_test(exp2_sweep), cmocka_unit_test(acos_sweep),
-      cmocka_unit_test(atan2_sweep), cmocka_unit_test(pow_sweep),
+      cmocka_unit_test(atan2_sweep), cmocka_unit_test(pow_sweep), cmocka_unit_test(sincos_sweep),
   };
   return cmocka_run_group_tests_name("fast_math_" CORAY_TEST_ISA, tests, nullptr, nullptr);
 }
