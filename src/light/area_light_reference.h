@@ -1,5 +1,5 @@
 // Closed-form illuminance from area sources, in double precision: the reference values
-// that the renderer's stratified estimates (point_light.h, point_light_eval.h) are
+// that the renderer's stratified estimates (light/area_light_sampling.h) are
 // checked against by tests/render/render_analytic_test.cpp and measured against by
 // bench/area_light_bench.cpp. Not used by any kernel.
 //
@@ -20,8 +20,17 @@
 //                              hidden by an occluder, say), as a 1D integral over the
 //                              azimuth of closed-form radial integrals: numerical in
 //                              one dimension only, error set by `steps`.
+//   clipped_polygon_illuminance  any planar Lambertian polygon, also one partly behind
+//                              the receiver's tangent plane (grazing receivers):
+//                              clipped to the half-space in front, then Lambert: exact.
+//   clipped_segment_illuminance  the same for a segment: exact; on the segment's line
+//                              (d = 0) the limit I/len (n.t) (1/|l0| - 1/|l1|) form.
+//   disk_polygon               the vertices of a regular n-gon inscribed in a disk
+//                              (with clipped_polygon_illuminance a disk at any
+//                              receiver orientation: area error 2 pi^2 / (3 n^2), 4e-7
+//                              relative at n = 4096, and less for the illuminance).
 // Each states when it holds; outside that (a source partly behind the receiver's
-// tangent plane) it gives a wrong value, not an error.
+// tangent plane for the unclipped forms) it gives a wrong value, not an error.
 #pragma once
 #include <algorithm>
 #include <array>
@@ -29,6 +38,7 @@
 #include <cstddef>
 #include <numbers>
 #include <span>
+#include <vector>
 
 namespace coray {
 
@@ -94,6 +104,77 @@ inline double segment_illuminance(const RefVec3& a, const RefVec3& b, double int
     return nc * l / (d2 * r) - nt / r;
   };
   return intensity_per_length * (primitive(l1) - primitive(l0));
+}
+
+// Illuminance at x (unit normal n) from a uniform Lambertian planar polygon of
+// luminance L seen from its emitting side, whatever its position relative to x's
+// tangent plane: the polygon clipped to {y : n.(y - x) >= 0} (Sutherland-Hodgman),
+// then Lambert's formula.
+inline double clipped_polygon_illuminance(std::span<const RefVec3> verts, const RefVec3& x, const RefVec3& n,
+                                          double L) {
+  using namespace area_reference_detail;
+  std::vector<RefVec3> clipped;
+  const std::size_t count = verts.size();
+  for (std::size_t i = 0; i < count; ++i) {
+    const RefVec3& a = verts[i];
+    const RefVec3& b = verts[(i + 1) % count];
+    const double da = dot(n, sub(a, x)), db = dot(n, sub(b, x));
+    if (da >= 0.0) clipped.push_back(a);
+    if ((da >= 0.0) != (db >= 0.0)) {
+      const double t = da / (da - db);
+      clipped.push_back({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])});
+    }
+  }
+  if (clipped.size() < 3) return 0.0;
+  return polygon_illuminance(clipped, x, n, L);
+}
+
+// segment_illuminance for the part of a..b in front of x's tangent plane; a point on
+// the segment's line but off the segment gets the limit of the formula (d -> 0):
+// intensity_per_length * (n.t) * (1/l0 - 1/l1) with l the signed distances along t.
+inline double clipped_segment_illuminance(const RefVec3& a, const RefVec3& b, double intensity_per_length,
+                                          const RefVec3& x, const RefVec3& n) {
+  using namespace area_reference_detail;
+  const double da = dot(n, sub(a, x)), db = dot(n, sub(b, x));
+  if (da <= 0.0 && db <= 0.0) return 0.0;
+  RefVec3 a1 = a, b1 = b;
+  if ((da > 0.0) != (db > 0.0)) {
+    const double t = da / (da - db);
+    const RefVec3 m = {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
+    (da > 0.0 ? b1 : a1) = m;
+  }
+  const RefVec3 ab = sub(b1, a1);
+  const double len = std::sqrt(dot(ab, ab));
+  if (len == 0.0) return 0.0;
+  const RefVec3 t = {ab[0] / len, ab[1] / len, ab[2] / len};
+  const double l0 = dot(sub(a1, x), t);
+  const RefVec3 ax = sub(a1, x);
+  const RefVec3 c = {ax[0] - l0 * t[0], ax[1] - l0 * t[1], ax[2] - l0 * t[2]};
+  if (dot(c, c) <= 1e-24 * len * len) {
+    // On the line: the elements all lie along t from x (l0 and l1 of one sign).
+    const double l1 = l0 + len;
+    if (l0 * l1 <= 0.0) return INFINITY;
+    return intensity_per_length * std::fabs(dot(n, t)) * std::fabs(1.0 / l0 - 1.0 / l1);
+  }
+  return std::max(0.0, segment_illuminance(a1, b1, intensity_per_length, x, n));
+}
+
+// The n vertices of a regular polygon inscribed in the disk of centre c, unit normal
+// `normal` and radius R, counter-clockwise about the normal.
+inline std::vector<RefVec3> disk_polygon(const RefVec3& c, const RefVec3& normal, double R, int n) {
+  using namespace area_reference_detail;
+  const RefVec3 helper = std::fabs(normal[0]) < 0.9 ? RefVec3{1.0, 0.0, 0.0} : RefVec3{0.0, 1.0, 0.0};
+  RefVec3 t1 = cross(helper, normal);
+  const double l1 = std::sqrt(dot(t1, t1));
+  t1 = {t1[0] / l1, t1[1] / l1, t1[2] / l1};
+  const RefVec3 t2 = cross(normal, t1);
+  std::vector<RefVec3> v(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double phi = 2.0 * std::numbers::pi * double(i) / double(n);
+    const double a = R * std::cos(phi), b = R * std::sin(phi);
+    v[std::size_t(i)] = {c[0] + a * t1[0] + b * t2[0], c[1] + a * t1[1] + b * t2[1], c[2] + a * t1[2] + b * t2[2]};
+  }
+  return v;
 }
 
 // Up to four radial intervals [lo, hi] (0 <= lo <= hi) of a region along one azimuth.

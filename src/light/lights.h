@@ -37,9 +37,13 @@
 //              perpendicular to direction); `up` is the world's up, from which the
 //              tilt of a TILT=INCLUDE lamp is measured (light/goniometric.h).
 // Area sources are estimated with `samples` points per shading point (stratified:
-// correlated multi-jitter over the area or the length, per pixel and sample), each
-// with its own shadow ray: the estimate is unbiased, its noise falls as 1/samples
-// for smooth visibility.
+// correlated multi-jitter, per pixel and sample), each with its own shadow ray,
+// chosen uniformly in the solid angle the light subtends (rectangle, disk) or in the
+// angle it subtends (segment) where that is large, uniformly over the area or
+// length far away (light/area_light_sampling.h gives the estimators, their bounds and
+// the switch): the estimate is unbiased, every sample's weight stays bounded however
+// close the point is to the light, and its noise falls as 1/samples for smooth
+// visibility.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -68,6 +72,12 @@ inline bool light_is_area(LightType t) {
   return t == LightType::kLinear || t == LightType::kDisk || t == LightType::kRectangle;
 }
 
+// How area lights choose their points. Internal (not in the C API or scene files):
+// kSolidAngle is what the renderer uses (solid angle near, area far:
+// light/area_light_sampling.h); kArea samples by area at every distance, the
+// estimator before solid-angle sampling, kept for area_light_bench's comparison.
+enum class AreaSampling : uint32_t { kSolidAngle = 0, kArea = 1 };
+
 struct LightParams {
   LightType type = LightType::kOmni;
   float position[3] = {0.0f, 0.0f, 0.0f};   // world space (not kParallel)
@@ -81,6 +91,7 @@ struct LightParams {
   float edge_v[3] = {0.0f, 1.0f, 0.0f};     // rectangle: second edge
   float radius = 0.5f;                      // disk, > 0
   uint32_t samples = 16;                    // area lights: points per shading point, 1..4096
+  AreaSampling area_sampling = AreaSampling::kSolidAngle;  // area lights (internal, see above)
   float up[3] = {0.0f, 1.0f, 0.0f};         // goniometric: world up, for the lamp tilt
   std::shared_ptr<const Photometry> photometry;  // goniometric: required
 

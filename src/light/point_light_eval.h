@@ -4,7 +4,8 @@
 // (parallel: E), before the cosine at the surface and before shadows. Goniometric
 // lights are point sources too: their intensity is the web's lookup. Lanes a light
 // cannot reach (outside a spot's cone, behind a directed lobe, zero intensity) are
-// cleared from the mask here, before any shadow ray is traced for them.
+// cleared from the mask here, before any shadow ray is traced for them. Area lights
+// use the same LightSample, from light/area_light_sampling.h.
 #pragma once
 #include <cmath>
 
@@ -81,53 +82,6 @@ inline void light_tangent_frame(const float n[3], float t1[3], float t2[3]) {
   const float b = n[0] * n[1] * a;
   t1[0] = 1.0f + sign * n[0] * n[0] * a, t1[1] = sign * b, t1[2] = -sign * n[0];
   t2[0] = b, t2[1] = sign + n[1] * n[1] * a, t2[2] = -n[1];
-}
-
-// One of `count` stratified points on an area light for every lane: (su, sv) in
-// [0,1)^2 per lane (for the disk already mapped onto the unit disk, as (dx, dy)).
-// scale is that point's share of the illuminance factor: the estimate of E is the
-// sum over the count points of scale * cos(theta) * visibility.
-template <int W>
-inline LightSample<W> sample_area_light(const LightParams& light, const Vec3P<W>& p, const vmask<W>& active,
-                                        const vfloat<W>& su, const vfloat<W>& sv, uint32_t count) {
-  using V = vfloat<W>;
-  LightSample<W> s;
-  s.mask = active & vmask<W>(light.intensity > 0.0f);
-  Vec3P<W> q;
-  float normal[3] = {0.0f, 0.0f, 0.0f};
-  const Vec3P<W> origin = Vec3P<W>::broadcast(light.position);
-  if (light.type == LightType::kLinear) {
-    // sv: the pattern's coordinate with exactly `count` strata (cmj_sample's y), so
-    // the 1-D segment is stratified for every sample count, not only for squares.
-    q = madd(Vec3P<W>::broadcast(light.edge_u), sv, origin);
-  } else if (light.type == LightType::kDisk) {
-    float t1[3], t2[3];
-    light_tangent_frame(light.direction, t1, t2);
-    for (int a = 0; a < 3; ++a) normal[a] = light.direction[a];
-    const V r(light.radius);
-    q = madd(Vec3P<W>::broadcast(t2), sv * r, madd(Vec3P<W>::broadcast(t1), su * r, origin));
-  } else {
-    const float* u = light.edge_u;
-    const float* v = light.edge_v;
-    float c[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-    const float len = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-    for (int a = 0; a < 3; ++a) normal[a] = c[a] / len;
-    q = madd(Vec3P<W>::broadcast(v), sv, madd(Vec3P<W>::broadcast(u), su, origin));
-  }
-  const Vec3P<W> to_light = q - p;
-  const V d2 = dot(to_light, to_light);
-  s.distance = sqrt(d2);
-  s.wi = to_light * (V(1.0f) / s.distance);
-  s.mask &= d2 > V(0.0f);
-  V share(light.intensity / float(count));
-  if (light.type != LightType::kLinear) {
-    // One-sided Lambertian emitter: I = intensity * cos(angle to its normal).
-    const V cos_light = -dot(s.wi, Vec3P<W>::broadcast(normal));
-    s.mask &= cos_light > V(0.0f);
-    share = share * max(cos_light, V(0.0f));
-  }
-  s.scale = share / d2;
-  return s;
 }
 
 CORAY_ISA_END

@@ -7,10 +7,12 @@
 // quotient; the uint32 -> float conversion of randfloat is split into two exact halves
 // whose sum rounds once, as float(uint32) does. Only `p mod l` (p a full 32-bit lane
 // value) is computed lane by lane.
+// Also concentric_disk_packet, the Shirley-Chiu map per lane (near the scalar one).
 #pragma once
 #include <cstdint>
 
 #include "math/sampling.h"
+#include "simd/fast_math.h"
 #include "simd/simd.h"
 
 CORAY_ISA_BEGIN
@@ -129,6 +131,25 @@ inline void cmj_sample_packet(uint32_t s, uint32_t n, const vint<W>& p, vfloat<W
   const vfloat<W> below_one(0.99999994f);
   x = select(x < vfloat<W>(1.0f), x, below_one);
   y = select(y < vfloat<W>(1.0f), y, below_one);
+}
+
+// concentric_disk per lane: the same map, with fast_sincos for the angle, so the
+// points differ from the scalar ones by at most about 2.4e-7 (|r| <= 1 times the
+// sincos error, plus rounding; tests/math/sampling_packet_test_<isa>.cpp).
+template <int W>
+inline void concentric_disk_packet(const vfloat<W>& u, const vfloat<W>& v, vfloat<W>& dx, vfloat<W>& dy) {
+  using V = vfloat<W>;
+  const V a = msub(V(2.0f), u, V(1.0f)), b = msub(V(2.0f), v, V(1.0f));
+  const vmask<W> wide = abs(a) > abs(b);
+  const V r = select(wide, a, b), other = select(wide, b, a);
+  // |other| <= |r|; r = 0 only at the centre, where the angle does not matter.
+  const V ratio = select(r == V(0.0f), V(0.0f), other / r);
+  constexpr float kPi4 = 0.78539816339744831f;
+  const V phi = select(wide, V(kPi4) * ratio, nmadd(V(kPi4), ratio, V(2.0f * kPi4)));
+  V s, c;
+  fast_sincos(phi, s, c);
+  dx = r * c;
+  dy = r * s;
 }
 
 CORAY_ISA_END

@@ -55,10 +55,11 @@ inline void illuminance_points(const RenderScene& rs, const float* points, const
         add(sample_point_light(light, pos, active), one);
         continue;
       }
+      const AreaLightSampler<W> sampler(light, pos, active);
       for (uint32_t k = 0; k < light.samples; ++k) {
         V su, sv;
         area_sample_points<W>(ray, uint32_t(li), k, light, params, su, sv);
-        add(sample_area_light(light, pos, active, su, sv, light.samples), one);
+        add(sampler.sample(su, sv), one);
       }
     }
     if (rs.features & kFeatureEnvironment) {

@@ -29,6 +29,7 @@
 #include <cstdint>
 
 #include "accel/traverse_all_hits.h"
+#include "light/area_light_sampling.h"
 #include "light/point_light_eval.h"
 #include "material/brdf_table_eval.h"
 #include "material/fresnel.h"
@@ -259,7 +260,7 @@ inline vfloat<W> shadow_visibility(const IntegratorContext& ctx, const vmask<W>&
 // Point k of light li's `samples` for every lane: stratified over the light's samples
 // and the pixel's samples together (index sample * samples + k of a correlated
 // multi-jittered pattern of samples * spp points), the pattern chosen per lane and
-// per light. The disk gets its points mapped onto the unit disk.
+// per light. The light's sampler (light/area_light_sampling.h) maps them onto it.
 template <int W>
 inline void area_sample_points(const RayPacketW<W>& ray, uint32_t li, uint32_t k, const LightParams& light,
                                const RenderParams& params, vfloat<W>& su, vfloat<W>& sv) {
@@ -270,13 +271,6 @@ inline void area_sample_points(const RayPacketW<W>& ray, uint32_t li, uint32_t k
   const vint<W> seed = ray.pattern;
   const vint<W> mixed = seed ^ (vint<W>(int32_t(li + 0x9e3779b9u)) + (seed << 6) + srl(seed, 2));
   cmj_sample_packet<W>(index, total, hash32_packet<W>(mixed), su, sv);
-  if (light.type == LightType::kDisk) {
-    alignas(64) float u[W], v[W];
-    storeu(u, su), storeu(v, sv);
-    for (int i = 0; i < W; ++i) concentric_disk(u[i], v[i], u[i], v[i]);
-    su = vfloat<W>::loadu(u);
-    sv = vfloat<W>::loadu(v);
-  }
 }
 
 // Importance sample k of `count` of the environment for every lane of `active`: the
@@ -416,10 +410,11 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
       add(sample_point_light(light, s.p, lit), Vec3P<W>::broadcast(light.color));
       continue;
     }
+    const AreaLightSampler<W> sampler(light, s.p, lit);
     for (uint32_t k = 0; k < light.samples; ++k) {
       V su, sv;
       area_sample_points<W>(ray, uint32_t(li), k, light, ctx.params, su, sv);
-      add(sample_area_light(light, s.p, lit, su, sv, light.samples), Vec3P<W>::broadcast(light.color));
+      add(sampler.sample(su, sv), Vec3P<W>::broadcast(light.color));
     }
   }
   if (has_feature<F>(ctx.rs, kFeatureEnvironment)) {

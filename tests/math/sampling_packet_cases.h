@@ -5,6 +5,8 @@
 // CORAY_TEST_ISA set.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -51,8 +53,40 @@ inline void test_matches_scalar(void**) {
   for_each_unit_width([]<int W>() { check_width<W>(); });
 }
 
+// concentric_disk_packet against the scalar concentric_disk: within 4e-7 on a dense
+// grid of the unit square (its edges and centre included), every point in the disk.
+template <int W>
+void check_disk_width() {
+  const int n = 257;
+  double worst = 0.0;
+  for (int j = 0; j <= n; ++j)
+    for (int i0 = 0; i0 <= n; i0 += W) {
+      alignas(64) float us[W], vs[W], dx[W], dy[W];
+      for (int i = 0; i < W; ++i) {
+        us[i] = std::min(float(std::min(i0 + i, n)) / float(n), 0.99999994f);
+        vs[i] = std::min(float(j) / float(n), 0.99999994f);
+      }
+      if (j == n / 2) us[0] = 0.5f, vs[0] = 0.5f;
+      vfloat<W> x, y;
+      coray::concentric_disk_packet<W>(vfloat<W>::loadu(us), vfloat<W>::loadu(vs), x, y);
+      storeu(dx, x), storeu(dy, y);
+      for (int i = 0; i < W; ++i) {
+        float rx, ry;
+        coray::concentric_disk(us[i], vs[i], rx, ry);
+        worst = std::max(worst, double(std::max(std::fabs(rx - dx[i]), std::fabs(ry - dy[i]))));
+        if (!(dx[i] * dx[i] + dy[i] * dy[i] <= 1.000001f))
+          fail_msg(CORAY_TEST_ISA " W=%d (%.9g, %.9g) -> (%.9g, %.9g) outside the disk", W, us[i], vs[i], dx[i], dy[i]);
+      }
+    }
+  if (!(worst <= 4e-7)) fail_msg(CORAY_TEST_ISA " W=%d concentric_disk_packet differs by %.3g", W, worst);
+}
+
+inline void test_concentric_disk(void**) {
+  for_each_unit_width([]<int W>() { check_disk_width<W>(); });
+}
+
 inline int run_all() {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(test_matches_scalar)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_matches_scalar), cmocka_unit_test(test_concentric_disk)};
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
 
