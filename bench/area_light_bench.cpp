@@ -1,5 +1,8 @@
 // area_light_bench: run time against error of the area lights' stratified estimates,
-// for samples = 1, 2, 4, ..., 256 points per shading point.
+// for samples = 1, 2, 4, ..., 256 points per shading point, each with the renderer's
+// sampling ("solid_angle": solid angle near the light, area far away,
+// light/area_light_sampling.h) and with area sampling everywhere ("area", the
+// estimator before solid-angle sampling), measured in the same run.
 //
 // Scenes: a Lambertian plane z = 0 (reflectance rho) under one area light at height
 // 1 facing it, seen from straight above; every pixel sees the plane, so its exact
@@ -13,7 +16,14 @@
 // twice), the segment minus its hidden part (an interval), the disk minus the
 // outline by the azimuth integral of the closed radial form (4096 azimuths; the
 // integral is checked against the closed forms at start-up). Pixels that see the
-// occluder are left out.
+// occluder are left out. Near-field rows: each light alone at height 0.1, 0.01 and
+// 0.001 above the plane (the same closed forms).
+//
+// Time to error (--time-to-error, also in the full run): the lights alone at height 1
+// and 0.1, for light samples N = 1, 4, 16, 64 and pixel samples spp = 1, 4, 16, 64
+// (the renderer stratifies a pixel's spp * N light points together): the render time
+// and error of each, and per N the least time of those renders that reach a relative
+// RMSE of 1% and 0.5%, for choosing the default LightParams::samples.
 //
 // Per case and sample count: the render time on one thread with the widest kernel
 // the CPU runs (the thread's CPU time, best of the repeats: bench_util.h), and
@@ -22,9 +32,11 @@
 // relative error over the image; and, from a second render with another seed, the
 // RMSE split into noise (what changes with the sampling pattern) and per-pixel bias
 // (what does not: an unbiased estimate has none).
-// Writes DIR/area_light_error.csv; bench/plot_area_light.py plots it.
+// Writes DIR/area_light_error.csv and DIR/area_light_time_to_error.csv;
+// bench/plot_area_light.py plots them.
 //
 //   area_light_bench [--quick] [--out DIR] [--repeat N] [--size N] [--no-occluder]
+//                    [--time-to-error]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -63,13 +75,15 @@ struct Case {
   const char* name;
   Shape shape;
   bool occluder;
+  double height = kLightHeight;  // of the light above the plane
 };
 
-LightParams make_light(Shape shape, uint32_t samples) {
+LightParams make_light(Shape shape, uint32_t samples, double height, AreaSampling sampling) {
   LightParams l;
   l.intensity = kIntensity;
   l.samples = samples;
-  const float h = kLightHeight;
+  l.area_sampling = sampling;
+  const float h = float(height);
   switch (shape) {
     case Shape::kRectangle:
       // Corner (x0, y1), edges +x and -y: edge_u x edge_v = -z, facing the plane.
@@ -149,8 +163,7 @@ void disk_window(const double p[2], double& centre, double& half_width) {
 double rect_luminance() { return kIntensity / ((kRectX1 - kRectX0) * (kRectY1 - kRectY0)); }
 double disk_luminance() { return kIntensity / (kPi * kDiskR * kDiskR); }
 
-double rect_polygon_E(double x0, double y0, double x1, double y1, const RefVec3& x) {
-  const double h = kLightHeight;
+double rect_polygon_E(double x0, double y0, double x1, double y1, const RefVec3& x, double h = kLightHeight) {
   const RefVec3 verts[4] = {{x0, y0, h}, {x1, y0, h}, {x1, y1, h}, {x0, y1, h}};
   return polygon_illuminance(verts, x, {0.0, 0.0, 1.0}, rect_luminance());
 }
@@ -158,12 +171,12 @@ double rect_polygon_E(double x0, double y0, double x1, double y1, const RefVec3&
 // Exact illuminance (lux) at the plane point p = (x, y, 0) with normal +z.
 double reference_E(const Case& c, const double p[2]) {
   const RefVec3 x = {p[0], p[1], 0.0}, n = {0.0, 0.0, 1.0};
-  const double h = kLightHeight;
+  const double h = c.height;  // the occluder cases are at kLightHeight
   double ox0 = 0, oy0 = 0, ox1 = 0, oy1 = 0;
   if (c.occluder) occluder_outline(p, ox0, oy0, ox1, oy1);
   switch (c.shape) {
     case Shape::kRectangle: {
-      double E = rect_polygon_E(kRectX0, kRectY0, kRectX1, kRectY1, x);
+      double E = rect_polygon_E(kRectX0, kRectY0, kRectX1, kRectY1, x, h);
       if (c.occluder) {
         // Lambert's formula is additive over areas: subtract the hidden part.
         const double ix0 = std::max(kRectX0, ox0), ix1 = std::min(kRectX1, ox1);
@@ -282,18 +295,101 @@ ErrorStats compare(const Framebuffer& fb, const Framebuffer& other, const std::v
   return e;
 }
 
+// One case's scene and reference images: at the pixel centres (what one sample per
+// pixel sees) and, where asked, averaged over the pixel (8 x 8 points: what spp > 1
+// estimates, the pixel's box).
+struct CaseScene {
+  BenchScene scene;
+  std::vector<double> ref, ref_pixel;
+  std::vector<uint8_t> use;
+};
+
+void build_case(const Case& c, const CameraFrame& frame, int size, CaseScene& out, bool pixel_average = false) {
+  const uint32_t plane_mat = out.scene.add_material(lambert(kRho));
+  out.scene.add_mesh(rect_z(-50.0f, -50.0f, 50.0f, 50.0f, 0.0f), plane_mat);
+  if (c.occluder)
+    out.scene.add_mesh(rect_z(-kOccluderHalf, -kOccluderHalf, kOccluderHalf, kOccluderHalf, kOccluderZ), plane_mat);
+  out.scene.build();
+  // The reference image, and which pixels see the plane (not the occluder).
+  out.ref.assign(std::size_t(size) * std::size_t(size), 0.0);
+  out.use.assign(out.ref.size(), 0);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(size) + std::size_t(x);
+      double p[3], q[3];
+      if (!pixel_hits_plane_z(frame, x, y, 0.0, p)) continue;
+      if (c.occluder && pixel_hits_plane_z(frame, x, y, kOccluderZ, q) && std::fabs(q[0]) <= 1.01 * kOccluderHalf &&
+          std::fabs(q[1]) <= 1.01 * kOccluderHalf)
+        continue;
+      out.ref[i] = kRho / kPi * reference_E(c, p);
+      out.use[i] = 1;
+    }
+  if (!pixel_average) return;
+  out.ref_pixel.assign(out.ref.size(), 0.0);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(size) + std::size_t(x);
+      if (!out.use[i]) continue;
+      double sum = 0.0;
+      for (int j = 0; j < 8; ++j)
+        for (int k = 0; k < 8; ++k) {
+          double p[3];
+          point_hits_plane_z(frame, x + (k + 0.5) / 8.0, y + (j + 0.5) / 8.0, 0.0, p);
+          sum += reference_E(c, p);
+        }
+      out.ref_pixel[i] = kRho / kPi * sum / 64.0;
+    }
+}
+
+struct Measured {
+  double seconds = 0.0;
+  uint64_t shadow_rays = 0;
+  ErrorStats e;
+};
+
+Measured measure(CaseScene& cs, const Case& c, AreaSampling sampling, uint32_t samples, int spp, int size, int repeat,
+                 const CameraParams& cam, const KernelChoice& kernel) {
+  cs.scene.set_lights({make_light(c.shape, samples, c.height, sampling)});
+  RenderParams params;
+  params.max_depth = 0;
+  params.samples_per_pixel = spp;
+  RenderParams other_params = params;
+  other_params.seed = params.seed + 1;
+  Framebuffer fb(size, size), fb_other(size, size);
+  Measured m;
+  RenderStats stats;
+  m.seconds = best_cpu_seconds(repeat, [&] { stats = render_one_thread(cs.scene.rs, cam, params, fb, kernel); });
+  render_one_thread(cs.scene.rs, cam, other_params, fb_other, kernel);
+  m.shadow_rays = stats.shadow_rays;
+  m.e = compare(fb, fb_other, spp > 1 && !cs.ref_pixel.empty() ? cs.ref_pixel : cs.ref, cs.use);
+  return m;
+}
+
+const char* sampling_name(AreaSampling s) { return s == AreaSampling::kArea ? "area" : "solid_angle"; }
+
+// The least time of the renders (time, error) whose rel_rmse <= target; -1 when none
+// reaches it (no interpolation: spp comes in whole numbers).
+double time_to_error(const std::vector<std::pair<double, double>>& pts, double target) {
+  double best = -1.0;
+  for (const auto& [t, e] : pts)
+    if (e <= target && (best < 0.0 || t < best)) best = t;
+  return best;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CommonArgs args;
   int size = 0;
-  bool occluders = true;
+  bool occluders = true, only_time_to_error = false;
   for (int i = 1; i < argc; ++i) {
     if (parse_common_arg(argc, argv, i, args)) continue;
     if (!std::strcmp(argv[i], "--size") && i + 1 < argc) size = std::max(8, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--no-occluder")) occluders = false;
+    else if (!std::strcmp(argv[i], "--time-to-error")) only_time_to_error = true;
     else {
-      std::fprintf(stderr, "usage: area_light_bench [--quick] [--out DIR] [--repeat N] [--size N] [--no-occluder]\n");
+      std::fprintf(stderr, "usage: area_light_bench [--quick] [--out DIR] [--repeat N] [--size N] [--no-occluder] "
+                           "[--time-to-error]\n");
       return 2;
     }
   }
@@ -317,6 +413,10 @@ int main(int argc, char** argv) {
     cases.push_back({"disk", Shape::kDisk, true});
     cases.push_back({"linear", Shape::kLinear, true});
   }
+  for (double h : {0.1, 0.01, 0.001})
+    for (Shape shape : {Shape::kRectangle, Shape::kDisk, Shape::kLinear})
+      cases.push_back({shape == Shape::kRectangle ? "rectangle" : shape == Shape::kDisk ? "disk" : "linear", shape,
+                       false, h});
 
   CameraParams cam;
   cam.position[0] = 0.0f, cam.position[1] = 0.0f, cam.position[2] = 2.5f;
@@ -324,58 +424,78 @@ int main(int argc, char** argv) {
   cam.up[0] = 0.0f, cam.up[1] = 1.0f, cam.up[2] = 0.0f;
   cam.vertical_fov_degrees = 50.0f;  // the plane from -1.17 to 1.17 in x and y
   const CameraFrame frame = make_camera_frame(cam, size, size);
-  RenderParams params;
-  params.max_depth = 0;
+  const AreaSampling samplings[] = {AreaSampling::kArea, AreaSampling::kSolidAngle};
 
-  FILE* csv = open_csv(args.out_dir, "area_light_error.csv",
-                       "light,occluder,samples,width,height,isa,packet_width,seconds,shadow_rays,pixels,rmse,"
-                       "rel_rmse,max_rel_err,mean_rel_err,noise_rel_rmse,bias_rel_rmse");
-  std::printf("\n%-22s %7s %10s %12s %10s %10s %10s %10s %10s %10s\n", "light", "samples", "ms", "shadow rays",
-              "RMSE", "rel RMSE", "noise", "bias", "max rel", "mean rel");
-  for (const Case& c : cases) {
-    BenchScene scene;
-    const uint32_t plane_mat = scene.add_material(lambert(kRho));
-    scene.add_mesh(rect_z(-50.0f, -50.0f, 50.0f, 50.0f, 0.0f), plane_mat);
-    if (c.occluder)
-      scene.add_mesh(rect_z(-kOccluderHalf, -kOccluderHalf, kOccluderHalf, kOccluderHalf, kOccluderZ), plane_mat);
-    scene.build();
-
-    // The reference image, and which pixels see the plane (not the occluder).
-    std::vector<double> ref(std::size_t(size) * std::size_t(size), 0.0);
-    std::vector<uint8_t> use(ref.size(), 0);
-    for (int y = 0; y < size; ++y)
-      for (int x = 0; x < size; ++x) {
-        const std::size_t i = std::size_t(y) * std::size_t(size) + std::size_t(x);
-        double p[3], q[3];
-        if (!pixel_hits_plane_z(frame, x, y, 0.0, p)) continue;
-        if (c.occluder && pixel_hits_plane_z(frame, x, y, kOccluderZ, q) &&
-            std::fabs(q[0]) <= 1.01 * kOccluderHalf && std::fabs(q[1]) <= 1.01 * kOccluderHalf)
-          continue;
-        ref[i] = kRho / kPi * reference_E(c, p);
-        use[i] = 1;
-      }
-
-    const std::string label = std::string(c.name) + (c.occluder ? " + occluder" : "");
-    Framebuffer fb(size, size), fb_other(size, size);
-    RenderParams other_params = params;
-    other_params.seed = params.seed + 1;
-    for (uint32_t samples : sample_counts) {
-      scene.set_lights({make_light(c.shape, samples)});
-      RenderStats stats;
-      const double seconds =
-          best_cpu_seconds(repeat, [&] { stats = render_one_thread(scene.rs, cam, params, fb, kernel); });
-      render_one_thread(scene.rs, cam, other_params, fb_other, kernel);
-      const ErrorStats e = compare(fb, fb_other, ref, use);
-      std::printf("%-22s %7u %10.2f %12llu %10.4g %10.4g %10.4g %10.4g %10.4g %+10.2e\n", label.c_str(), samples,
-                  seconds * 1e3, (unsigned long long)stats.shadow_rays, e.rmse, e.rel_rmse, e.noise_rel, e.bias_rel,
-                  e.max_rel, e.mean_rel);
-      std::fprintf(csv, "%s,%d,%u,%d,%d,%s,%d,%.6f,%llu,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", c.name, c.occluder ? 1 : 0,
-                   samples, size, size, kernel.isa.c_str(), kernel.width, seconds,
-                   (unsigned long long)stats.shadow_rays, e.pixels, e.rmse, e.rel_rmse, e.max_rel, e.mean_rel,
-                   e.noise_rel, e.bias_rel);
+  if (!only_time_to_error) {
+    FILE* csv = open_csv(args.out_dir, "area_light_error.csv",
+                         "light,occluder,height,sampling,samples,width,height_px,isa,packet_width,seconds,shadow_rays,"
+                         "pixels,rmse,rel_rmse,max_rel_err,mean_rel_err,noise_rel_rmse,bias_rel_rmse");
+    std::printf("\n%-22s %6s %-11s %7s %10s %12s %10s %10s %10s %10s %10s %10s\n", "light", "height", "sampling",
+                "samples", "ms", "shadow rays", "RMSE", "rel RMSE", "noise", "bias", "max rel", "mean rel");
+    for (const Case& c : cases) {
+      CaseScene cs;
+      build_case(c, frame, size, cs);
+      const std::string label = std::string(c.name) + (c.occluder ? " + occluder" : "");
+      for (AreaSampling sampling : samplings)
+        for (uint32_t samples : sample_counts) {
+          const Measured m = measure(cs, c, sampling, samples, 1, size, repeat, cam, kernel);
+          const ErrorStats& e = m.e;
+          std::printf("%-22s %6g %-11s %7u %10.2f %12llu %10.4g %10.4g %10.4g %10.4g %10.4g %+10.2e\n",
+                      label.c_str(), c.height, sampling_name(sampling), samples, m.seconds * 1e3,
+                      (unsigned long long)m.shadow_rays, e.rmse, e.rel_rmse, e.noise_rel, e.bias_rel, e.max_rel,
+                      e.mean_rel);
+          std::fprintf(csv, "%s,%d,%g,%s,%u,%d,%d,%s,%d,%.6f,%llu,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", c.name,
+                       c.occluder ? 1 : 0, c.height, sampling_name(sampling), samples, size, size, kernel.isa.c_str(),
+                       kernel.width, m.seconds, (unsigned long long)m.shadow_rays, e.pixels, e.rmse, e.rel_rmse,
+                       e.max_rel, e.mean_rel, e.noise_rel, e.bias_rel);
+        }
     }
+    std::fclose(csv);
+    std::printf("wrote %s/area_light_error.csv\n", args.out_dir.c_str());
   }
-  std::fclose(csv);
-  std::printf("wrote %s/area_light_error.csv\n", args.out_dir.c_str());
+
+  // Time to error over light samples N and pixel samples spp.
+  FILE* tte = open_csv(args.out_dir, "area_light_time_to_error.csv",
+                       "light,height,sampling,samples,spp,seconds,rel_rmse,seconds_to_1pct,seconds_to_half_pct");
+  std::printf("\ntime to error (ms, renderer's sampling; '-' not reached by spp <= 64): rel RMSE 1%% / 0.5%%\n");
+  std::printf("%-10s %6s %-11s %8s %12s %12s   (rel RMSE at spp 1, 4, 16, 64)\n", "light", "height", "sampling",
+              "samples", "to 1%", "to 0.5%");
+  const uint32_t light_samples[] = {1, 4, 16, 64};
+  const int spps[] = {1, 4, 16, 64};
+  for (double h : {1.0, 0.1})
+    for (Shape shape : {Shape::kRectangle, Shape::kDisk, Shape::kLinear}) {
+      const Case c{shape == Shape::kRectangle ? "rectangle" : shape == Shape::kDisk ? "disk" : "linear", shape, false,
+                   h};
+      CaseScene cs;
+      build_case(c, frame, size, cs, true);
+      for (AreaSampling sampling : samplings)
+        for (uint32_t n : light_samples) {
+          std::vector<std::pair<double, double>> pts;
+          char errs[128] = "";
+          for (int spp : spps) {
+            // Keep it short: spp * N up to 1024 points per pixel.
+            if (uint32_t(spp) * n > (args.quick ? 64u : 1024u)) break;
+            const Measured m = measure(cs, c, sampling, n, spp, size, repeat, cam, kernel);
+            pts.push_back({m.seconds, m.e.rel_rmse});
+            std::snprintf(errs + std::strlen(errs), sizeof(errs) - std::strlen(errs), " %.3g", m.e.rel_rmse);
+          }
+          const double t1 = time_to_error(pts, 0.01), t05 = time_to_error(pts, 0.005);
+          auto ms = [](double t) {
+            static char buf[2][32];
+            static int k = 0;
+            k ^= 1;
+            if (t < 0) std::snprintf(buf[k], sizeof(buf[k]), "-");
+            else std::snprintf(buf[k], sizeof(buf[k]), "%.2f", t * 1e3);
+            return buf[k];
+          };
+          std::printf("%-10s %6g %-11s %8u %12s %12s  %s\n", c.name, h, sampling_name(sampling), n, ms(t1), ms(t05),
+                      errs);
+          for (std::size_t k = 0; k < pts.size(); ++k)
+            std::fprintf(tte, "%s,%g,%s,%u,%d,%.6f,%.6g,%.6f,%.6f\n", c.name, h, sampling_name(sampling), n, spps[k],
+                         pts[k].first, pts[k].second, t1, t05);
+        }
+    }
+  std::fclose(tte);
+  std::printf("wrote %s/area_light_time_to_error.csv\n", args.out_dir.c_str());
   return 0;
 }

@@ -227,12 +227,12 @@ inline coray::RenderStats render_one_thread(const coray::RenderScene& rs, const 
   return stats;
 }
 
-// Where the primary ray through the centre of pixel (x, y) meets the plane z = z0, as
-// the tile kernels generate it (camera_frame.h, spp = 1); false when it does not
-// (parallel, or behind the camera).
-inline bool pixel_hits_plane_z(const coray::CameraFrame& f, int x, int y, double z0, double p[3]) {
-  const double nx = (2.0 * (x + 0.5) / f.width - 1.0) * f.tan_half_width;
-  const double ny = (1.0 - 2.0 * (y + 0.5) / f.height) * f.tan_half_height;
+// Where the ray through the image point (px, py), in pixels, meets the plane z = z0,
+// as the tile kernels generate it (camera_frame.h); false when it does not (parallel,
+// or behind the camera).
+inline bool point_hits_plane_z(const coray::CameraFrame& f, double px, double py, double z0, double p[3]) {
+  const double nx = (2.0 * px / f.width - 1.0) * f.tan_half_width;
+  const double ny = (1.0 - 2.0 * py / f.height) * f.tan_half_height;
   double d[3];
   for (int a = 0; a < 3; ++a) d[a] = f.forward[a] + nx * f.right[a] + ny * f.up[a];
   if (d[2] == 0.0) return false;
@@ -241,6 +241,11 @@ inline bool pixel_hits_plane_z(const coray::CameraFrame& f, int x, int y, double
   for (int a = 0; a < 3; ++a) p[a] = f.origin[a] + t * d[a];
   p[2] = z0;
   return true;
+}
+
+// The same through the centre of pixel (x, y) (spp = 1).
+inline bool pixel_hits_plane_z(const coray::CameraFrame& f, int x, int y, double z0, double p[3]) {
+  return point_hits_plane_z(f, x + 0.5, y + 0.5, z0, p);
 }
 
 // A CSV file in the output folder, or a message and exit when it cannot be written.

@@ -42,13 +42,24 @@
 // The choice is per lane: the rectangle by solid angle where Omega >= kMinSolidAngle
 // sr, the segment by angle where dtheta >= kMinSubtendedAngle rad, the disk by polar
 // sampling where the point is nearer than kDiskNearField radii to the disk; area
-// sampling elsewhere. Measured with
-// tests/light/area_light_sampling_cases.h (double-precision reference of both maps):
-// the float solid-angle map's mean error grows as about 2e-7 / Omega and reaches 1e-4
-// relative near Omega = 2e-3 sr, while area sampling's relative spread there
-// is below 1e-3 of the weight (its weights vary as the light's size over its distance,
-// sqrt(Omega)); both thresholds sit where the two are alike in error.
-//
+// sampling elsewhere. Measured (16 correlated multi-jittered samples, 512 patterns, a
+// receiver facing the light; relative RMS error / mean error of E, float kernels):
+//   rectangle 1 x 0.6 m: solid angle 4x below area in RMS from Omega = 2 sr
+//     (0.0068 / 0.028) down to 6e-6 sr (2.7e-6 / 8.5e-6); float's bias of the
+//     solid-angle map stays below 2e-6 there and reaches 1.6e-6 at 6e-7 sr and 1.2e-5
+//     at 6e-8 sr, where area sampling's RMS is lower: the switch is at 1e-5 sr.
+//   segment 1.2 m: angle 3x below length in RMS from dtheta = 2.2 rad (0.0069 /
+//     0.021) to 1.2e-3 rad (8.1e-7 / 2.0e-6), equal near 4e-4 rad (the float floor,
+//     7.8e-7): the switch is at 5e-4 rad.
+//   disk (stratified 4 x 4, double precision, the radius 1): polar sampling is
+//     better from the near field up to about one radius from the disk (at height 1
+//     above the centre 0.0062 against 0.052, at 0.5 off the axis 0.045 against 0.055,
+//     at 0.95 off 0.14 against 0.068), area sampling beyond (at height 3: 0.0009 to
+//     0.08 against 0.009 to 0.017): its weights vary with the azimuth, which does not
+//     average out in the far field.
+// Cost: one sample of the solid-angle map costs about 1.3x an area sample in the
+// renderer (area_light_bench, shadow rays included), less than its gain in samples.
+
 // Rectangles: the solid-angle map needs perpendicular edges. A parallelogram whose
 // edges are perpendicular within |cos| <= 1e-5 is sampled as the rectangle of edge_u
 // and the part of edge_v perpendicular to it (the same area; the shapes differ by
@@ -72,9 +83,9 @@
 CORAY_ISA_BEGIN
 
 namespace area_light_detail {
-constexpr float kMinSolidAngle = 2e-3f;      // sr: below it the rectangle is sampled by area
+constexpr float kMinSolidAngle = 1e-5f;      // sr: below it the rectangle is sampled by area
 constexpr float kDiskNearField = 1.0f;       // radii: from there on the disk is sampled by area
-constexpr float kMinSubtendedAngle = 1e-3f;  // rad: below it the segment is sampled by length
+constexpr float kMinSubtendedAngle = 5e-4f;  // rad: below it the segment is sampled by length
 constexpr float kRightAngleCos = 1e-5f;      // |cos| of the edges' angle taken as perpendicular
 
 inline float length3(const float a[3]) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }

@@ -127,6 +127,20 @@ struct Sample {
   void inverse(const D3& to_light, double& u, double& v) const;
 };
 
+// The chord [lo, hi] of the disk (centre o from the foot, |o| = dist, radius R) along
+// the unit direction (ex, ey) from the foot.
+inline void disk_chord(double ex, double ey, double ox, double oy, double dist, double R, double& lo, double& hi) {
+  const double eo = ex * ox + ey * oy;
+  const double root = std::sqrt(std::max(eo * eo + R * R - dist * dist, 0.0));
+  lo = std::max(eo - root, 0.0), hi = std::max(eo + root, lo);
+}
+
+// w = 1 - cos of the angle from the normal to a disk point rho from the foot, height h.
+inline double one_minus_cos(double rho, double h) {
+  const double r = std::sqrt(rho * rho + h * h);
+  return rho * rho / (r * (r + h));
+}
+
 // Disk polar sampling about the foot, as light/disk_polar_sampling.h.
 inline void disk_polar_sample(const D3& c, const D3& t1, const D3& t2, const D3& n, double R, const D3& p, double u,
                               double v, D3& to_light, double& solid_angle) {
@@ -139,14 +153,10 @@ inline void disk_polar_sample(const D3& c, const D3& t1, const D3& t2, const D3&
     const double alpha = std::asin(R / dist), t = kPi * (u - 0.5);
     phi = std::atan2(oy, ox) + alpha * std::sin(t), jac = kPi * alpha * std::cos(t);
   }
-  const double ex = std::cos(phi), ey = std::sin(phi), eo = ex * ox + ey * oy;
-  const double root = std::sqrt(std::max(eo * eo + R * R - dist * dist, 0.0));
-  const double lo = std::max(eo - root, 0.0), hi = std::max(eo + root, lo);
-  auto w_of = [&](double rho) {
-    const double r = std::sqrt(rho * rho + h * h);
-    return rho * rho / (r * (r + h));
-  };
-  const double w_lo = w_of(lo), w_hi = w_of(hi);
+  const double ex = std::cos(phi), ey = std::sin(phi);
+  double lo, hi;
+  disk_chord(ex, ey, ox, oy, dist, R, lo, hi);
+  const double w_lo = one_minus_cos(lo, h), w_hi = one_minus_cos(hi, h);
   const double w = w_lo + v * (w_hi - w_lo);
   const double rho = std::clamp(h * std::sqrt(w * (2.0 - w)) / (1.0 - w), lo, hi);
   to_light = sub(add(mul(t1, rho * ex), mul(t2, rho * ey)), mul(n, h));
@@ -168,14 +178,9 @@ inline void disk_polar_inverse(const D3& c, const D3& t1, const D3& t2, const D3
     dphi = std::remainder(dphi, 2.0 * kPi);
     u = std::asin(std::clamp(dphi / alpha, -1.0, 1.0)) / kPi + 0.5;
   }
-  const double ex = std::cos(phi), ey = std::sin(phi), eo = ex * ox + ey * oy;
-  const double root = std::sqrt(std::max(eo * eo + R * R - dist * dist, 0.0));
-  const double lo = std::max(eo - root, 0.0), hi = std::max(eo + root, lo);
-  auto w_of = [&](double r) {
-    const double d = std::sqrt(r * r + h * h);
-    return r * r / (d * (d + h));
-  };
-  v = hi > lo ? (w_of(rho) - w_of(lo)) / (w_of(hi) - w_of(lo)) : 0.0;
+  double lo, hi;
+  disk_chord(std::cos(phi), std::sin(phi), ox, oy, dist, R, lo, hi);
+  v = hi > lo ? (one_minus_cos(rho, h) - one_minus_cos(lo, h)) / (one_minus_cos(hi, h) - one_minus_cos(lo, h)) : 0.0;
 }
 
 inline void Sample::inverse(const D3& to, double& u, double& v) const {

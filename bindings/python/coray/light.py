@@ -56,8 +56,12 @@ class LightParams:
 
     Area lights (LINEAR, DISK, RECTANGLE): edge_u (a segment, or a rectangle's first
     edge), edge_v (its second edge), radius (a disk's), and samples (stratified points
-    per shading point, 1..4096, each with its own shadow ray). A Lambertian area source
-    of luminance L and area A has intensity = L * A.
+    per shading point, 1..4096, each with its own shadow ray; default 16, the fastest
+    count to a 0.5% error at one pixel sample for rectangles and segments a light's
+    size away, and about 16 / samples_per_pixel with
+    more pixel samples, which are stratified together with the light's). Points are
+    chosen by solid angle near the light and by area far away (bounded weights, see
+    coray.h). A Lambertian area source of luminance L and area A has intensity = L * A.
 
     Goniometric lights (GONIOMETRIC, type C photometry): I(direction) = intensity (a
     multiplier, 1: as measured) x the web's candela, bilinear between its angles, times

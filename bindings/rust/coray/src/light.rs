@@ -123,7 +123,11 @@ pub struct LightDesc {
     /// Disk: the radius, > 0.
     pub radius: f32,
     /// Area lights: stratified points per shading point (1..4096), each with its own
-    /// shadow ray.
+    /// shadow ray; default 16, the fastest count to a 0.5% error at one pixel sample
+    /// for rectangles and segments a light's size away
+    /// (about 16 / samples_per_pixel with more pixel samples, which are stratified
+    /// together with the light's). Chosen by solid angle near the light and by area far
+    /// away (bounded weights, see coray.h).
     pub samples: u32,
     /// Goniometric: the world's up (non-zero), from which the luminaire's tilt is
     /// measured for its lamp-tilt table; default +y.
