@@ -1034,10 +1034,11 @@ typedef enum CorayLightType {
  * light the points are chosen by the solid angle it subtends (rectangles with
  * perpendicular edges, disks) or the angle (segments), far away by area: the estimate
  * is unbiased and no sample's weight grows without bound as a surface nears the light
- * (docs/rendering.md, "Area lights"). The default of 16 samples was chosen by measured
- * time to error (docs/benchmarks.md): for rectangles and segments a light's size away
- * it is the fastest count to a 0.5% error at one pixel sample; the pixel's samples and the light's are stratified together, so with
- * samples_per_pixel = 4 about 4 light samples give the same error.
+ * (docs/rendering.md, section Area lights). The default of 16 samples was chosen by
+ * measured time to error (docs/benchmarks.md): for rectangles and segments a light's
+ * size away it is the fastest count to a 0.5% error at one pixel sample. A pixel's
+ * samples and the light's are stratified together, so with samples_per_pixel = 4
+ * about 4 light samples give the same error.
  * Goniometric lights (type C photometry, docs/ies.md): I(direction) = intensity x the
  * web's candela, bilinear between its angles, times the lamp-tilt factor of a
  * TILT=INCLUDE file. `direction` is where the luminaire's nadir (vertical angle 0)
