@@ -51,15 +51,16 @@
 //   segment 1.2 m: angle 3x below length in RMS from dtheta = 2.2 rad (0.0069 /
 //     0.021) to 1.2e-3 rad (8.1e-7 / 2.0e-6), equal near 4e-4 rad (the float floor,
 //     7.8e-7): the switch is at 5e-4 rad.
-//   disk (stratified 4 x 4, double precision, the radius 1): polar sampling is
-//     better from the near field up to about one radius from the disk (at height 1
-//     above the centre 0.0062 against 0.052, at 0.5 off the axis 0.045 against 0.055,
-//     at 0.95 off 0.14 against 0.068), area sampling beyond (at height 3: 0.0009 to
-//     0.08 against 0.009 to 0.017): its weights vary with the azimuth, which does not
-//     average out in the far field.
+//   disk (stratified 4 x 4, double precision, radius 1; polar / area, over offsets
+//     0, 0.5, 0.95, 1.5 and 4 from the axis): at height 0.3 0.020 to 0.091 against
+//     0.046 to 0.48 (area better only 4 off the axis, 3 radii from the disk); at
+//     height 1 0.006 to 0.14 against 0.041 to 0.099 (alike: the switch); at height 3
+//     0.0009 to 0.21 against 0.009 to 0.024 (area better but on the axis): the polar
+//     weights vary with the azimuth, which does not average out far away. The switch
+//     is at a distance of one radius from the disk's nearest point.
 // Cost: one sample of the solid-angle map costs about 1.3x an area sample in the
 // renderer (area_light_bench, shadow rays included), less than its gain in samples.
-
+//
 // Rectangles: the solid-angle map needs perpendicular edges. A parallelogram whose
 // edges are perpendicular within |cos| <= 1e-5 is sampled as the rectangle of edge_u
 // and the part of edge_v perpendicular to it (the same area; the shapes differ by
@@ -73,6 +74,7 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include "light/disk_polar_sampling.h"
 #include "light/lights.h"

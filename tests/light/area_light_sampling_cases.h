@@ -347,13 +347,13 @@ struct NearCase {
   double distance;
   bool grazing;
   double e_ref;
-  double bias, rms16, rms256, slope, max_weight, bound, area_max_weight;
+  double bias, rms16, rms256, slope, max_weight, bound, area_max_weight, area_rms16;
 };
 
 inline void run_near_case(const LightParams& l, const char* where, const D3& x, const D3& n, double distance,
                           bool grazing, std::vector<NearCase>& out) {
   const double e_ref = reference_e(l, x, n);
-  NearCase c{coray::light_type_name(l.type), where, distance, grazing, e_ref, 0, 0, 0, 0, 0, weight_bound(l, x), 0};
+  NearCase c{coray::light_type_name(l.type), where, distance, grazing, e_ref, 0, 0, 0, 0, 0, weight_bound(l, x), 0, 0};
   const uint32_t counts[] = {4, 16, 64, 256};
   double rms[4] = {};
   const int patterns = 48;
@@ -368,10 +368,16 @@ inline void run_near_case(const LightParams& l, const char* where, const D3& x, 
     }
     rms[ci] = e_ref > 0.0 ? std::sqrt(sq / patterns) / e_ref : std::sqrt(sq / patterns);
   }
+  // Area sampling, the estimator before, on the same patterns (for the table only).
   LightParams area = l;
   area.area_sampling = coray::AreaSampling::kArea;
-  for (int pat = 0; pat < 8; ++pat)
-    c.area_max_weight = std::max(c.area_max_weight, estimate(area, x, n, 16, coray::hash32(uint32_t(pat))).max_weight);
+  double area_sq = 0.0;
+  for (int pat = 0; pat < patterns; ++pat) {
+    const Estimate e = estimate(area, x, n, 16, coray::hash32(uint32_t(pat) * 977u + 13u));
+    c.area_max_weight = std::max(c.area_max_weight, e.max_weight);
+    area_sq += (e.e - e_ref) * (e.e - e_ref);
+  }
+  c.area_rms16 = e_ref > 0.0 ? std::sqrt(area_sq / patterns) / e_ref : std::sqrt(area_sq / patterns);
   c.bias = e_ref > 0.0 ? (mean64 - e_ref) / e_ref : mean64;
   c.rms16 = rms[1], c.rms256 = rms[3];
   c.slope = std::log(rms[3] / rms[0]) / std::log(256.0 / 4.0);
@@ -408,12 +414,12 @@ inline void test_near_field(void**) {
   int bad = 0;
   std::printf("[%s] near field, W=%d: relative error of E (48 patterns), largest sample weight * N over its bound\n",
               CORAY_TEST_ISA, coray::kNativeWidth);
-  std::printf("  %-10s %-8s %7s %4s %12s %10s %10s %10s %7s %9s %12s\n", "light", "point", "d (m)", "graz", "E (lux)",
-              "bias@64", "rms@16", "rms@256", "slope", "w/bound", "area w/bound");
+  std::printf("  %-10s %-8s %7s %4s %12s %10s %10s %10s %7s %9s %12s %12s\n", "light", "point", "d (m)", "graz",
+              "E (lux)", "bias@64", "rms@16", "rms@256", "slope", "w/bound", "area w/bound", "area rms@16");
   for (const NearCase& c : cases) {
-    std::printf("  %-10s %-8s %7.0e %4d %12.6g %+10.2e %10.3g %10.3g %7.2f %9.3f %12.3g\n", c.light, c.where,
+    std::printf("  %-10s %-8s %7.0e %4d %12.6g %+10.2e %10.3g %10.3g %7.2f %9.3f %12.3g %12.3g\n", c.light, c.where,
                 c.distance, int(c.grazing), c.e_ref, c.bias, c.rms16, c.rms256, c.slope, c.max_weight / c.bound,
-                c.area_max_weight / c.bound);
+                c.area_max_weight / c.bound, c.area_rms16);
     if (!(c.max_weight <= c.bound * (1.0 + 1e-4))) ++bad, std::printf("    ^ weight above its bound\n");
     if (c.e_ref == 0.0) {
       if (!(c.rms16 == 0.0 && c.rms256 == 0.0)) ++bad, std::printf("    ^ light where there is none\n");
