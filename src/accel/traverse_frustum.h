@@ -63,12 +63,15 @@ CORAY_SIMD_INLINE void t_range(float diff, float rlo, float rhi, float& lo, floa
   hi = h;
 }
 
-// Lanes of `lanes` whose segment [tnear, limit] meets the cell (slab test, widened).
+// Lanes of `lanes` whose segment [tnear, limit] meets the cell (slab test, widened),
+// and their segments inside it, [enter, exit].
 template <int W>
-CORAY_SIMD_INLINE vmask<W> lanes_in_cell(const Box3& cell, const PacketRay<W>& ray, const float org[3],
-                                         const uint32_t sign[3], const vfloat<W>& limit, vmask<W> lanes) {
+CORAY_SIMD_INLINE vmask<W> segments_in_cell(const Box3& cell, const PacketRay<W>& ray, const float org[3],
+                                            const uint32_t sign[3], const vfloat<W>& limit, vmask<W> lanes,
+                                            vfloat<W>& enter, vfloat<W>& exit) {
   using V = vfloat<W>;
-  V enter = ray.tnear, exit = limit;
+  enter = ray.tnear;
+  exit = limit;
   for (int a = 0; a < 3; ++a) {
     const float near_plane = sign[a] ? cell.hi[a] : cell.lo[a];
     const float far_plane = sign[a] ? cell.lo[a] : cell.hi[a];
@@ -79,6 +82,13 @@ CORAY_SIMD_INLINE vmask<W> lanes_in_cell(const Box3& cell, const PacketRay<W>& r
     exit = select(hi < exit, hi, exit);
   }
   return lanes & (enter <= exit);
+}
+
+template <int W>
+CORAY_SIMD_INLINE vmask<W> lanes_in_cell(const Box3& cell, const PacketRay<W>& ray, const float org[3],
+                                         const uint32_t sign[3], const vfloat<W>& limit, vmask<W> lanes) {
+  vfloat<W> enter, exit;
+  return segments_in_cell(cell, ray, org, sign, limit, lanes, enter, exit);
 }
 
 template <int W, int K>
@@ -93,9 +103,14 @@ CORAY_SIMD_INLINE float farthest_limit(const FrustumRays<W, K>& fr, const Packet
 
 // Walks `tree` for the frustum and calls leaf(first_ref, count, cell) for each leaf
 // it reaches, front to back along the frustum. hit[k].limit is read after each leaf.
-template <int W, int K, class LeafFn>
+// An entry that only one packet still needs (no lane of the others has its closest
+// hit behind the entry's tmin) is offered to handoff(k, node, cell): true when it
+// traced packet k through that subtree itself, false to go on as a frustum. Without
+// it one lane that misses the front surface would drag all K packets through
+// everything behind it.
+template <int W, int K, class LeafFn, class HandoffFn>
 inline void traverse_bsp_frustum(const BspTree& tree, const FrustumRays<W, K>& fr, const PacketHitState<W>* hit,
-                                 LeafFn&& leaf) {
+                                 LeafFn&& leaf, HandoffFn&& handoff) {
   using namespace frustum_detail;
   if (tree.nodes.empty()) return;
   float tmin = kInf;
@@ -158,8 +173,15 @@ inline void traverse_bsp_frustum(const BspTree& tree, const FrustumRays<W, K>& f
     for (;;) {
       if (sp == 0) return;
       const Entry& e = stack[--sp];
-      const float far_limit = farthest_limit(fr, hit);
-      if (e.tmin > far_limit) continue;
+      uint32_t needed = 0;
+      float far_limit = -kInf;
+      for (int k = 0; k < K; ++k) {
+        if (none(fr.active[k])) continue;
+        const float m = reduce_max(fr.active[k], hit[k].limit);
+        if (m >= e.tmin) needed |= 1u << k, far_limit = std::max(far_limit, m);
+      }
+      if (needed == 0) continue;
+      if ((needed & (needed - 1)) == 0 && handoff(__builtin_ctz(needed), e.node, e.cell)) continue;
       node = e.node;
       tmin = e.tmin;
       tmax = std::min(e.tmax, far_limit);
@@ -177,7 +199,7 @@ inline void traverse_mesh_frustum(const MeshAccel& mesh, const FrustumRays<W, K>
   if constexpr (Robust)
     for (int k = 0; k < K; ++k) make_watertight_packet(wpacket[k], fr.active[k], fr.packet[k].org, fr.packet[k].dir);
   const uint32_t* refs = mesh.tree.prim_refs.data();
-  traverse_bsp_frustum<W, K>(mesh.tree, fr, hit, [&](uint32_t first, uint32_t count, const Box3& cell) {
+  auto leaf = [&](uint32_t first, uint32_t count, const Box3& cell) {
     for (int k = 0; k < K; ++k) {
       if (none(fr.active[k])) continue;
       const vmask<W> lanes =
@@ -186,7 +208,23 @@ inline void traverse_mesh_frustum(const MeshAccel& mesh, const FrustumRays<W, K>
       intersect_leaf_packet<W, Robust, Occlusion, true>(mesh, wpacket[k], refs + first, count, lanes, fr.packet[k],
                                                         fr.org, hit[k], inst_index);
     }
-  });
+  };
+  // One packet left for a subtree: the packet traversal from that node, its lanes'
+  // segments clipped to the subtree's cell.
+  auto handoff = [&](int k, uint32_t node, const Box3& cell) {
+    vfloat<W> enter, exit;
+    const vmask<W> lanes = frustum_detail::segments_in_cell(cell, fr.packet[k], fr.org, fr.sign, hit[k].limit,
+                                                            fr.active[k], enter, exit);
+    if (any(lanes))
+      traverse_bsp_subtree_packet<W, true>(mesh.tree, node, lanes, enter, exit, fr.packet[k], fr.org, fr.sign,
+                                           hit[k].limit, [&](uint32_t first, uint32_t count, vmask<W> l) {
+                                             intersect_leaf_packet<W, Robust, Occlusion, true>(
+                                                 mesh, wpacket[k], refs + first, count, l, fr.packet[k], fr.org,
+                                                 hit[k], inst_index);
+                                           });
+    return true;
+  };
+  traverse_bsp_frustum<W, K>(mesh.tree, fr, hit, leaf, handoff);
 }
 
 // Fills the octant and rdir range of a frustum whose packets and active lanes are
@@ -220,28 +258,48 @@ inline bool frustum_bounds(FrustumRays<W, K>& fr) {
   return !first;
 }
 
-// Two-level traversal of a frustum. An instance is traced once for the whole frustum;
-// a transformed one as a frustum again when its object-space lanes keep one octant,
-// else packet by packet.
+// Two-level traversal of a frustum. At each instance the frustum keeps only the lanes
+// still searching whose segment meets the instance's world box (without this, one lane
+// that misses the front objects drags the whole frustum through every instance behind
+// them: the shared segment reaches as far as its farthest lane). One packet left: it
+// is traced as a packet; more: as a frustum of those lanes (in object space, when the
+// instance's transform keeps them in one octant; else packet by packet).
 template <int W, int K, bool Robust, bool Occlusion>
 inline void traverse_scene_frustum(const SceneAccel& scene, const FrustumRays<W, K>& fr, PacketHitState<W>* hit) {
   trav_detail::InstanceMailbox1 mailbox;
   const uint32_t* refs = scene.top.prim_refs.data();
+  auto no_handoff = [](int, uint32_t, const Box3&) { return false; };  // the top level stays a frustum
   traverse_bsp_frustum<W, K>(scene.top, fr, hit, [&](uint32_t first, uint32_t count, const Box3&) {
     for (uint32_t j = 0; j < count; ++j) {
       const uint32_t index = refs[first + j];
       if (mailbox.test_and_set(index)) continue;
       const InstanceRecord& inst = scene.instances[index];
+      FrustumRays<W, K> sub = fr;
+      int packets = 0, last = 0;
+      for (int k = 0; k < K; ++k) {
+        const vmask<W> live = fr.active[k] & (hit[k].limit >= fr.packet[k].tnear);
+        sub.active[k] = any(live) ? frustum_detail::lanes_in_cell(inst.world_bounds, fr.packet[k], fr.org, fr.sign,
+                                                                 hit[k].limit, live)
+                                  : live;
+        if (any(sub.active[k])) ++packets, last = k;
+      }
+      // Segments only shrink, so lanes that miss the box now never need this instance.
+      if (packets == 0) continue;
+      if (packets == 1) {
+        trace_instance_packet<W, Robust, Occlusion, true>(inst, index, movemask(sub.active[last]), fr.packet[last],
+                                                          fr.org, fr.sign, hit[last]);
+        continue;
+      }
       if (inst.identity) {
-        traverse_mesh_frustum<W, K, Robust, Occlusion>(*inst.mesh, fr, hit, index);
+        frustum_bounds(sub);  // the range of the lanes kept (they share fr's octant)
+        traverse_mesh_frustum<W, K, Robust, Occlusion>(*inst.mesh, sub, hit, index);
         continue;
       }
       PacketRay<W> obj[K];
       FrustumRays<W, K> ofr;
       ofr.packet = obj;
       for (int k = 0; k < K; ++k) {
-        // Lanes still searching (occluded lanes have limit -inf).
-        ofr.active[k] = fr.active[k] & (hit[k].limit >= fr.packet[k].tnear);
+        ofr.active[k] = sub.active[k];
         transform_packet(inst, fr.packet[k], obj[k]);
       }
       trav_detail::transform_point(inst.object_from_world, fr.org, ofr.org);
@@ -250,12 +308,12 @@ inline void traverse_scene_frustum(const SceneAccel& scene, const FrustumRays<W,
         continue;
       }
       for (int k = 0; k < K; ++k) {
-        const uint32_t bits = movemask(ofr.active[k]);
+        const uint32_t bits = movemask(sub.active[k]);
         if (bits)
           trace_instance_packet<W, Robust, Occlusion, true>(inst, index, bits, fr.packet[k], fr.org, fr.sign, hit[k]);
       }
     }
-  });
+  }, no_handoff);
 }
 
 // The widest frustum traced as one: the half-angle of the directions' bounding cone

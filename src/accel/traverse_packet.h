@@ -92,6 +92,11 @@ struct InstanceMailbox {
 
 }  // namespace packet_detail
 
+template <int W, bool CommonOrigin, class LeafFn>
+inline void traverse_bsp_subtree_packet(const BspTree& tree, uint32_t node, vmask<W> active, vfloat<W> tmin,
+                                        vfloat<W> tmax, const PacketRay<W>& ray, const float org_s[3],
+                                        const uint32_t sign[3], const vfloat<W>& limit, LeafFn&& leaf);
+
 // Traverses `tree` for the lanes of `active` (all sharing the direction signs `sign`)
 // and calls leaf(first_ref, count, active_lanes) for each leaf in front-to-back order.
 // `limit` is read after every leaf (it holds the closest t per lane).
@@ -101,7 +106,6 @@ inline void traverse_bsp_packet(const BspTree& tree, vmask<W> active, const Pack
                                            const vfloat<W>& limit, LeafFn&& leaf) {
   using packet_detail::widen;
   using V = vfloat<W>;
-  using M = vmask<W>;
   if (tree.nodes.empty()) return;
   V tmin = ray.tnear, tmax = limit;
   for (int a = 0; a < 3; ++a) {
@@ -120,7 +124,19 @@ inline void traverse_bsp_packet(const BspTree& tree, vmask<W> active, const Pack
   }
   active &= tmin <= tmax;
   if (none(active)) return;
+  traverse_bsp_subtree_packet<W, CommonOrigin>(tree, 0, active, tmin, tmax, ray, org_s, sign, limit, leaf);
+}
 
+// The traversal loop from `node` on, for lanes whose segments inside its cell are
+// [tmin, tmax] (the root: the segments clipped to the tree's box; traverse_frustum.h
+// hands a subtree over with the segments clipped to the subtree's cell).
+template <int W, bool CommonOrigin, class LeafFn>
+inline void traverse_bsp_subtree_packet(const BspTree& tree, uint32_t node, vmask<W> active, vfloat<W> tmin,
+                                        vfloat<W> tmax, const PacketRay<W>& ray, const float org_s[3],
+                                        const uint32_t sign[3], const vfloat<W>& limit, LeafFn&& leaf) {
+  using packet_detail::widen;
+  using V = vfloat<W>;
+  using M = vmask<W>;
   struct Entry {
     V tmin, tmax;
     M active;
@@ -129,7 +145,6 @@ inline void traverse_bsp_packet(const BspTree& tree, vmask<W> active, const Pack
   Entry stack[BspTree::kMaxDepth + 1];
   int sp = 0;
   const BspNode* nodes = tree.nodes.data();
-  uint32_t node = 0;
   for (;;) {
     BspNode n = nodes[node];
     while (!n.is_leaf()) {

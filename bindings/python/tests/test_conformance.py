@@ -106,6 +106,18 @@ HIT_KEYS = {"miss", "t", "t_tol", "u", "v", "uv_tol", "geometry_id", "primitive_
             "instance_id", "Ng_dir"}
 
 
+def check_lane_hits(hits, expects, sentinel: bytes, lane_name) -> None:
+    """Each lane's hit against its expectation; None: an inactive lane, which must still
+    hold the sentinel bytes it was given."""
+    for lane, expect in enumerate(expects):
+        where_lane = lane_name(lane)
+        if expect is None:
+            if hits[lane].tobytes() != sentinel:
+                raise CaseFailure(f"{where_lane}: inactive lane was written")
+        else:
+            check_hit(expect, coray.Hit.from_record(hits[lane]), where_lane)
+
+
 def check_hit(expect: dict, hit: coray.Hit, where: str) -> None:
     """Compare a hit with a hit expectation as FORMAT.md (and the C runner) do."""
     unknown = set(expect) - HIT_KEYS
@@ -324,13 +336,7 @@ class Runner:
         out = np.frombuffer(b"\xee" * (width * coray.HIT_DTYPE.itemsize), dtype=coray.HIT_DTYPE).copy()
         sentinel = out[0].tobytes()  # 36 bytes of 0xEE
         hits = scene.intersect_packet(rays, valid, out=out)
-        for lane, expect in enumerate(step["expect_hits"]):
-            where_lane = f"{where} lane {lane}"
-            if expect is None:
-                if hits[lane].tobytes() != sentinel:
-                    raise CaseFailure(f"{where_lane}: inactive lane was written")
-            else:
-                check_hit(expect, coray.Hit.from_record(hits[lane]), where_lane)
+        check_lane_hits(hits, step["expect_hits"], sentinel, lambda lane: f"{where} lane {lane}")
 
     def op_occluded_packet(self, step: dict, where: str) -> None:
         scene, width, rays, valid = self._packet(step, where)
@@ -376,13 +382,7 @@ class Runner:
         out = np.frombuffer(b"\xee" * (rays.size * coray.HIT_DTYPE.itemsize), dtype=coray.HIT_DTYPE).copy()
         sentinel = b"\xee" * coray.HIT_DTYPE.itemsize
         hits = scene.intersect_packets(rays, valid, out=out)
-        for k, e in enumerate(expect):
-            where_lane = f"{where} packet {k // 16} lane {k % 16}"
-            if e is None:
-                if hits[k].tobytes() != sentinel:
-                    raise CaseFailure(f"{where_lane}: inactive lane was written")
-            else:
-                check_hit(e, coray.Hit.from_record(hits[k]), where_lane)
+        check_lane_hits(hits, expect, sentinel, lambda k: f"{where} packet {k // 16} lane {k % 16}")
 
     def op_occluded_packets16(self, step: dict, where: str) -> None:
         scene, rays, valid, expect = self._packet_array(step, "expect_occluded", where)
