@@ -48,6 +48,9 @@ namespace frustum_detail {
 
 using trav_detail::kInf;
 
+// Leaves a frustum reaches before its occupancy decides whether it stays one.
+inline constexpr uint32_t kSparseLeaves = 4;
+
 // Widened range of (plane - org) * rdir for rdir in [rlo, rhi] (one sign).
 CORAY_SIMD_INLINE void t_range(float diff, float rlo, float rhi, float& lo, float& hi) {
   const float a = diff * rlo, b = diff * rhi;
@@ -138,6 +141,7 @@ inline void traverse_bsp_frustum(const BspTree& tree, const FrustumRays<W, K>& f
   const BspNode* nodes = tree.nodes.data();
   uint32_t node = 0;
   Box3 cell = tree.bounds;
+  uint32_t leaves = 0, leaf_packets = 0;  // leaves reached, and packets with lanes in them
   for (;;) {
     BspNode n = nodes[node];
     while (!n.is_leaf()) {
@@ -169,7 +173,10 @@ inline void traverse_bsp_frustum(const BspTree& tree, const FrustumRays<W, K>& f
       n = nodes[node];
       if (!n.is_leaf()) __builtin_prefetch(&nodes[n.left_child()]);
     }
-    if (n.leaf_count() != 0) leaf(n.leaf_offset(), n.leaf_count(), cell);
+    if (n.leaf_count() != 0) {
+      leaf_packets += leaf(n.leaf_offset(), n.leaf_count(), cell);
+      ++leaves;
+    }
     for (;;) {
       if (sp == 0) return;
       const Entry& e = stack[--sp];
@@ -182,6 +189,14 @@ inline void traverse_bsp_frustum(const BspTree& tree, const FrustumRays<W, K>& f
       }
       if (needed == 0) continue;
       if ((needed & (needed - 1)) == 0 && handoff(__builtin_ctz(needed), e.node, e.cell)) continue;
+      // Sparse frusta (rays far apart next to the cells: far objects, many small
+      // ones) reach many leaves that most of their packets miss; once the leaves so
+      // far held lanes of fewer than half the packets, the rest goes packet by packet.
+      if (leaves >= frustum_detail::kSparseLeaves && 2 * leaf_packets < leaves * uint32_t(K)) {
+        bool handed = true;
+        for (uint32_t m = needed; m && handed; m &= m - 1) handed = handoff(__builtin_ctz(m), e.node, e.cell);
+        if (handed) continue;
+      }
       node = e.node;
       tmin = e.tmin;
       tmax = std::min(e.tmax, far_limit);
@@ -200,14 +215,17 @@ inline void traverse_mesh_frustum(const MeshAccel& mesh, const FrustumRays<W, K>
     for (int k = 0; k < K; ++k) make_watertight_packet(wpacket[k], fr.active[k], fr.packet[k].org, fr.packet[k].dir);
   const uint32_t* refs = mesh.tree.prim_refs.data();
   auto leaf = [&](uint32_t first, uint32_t count, const Box3& cell) {
+    uint32_t packets = 0;
     for (int k = 0; k < K; ++k) {
       if (none(fr.active[k])) continue;
       const vmask<W> lanes =
           frustum_detail::lanes_in_cell(cell, fr.packet[k], fr.org, fr.sign, hit[k].limit, fr.active[k]);
       if (none(lanes)) continue;
+      ++packets;
       intersect_leaf_packet<W, Robust, Occlusion, true>(mesh, wpacket[k], refs + first, count, lanes, fr.packet[k],
                                                         fr.org, hit[k], inst_index);
     }
+    return packets;
   };
   // One packet left for a subtree: the packet traversal from that node, its lanes'
   // segments clipped to the subtree's cell.
@@ -269,7 +287,7 @@ inline void traverse_scene_frustum(const SceneAccel& scene, const FrustumRays<W,
   trav_detail::InstanceMailbox1 mailbox;
   const uint32_t* refs = scene.top.prim_refs.data();
   auto no_handoff = [](int, uint32_t, const Box3&) { return false; };  // the top level stays a frustum
-  traverse_bsp_frustum<W, K>(scene.top, fr, hit, [&](uint32_t first, uint32_t count, const Box3&) {
+  traverse_bsp_frustum<W, K>(scene.top, fr, hit, [&](uint32_t first, uint32_t count, const Box3&) -> uint32_t {
     for (uint32_t j = 0; j < count; ++j) {
       const uint32_t index = refs[first + j];
       if (mailbox.test_and_set(index)) continue;
@@ -313,6 +331,7 @@ inline void traverse_scene_frustum(const SceneAccel& scene, const FrustumRays<W,
           trace_instance_packet<W, Robust, Occlusion, true>(inst, index, bits, fr.packet[k], fr.org, fr.sign, hit[k]);
       }
     }
+    return uint32_t(K);  // the top level's leaves are instance lists: never "sparse"
   }, no_handoff);
 }
 
