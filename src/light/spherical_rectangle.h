@@ -28,8 +28,8 @@
 // uses this map only above a solid angle and area sampling below it.
 #pragma once
 #include <cmath>
-#include <numbers>
 
+#include "math/constants.h"
 #include "math/vec3_packet.h"
 #include "simd/fast_math.h"
 
@@ -102,7 +102,7 @@ inline SphericalRectangle<W> spherical_rectangle(const LightRectangle& rect, con
   // point 1e-7 below a 1 m light); there 2 pi minus the four complements, all small and
   // relatively precise, is the precise form.
   const V complements = s.gc01 + s.gc23;
-  const V pi(float(std::numbers::pi));
+  const V pi = V(float(kPi));
   s.solid_angle = select(complements < pi, (pi - complements) + pi, triangles);
   s.valid = (s.z0 < V(0.0f)) & (s.solid_angle > V(0.0f)) & isfinite(s.solid_angle);
   return s;
