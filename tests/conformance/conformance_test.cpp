@@ -273,7 +273,7 @@ CorayStatus run_packet_array(const json& step, CorayScene scene, bool occlusion,
   std::vector<CorayRay16> rays(count);  // 64-byte aligned (over-aligned new)
   std::vector<CorayHit16> hits(count);
   std::vector<int32_t> valid(list.size()), occluded(list.size(), 0x5EED);
-  std::memset(hits.data(), 0xEE, hits.size() * sizeof(CorayHit16));
+  if (count) std::memset(hits.data(), 0xEE, hits.size() * sizeof(CorayHit16));  // data() may be NULL for 0
   for (std::size_t p = 0; p < count; ++p)
     for (int k = 0; k < 16; ++k) {
       const std::size_t i = 16 * p + k;
