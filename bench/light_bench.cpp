@@ -114,8 +114,10 @@ const LightCase kLightCases[] = {
      }},
 };
 
-// The kernels to compare: W = 1 first (the baseline), then SSE4 at 4 lanes, the
-// widest ISA at its native width, and that ISA at 16 lanes when it is narrower.
+// The kernels to compare: W = 1 first (the baseline), then SSE4 at 4 lanes, AVX2 at
+// 8 lanes when a wider ISA is the best (the issues' Table 2 aim is stated for AVX2
+// W = 8), the widest ISA at its native width, and that ISA at 16 lanes when it is
+// narrower.
 std::vector<KernelChoice> kernels_to_compare(int& simd_index) {
   const std::vector<KernelChoice> all = available_kernels();
   const KernelChoice best = best_native_kernel();
@@ -124,6 +126,7 @@ std::vector<KernelChoice> kernels_to_compare(int& simd_index) {
   };
   std::vector<KernelChoice> out = {{"scalar", 1}};
   if (has("sse4", 4) && best.isa != "sse4") out.push_back({"sse4", 4});
+  if (has("avx2", 8) && best.isa == "avx512") out.push_back({"avx2", 8});
   simd_index = int(out.size());
   if (best.isa != "scalar") out.push_back(best);
   if (best.width < 16 && has(best.isa, 16)) out.push_back({best.isa, 16});
