@@ -72,18 +72,9 @@ template <int W>
 CORAY_SIMD_INLINE vmask<W> segments_in_cell(const Box3& cell, const PacketRay<W>& ray, const float org[3],
                                             const uint32_t sign[3], const vfloat<W>& limit, vmask<W> lanes,
                                             vfloat<W>& enter, vfloat<W>& exit) {
-  using V = vfloat<W>;
   enter = ray.tnear;
   exit = limit;
-  for (int a = 0; a < 3; ++a) {
-    const float near_plane = sign[a] ? cell.hi[a] : cell.lo[a];
-    const float far_plane = sign[a] ? cell.lo[a] : cell.hi[a];
-    V lo, hi, dummy;
-    packet_detail::widen(V(near_plane - org[a]) * ray.rdir[a], lo, dummy);
-    packet_detail::widen(V(far_plane - org[a]) * ray.rdir[a], dummy, hi);
-    enter = select(lo > enter, lo, enter);  // NaN is ignored
-    exit = select(hi < exit, hi, exit);
-  }
+  packet_detail::clip_to_box<W, true>(cell, ray, org, sign, enter, exit);
   return lanes & (enter <= exit);
 }
 
@@ -249,7 +240,6 @@ inline void traverse_mesh_frustum(const MeshAccel& mesh, const FrustumRays<W, K>
 // set; false when the active lanes do not share one octant.
 template <int W, int K>
 inline bool frustum_bounds(FrustumRays<W, K>& fr) {
-  using V = vfloat<W>;
   bool first = true;
   for (int k = 0; k < K; ++k) {
     const vmask<W> m = fr.active[k];
@@ -272,7 +262,6 @@ inline bool frustum_bounds(FrustumRays<W, K>& fr) {
     }
     first = false;
   }
-  (void)sizeof(V);
   return !first;
 }
 

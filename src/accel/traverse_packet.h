@@ -45,6 +45,12 @@ struct PacketHitState {
   vfloat<W> u, v;
   vint<W> inst;
   vint<W> prim;
+  // No hit yet in any lane (limit is set by the caller).
+  CORAY_SIMD_INLINE void clear_hit() {
+    u = v = vfloat<W>(0.0f);
+    inst = vint<W>(-1);
+    prim = vint<W>(0);
+  }
 };
 
 namespace packet_detail {
@@ -55,6 +61,28 @@ CORAY_SIMD_INLINE void widen(const vfloat<W>& d, vfloat<W>& lo, vfloat<W>& hi) {
   const vfloat<W> b = d * vfloat<W>(trav_detail::kWidenHi);
   lo = min(a, b);  // NaN in, NaN out (min/max return b when either is NaN)
   hi = max(a, b);
+}
+
+// Clips each lane's segment [tmin, tmax] to `box` (the slab test, widened; a NaN
+// bound, a lane in a face plane, is ignored). sign: the lanes' direction octant.
+template <int W, bool CommonOrigin>
+CORAY_SIMD_INLINE void clip_to_box(const Box3& box, const PacketRay<W>& ray, const float org_s[3],
+                                   const uint32_t sign[3], vfloat<W>& tmin, vfloat<W>& tmax) {
+  using V = vfloat<W>;
+  for (int a = 0; a < 3; ++a) {
+    const float near_plane = sign[a] ? box.hi[a] : box.lo[a];
+    const float far_plane = sign[a] ? box.lo[a] : box.hi[a];
+    V lo, hi, dummy;
+    if constexpr (CommonOrigin) {
+      widen(V(near_plane - org_s[a]) * ray.rdir[a], lo, dummy);
+      widen(V(far_plane - org_s[a]) * ray.rdir[a], dummy, hi);
+    } else {
+      widen((V(near_plane) - ray.org[a]) * ray.rdir[a], lo, dummy);
+      widen((V(far_plane) - ray.org[a]) * ray.rdir[a], dummy, hi);
+    }
+    tmin = select(lo > tmin, lo, tmin);  // NaN is ignored
+    tmax = select(hi < tmax, hi, tmax);
+  }
 }
 
 // Lanes of `bits` whose octant equals that of lane `lane`.
@@ -104,24 +132,9 @@ template <int W, bool CommonOrigin, class LeafFn>
 inline void traverse_bsp_packet(const BspTree& tree, vmask<W> active, const PacketRay<W>& ray,
                                            const float org_s[3], const uint32_t sign[3],
                                            const vfloat<W>& limit, LeafFn&& leaf) {
-  using packet_detail::widen;
-  using V = vfloat<W>;
   if (tree.nodes.empty()) return;
-  V tmin = ray.tnear, tmax = limit;
-  for (int a = 0; a < 3; ++a) {
-    const float near_plane = sign[a] ? tree.bounds.hi[a] : tree.bounds.lo[a];
-    const float far_plane = sign[a] ? tree.bounds.lo[a] : tree.bounds.hi[a];
-    V lo, hi, dummy;
-    if constexpr (CommonOrigin) {
-      widen(V(near_plane - org_s[a]) * ray.rdir[a], lo, dummy);
-      widen(V(far_plane - org_s[a]) * ray.rdir[a], dummy, hi);
-    } else {
-      widen((V(near_plane) - ray.org[a]) * ray.rdir[a], lo, dummy);
-      widen((V(far_plane) - ray.org[a]) * ray.rdir[a], dummy, hi);
-    }
-    tmin = select(lo > tmin, lo, tmin);  // NaN is ignored
-    tmax = select(hi < tmax, hi, tmax);
-  }
+  vfloat<W> tmin = ray.tnear, tmax = limit;
+  packet_detail::clip_to_box<W, CommonOrigin>(tree.bounds, ray, org_s, sign, tmin, tmax);
   active &= tmin <= tmax;
   if (none(active)) return;
   traverse_bsp_subtree_packet<W, CommonOrigin>(tree, 0, active, tmin, tmax, ray, org_s, sign, limit, leaf);
@@ -438,9 +451,7 @@ inline void intersect_packet_impl(const SceneAccel& scene, const int32_t* valid,
   PacketHitState<W> hit;
   vmask<W> requested;
   const vmask<W> ok = load_packet<W>(valid, in, ray, hit.limit, requested);
-  hit.u = hit.v = vfloat<W>(0.0f);
-  hit.inst = vint<W>(-1);
-  hit.prim = vint<W>(0);
+  hit.clear_hit();
   trace_packet_valid<W, Robust, false>(scene, ok, ray, hit);
   write_packet_hits<W>(scene, hit, requested, out);
 }

@@ -28,9 +28,7 @@ CORAY_SIMD_INLINE vmask<P> load_sub_packet(const int32_t* valid, const CorayRay1
   const bool here = c < present;
   const vmask<P> ok = load_packet<P>(here ? valid + 16 * c + s * P : kNoLanes, ray_view(here ? rays[c] : kNoRays, s * P),
                                      ray, hit.limit, requested);
-  hit.u = hit.v = vfloat<P>(0.0f);
-  hit.inst = vint<P>(-1);
-  hit.prim = vint<P>(0);
+  hit.clear_hit();
   return ok;
 }
 

@@ -6,11 +6,13 @@
 // its dominant axis (2 bits) and a 26-bit 2D Morton code of its cube-map direction
 // coordinates (see ray_key); invalid rays get the key 0xFFFFFFFF and end up
 // together at the back. The
-// (key, index) pairs are radix-sorted (sort_chunk), consecutive runs of
-// W sorted rays are gathered into an SoA packet, traced with the packet kernel and the
-// results scattered back to the caller's order. Rays of one camera or of one light
-// land in packets of neighbouring directions, and every packet is (almost always) a
-// single octant, so it is traversed without being split.
+// (key, index) pairs are radix-sorted (sort_chunk), unless the chunk is already in
+// coherent order (order_chunk). Consecutive runs of W rays are gathered into SoA
+// packets, kFrustumRays of them at a time traced together (as one frustum where they
+// share an origin and an octant and are narrow, traverse_frustum.h; else packet by
+// packet), and the results scattered back to the caller's order. Rays of one camera
+// or of one light land in packets of neighbouring directions, and every packet is
+// (almost always) a single octant, so it is traversed without being split.
 // W = 1 (scalar ISA): the rays are traced one by one, in order.
 #pragma once
 #include <algorithm>
@@ -128,9 +130,7 @@ CORAY_SIMD_INLINE vmask<W> load_group_packet(PacketSoA<W>& soa, const CorayRay* 
   const std::size_t begin = std::size_t(k) * W;
   gather_packet<W>(soa, rays, order + std::min(begin, n), begin < n ? std::min<std::size_t>(W, n - begin) : 0);
   const vmask<W> ok = load_packet<W>(soa.valid, soa.view(), ray, hit.limit, requested);
-  hit.u = hit.v = vfloat<W>(0.0f);
-  hit.inst = vint<W>(-1);
-  hit.prim = vint<W>(0);
+  hit.clear_hit();
   return ok;
 }
 
@@ -162,13 +162,36 @@ inline void order_chunk(const CorayRay* rays, std::size_t n, uint64_t* order, ui
   sort_chunk(rays, n, order, scratch);
 }
 
-template <int W, int K, bool Occlusion>
-CORAY_SIMD_INLINE void trace_group(const SceneAccel& scene, const PacketRay<W>* ray, const vmask<W>* ok,
-                                   PacketHitState<W>* hit) {
-  if (scene.robust)
-    trace_frustum_valid<W, K, true, Occlusion>(scene, ray, ok, hit);
-  else
-    trace_frustum_valid<W, K, false, Occlusion>(scene, ray, ok, hit);
+// Traces count rays (W > 1) chunk by chunk in order_chunk's order, kFrustumRays at a
+// time through trace_frustum_valid, and hands each packet to
+// finish(ray_index_of(j), m, hit, ok): its m rays, the j-th of which is rays[ray_index_of(j)].
+template <int W, bool Occlusion, class Finish>
+inline void trace_stream(const SceneAccel& scene, const CorayRay* rays, std::size_t count, Finish&& finish) {
+  constexpr int K = kFrustumRays / W;
+  uint64_t order[kStreamChunk], scratch[kStreamChunk];
+  PacketSoA<W> soa;
+  PacketRay<W> ray[K];
+  PacketHitState<W> hit[K];
+  vmask<W> ok[K], requested[K];
+  for (std::size_t base = 0; base < count; base += kStreamChunk) {
+    const std::size_t n = std::min(kStreamChunk, count - base);
+    const CorayRay* chunk = rays + base;
+    order_chunk(chunk, n, order, scratch);
+    for (std::size_t i = 0; i < n; i += std::size_t(K) * W) {
+      for (int k = 0; k < K; ++k) ok[k] = load_group_packet<W>(soa, chunk, order + i, n - i, k, ray[k], hit[k], requested[k]);
+      if (scene.robust)
+        trace_frustum_valid<W, K, true, Occlusion>(scene, ray, ok, hit);
+      else
+        trace_frustum_valid<W, K, false, Occlusion>(scene, ray, ok, hit);
+      for (int k = 0; k < K; ++k) {
+        const std::size_t begin = i + std::size_t(k) * W;
+        if (begin >= n) break;
+        const uint64_t* slice = order + begin;
+        finish([&](std::size_t j) { return base + static_cast<uint32_t>(slice[j]); },
+               std::min<std::size_t>(W, n - begin), hit[k], ok[k], requested[k]);
+      }
+    }
+  }
 }
 }  // namespace stream_detail
 
@@ -177,30 +200,15 @@ inline void intersect_stream(const SceneAccel& scene, const CorayRay* rays, Cora
   if constexpr (W == 1) {
     for (std::size_t i = 0; i < count; ++i) intersect1(scene, rays[i], hits[i]);
   } else {
-    using namespace stream_detail;
-    constexpr int K = kFrustumRays / W;
-    uint64_t order[kStreamChunk], scratch[kStreamChunk];
-    PacketSoA<W> soa;
-    PacketRay<W> ray[K];
-    PacketHitState<W> hit[K];
-    vmask<W> ok[K], requested[K];
     alignas(64) float t[W], u[W], v[W], ng[3][W];
     alignas(64) uint32_t geom[W], prim[W], inst[W];
     const HitSoAView out{t, u, v, {ng[0], ng[1], ng[2]}, geom, prim, inst};
-    for (std::size_t base = 0; base < count; base += kStreamChunk) {
-      const std::size_t n = std::min(kStreamChunk, count - base);
-      const CorayRay* chunk = rays + base;
-      order_chunk(chunk, n, order, scratch);
-      for (std::size_t i = 0; i < n; i += std::size_t(K) * W) {
-        for (int k = 0; k < K; ++k) ok[k] = load_group_packet<W>(soa, chunk, order + i, n - i, k, ray[k], hit[k], requested[k]);
-        trace_group<W, K, false>(scene, ray, ok, hit);
-        for (int k = 0; k < K; ++k) {
-          const std::size_t begin = i + std::size_t(k) * W;
-          if (begin >= n) break;
-          write_packet_hits<W>(scene, hit[k], requested[k], out);
-          const std::size_t m = std::min<std::size_t>(W, n - begin);
+    stream_detail::trace_stream<W, false>(
+        scene, rays, count,
+        [&](auto ray_index_of, std::size_t m, const PacketHitState<W>& hit, const vmask<W>&, const vmask<W>& requested) {
+          write_packet_hits<W>(scene, hit, requested, out);
           for (std::size_t j = 0; j < m; ++j) {
-            CorayHit& h = hits[base + static_cast<uint32_t>(order[begin + j])];
+            CorayHit& h = hits[ray_index_of(j)];
             h.t = t[j];
             h.u = u[j];
             h.v = v[j];
@@ -211,9 +219,7 @@ inline void intersect_stream(const SceneAccel& scene, const CorayRay* rays, Cora
             h.primitive_id = prim[j];
             h.instance_id = inst[j];
           }
-        }
-      }
-    }
+        });
   }
 }
 
@@ -222,29 +228,12 @@ inline void occluded_stream(const SceneAccel& scene, const CorayRay* rays, uint8
   if constexpr (W == 1) {
     for (std::size_t i = 0; i < count; ++i) occluded[i] = occluded1(scene, rays[i]) ? 1 : 0;
   } else {
-    using namespace stream_detail;
-    constexpr int K = kFrustumRays / W;
-    uint64_t order[kStreamChunk], scratch[kStreamChunk];
-    PacketSoA<W> soa;
-    PacketRay<W> ray[K];
-    PacketHitState<W> hit[K];
-    vmask<W> ok[K], requested[K];
-    for (std::size_t base = 0; base < count; base += kStreamChunk) {
-      const std::size_t n = std::min(kStreamChunk, count - base);
-      const CorayRay* chunk = rays + base;
-      order_chunk(chunk, n, order, scratch);
-      for (std::size_t i = 0; i < n; i += std::size_t(K) * W) {
-        for (int k = 0; k < K; ++k) ok[k] = load_group_packet<W>(soa, chunk, order + i, n - i, k, ray[k], hit[k], requested[k]);
-        trace_group<W, K, true>(scene, ray, ok, hit);
-        for (int k = 0; k < K; ++k) {
-          const std::size_t begin = i + std::size_t(k) * W;
-          if (begin >= n) break;
-          const uint32_t bits = movemask(ok[k] & (hit[k].limit == vfloat<W>::neg_inf()));
-          const std::size_t m = std::min<std::size_t>(W, n - begin);
-          for (std::size_t j = 0; j < m; ++j) occluded[base + static_cast<uint32_t>(order[begin + j])] = (bits >> j) & 1u;
-        }
-      }
-    }
+    stream_detail::trace_stream<W, true>(
+        scene, rays, count,
+        [&](auto ray_index_of, std::size_t m, const PacketHitState<W>& hit, const vmask<W>& ok, const vmask<W>&) {
+          const uint32_t bits = movemask(ok & (hit.limit == vfloat<W>::neg_inf()));
+          for (std::size_t j = 0; j < m; ++j) occluded[ray_index_of(j)] = (bits >> j) & 1u;
+        });
   }
 }
 

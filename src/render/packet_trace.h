@@ -31,9 +31,7 @@ template <int W>
 inline void trace_closest(const SceneAccel& scene, const vmask<W>& active, const Vec3P<W>& org, const Vec3P<W>& dir,
                           const vfloat<W>& tfar, PacketHitState<W>& hit) {
   hit.limit = select(active, tfar, vfloat<W>(0.0f));
-  hit.u = hit.v = vfloat<W>(0.0f);
-  hit.inst = vint<W>(-1);
-  hit.prim = vint<W>(0);
+  hit.clear_hit();
   if (none(active)) return;
   if constexpr (W == 1) {
     const float o[3] = {org.x[0], org.y[0], org.z[0]};
@@ -84,9 +82,7 @@ inline void trace_closest_group(const SceneAccel& scene, const vmask<W>* active,
     PacketRay<W> ray[K];
     for (int k = 0; k < K; ++k) {
       hit[k].limit = select(active[k], tfar, vfloat<W>(0.0f));
-      hit[k].u = hit[k].v = vfloat<W>(0.0f);
-      hit[k].inst = vint<W>(-1);
-      hit[k].prim = vint<W>(0);
+      hit[k].clear_hit();
       make_packet_ray(org[k], dir[k], vfloat<W>(0.0f), ray[k]);
     }
     if (scene.robust)
