@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <utility>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -217,25 +218,55 @@ class MemoryIStream final : public Imf::IStream {
 // declared size before it finds the file too short (a 2 kB file made it reserve 1.9 GB;
 // found by tests/fuzz/fuzz_environment, regression exr_quarantine_rss). A size past the
 // end of the file is refused; anything else is left to OpenEXR.
+// Where OpenEXR's reading of a name or type string starting at `at` ends: it reads
+// bytes up to and including a NUL, but at most limit + 1 of them (Xdr::read), so a
+// longer unterminated name ends there and the next field starts right after it.
+std::size_t exr_string_end(const uint8_t* data, std::size_t size, std::size_t at, std::size_t limit) {
+  const std::size_t span = std::min(size - at, limit + 1);
+  const uint8_t* nul = static_cast<const uint8_t*>(std::memchr(data + at, 0, span));
+  return nul ? std::size_t(nul - data) + 1 : at + span;
+}
+
+// The value size of OpenEXR's fixed-size attribute types (0: variable or unknown).
+uint32_t exr_fixed_value_size(const std::string& type) {
+  static const std::pair<const char*, uint32_t> kFixed[] = {
+      {"box2i", 16}, {"box2f", 16}, {"v2i", 8},  {"v2f", 8},   {"v2d", 16},     {"v3i", 12},
+      {"v3f", 12},   {"v3d", 24},   {"int", 4},  {"float", 4}, {"double", 8},   {"compression", 1},
+      {"lineOrder", 1}, {"envmap", 1}, {"deepImageState", 1}, {"chromaticities", 32}, {"m33f", 36},
+      {"m33d", 72},  {"m44f", 64},  {"m44d", 128}, {"rational", 8}, {"timecode", 8}, {"keycode", 28},
+      {"tiledesc", 9}};
+  for (const auto& [t, n] : kFixed)
+    if (type == t) return n;
+  return 0;
+}
+
 void check_exr_header(const uint8_t* data, std::size_t size, const std::string& name) {
+  if (size < 8) return;
   std::size_t at = 8;  // magic and version
+  // Names and types are at most 31 bytes, 255 with the long-names flag (0x400).
+  const std::size_t limit = (data[5] & 0x04) ? 255 : 31;
   // Single-part files have one header; a multi-part file's headers follow each other,
   // ended by an empty one: walk until the first empty name, which ends either.
   for (int attribute = 0; at < size; ++attribute) {
     if (data[at] == 0) return;  // the end of the header
-    const uint8_t* name_end = static_cast<const uint8_t*>(std::memchr(data + at, 0, size - at));
-    if (!name_end) return;
-    const std::size_t type_at = std::size_t(name_end - data) + 1;
+    const std::size_t type_at = exr_string_end(data, size, at, limit);
     if (type_at >= size) return;
-    const uint8_t* type_end = static_cast<const uint8_t*>(std::memchr(data + type_at, 0, size - type_at));
-    if (!type_end) return;
-    const std::size_t size_at = std::size_t(type_end - data) + 1;
+    const std::size_t size_at = exr_string_end(data, size, type_at, limit);
     if (size_at + 4 > size) return;
     const uint32_t declared = uint32_t(data[size_at]) | uint32_t(data[size_at + 1]) << 8 |
                               uint32_t(data[size_at + 2]) << 16 | uint32_t(data[size_at + 3]) << 24;
     if (declared > size - (size_at + 4))
       fail(name, "cannot decode EXR: header attribute " + std::to_string(attribute) + " declares " +
                      std::to_string(declared) + " bytes, more than the file holds (" + std::to_string(size) + " bytes)");
+    // OpenEXR reads a value of a fixed-size type in its own size whatever the
+    // attribute declares, and the next attribute from there: a declared size that
+    // differs would make this walk and OpenEXR's part ways (a box2i declaring 1 byte
+    // hid a string declaring 1.9 GB behind it).
+    const std::string type(reinterpret_cast<const char*>(data + type_at), strnlen(reinterpret_cast<const char*>(data + type_at), size_at - type_at));
+    const uint32_t fixed = exr_fixed_value_size(type);
+    if (fixed != 0 && declared != fixed)
+      fail(name, "cannot decode EXR: header attribute " + std::to_string(attribute) + " of type " + type +
+                     " declares " + std::to_string(declared) + " bytes, its type has " + std::to_string(fixed));
     at = size_at + 4 + declared;
   }
 }

@@ -2,6 +2,7 @@
 // precision, HDR within RGBE precision), errors naming the file, truncated and
 // byte-flipped files rejected without crashing (run under ASan+UBSan too), damaged JPEG
 // Huffman tables refused before stb_image sees them.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -305,6 +306,24 @@ void ImageRead_exr_attribute_beyond_the_file_is_refused(void** state) {
                      "file holds") == 0);
 }
 
+// Issue 17 (found by tests/fuzz/fuzz_environment in CI): OpenEXR reads a fixed-size
+// value (a box2i: 16 bytes) whatever size its attribute declares, so a box2i declaring
+// 1 byte hid the attributes behind it from the size check (one declared a 1.9 GB
+// string); a declared size that differs from the type's is refused.
+void ImageRead_exr_fixed_size_attribute_of_another_size_is_refused(void** state) {
+  std::vector<float> rgba;
+  std::vector<uint8_t> exr = file_bytes(make_exr(rgba, ExrPixelType::kHalf, "box.exr"));
+  const uint8_t pattern[] = {'d', 'a', 't', 'a', 'W', 'i', 'n', 'd', 'o', 'w', 0, 'b', 'o', 'x', '2', 'i', 0};
+  auto it = std::search(exr.begin(), exr.end(), std::begin(pattern), std::end(pattern));
+  assert_true(it != exr.end());
+  const std::size_t size_at = std::size_t(it - exr.begin()) + sizeof pattern;
+  assert_int_equal(exr[size_at], 16);
+  exr[size_at] = 1;
+  const std::string e = memory_error_of(exr, "box.exr");
+  assert_true(e.find("box.exr: cannot decode EXR: header attribute ") == 0);
+  assert_true(e.find(" of type box2i declares 1 bytes, its type has 16") != std::string::npos);
+}
+
 int remove_temp_dir(void** state) {
   std::error_code ec;
   fs::remove_all(temp_dir(), ec);
@@ -325,6 +344,7 @@ int main() {
       cmocka_unit_test(ImageRead_jpeg_damaged_huffman_tables_are_refused),
       cmocka_unit_test(ImageRead_hdr_empty_run_is_refused),
       cmocka_unit_test(ImageRead_exr_attribute_beyond_the_file_is_refused),
+      cmocka_unit_test(ImageRead_exr_fixed_size_attribute_of_another_size_is_refused),
   };
   return cmocka_run_group_tests(tests, nullptr, remove_temp_dir);
 }
