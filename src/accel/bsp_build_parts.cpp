@@ -5,6 +5,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "math/box.h"
 
 namespace coray::bsp_build {
@@ -25,6 +29,62 @@ void SplitSearch::begin_axis(uint32_t k) {
   const double eu = double(cell_.hi[u]) - cell_.lo[u], ev = double(cell_.hi[v]) - cell_.lo[v];
   cap_ = eu * ev;
   perim_ = eu + ev;
+}
+
+void SplitSearch::consider_planes(const float* pos, const uint32_t* nl, const uint32_t* nr, int count) {
+#if !defined(__SSE2__)
+  for (int j = 0; j < count; ++j)
+    if (pos[j] != pos[j - 1]) consider(pos[j], nl[j], nr[j]);
+#else
+  // cost = kt + 2 ki / A ((cap + (p - lo) perim) nl + (cap + (hi - p) perim) nr), the
+  // empty bonus where a side is empty; planes outside (lo, hi), repeated or over the
+  // budget are left out as in consider().
+  alignas(16) float costs[4], separating_costs[4];
+  const __m128 lo = _mm_set1_ps(lo_), hi = _mm_set1_ps(hi_), cap = _mm_set1_ps(float(cap_));
+  const __m128 perim = _mm_set1_ps(float(perim_)), kt = _mm_set1_ps(float(kt_));
+  const __m128 k_area = _mm_set1_ps(float(2.0 * ki_ * inv_area_)), bonus = _mm_set1_ps(float(bonus_));
+  const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  // Unsigned comparisons through the sign bit (references per node < 2^30, sums < 2^31).
+  const __m128i sign = _mm_set1_epi32(int32_t(0x80000000u));
+  const uint32_t max_child = max_child_refs_ < 0xffffffffull ? uint32_t(max_child_refs_) : 0xffffffffu;
+  const __m128i max_total = _mm_xor_si128(_mm_set1_epi32(int32_t(max_child)), sign);
+  const __m128i node_refs = _mm_xor_si128(_mm_set1_epi32(int32_t(uint32_t(n_))), sign);
+  const __m128i zero = _mm_setzero_si128();
+  int over_budget = 0;
+  for (int j = 0; j < count; j += 4) {
+    const __m128 p = _mm_loadu_ps(pos + j), before = _mm_loadu_ps(pos + j - 1);
+    const __m128i l = _mm_loadu_si128(reinterpret_cast<const __m128i*>(nl + j));
+    const __m128i r = _mm_loadu_si128(reinterpret_cast<const __m128i*>(nr + j));
+    const __m128 inside = _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(p, lo), _mm_cmplt_ps(p, hi)), _mm_cmpneq_ps(p, before));
+    const __m128 over = _mm_castsi128_ps(_mm_cmpgt_epi32(_mm_xor_si128(_mm_add_epi32(l, r), sign), max_total));
+    const __m128 separating = _mm_castsi128_ps(_mm_and_si128(_mm_cmplt_epi32(_mm_xor_si128(l, sign), node_refs),
+                                                             _mm_cmplt_epi32(_mm_xor_si128(r, sign), node_refs)));
+    const __m128 empty = _mm_castsi128_ps(_mm_or_si128(_mm_cmpeq_epi32(l, zero), _mm_cmpeq_epi32(r, zero)));
+    const __m128 area_left = _mm_add_ps(cap, _mm_mul_ps(_mm_sub_ps(p, lo), perim));
+    const __m128 area_right = _mm_add_ps(cap, _mm_mul_ps(_mm_sub_ps(hi, p), perim));
+    // Counts below 2^30 convert exactly enough through the signed conversion.
+    __m128 cost = _mm_add_ps(kt, _mm_mul_ps(k_area, _mm_add_ps(_mm_mul_ps(area_left, _mm_cvtepi32_ps(l)),
+                                                                _mm_mul_ps(area_right, _mm_cvtepi32_ps(r)))));
+    cost = _mm_or_ps(_mm_and_ps(empty, _mm_mul_ps(cost, bonus)), _mm_andnot_ps(empty, cost));
+    const __m128 valid = _mm_andnot_ps(over, inside);
+    const __m128 valid_cost = _mm_or_ps(_mm_and_ps(valid, cost), _mm_andnot_ps(valid, inf));
+    const __m128 valid_separating = _mm_and_ps(valid, separating);
+    const __m128 separating_cost = _mm_or_ps(_mm_and_ps(valid_separating, cost), _mm_andnot_ps(valid_separating, inf));
+    over_budget |= _mm_movemask_ps(_mm_and_ps(_mm_and_ps(inside, over), separating));
+    // Most steps find nothing cheaper: test all four planes at once first.
+    if (!_mm_movemask_ps(_mm_or_ps(_mm_cmplt_ps(valid_cost, _mm_set1_ps(float(found_.best.cost))),
+                                   _mm_cmplt_ps(separating_cost, _mm_set1_ps(float(found_.separating.cost))))))
+      continue;
+    _mm_store_ps(costs, valid_cost);
+    _mm_store_ps(separating_costs, separating_cost);
+    for (int i = 0; i < 4; ++i) {
+      if (costs[i] < found_.best.cost) found_.best = SplitChoice{true, axis_, pos[j + i], costs[i], nl[j + i], nr[j + i]};
+      if (separating_costs[i] < found_.separating.cost)
+        found_.separating = SplitChoice{true, axis_, pos[j + i], separating_costs[i], nl[j + i], nr[j + i]};
+    }
+  }
+  if (over_budget) found_.separating_over_budget = true;
+#endif
 }
 
 uint64_t max_child_refs(const NodeState& s, std::size_t n) { return uint64_t(std::floor(s.budget * double(n))); }
@@ -67,7 +127,7 @@ void clip_half_space(const ClipPolygon& in, int a, double bound, double sign, Cl
   out.count = 0;
   for (int i = 0; i < in.count; ++i) {
     const double* p = in.v[i];
-    const double* q = in.v[(i + 1) % in.count];
+    const double* q = in.v[i + 1 < in.count ? i + 1 : 0];  // no integer division per vertex
     const double dp = sign * (p[a] - bound), dq = sign * (q[a] - bound);
     if (dp >= 0) {
       double* o = out.v[out.count++];
@@ -113,10 +173,11 @@ Box3 rounded_bounds(const ClipPolygon& poly, double tol) {
   return r;
 }
 
-// Clipping runs in double against the cell widened by a tolerance far above the
-// double rounding error, and the result is rounded outward to float, so float error
-// never drops a primitive from a cell. Returns the tolerance.
-double clip_triangle(const TriangleVertices& t, const Box3& cell, ClipPolygon& poly) {
+// The triangle as a polygon in double, and the tolerance of its clipping: clipping
+// runs in double with planes moved outward by a tolerance far above the double
+// rounding error, and the result is rounded outward to float, so float error never
+// drops a primitive from a cell.
+double triangle_polygon(const TriangleVertices& t, const Box3& cell, ClipPolygon& poly) {
   const float* v[3] = {t.v0, t.v1, t.v2};
   auto larger = [](double a, double b) { return a > b ? a : b; };  // finite input
   double mag = 0;
@@ -127,13 +188,16 @@ double clip_triangle(const TriangleVertices& t, const Box3& cell, ClipPolygon& p
       poly.v[i][a] = v[i][a];
       mag = larger(mag, std::fabs(double(v[i][a])));
     }
-  const double tol = larger(mag * 1e-12, 1e-300);
+  return larger(mag * 1e-12, 1e-300);
+}
+
+// The triangle's part within the cell (widened by tol).
+void clip_to_cell(const Box3& cell, double tol, ClipPolygon& poly) {
   ClipPolygon spare;
   for (int a = 0; a < 3 && poly.count > 0; ++a) {
     clip_in_place(poly, a, double(cell.lo[a]) - tol, 1.0, spare);
     if (poly.count > 0) clip_in_place(poly, a, double(cell.hi[a]) + tol, -1.0, spare);
   }
-  return tol;
 }
 
 // The intersection of two finite boxes (no NaN: plain comparisons, which inline,
@@ -154,13 +218,21 @@ void child_boxes(const Context& c, const Ref& r, const Box3& cell, const Box3 (&
   out[0] = finite_box_intersection(r.box, cells[0]);
   out[1] = finite_box_intersection(r.box, cells[1]);
   if (!c.clip) return;
-  // The triangle within the parent cell once, then each side of the plane.
+  // Each side's part of the triangle within the parent cell (c.clip_to_cell) or of the
+  // whole triangle, bounded and intersected with the reference's box in the child
+  // cell. The reference's box already bounds the triangle within the parent cell
+  // (rounded outward), so either bounds the triangle within the child cell; the
+  // whole triangle's part is looser only where the triangle reaches beyond the parent
+  // cell on another axis. The binned builds skip the cell (build_bench, bunny and
+  // spheres: 11-15% shorter medium builds, primary rays about 1.5% slower, 0.94 of
+  // kHigh's speed).
   ClipPolygon poly, half;
-  const double tol = clip_triangle(c.tris[r.prim], cell, poly);
+  const double tol = triangle_polygon(c.tris[r.prim], cell, poly);
+  if (c.clip_to_cell) clip_to_cell(cell, tol, poly);
   for (int side = 0; side < 2; ++side) {
     if (!box_is_valid(out[side])) continue;
     clip_half_space(poly, int(k), side == 0 ? double(p) + tol : double(p) - tol, side == 0 ? -1.0 : 1.0, half);
-    out[side] = box_intersection(out[side], rounded_bounds(half, tol));
+    out[side] = finite_box_intersection(out[side], rounded_bounds(half, tol));
   }
 }
 

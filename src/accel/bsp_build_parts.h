@@ -40,6 +40,12 @@ struct Context {
   BspBuildSettings settings;
   uint32_t max_depth;
   bool clip;  // clip straddling triangles to the child cells (perfect splits)
+  // Clip them to the whole cell too (kHigh), not only to the split plane (child_boxes).
+  bool clip_to_cell = false;
+  // More than one thread may run the build: large nodes build their children as
+  // separate tasks (build_pair). With one, the same tree is built in place, without
+  // the subtrees' copies.
+  bool threads = true;
 };
 
 // Where a node stands: its depth; how many splits in a row led to it without lowering
@@ -134,6 +140,12 @@ class SplitSearch {
     if (cost < found_.best.cost) found_.best = SplitChoice{true, axis_, p, cost, nl, nr};
     if (nl < n_ && nr < n_ && cost < found_.separating.cost) found_.separating = SplitChoice{true, axis_, p, cost, nl, nr};
   }
+  // The same for the planes of one axis at once: pos[0..count) ascending with
+  // pos[-1] readable (the plane before the first, or lo: equal neighbours count once),
+  // nl and nr their counts; count a multiple of 4, the padding planes at or above the
+  // cell's hi. In float (four planes per step): the binned builder's many small nodes
+  // spend most of their search here.
+  void consider_planes(const float* pos, const uint32_t* nl, const uint32_t* nr, int count);
   const SplitCandidates& found() const { return found_; }
 
  private:

@@ -14,7 +14,9 @@
 // thread count.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -36,6 +38,9 @@ namespace {
 constexpr int kMaxBins = 32;
 inline int bins_for(std::size_t n) { return n <= 32 ? 8 : n <= 256 ? 16 : kMaxBins; }
 
+// Nodes of at least this many references count into two sets of bins (find_split).
+constexpr std::size_t kTwoCountsRefs = 128;
+
 // Nodes of at least this many references count and partition in parallel chunks.
 constexpr std::size_t kParallelChunk = 16384;
 
@@ -49,15 +54,19 @@ struct BinCounts {
     }
   }
   void add(const BinCounts& o) {
-    for (int a = 0; a < 3; ++a)
+    for (int a = 0; a < 3; ++a) {
       for (int b = 0; b < bins; ++b) {
         lower[a][b] += o.lower[a][b];
         upper[a][b] += o.upper[a][b];
       }
+      bounds.lo[a] = std::min(bounds.lo[a], o.bounds.lo[a]);
+      bounds.hi[a] = std::max(bounds.hi[a], o.bounds.hi[a]);
+    }
   }
 
   int bins;
   uint32_t lower[3][kMaxBins], upper[3][kMaxBins];
+  Box3 bounds = empty_box();  // of the references counted
 };
 
 // The bin of coordinate x on an axis starting at lo with `scale` bins per unit, of
@@ -117,7 +126,7 @@ class BinnedBuilder {
       return;
     }
     const uint32_t pair = add_inner(out, node_index, split.axis, split.pos);
-    const bool parallel = n >= kParallelRefs;
+    const bool parallel = c_.threads && n >= kParallelRefs;
     if (parallel)
       std::vector<Ref>().swap(refs);  // free the parent's references before the subtrees
     else
@@ -151,20 +160,48 @@ class BinnedBuilder {
       const __m128 cell_lo = _mm_setr_ps(cell.lo[0], cell.lo[1], cell.lo[2], 0.0f);
       const __m128 scales = _mm_setr_ps(scale[0], scale[1], scale[2], 0.0f);
       const __m128 zero = _mm_setzero_ps(), top = _mm_set1_ps(last);
+      // One unaligned load of four floats: lo[3] and hi[0], or hi[3] and the prim
+      // field, within the Ref; the fourth lane is not used.
+      static_assert(offsetof(Ref, prim) == offsetof(Ref, box) + sizeof(Box3) && sizeof(Box3) == 24);
       auto bins_of = [&](const float* xyz) {
-        const __m128 x = _mm_setr_ps(xyz[0], xyz[1], xyz[2], 0.0f);
+        const __m128 x = _mm_loadu_ps(xyz);
         const __m128 f = _mm_mul_ps(_mm_sub_ps(x, cell_lo), scales);
         return _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(f, zero), top));
       };
-      for (std::size_t i = begin; i < end; ++i) {
-        const Box3& b = refs[i].box;
+      auto add_ref = [&](const Box3& b, BinCounts& to) {
         alignas(16) int32_t lo_bin[4], hi_bin[4];
         _mm_store_si128(reinterpret_cast<__m128i*>(lo_bin), bins_of(b.lo));
         _mm_store_si128(reinterpret_cast<__m128i*>(hi_bin), bins_of(b.hi));
         for (int a = 0; a < 3; ++a) {
-          ++bins.lower[a][lo_bin[a]];
-          ++bins.upper[a][hi_bin[a]];
+          ++to.lower[a][lo_bin[a]];
+          ++to.upper[a][hi_bin[a]];
         }
+      };
+      std::size_t i = begin;
+      if (end - begin >= kTwoCountsRefs) {
+        // Neighbouring references (spatially sorted) mostly fall into the same bins:
+        // alternating between two sets of counts halves the chains of increments of
+        // one counter that must wait for each other through memory.
+        BinCounts odd(bins.bins);
+        for (; i + 1 < end; i += 2) {
+          add_ref(refs[i].box, bins);
+          add_ref(refs[i + 1].box, odd);
+        }
+        bins.add(odd);
+      }
+      for (; i < end; ++i) add_ref(refs[i].box, bins);
+      // The references' bounds (the fourth lanes are not stored).
+      __m128 lo = _mm_set1_ps(std::numeric_limits<float>::infinity()), hi = _mm_sub_ps(_mm_setzero_ps(), lo);
+      for (i = begin; i < end; ++i) {
+        lo = _mm_min_ps(lo, _mm_loadu_ps(refs[i].box.lo));
+        hi = _mm_max_ps(hi, _mm_loadu_ps(refs[i].box.hi));
+      }
+      alignas(16) float lo_out[4], hi_out[4];
+      _mm_store_ps(lo_out, lo);
+      _mm_store_ps(hi_out, hi);
+      for (int a = 0; a < 3; ++a) {
+        bins.bounds.lo[a] = std::min(bins.bounds.lo[a], lo_out[a]);
+        bins.bounds.hi[a] = std::max(bins.bounds.hi[a], hi_out[a]);
       }
 #else
       for (std::size_t i = begin; i < end; ++i) {
@@ -173,11 +210,12 @@ class BinnedBuilder {
           ++bins.lower[a][bin_of(b.lo[a], cell.lo[a], scale[a], last)];
           ++bins.upper[a][bin_of(b.hi[a], cell.lo[a], scale[a], last)];
         }
+        box_grow(bins.bounds, b);
       }
 #endif
     };
     BinCounts bins(bin_count);
-    if (n < 2 * kParallelChunk) {
+    if (!c_.threads || n < 2 * kParallelChunk) {
       count(0, n, bins);
     } else {
       bins = tbb::parallel_reduce(
@@ -192,21 +230,32 @@ class BinnedBuilder {
           });
     }
     work += n;
+    // Planes j = 1 .. bins - 1 at pos[j - 1], pos[-1] = lo; the last slot pads the
+    // count to a multiple of 4 with the cell's hi (never inside).
+    alignas(16) float pos_with_lo[kMaxBins + 4];
+    alignas(16) uint32_t nl[kMaxBins], nr[kMaxBins];
+    float* pos = pos_with_lo + 4;
     for (uint32_t k = 0; k < 3; ++k) {
       const float lo = cell.lo[k], hi = cell.hi[k];
       if (!(lo < hi)) continue;
       search.begin_axis(k);
       const double width = (double(hi) - double(lo)) / bin_count;
-      uint64_t nl = 0, nr = n;
-      float prev = lo;
+      uint32_t left = 0, right = uint32_t(n);
+      pos[-1] = lo;
       for (int j = 1; j < bin_count; ++j) {
-        nl += bins.lower[k][j - 1];
-        nr -= bins.upper[k][j - 1];
-        const float p = float(double(lo) + width * j);
-        if (p == prev) continue;  // a cell a few floats wide: boundaries coincide
-        search.consider(p, nl, nr);
-        prev = p;
+        left += bins.lower[k][j - 1];
+        right -= bins.upper[k][j - 1];
+        pos[j - 1] = float(double(lo) + width * j);
+        nl[j - 1] = left;
+        nr[j - 1] = right;
       }
+      pos[bin_count - 1] = hi;
+      nl[bin_count - 1] = nr[bin_count - 1] = 0;
+      search.consider_planes(pos, nl, nr, bin_count);
+      // And the planes just outside the references' bounds: an empty cut there takes
+      // in one split what the bin boundaries approach over several levels.
+      search.consider(float_below(bins.bounds.lo[k]), 0, n);
+      search.consider(float_above(bins.bounds.hi[k]), n, 0);
     }
     return search.found();
   }
@@ -231,7 +280,7 @@ class BinnedBuilder {
       }
     };
     const std::size_t n = refs.size();
-    if (n < 2 * kParallelChunk) {
+    if (!c_.threads || n < 2 * kParallelChunk) {
       classify(0, n, child[0], child[1]);
     } else {
       const std::size_t chunks = (n + kParallelChunk - 1) / kParallelChunk;

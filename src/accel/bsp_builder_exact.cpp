@@ -114,7 +114,7 @@ class ExactBuilder {
     const std::size_t total = child[0].refs.size() + child[1].refs.size();
     const NodeState states[2] = {child_state(state, n, child[0].refs.size(), total),
                                  child_state(state, n, child[1].refs.size(), total)};
-    const bool parallel = n >= kParallelRefs;
+    const bool parallel = c_.threads && n >= kParallelRefs;
     build_pair(out, pair, parallel, [&](int side, Output& o, uint32_t index) {
       if (!parallel) return build(std::move(child[side]), cells[side], states[side], o, index, scratch);
       Scratch own;  // a task of its own: its own scratch space

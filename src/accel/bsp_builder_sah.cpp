@@ -8,7 +8,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "accel/bsp_build_parts.h"
 #include "math/box.h"
@@ -20,6 +22,12 @@ using bsp_build::Ref;
 
 // Primitives per chunk of the parallel pass that gathers the root's references.
 constexpr std::size_t kRootChunk = 65536;
+
+// Threads the build may use: the arena's, capped by a tbb::global_control.
+int build_threads() {
+  return std::min<int>(tbb::this_task_arena::max_concurrency(),
+                       int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+}
 
 bool triangle_is_finite(const TriangleVertices& t) {
   for (int a = 0; a < 3; ++a)
@@ -70,7 +78,8 @@ BspTree build_tree(const TriangleVertices* tris, const Box3* boxes, uint32_t cou
   if (max_depth == 0) max_depth = n > 0 ? uint32_t(8.0 + 1.3 * std::log2(double(n))) : 0u;
   max_depth = std::min(max_depth, BspTree::kMaxDepth - 2);
   const bsp_build::Context context{tris, settings, max_depth,
-                                   tris != nullptr && settings.clip_triangles && settings.quality != BuildQuality::kLow};
+                                   tris != nullptr && settings.clip_triangles && settings.quality != BuildQuality::kLow,
+                                   settings.quality == BuildQuality::kHigh, build_threads() > 1};
   bsp_build::NodeState root;
   root.budget = bsp_build::kDuplicationBudget;
   bsp_build::Output out;
