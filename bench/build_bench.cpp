@@ -5,7 +5,8 @@
 //               [--levels low,medium,high] [--no-trace] [--traversal-cost K]
 //
 // Meshes: the Stanford bunny of a Debian package (io/mesh_file.h kSystemBunnyPath, or
-// --mesh), and bumpy spheres (a UV sphere whose radius varies by 5%) of about 10^4,
+// --mesh), the two largest real models of a Debian package (kRealModels; not with
+// --quick), and bumpy spheres (a UV sphere whose radius varies by 5%) of about 10^4,
 // 10^5, 10^6 and 10^7 triangles (--max-triangles caps them; --quick stops at 10^5).
 // For each, each quality level (low, medium, high) and 1 and all threads: the best
 // wall time of --repeat builds of build_mesh_accel (the records and the tree, as
@@ -23,6 +24,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -236,6 +238,47 @@ double fitted_exponent(const std::vector<std::pair<double, double>>& points) {
   std::exit(2);
 }
 
+// The largest real models Debian ships (package openfoam-examples, installed by
+// tools/bootstrap.sh for `make bench`): CAD-like city blocks (400k triangles: long thin
+// and coplanar faces, axis-aligned walls) and a motorbike with its rider (332k).
+struct RealModel {
+  const char* name;
+  const char* path;  // gzip-compressed OBJ
+};
+constexpr RealModel kRealModels[] = {
+    {"buildings",
+     "/usr/share/doc/openfoam-examples/examples/incompressible/simpleFoam/windAroundBuildings/constant/triSurface/"
+     "buildings.obj.gz"},
+    {"motorbike", "/usr/share/doc/openfoam-examples/examples/resources/geometry/motorBike.obj.gz"},
+};
+
+// Loads a model, decompressed into out_dir by gzip; false (and a line saying why)
+// when the model is not installed or does not load.
+bool load_real_model(const RealModel& model, const std::string& out_dir, Mesh& m) {
+  if (FILE* f = std::fopen(model.path, "rb")) {
+    std::fclose(f);
+  } else {
+    std::printf("build_bench: no %s (%s; package openfoam-examples)\n", model.name, model.path);
+    return false;
+  }
+  const std::string obj = out_dir + "/" + model.name + ".obj";
+  const std::string command = std::string("gzip -dc '") + model.path + "' > '" + obj + "'";
+  if (std::system(command.c_str()) != 0) {
+    std::printf("build_bench: could not decompress %s\n", model.path);
+    return false;
+  }
+  bool loaded = true;
+  try {
+    coray::TriangleMeshData data = coray::load_obj_mesh(obj);
+    m = Mesh{model.name, std::move(data.positions), std::move(data.indices)};
+  } catch (const std::exception& e) {
+    std::printf("build_bench: %s does not load (%s)\n", model.name, e.what());
+    loaded = false;
+  }
+  std::remove(obj.c_str());
+  return loaded;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -271,6 +314,10 @@ int main(int argc, char** argv) {
     meshes.push_back(Mesh{"bunny", std::move(bunny.positions), std::move(bunny.indices)});
   } catch (const std::exception& e) {
     std::printf("build_bench: no bunny (%s); spheres only\n", e.what());
+  }
+  for (const RealModel& model : kRealModels) {
+    if (quick) break;
+    if (Mesh m; load_real_model(model, out, m)) meshes.push_back(std::move(m));
   }
   for (std::size_t n = 10'000; n <= max_triangles; n *= 10) meshes.push_back(bumpy_sphere(n));
 

@@ -22,7 +22,9 @@ APT_PACKAGES=(
 # assimp-testmodels: the Wuson of scenes/room.json (20.6 MB); povray, blender: the peers of
 # bench/peers/peer_bench.py, POV-Ray 3.7 and Cycles (on a bare Debian 12 with their
 # libraries: 161 packages, 158 MB to download, 589 MB installed).
-APT_BENCH_PACKAGES=(libembree-dev assimp-testmodels povray blender)
+# openfoam-examples: the largest real meshes Debian ships (buildings, 400k triangles;
+# motorbike, 332k; 36 MB to download), for bench/build_bench.cpp.
+APT_BENCH_PACKAGES=(libembree-dev assimp-testmodels povray blender openfoam-examples)
 PYTHON_MODULES=(cffi numpy pytest matplotlib setuptools wheel scikit_build_core auditwheel)   # import names = pip names here
 # import name:pip name where they differ: Dask distributed (coray.distributed, its
 # tests on a LocalCluster and bench/distributed_bench.py) and tqdm (its progress bar).
