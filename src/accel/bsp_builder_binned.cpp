@@ -4,7 +4,9 @@
 // per axis, the references' lower and upper bounds are counted into B equal bins of
 // the cell (bins_for); the B - 1 bin boundaries are the candidate planes, with
 // nl = #(lower bound's bin < j) and nr = #(upper bound's bin >= j), the exact counts up
-// to the float rounding of the bin index. A node costs O(n) instead of the exact
+// to the float rounding of the bin index; besides them, on each axis the planes
+// just outside the references' bounds (empty cuts, counts exact: 0 and n). Straddling
+// triangles are clipped to the split plane (child_boxes). A node costs O(n) instead of the exact
 // sweep's sorted events, and needs no events at all; the chosen plane's partition
 // is exact (closed cells as in the sweep: bsp_builder_exact.cpp).
 //
@@ -34,9 +36,12 @@ namespace coray::bsp_build {
 namespace {
 
 // Bins per axis: kMaxBins for large nodes, fewer for small ones, where the sweep over
-// the bins would cost more than the counting (make bench: build_bench).
+// the bins would cost more than the counting (make bench: build_bench). Small nodes
+// mostly cut empty space, which the planes at the references' bounds do exactly: 4
+// bins up to 32 references instead of 8 took 9% fewer instructions (callgrind, bunny)
+// for the same primary-ray speed.
 constexpr int kMaxBins = 32;
-inline int bins_for(std::size_t n) { return n <= 32 ? 8 : n <= 256 ? 16 : kMaxBins; }
+inline int bins_for(std::size_t n) { return n <= 32 ? 4 : n <= 256 ? 16 : kMaxBins; }
 
 // Nodes of at least this many references count into two sets of bins (find_split).
 constexpr std::size_t kTwoCountsRefs = 128;
@@ -163,15 +168,20 @@ class BinnedBuilder {
       // One unaligned load of four floats: lo[3] and hi[0], or hi[3] and the prim
       // field, within the Ref; the fourth lane is not used.
       static_assert(offsetof(Ref, prim) == offsetof(Ref, box) + sizeof(Box3) && sizeof(Box3) == 24);
-      auto bins_of = [&](const float* xyz) {
-        const __m128 x = _mm_loadu_ps(xyz);
+      auto bins_of = [&](__m128 x) {
         const __m128 f = _mm_mul_ps(_mm_sub_ps(x, cell_lo), scales);
         return _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(f, zero), top));
       };
+      // The references' bounds on the way (the fourth lanes are not stored).
+      __m128 bound_lo = _mm_set1_ps(std::numeric_limits<float>::infinity());
+      __m128 bound_hi = _mm_sub_ps(_mm_setzero_ps(), bound_lo);
       auto add_ref = [&](const Box3& b, BinCounts& to) {
+        const __m128 lo = _mm_loadu_ps(b.lo), hi = _mm_loadu_ps(b.hi);
+        bound_lo = _mm_min_ps(bound_lo, lo);
+        bound_hi = _mm_max_ps(bound_hi, hi);
         alignas(16) int32_t lo_bin[4], hi_bin[4];
-        _mm_store_si128(reinterpret_cast<__m128i*>(lo_bin), bins_of(b.lo));
-        _mm_store_si128(reinterpret_cast<__m128i*>(hi_bin), bins_of(b.hi));
+        _mm_store_si128(reinterpret_cast<__m128i*>(lo_bin), bins_of(lo));
+        _mm_store_si128(reinterpret_cast<__m128i*>(hi_bin), bins_of(hi));
         for (int a = 0; a < 3; ++a) {
           ++to.lower[a][lo_bin[a]];
           ++to.upper[a][hi_bin[a]];
@@ -190,15 +200,9 @@ class BinnedBuilder {
         bins.add(odd);
       }
       for (; i < end; ++i) add_ref(refs[i].box, bins);
-      // The references' bounds (the fourth lanes are not stored).
-      __m128 lo = _mm_set1_ps(std::numeric_limits<float>::infinity()), hi = _mm_sub_ps(_mm_setzero_ps(), lo);
-      for (i = begin; i < end; ++i) {
-        lo = _mm_min_ps(lo, _mm_loadu_ps(refs[i].box.lo));
-        hi = _mm_max_ps(hi, _mm_loadu_ps(refs[i].box.hi));
-      }
       alignas(16) float lo_out[4], hi_out[4];
-      _mm_store_ps(lo_out, lo);
-      _mm_store_ps(hi_out, hi);
+      _mm_store_ps(lo_out, bound_lo);
+      _mm_store_ps(hi_out, bound_hi);
       for (int a = 0; a < 3; ++a) {
         bins.bounds.lo[a] = std::min(bins.bounds.lo[a], lo_out[a]);
         bins.bounds.hi[a] = std::max(bins.bounds.hi[a], hi_out[a]);
