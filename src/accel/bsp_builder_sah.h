@@ -10,7 +10,8 @@
 // Cells are CLOSED: every primitive that touches a cell in exact arithmetic
 // (including one that only touches its boundary, or lies in a split plane) is
 // referenced by that cell's leaf. Clipped bounds are computed in double and
-// rounded outward, so float error never drops a primitive from a cell.
+// rounded outward (kHigh), or in float and widened by a bound on its error
+// (kMedium), so float error never drops a primitive from a cell.
 //
 // Bounds, whatever the input: depth <= max_depth (8 + 1.3 log2 N by default, at most
 // BspTree::kMaxDepth - 2); references <= kDuplicationBudget (3) N; a leaf holds more
@@ -36,8 +37,8 @@ namespace coray {
 // How much build time buys traversal speed (the C API's CorayBuildQuality):
 //   kLow:    binned SAH, straddling triangles not clipped to the child cells (for
 //            geometry rebuilt often: dynamic meshes, top levels);
-//   kMedium: binned SAH with perfect splits (straddling triangles clipped), the
-//            default;
+//   kMedium: binned SAH with perfect splits (straddling triangles clipped to the
+//            split plane), the default;
 //   kHigh:   the exact O(N log N) event sweep with perfect splits at every node (for
 //            static scenes).
 // Handing the small nodes of kMedium to the exact sweep was measured (build_bench,
