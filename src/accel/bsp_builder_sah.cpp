@@ -29,10 +29,19 @@ int build_threads() {
                        int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
 }
 
-bool triangle_is_finite(const TriangleVertices& t) {
-  for (int a = 0; a < 3; ++a)
-    if (!std::isfinite(t.v0[a]) || !std::isfinite(t.v1[a]) || !std::isfinite(t.v2[a])) return false;
-  return true;
+// The bounds of a triangle; false when a coordinate is not finite (x * 0 is 0 for a
+// finite x and NaN for an infinite or NaN one: one test for all nine).
+bool finite_triangle_bounds(const TriangleVertices& t, Box3& b) {
+  const float* v[3] = {t.v0, t.v1, t.v2};
+  float zero = 0.0f;
+  for (int a = 0; a < 3; ++a) {
+    const float x = v[0][a], y = v[1][a], z = v[2][a];
+    zero += x * 0.0f + y * 0.0f + z * 0.0f;
+    const float lo = x < y ? x : y, hi = x > y ? x : y;
+    b.lo[a] = z < lo ? z : lo;
+    b.hi[a] = z > hi ? z : hi;
+  }
+  return zero == 0.0f;
 }
 
 BspTree build_tree(const TriangleVertices* tris, const Box3* boxes, uint32_t count, const BspBuildSettings& settings,
@@ -48,16 +57,15 @@ BspTree build_tree(const TriangleVertices* tris, const Box3* boxes, uint32_t cou
     for (uint32_t i = begin; i < end; ++i) {
       Box3 b;
       if (tris) {
-        if (!triangle_is_finite(tris[i])) continue;
-        b = empty_box();
-        box_grow(b, tris[i].v0);
-        box_grow(b, tris[i].v1);
-        box_grow(b, tris[i].v2);
+        if (!finite_triangle_bounds(tris[i], b)) continue;
       } else {
         b = boxes[i];
+        if (!box_is_valid(b) || !box_is_finite(b)) continue;
       }
-      if (!box_is_valid(b) || !box_is_finite(b)) continue;
-      box_grow(part_bounds[c], b);
+      for (int a = 0; a < 3; ++a) {  // finite bounds: plain comparisons, not fmin / fmax calls
+        part_bounds[c].lo[a] = b.lo[a] < part_bounds[c].lo[a] ? b.lo[a] : part_bounds[c].lo[a];
+        part_bounds[c].hi[a] = b.hi[a] > part_bounds[c].hi[a] ? b.hi[a] : part_bounds[c].hi[a];
+      }
       parts[c].push_back(Ref{b, i});
     }
   });
