@@ -9,7 +9,9 @@
 
 #include <tbb/global_control.h>
 
+#include "accel/bsp_build_parts.h"
 #include "accel/bsp_builder_sah.h"
+#include "math/box.h"
 // CMocka last: its fail() macro must not meet the standard headers.
 #include "test_util.h"
 
@@ -220,6 +222,102 @@ void bsp_random_soup_valid_and_conservative(void** state) {
     check_tree(tree, uint32_t(t.size()));
     check_conservative(tree, t, false);
   }
+}
+
+// Long thin triangles crossing many cells, far from the origin (x near 2^17, where
+// a float's unit in the last place is 2^-6): the medium level splits straddling
+// triangles in float with a bound on the rounding (bsp_build_parts.cpp), and every
+// point of each triangle must still reach a leaf that holds it. Vertices on the 2^-2
+// grid, so the test points (sixteenths of the edges) are exact floats.
+void bsp_far_long_triangles_conservative(void** state) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> cell(-160, 160), len(40, 200), off(-4, 4);
+  std::vector<TriangleVertices> t(3000);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    TriangleVertices& x = t[i];
+    const float base[3] = {131072.0f + 0.25f * float(cell(rng)), 0.25f * float(cell(rng)), 0.25f * float(cell(rng))};
+    const int axis = int(i % 3);
+    for (int a = 0; a < 3; ++a) {
+      x.v0[a] = base[a];
+      x.v1[a] = base[a] + 0.25f * float(off(rng)) + (a == axis ? 0.25f * float(len(rng)) : 0.0f);
+      x.v2[a] = base[a] + 0.25f * float(off(rng));
+    }
+  }
+  for (BuildQuality q : kLevels) {
+    BspBuildStats st;
+    BspTree tree = build_bsp_triangles(t.data(), uint32_t(t.size()), at_level(q), &st);
+    check_tree(tree, uint32_t(t.size()));
+    assert_true(st.ref_count > t.size());  // straddling triangles were split
+    check_conservative(tree, t, true);
+  }
+}
+
+// The medium level's split of a straddling triangle (child_boxes without the cell
+// clip: float arithmetic widened by a bound on its error) holds each side's exact
+// part: the vertices on that side and the edges' crossing points, computed in
+// double. Triangles of every size and place, planes through them.
+void bsp_split_bounds_hold_the_exact_parts(void** state) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1, 1), unit(0, 1);
+  const float scales[4] = {1.0f, 1e3f, 1e5f, 1e7f};
+  BspBuildSettings settings;
+  const TriangleVertices* tris = nullptr;
+  TriangleVertices tri;
+  uint32_t checked = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const float scale = scales[trial % 4], size = scale * std::pow(10.0f, -3.0f * unit(rng));
+    const float c[3] = {scale * u(rng), scale * u(rng), scale * u(rng)};
+    float* v[3] = {tri.v0, tri.v1, tri.v2};
+    for (auto* x : v)
+      for (int a = 0; a < 3; ++a) x[a] = c[a] + size * u(rng);
+    Box3 box = empty_box();
+    for (auto* x : v) box_grow(box, x);
+    const uint32_t k = uint32_t(trial % 3);
+    if (!(box.lo[k] < box.hi[k])) continue;
+    const float p = box.lo[k] + unit(rng) * (box.hi[k] - box.lo[k]);
+    if (!(p > box.lo[k] && p < box.hi[k])) continue;
+    tris = &tri;
+    const bsp_build::Context context{tris, settings, 40, true, false, false};
+    const Box3 cell = {{-2 * scale, -2 * scale, -2 * scale}, {2 * scale, 2 * scale, 2 * scale}};
+    Box3 cells[2] = {cell, cell};
+    cells[0].hi[k] = p;
+    cells[1].lo[k] = p;
+    Box3 out[2];
+    bsp_build::child_boxes(context, bsp_build::Ref{box, 0}, cell, cells, k, p, out);
+    // The exact parts, in double.
+    double lo[2][3], hi[2][3];
+    for (int side = 0; side < 2; ++side)
+      for (int a = 0; a < 3; ++a) lo[side][a] = INFINITY, hi[side][a] = -INFINITY;
+    auto grow = [&](int side, const double x[3]) {
+      for (int a = 0; a < 3; ++a) lo[side][a] = std::min(lo[side][a], x[a]), hi[side][a] = std::max(hi[side][a], x[a]);
+    };
+    for (auto* x : v) {
+      const double d[3] = {x[0], x[1], x[2]};
+      if (x[k] <= p) grow(0, d);
+      if (x[k] >= p) grow(1, d);
+    }
+    for (int i = 0; i < 3; ++i) {
+      const float* a = v[i];
+      const float* b = v[(i + 1) % 3];
+      if (!((a[k] < p && b[k] > p) || (a[k] > p && b[k] < p))) continue;
+      const double s = (double(p) - a[k]) / (double(b[k]) - a[k]);
+      double x[3];
+      for (int ax = 0; ax < 3; ++ax) x[ax] = a[ax] + s * (double(b[ax]) - a[ax]);
+      x[k] = p;
+      grow(0, x);
+      grow(1, x);
+    }
+    for (int side = 0; side < 2; ++side)
+      for (int a = 0; a < 3; ++a) {
+        if (!(double(out[side].lo[a]) <= lo[side][a] && double(out[side].hi[a]) >= hi[side][a])) {
+          fprintf(stderr, "trial %d side %d axis %d: [%a, %a] misses [%a, %a]\n", trial, side, a, out[side].lo[a],
+                  out[side].hi[a], lo[side][a], hi[side][a]);
+          fail();
+        }
+      }
+    ++checked;
+  }
+  assert_true(checked > 15000);
 }
 
 void bsp_sphere_valid_and_conservative(void** state) {
@@ -455,6 +553,8 @@ int main(void) {
       cmocka_unit_test(bsp_empty_input_gives_empty_leaf),
       cmocka_unit_test(bsp_single_triangle),
       cmocka_unit_test(bsp_random_soup_valid_and_conservative),
+      cmocka_unit_test(bsp_far_long_triangles_conservative),
+      cmocka_unit_test(bsp_split_bounds_hold_the_exact_parts),
       cmocka_unit_test(bsp_sphere_valid_and_conservative),
       cmocka_unit_test(bsp_axis_aligned_box_faces),
       cmocka_unit_test(bsp_pathological_coincident),
