@@ -1035,7 +1035,8 @@ CORAY_API CorayStatus coray_material_get(CorayMaterial material, CorayMaterialDe
 typedef enum CorayLightType {
   CORAY_LIGHT_OMNI = 0,     /* uniform point source: I = intensity (cd) */
   CORAY_LIGHT_SPOT = 1,     /* cone about direction, smooth edge inner..outer angle */
-  CORAY_LIGHT_PARALLEL = 2, /* distant source along direction; intensity in lux */
+  CORAY_LIGHT_PARALLEL = 2, /* distant source along direction; intensity in lux; a disk
+                               of angular_radius (the sun) or a point (0) */
   CORAY_LIGHT_DIRECTED = 3, /* cosine lobe: I = intensity * cos^exponent */
   CORAY_LIGHT_LINEAR = 4,   /* segment position .. position + edge_u of isotropic elements;
                                intensity = candela of the whole segment */
@@ -1069,6 +1070,17 @@ typedef enum CorayLightType {
  * size away it is the fastest count to a 0.5% error at one pixel sample. A pixel's
  * samples and the light's are stratified together, so with samples_per_pixel = 4
  * about 4 light samples give the same error.
+ * Parallel lights with angular_radius r > 0 (the sun, coray_light_create_sun()) are a
+ * disk of half-angle r about -direction instead of one direction: soft shadows whose
+ * penumbra is the disk's width (2 r times the distance to the occluding edge, across
+ * the beam). The disk's luminance follows the linear limb-darkening law
+ * L(mu) = L0 (1 - limb_darkening (1 - mu)) (mu: the cosine at the source's surface),
+ * with L0 = intensity / (pi sin^2 r (1 - limb_darkening / 3)), so a surface facing it
+ * still receives intensity lux and any surface with the whole disk above its horizon
+ * intensity cos(theta). It is estimated with `samples` directions per shading point,
+ * uniform in the disk's solid angle and stratified as the area lights' are
+ * (docs/rendering.md, section The sun's disk); r = 0 (the default) is the exact
+ * parallel light of one direction and one shadow ray, at its old cost.
  * Goniometric lights (type C photometry, docs/ies.md): I(direction) = intensity x the
  * web's candela, bilinear between its angles, times the lamp-tilt factor of a
  * TILT=INCLUDE file. `direction` is where the luminaire's nadir (vertical angle 0)
@@ -1093,20 +1105,34 @@ typedef struct CorayLightDesc {
   uint32_t samples;          /* points per shading point, 1..4096, stratified; default 16 */
   /* Goniometric lights (appended in 0.1). */
   float up[3];               /* the world's up, for the lamp tilt; default (0,1,0) */
+  /* Parallel lights (appended: a shorter struct_size gets the defaults, 0 and 0; other
+     types ignore both). */
+  float angular_radius;      /* the disk's half-angle in radians, [0, pi/2); 0: a point
+                                (one direction); the sun's is 0.2666 deg = 0.004653 rad;
+                                with r > 0 `samples` applies */
+  float limb_darkening;      /* u of the linear law L(mu) = L0 (1 - u (1 - mu)), [0, 1];
+                                0: a uniform disk (default); 0.6 is the grey-atmosphere
+                                (Eddington) law I(mu) = (2 + 3 mu) / 5, near the sun's
+                                measured darkening in the visible (Neckel and Labs
+                                1994, Solar Physics 153, fit it per wavelength) */
 } CorayLightDesc;
 
 /** coray_light_desc_init — fill *desc with the defaults of type (100 cd, white,
- * position 0, direction -z, spot 0.3/0.5 rad, exponent 1; goniometric: intensity 1,
- * direction -y, edge_u +x).
+ * position 0, direction -z, spot 0.3/0.5 rad, exponent 1, angular_radius 0 and
+ * limb_darkening 0; goniometric: intensity 1, direction -y, edge_u +x).
  * Filled within desc->struct_size as set by the caller (see "Descriptors" above).
  * NULL: no-op. Thread-safe. */
 CORAY_API void coray_light_desc_init(CorayLightType type, CorayLightDesc* desc);
 
 /**
  * coray_light_create — CONSTRUCTOR (desc NULL: an omni light with the defaults).
+ * The caller owns the one reference returned (coray_release()). Thread-safe.
  * Errors: CORAY_ERROR_INVALID_ARGUMENT naming the bad field ("inner_angle = 0.3 rad
  * (...) is outside [0, outer_angle = 0.2 rad (...)]", "direction = (0, 0, 0) must be
- * non-zero"), or desc->struct_size < 8.
+ * non-zero"; for a parallel light "angular_radius = -0.1 rad (-5.73 deg) is outside
+ * [0, pi/2)", likewise for r >= pi/2 and NaN, "limb_darkening = 1.5 is outside
+ * [0, 1]", and with r > 0 "samples = 0 is outside [1, 4096]"), or
+ * desc->struct_size < 8.
  */
 CORAY_API CorayStatus coray_light_create(CorayDevice device, const CorayLightDesc* desc,
                                          CorayLight* out_light);
@@ -1512,7 +1538,7 @@ CORAY_API CorayStatus coray_scene_set_environment(CorayScene scene, CorayTexture
 /**
  * Where, when and how the scene is oriented (coray_daylight_desc_init(): 2000-01-01
  * 12:00 UTC at (0, 0), standard atmosphere, turbidity 3, black ground, up +Y, north
- * -Z, a 256 x 128 sky sampled 64 times). Local time = UTC + timezone_hours (no
+ * -Z, a 256 x 128 sky sampled 64 times, the sun a uniform disk of 0.26645 deg). Local time = UTC + timezone_hours (no
  * daylight-saving lookup). Latitude north positive, longitude east positive, degrees.
  * The sun position is the NREL SPA (+-0.0003 degrees); the sun's illuminance follows
  * the air mass (Kasten-Young); the sky is Preetham et al. 1999 (docs/natural_light.md).
@@ -1533,6 +1559,13 @@ typedef struct CorayDaylightDesc {
   float north[3];             /* geographic north in the scene, perpendicular to up */
   uint32_t sky_width, sky_height; /* the baked sky panorama, 8..8192 x 4..4096 */
   uint32_t sky_samples;       /* environment importance samples, 1..4096 */
+  /* Appended (a shorter struct_size gets the defaults): the sun light's disk
+     (CorayLightDesc angular_radius and limb_darkening, for coray_light_create_sun()). */
+  double sun_angular_radius_degrees; /* [0, 90); default 0.26645, the sun's mean apparent
+                                        radius (it varies +-1.7% over the year); 0: a
+                                        parallel light of one direction (hard shadows) */
+  double sun_limb_darkening;  /* [0, 1], the linear law's u; default 0 (uniform); 0.6 is
+                                 the sun in the visible (see CorayLightDesc) */
 } CorayDaylightDesc;
 
 /** What a daylight desc gives: the sun position and the illuminances. */
@@ -1562,9 +1595,18 @@ CORAY_API CorayStatus coray_daylight_compute(const CorayDaylightDesc* desc, Cora
 
 /**
  * coray_light_create_sun — CONSTRUCTOR: the sun of desc as a parallel light
- * (direction = -to_sun, intensity = sun_illuminance_lux, white). At night its
- * intensity is 0. Attach it like any light.
- * Errors: as coray_daylight_compute().
+ * (direction = -to_sun, intensity = sun_illuminance_lux, white) with the sun's disk:
+ * angular_radius = desc->sun_angular_radius_degrees in radians (by default the real
+ * sun's, 0.26645 deg = 0.0046505 rad: soft shadows whose penumbra is 0.0093 times the
+ * distance from the occluding edge, across the beam), limb_darkening =
+ * desc->sun_limb_darkening, and the default 16 samples per shading point
+ * (coray_light_set() changes them; sun_angular_radius_degrees = 0 gives the old hard
+ * shadows of one direction at the cost of one shadow ray). At night its intensity is
+ * 0. Attach it like any light. The caller owns the one reference returned.
+ * Thread-safe.
+ * Errors: as coray_daylight_compute(), and CORAY_ERROR_INVALID_ARGUMENT naming
+ *   "sun_angular_radius_degrees = 90 is outside [0, 90)" (also NaN) or
+ *   "sun_limb_darkening = 2 is outside [0, 1]".
  */
 CORAY_API CorayStatus coray_light_create_sun(CorayDevice device, const CorayDaylightDesc* desc,
                                              CorayLight* out_light);

@@ -35,6 +35,8 @@ DaylightParams daylight_params_from_c(const CorayDaylightDesc* desc) {
   p.sky_width = int(std::min<uint32_t>(d.sky_width, 1u << 30));
   p.sky_height = int(std::min<uint32_t>(d.sky_height, 1u << 30));
   p.sky_samples = d.sky_samples;
+  p.sun_angular_radius_degrees = d.sun_angular_radius_degrees;
+  p.sun_limb_darkening = d.sun_limb_darkening;
   if (std::string problem = check_daylight(p); !problem.empty())
     fail(CORAY_ERROR_INVALID_ARGUMENT, "desc: %s", problem.c_str());
   return p;
@@ -56,6 +58,8 @@ extern "C" CORAY_API void coray_daylight_desc_init(CorayDaylightDesc* desc) {
     std::memcpy(d.north, p.north, sizeof d.north);
     d.sky_width = uint32_t(p.sky_width), d.sky_height = uint32_t(p.sky_height);
     d.sky_samples = p.sky_samples;
+    d.sun_angular_radius_degrees = p.sun_angular_radius_degrees;
+    d.sun_limb_darkening = p.sun_limb_darkening;
   });
 }
 

@@ -52,7 +52,8 @@ const FieldSpan kLightFields[] = {
     CORAY_FIELD(CorayLightDesc, outer_angle), CORAY_FIELD(CorayLightDesc, exponent),
     CORAY_FIELD(CorayLightDesc, edge_u),      CORAY_FIELD(CorayLightDesc, edge_v),
     CORAY_FIELD(CorayLightDesc, radius),      CORAY_FIELD(CorayLightDesc, samples),
-    CORAY_FIELD(CorayLightDesc, up),
+    CORAY_FIELD(CorayLightDesc, up),          CORAY_FIELD(CorayLightDesc, angular_radius),
+    CORAY_FIELD(CorayLightDesc, limb_darkening),
 };
 const FieldSpan kCameraFields[] = {
     CORAY_FIELD(CorayCameraDesc, type),    CORAY_FIELD(CorayCameraDesc, position),
@@ -202,6 +203,8 @@ LightParams light_params_from_desc(const CorayLightDesc& input) {
   p.radius = d.radius;
   p.samples = d.samples;
   copy3(p.up, d.up);
+  p.angular_radius = d.angular_radius;
+  p.limb_darkening = d.limb_darkening;
   return p;
 }
 
@@ -220,6 +223,8 @@ void light_desc_from_params(const LightParams& p, CorayLightDesc* out) {
   d.radius = p.radius;
   d.samples = p.samples;
   copy3(d.up, p.up);
+  d.angular_radius = p.angular_radius;
+  d.limb_darkening = p.limb_darkening;
   copy_fields(*out, d, out->struct_size, kLightFields);
 }
 

@@ -1,4 +1,6 @@
-// Area lights (kRectangle, kDisk, kLinear; lights.h) for a packet of shading points:
+// Area lights (kRectangle, kDisk, kLinear; lights.h), and parallel lights with a disk
+// (angular_radius > 0, the sun: light/sun_disk_sampling.h, directions uniform in the
+// disk's cone, distance +inf), for a packet of shading points:
 // AreaLightSampler sets up one light for the W points once, then sample(su, sv) gives
 // one of `count` stratified points per lane as a LightSample. The estimate of the
 // illuminance is the sum over the count samples of scale * cos(theta) * visibility,
@@ -80,6 +82,7 @@
 #include "light/lights.h"
 #include "light/point_light_eval.h"
 #include "light/spherical_rectangle.h"
+#include "light/sun_disk_sampling.h"
 #include "math/sampling_packet.h"
 
 CORAY_ISA_BEGIN
@@ -123,7 +126,8 @@ class AreaLightSampler {
  public:
   using V = vfloat<W>;
 
-  // light: finalized, an area type; p: the lanes' points; active: the lanes to light.
+  // light: finalized, light_is_sampled() (an area type or a sun disk); p: the lanes'
+  // points; active: the lanes to light.
   AreaLightSampler(const LightParams& light, const Vec3P<W>& p, const vmask<W>& active)
       : light_(light), p_(p), count_(float(light.samples)) {
     using namespace area_light_detail;
@@ -131,7 +135,11 @@ class AreaLightSampler {
     solid_ = vmask<W>(false);
     scale_solid_ = V(0.0f);
     const bool exact_only = light.area_sampling == AreaSampling::kArea;
-    if (light.type == LightType::kLinear) {
+    if (light.type == LightType::kParallel) {
+      sun_ = sun_disk_frame(light);
+      scale_solid_ = V(sun_.weight / count_);
+      solid_ = mask_;
+    } else if (light.type == LightType::kLinear) {
       const float len = length3(light.edge_u);
       for (int a = 0; a < 3; ++a) t_[a] = light.edge_u[a] / len;
       length_ = len;
@@ -175,6 +183,15 @@ class AreaLightSampler {
   LightSample<W> sample(const V& su, const V& sv) const {
     LightSample<W> s;
     s.mask = mask_;
+    if (light_.type == LightType::kParallel) {
+      V profile;
+      sample_sun_disk<W>(sun_, su, sv, s.wi, profile);
+      s.distance = V::pos_inf();
+      const V scale = scale_solid_ * profile;
+      s.mask &= scale > V(0.0f);
+      s.scale = select(s.mask, scale, V(0.0f));
+      return s;
+    }
     Vec3P<W> to_light = Vec3P<W>::splat(0.0f);
     if (any(area_)) to_light = area_point(su, sv) - p_;
     V scale = scale_solid_;
@@ -204,8 +221,8 @@ class AreaLightSampler {
     return s;
   }
 
-  // The lanes sampled by solid angle (subtended angle for the segment); the others
-  // of the active ones by area.
+  // The lanes sampled by solid angle (subtended angle for the segment; every lane of a
+  // sun disk); the others of the active ones by area.
   const vmask<W>& solid_angle_lanes() const { return solid_; }
 
  private:
@@ -256,6 +273,7 @@ class AreaLightSampler {
   float ex_[3] = {}, ey_[3] = {}, ez_[3] = {};  // the light's frame; ez_: the emitting side (not linear)
   SphericalRectangle<W> sr_;                    // rectangle
   DiskPolar<W> disk_;                           // disk
+  SunDiskFrame sun_;                            // parallel (a sun disk)
   // linear
   float t_[3] = {}, length_ = 0.0f;
   Vec3P<W> foot_;

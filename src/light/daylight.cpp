@@ -36,6 +36,10 @@ std::string check_daylight(const DaylightParams& p) {
            " is outside 8..8192 x 4..4096";
   if (!(p.sky_samples >= 1 && p.sky_samples <= 4096))
     return "sky_samples = " + std::to_string(p.sky_samples) + " is outside [1, 4096]";
+  if (!(p.sun_angular_radius_degrees >= 0.0 && p.sun_angular_radius_degrees < 90.0))
+    return "sun_angular_radius_degrees = " + number_text(p.sun_angular_radius_degrees) + " is outside [0, 90)";
+  if (!(p.sun_limb_darkening >= 0.0 && p.sun_limb_darkening <= 1.0))
+    return "sun_limb_darkening = " + number_text(p.sun_limb_darkening) + " is outside [0, 1]";
   return "";
 }
 
@@ -56,6 +60,10 @@ Daylight make_daylight(const DaylightParams& p) {
   sun_params.earth_sun_distance_au = d.position.earth_sun_distance_au;
   d.sun_normal_lux = sun_normal_illuminance_lux(d.position.elevation, sun_params);
   d.sun = sun_parallel_light(d.to_sun, d.sun_normal_lux);
+  // Below pi/2 in float too (check_light's bound) for radii within rounding of 90 deg.
+  d.sun.angular_radius = std::min(float(p.sun_angular_radius_degrees * (3.14159265358979323846 / 180.0)),
+                                  std::nextafter(float(3.14159265358979323846 / 2), 0.0f));
+  d.sun.limb_darkening = float(p.sun_limb_darkening);
   if (d.position.elevation < 0.0) return d;  // night: no sky
 
   SkyParams sky;

@@ -36,9 +36,14 @@ struct DaylightParams {
   int sky_width = 256;             // the baked panorama, 8..8192 x 4..4096 texels
   int sky_height = 128;
   uint32_t sky_samples = 64;       // environment importance samples per shading point
+  // The sun light's disk (LightParams::angular_radius, limb_darkening): the mean
+  // apparent radius (kSunAngularRadiusRad, 0.26645 deg) by default; 0: a point.
+  double sun_angular_radius_degrees = kSunAngularRadiusRad * 180.0 / 3.14159265358979323846;  // [0, 90)
+  double sun_limb_darkening = 0.0;  // [0, 1]
 };
 
 // "" when valid, else the first problem named ("turbidity = 12 is outside [1.7, 10]",
+// "sun_angular_radius_degrees = 90 is outside [0, 90)",
 // "north = (0, 1, 0) is not perpendicular to up = (0, 1, 0)", a SunPositionInput
 // field).
 std::string check_daylight(const DaylightParams& params);
@@ -47,7 +52,7 @@ struct Daylight {
   SunPosition position;                 // zenith, azimuth, ... (sun frame)
   std::array<double, 3> to_sun{0, 1, 0};  // unit, scene axes
   double sun_normal_lux = 0.0;          // on a surface facing the sun; 0 at night
-  LightParams sun;                      // parallel, intensity = sun_normal_lux
+  LightParams sun;                      // parallel, intensity = sun_normal_lux, the params' disk
   std::shared_ptr<const EnvironmentLight> sky;  // null at night
   // The sky's illuminance on a horizontal surface (lux): the integral of its
   // radiance times cos over the upper hemisphere of the baked map; 0 at night.

@@ -70,11 +70,18 @@ std::string check_light(const LightParams& light) {
       return "inner_angle = " + light_angle_text(light.inner_angle) + " is outside [0, outer_angle = " +
              light_angle_text(light.outer_angle) + "]";
   }
+  if (light.type == LightType::kParallel) {
+    // [0, pi/2): a cone of half-angle 90 degrees or more is no disk of a distant source.
+    if (!(light.angular_radius >= 0.0f && light.angular_radius < float(std::numbers::pi / 2)))
+      return "angular_radius = " + light_angle_text(light.angular_radius) + " is outside [0, pi/2)";
+    if (!(light.limb_darkening >= 0.0f && light.limb_darkening <= 1.0f))
+      return "limb_darkening = " + number_text(light.limb_darkening) + " is outside [0, 1]";
+  }
   if (!(light.exponent >= 0.0f && light.exponent <= 1.0e4f))
     return "exponent = " + number_text(light.exponent) + " is outside [0, 10000]";
+  if (light_is_sampled(light) && !(light.samples >= 1 && light.samples <= 4096))
+    return "samples = " + std::to_string(light.samples) + " is outside [1, 4096]";
   if (light_is_area(light.type)) {
-    if (!(light.samples >= 1 && light.samples <= 4096))
-      return "samples = " + std::to_string(light.samples) + " is outside [1, 4096]";
     if (!light_vector_finite(light.edge_u)) return "edge_u = " + vector_text(light.edge_u) + " is not finite";
     if (!light_vector_finite(light.edge_v)) return "edge_v = " + vector_text(light.edge_v) + " is not finite";
     const float* u = light.edge_u;

@@ -16,7 +16,16 @@
 //              cos(inner_angle), cos(angle to the axis)) (pbrt-v4's falloff): full
 //              inside the inner half-angle, zero outside the outer one.
 //   kParallel  a distant source (like the sun): light travels along `direction`,
-//              E = intensity * cos(theta), no fall-off, no position.
+//              E = intensity * cos(theta), no fall-off, no position. With
+//              angular_radius r > 0 it is a disk of half-angle r about -direction
+//              (the sun: 0.2666 deg) of luminance L(mu) = L0 (1 - u (1 - mu)),
+//              u = limb_darkening (the linear limb-darkening law; mu the cosine at
+//              the source's surface, sqrt(1 - (sin gamma / sin r)^2) at angle gamma
+//              from the disk's centre), L0 = intensity / (pi sin^2 r (1 - u / 3)), so
+//              that the illuminance facing it is still `intensity` (and on a plane
+//              with the whole disk above it still intensity * cos(theta)): soft
+//              shadows with penumbrae of the disk's width, sampled with `samples`
+//              directions per shading point (light/sun_disk_sampling.h).
 //   kDirected  a cosine lobe about `direction`: I = intensity * max(0, cos)^exponent.
 //   kLinear    a segment from `position` to `position + edge_u` made of isotropic
 //              elements (a thin tube seen from afar): `intensity` is the candela of
@@ -93,6 +102,8 @@ struct LightParams {
   uint32_t samples = 16;                    // area lights: points per shading point, 1..4096
   AreaSampling area_sampling = AreaSampling::kSolidAngle;  // area lights (internal, see above)
   float up[3] = {0.0f, 1.0f, 0.0f};         // goniometric: world up, for the lamp tilt
+  float angular_radius = 0.0f;              // parallel: the disk's half-angle, radians, [0, pi/2); 0: a point
+  float limb_darkening = 0.0f;              // parallel with a disk: u of the linear law, [0, 1]
   std::shared_ptr<const Photometry> photometry;  // goniometric: required
 
   // Derived by finalize_light() for the kernels (goniometric): the rotation
@@ -101,6 +112,17 @@ struct LightParams {
   LuminaireFrame frame;
   GoniometricView view;
 };
+
+// A parallel light with a disk (angular_radius > 0): sampled with `samples`
+// directions like an area light (light/area_light_sampling.h), where a point-like
+// parallel light takes the single direction of sample_point_light().
+inline bool light_is_sun_disk(const LightParams& light) {
+  return light.type == LightType::kParallel && light.angular_radius > 0.0f;
+}
+
+// Whether the renderer samples the light with `samples` points (area lights and sun
+// disks) rather than once (point lights).
+inline bool light_is_sampled(const LightParams& light) { return light_is_area(light.type) || light_is_sun_disk(light); }
 
 // The defaults of a type: those above, except goniometric (nadir -y, horizontal 0
 // along +x, intensity multiplier 1).

@@ -51,7 +51,7 @@ inline void illuminance_points(const RenderScene& rs, const float* points, const
     const V one(1.0f);
     for (std::size_t li = 0; li < rs.lights.size(); ++li) {
       const LightParams& light = rs.lights[li];
-      if (!light_is_area(light.type)) {
+      if (!light_is_sampled(light)) {
         add(sample_point_light(light, pos, active), one);
         continue;
       }

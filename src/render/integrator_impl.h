@@ -405,8 +405,8 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
   };
   for (std::size_t li = 0; li < ctx.rs.lights.size(); ++li) {
     const LightParams& light = ctx.rs.lights[li];
-    constexpr uint32_t kArea = kFeatureLinear | kFeatureDisk | kFeatureRectangle;
-    if (!(F & kArea) || !light_is_area(light.type)) {
+    constexpr uint32_t kSampled = kFeatureLinear | kFeatureDisk | kFeatureRectangle | kFeatureSunDisk;
+    if (!(F & kSampled) || !light_is_sampled(light)) {
       add(sample_point_light(light, s.p, lit), Vec3P<W>::broadcast(light.color));
       continue;
     }

@@ -48,7 +48,8 @@ using IlluminanceFn = void (*)(const RenderScene& scene, const float* points, co
 // (tile[]), which tests every feature at run time.
 inline constexpr uint32_t kPointLightFeatures =
     kFeatureOmni | kFeatureSpot | kFeatureParallel | kFeatureDirected | kFeatureGoniometric;
-inline constexpr uint32_t kAreaLightFeatures = kFeatureLinear | kFeatureDisk | kFeatureRectangle;
+// Sampled lights (light_is_sampled): the area lights and parallel lights with a disk.
+inline constexpr uint32_t kAreaLightFeatures = kFeatureLinear | kFeatureDisk | kFeatureRectangle | kFeatureSunDisk;
 inline constexpr int kSpecialisedKernelCount = 3;
 struct SpecialisedKernelInfo {
   const char* name;

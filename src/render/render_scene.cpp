@@ -50,6 +50,7 @@ void finalize_render_scene(RenderScene& scene) {
   for (LightParams& light : scene.lights) {
     finalize_light(light);
     features |= kFeatureOmni << uint32_t(light.type);
+    if (light_is_sun_disk(light)) features |= kFeatureSunDisk;
   }
   if (scene.environment && !scene.environment->black()) features |= kFeatureEnvironment;
   scene.features = features;

@@ -51,6 +51,7 @@ enum RenderFeature : uint32_t {
   kFeatureRectangle = 1u << 14,
   kFeatureGoniometric = 1u << 15,
   kFeatureEnvironment = 1u << 16,  // an HDR environment lights the scene and shows on misses
+  kFeatureSunDisk = 1u << 17,      // a parallel light with a disk (angular_radius > 0): sampled
 };
 
 struct RenderScene {
