@@ -203,7 +203,8 @@ class SceneJsonReader {
   void read_daylight(const JsonValue& value) {
     const JsonObject o(value,
                        {"date", "time", "timezone", "latitude", "longitude", "elevation", "pressure", "temperature",
-                        "turbidity", "ground_albedo", "up", "north", "sky_size", "samples", "sun", "sky"},
+                        "turbidity", "ground_albedo", "up", "north", "sky_size", "samples", "sun", "sky",
+                        "sun_angular_radius_deg", "sun_limb_darkening", "sun_samples"},
                        "daylight");
     DaylightParams p;
     SunPositionInput& w = p.when;
@@ -233,8 +234,12 @@ class SceneJsonReader {
       p.sky_height = int(wh[1].integer(4, 4096));
     }
     if (auto v = o.find("samples")) p.sky_samples = uint32_t(v->integer(1, 4096));
-    if (std::string problem = check_daylight(p); !problem.empty()) o.fail(problem);
-    const Daylight d = make_daylight(p);
+    if (auto v = o.find("sun_angular_radius_deg")) p.sun_angular_radius_degrees = v->number();
+    if (auto v = o.find("sun_limb_darkening")) p.sun_limb_darkening = v->number();
+    if (std::string problem = check_daylight(p); !problem.empty())
+      o.fail_check(problem, {{"sun_angular_radius_degrees", "sun_angular_radius_deg"}});
+    Daylight d = make_daylight(p);
+    if (auto v = o.find("sun_samples")) d.sun.samples = uint32_t(v->integer(1, 4096));
     if (o.get_bool("sun", true)) scene_.lights.push_back(d.sun);
     if (o.get_bool("sky", true) && d.sky) {
       EnvironmentData& env = scene_.environment;
@@ -393,7 +398,8 @@ class SceneJsonReader {
   void read_light(const JsonValue& value) {
     const JsonObject o(value,
                        {"name", "type", "position", "direction", "look_at", "color", "intensity", "inner_angle_deg",
-                        "outer_angle_deg", "exponent", "edge_u", "edge_v", "radius", "samples", "ies", "up"},
+                        "outer_angle_deg", "exponent", "edge_u", "edge_v", "radius", "samples", "ies", "up",
+                        "angular_radius_deg", "limb_darkening"},
                        "a light");
     const LightType type = LightType(o.at("type").choice(
         {"omni", "spot", "parallel", "directed", "linear", "disk", "rectangle", "goniometric"}));
@@ -409,7 +415,11 @@ class SceneJsonReader {
     if (type != LightType::kLinear && type != LightType::kRectangle && !goniometric) o.forbid("edge_u", not_for);
     if (type != LightType::kRectangle) o.forbid("edge_v", not_for);
     if (type != LightType::kDisk) o.forbid("radius", not_for);
-    if (!light_is_area(type)) o.forbid("samples", not_for);
+    if (!light_is_area(type) && type != LightType::kParallel) o.forbid("samples", not_for);
+    if (type != LightType::kParallel) {
+      o.forbid("angular_radius_deg", not_for);
+      o.forbid("limb_darkening", not_for);
+    }
     if (!goniometric) {
       o.forbid("ies", not_for);
       o.forbid("up", not_for);
@@ -456,6 +466,9 @@ class SceneJsonReader {
     else if (type == LightType::kRectangle) o.fail("a rectangle light needs edge_v");
     if (auto up = o.find("up")) up->floats(light.up, 3);
     light.radius = o.get_float("radius", light.radius);
+    // A parallel light's disk (the sun: 0.2666 degrees); 0, the default, a point.
+    light.angular_radius = json_degrees_to_radians(o.get_float("angular_radius_deg", 0.0f));
+    light.limb_darkening = o.get_float("limb_darkening", light.limb_darkening);
     const float samples = o.get_float("samples", float(light.samples));
     if (!(samples >= 1.0f && samples <= 4096.0f && samples == std::floor(samples)))
       o.at("samples").fail("samples must be a whole number in [1, 4096]");
@@ -469,7 +482,9 @@ class SceneJsonReader {
       }
     }
     if (std::string problem = check_light(light); !problem.empty())
-      o.fail_check(problem, {{"inner_angle", "inner_angle_deg"}, {"outer_angle", "outer_angle_deg"}});
+      o.fail_check(problem, {{"inner_angle", "inner_angle_deg"},
+                             {"outer_angle", "outer_angle_deg"},
+                             {"angular_radius", "angular_radius_deg"}});
     scene_.lights.push_back(light);
   }
 

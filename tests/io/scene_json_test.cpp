@@ -328,6 +328,46 @@ static void type_specific_keys_are_checked(void**) {
                      {"/meshes/0/transform: this mesh is placed by instances"});
 }
 
+// A parallel light's disk: angular_radius_deg, limb_darkening and samples; the
+// daylight sun's (default: the sun's mean apparent radius); the errors name the key.
+static void parallel_light_disk(void**) {
+  const SceneDescription s = parse_scene_json(
+      "{\"lights\": [{\"type\": \"parallel\", \"direction\": [0, -1, 0], \"intensity\": 1000,"
+      " \"angular_radius_deg\": 0.2666, \"limb_darkening\": 0.6, \"samples\": 64},"
+      " {\"type\": \"parallel\", \"direction\": [0, -1, 0], \"intensity\": 1000}]}",
+      "sun.json", kDataDir);
+  assert_int_equal(s.lights.size(), 2);
+  expect_near(s.lights[0].angular_radius, float(0.2666 * 3.14159265358979323846 / 180.0), 1e-9f);
+  expect_near(s.lights[0].limb_darkening, 0.6f);
+  assert_int_equal(s.lights[0].samples, 64);
+  assert_true(s.lights[1].angular_radius == 0.0f && s.lights[1].limb_darkening == 0.0f);
+  expect_parse_error("{\"lights\": [{\"type\": \"parallel\", \"direction\": [0, -1, 0], \"intensity\": 1,"
+                     " \"angular_radius_deg\": 95}]}",
+                     {"/lights/0/angular_radius_deg: angular_radius = ", "(95 deg) is outside [0, pi/2)"});
+  expect_parse_error("{\"lights\": [{\"type\": \"parallel\", \"direction\": [0, -1, 0], \"intensity\": 1,"
+                     " \"angular_radius_deg\": -1}]}",
+                     {"/lights/0/angular_radius_deg: angular_radius = ", "is outside [0, pi/2)"});
+  expect_parse_error("{\"lights\": [{\"type\": \"parallel\", \"direction\": [0, -1, 0], \"intensity\": 1,"
+                     " \"angular_radius_deg\": 0.3, \"limb_darkening\": 1.5}]}",
+                     {"/lights/0/limb_darkening: limb_darkening = 1.5 is outside [0, 1]"});
+  expect_parse_error("{\"lights\": [{\"type\": \"spot\", \"position\": [0, 0, 0], \"direction\": [0, 0, 1],"
+                     " \"intensity\": 1, \"angular_radius_deg\": 1}]}",
+                     {"/lights/0/angular_radius_deg: angular_radius_deg does not apply to spot lights"});
+  const std::string day = "{\"daylight\": {\"date\": \"2003-10-17\", \"time\": \"12:30\", \"timezone\": -7,"
+                          " \"latitude\": 39.7, \"longitude\": -105.2, \"sky\": false";
+  const SceneDescription d = parse_scene_json(day + "}}", "day.json", kDataDir);
+  assert_int_equal(d.lights.size(), 1);
+  expect_near(d.lights[0].angular_radius, 0.0046505f, 1e-7f);
+  const SceneDescription d2 = parse_scene_json(
+      day + ", \"sun_angular_radius_deg\": 0, \"sun_limb_darkening\": 0.6, \"sun_samples\": 8}}", "day.json", kDataDir);
+  assert_true(d2.lights[0].angular_radius == 0.0f);
+  expect_near(d2.lights[0].limb_darkening, 0.6f);
+  assert_int_equal(d2.lights[0].samples, 8);
+  expect_parse_error(day + ", \"sun_angular_radius_deg\": 90}}",
+                     {"/daylight/sun_angular_radius_deg: sun_angular_radius_degrees = 90 is outside [0, 90)"});
+  expect_parse_error(day + ", \"sun_samples\": 0}}", {"/daylight/sun_samples:"});
+}
+
 static void dangling_and_duplicate_names_fail(void**) {
   expect_parse_error("{\"meshes\": [{\"name\": \"m\", \"material\": \"nope\", \"sphere\": {\"radius\": 1}}]}",
                      {"/meshes/0/material: no material named \"nope\" (the scene has none)"});
@@ -468,6 +508,7 @@ int main(void) {
       cmocka_unit_test(out_of_range_values_name_the_pointer),
       cmocka_unit_test(huge_numbers_cannot_become_inf_or_nan),
       cmocka_unit_test(type_specific_keys_are_checked),
+      cmocka_unit_test(parallel_light_disk),
       cmocka_unit_test(dangling_and_duplicate_names_fail),
       cmocka_unit_test(bad_indices_fail),
       cmocka_unit_test(missing_files_are_io_errors),
