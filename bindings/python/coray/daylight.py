@@ -48,6 +48,11 @@ class Daylight:
     ground_albedo [0, 1], north perpendicular to up, sky_width 8..8192, sky_height
     4..4096, sky_samples 1..4096. The library checks the values (InvalidArgument
     naming the field).
+
+    The sun light (:meth:`coray.Light.sun`) is a disk of sun_angular_radius_degrees
+    ([0, 90); default 0.26645, the sun's mean apparent radius; 0: a parallel light of
+    one direction, hard shadows) with limb darkening sun_limb_darkening ([0, 1],
+    default 0; 0.6 is the sun in the visible).
     """
 
     year: int = int(_D.year)
@@ -69,6 +74,8 @@ class Daylight:
     sky_width: int = int(_D.sky_width)
     sky_height: int = int(_D.sky_height)
     sky_samples: int = int(_D.sky_samples)
+    sun_angular_radius_degrees: float = float(_D.sun_angular_radius_degrees)
+    sun_limb_darkening: float = float(_D.sun_limb_darkening)
 
     def replace(self, **fields: Any) -> "Daylight":
         """A copy with some fields changed."""
@@ -79,7 +86,8 @@ class Daylight:
         for name in ("year", "month", "day", "hour", "minute"):
             setattr(d, name, _int32(getattr(self, name), name))
         for name in ("second", "timezone_hours", "latitude", "longitude", "elevation_m",
-                     "pressure_mbar", "temperature_c", "turbidity", "ground_albedo"):
+                     "pressure_mbar", "temperature_c", "turbidity", "ground_albedo",
+                     "sun_angular_radius_degrees", "sun_limb_darkening"):
             setattr(d, name, scalar(getattr(self, name), name))
         d.up = list(vector(self.up, "up", broadcast=False))
         d.north = list(vector(self.north, "north", broadcast=False))

@@ -63,6 +63,14 @@ class LightParams:
     chosen by solid angle near the light and by area far away (bounded weights, see
     coray.h). A Lambertian area source of luminance L and area A has intensity = L * A.
 
+    Parallel lights with a disk: angular_radius (radians, [0, pi/2); 0, the default, a
+    point) makes a PARALLEL light a disk of that half-angle about -direction (the sun:
+    0.2666 deg = 0.004653 rad), sampled with samples directions per shading point
+    (uniform in its solid angle, stratified): soft shadows whose penumbra is the disk's
+    width. limb_darkening ([0, 1], default 0) is u of the linear law L(mu) = L0 (1 - u
+    (1 - mu)) (0.6: the sun in the visible). A surface facing it still receives
+    intensity lux.
+
     Goniometric lights (GONIOMETRIC, type C photometry): I(direction) = intensity (a
     multiplier, 1: as measured) x the web's candela, bilinear between its angles, times
     the lamp-tilt factor of a TILT=INCLUDE file. direction is where the luminaire's
@@ -84,6 +92,8 @@ class LightParams:
     radius: float = float(_D.radius)
     samples: int = int(_D.samples)
     up: tuple[float, float, float] = tuple(_D.up)
+    angular_radius: float = float(_D.angular_radius)
+    limb_darkening: float = float(_D.limb_darkening)
 
     @classmethod
     def defaults(cls, light_type: LightType | str | int = LightType.OMNI) -> "LightParams":
@@ -98,7 +108,8 @@ class LightParams:
                    intensity=desc.intensity, inner_angle=desc.inner_angle,
                    outer_angle=desc.outer_angle, exponent=desc.exponent,
                    edge_u=tuple(desc.edge_u), edge_v=tuple(desc.edge_v), radius=desc.radius,
-                   samples=desc.samples, up=tuple(desc.up))
+                   samples=desc.samples, up=tuple(desc.up), angular_radius=desc.angular_radius,
+                   limb_darkening=desc.limb_darkening)
 
     def _to_c(self) -> Any:
         desc = _c_defaults(enum_member(self.type, LightType, "type"))
@@ -114,6 +125,8 @@ class LightParams:
         desc.radius = scalar(self.radius, "radius")
         desc.samples = uint32(self.samples, "samples")
         desc.up = list(vector(self.up, "up", broadcast=False))
+        desc.angular_radius = scalar(self.angular_radius, "angular_radius")
+        desc.limb_darkening = scalar(self.limb_darkening, "limb_darkening")
         return desc
 
 
@@ -269,7 +282,10 @@ class Light(Handle):
     @classmethod
     def sun(cls, device: Device, daylight: Any) -> "Light":
         """coray_light_create_sun(): the sun of a :class:`coray.Daylight` as a parallel
-        light (direction = -to_sun, intensity = sun_illuminance_lux lux, white). At
+        light (direction = -to_sun, intensity = sun_illuminance_lux lux, white) with the
+        sun's disk: angular_radius from daylight.sun_angular_radius_degrees (by default
+        the sun's mean apparent radius, 0.26645 deg: soft shadows; 0: one direction,
+        hard shadows), limb_darkening from daylight.sun_limb_darkening, 16 samples. At
         night its intensity is 0. Attach it like any light.
 
         Raises:
@@ -306,7 +322,8 @@ class Light(Handle):
     def parallel(cls, device: Device, direction: Sequence[float], illuminance: float = 100.0,
                  **fields: Any) -> "Light":
         """A distant source (the sun) whose light travels along direction, giving
-        illuminance lux on a surface facing it."""
+        illuminance lux on a surface facing it; angular_radius=r (radians) makes it a
+        disk of that half-angle (soft shadows, samples directions per shading point)."""
         return cls(device, type=LightType.PARALLEL, direction=direction, intensity=illuminance,
                    **fields)
 

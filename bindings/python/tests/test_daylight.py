@@ -84,3 +84,40 @@ def test_errors():
         with pytest.raises(coray.InvalidArgument, match="not perpendicular"):
             coray.Scene(device).set_sky(golden(north=(0, 1, 0)))
     assert dataclasses.replace(golden(), month=11).month == 11
+
+
+def test_the_sun_disk():
+    """The sun's disk: its mean apparent radius by default, 0 on request, limb
+    darkening, a parallel light's angular_radius, the soft edge of a shadow and the
+    errors naming the value."""
+    d = coray.Daylight()
+    assert abs(d.sun_angular_radius_degrees - 0.26645) < 1e-4 and d.sun_limb_darkening == 0
+    with coray.Device() as device:
+        sun = coray.Light.sun(device, golden())
+        assert abs(sun.angular_radius - math.radians(0.26645)) < 1e-7 and sun.samples == 16
+        point = coray.Light.sun(device, golden(sun_angular_radius_degrees=0, sun_limb_darkening=0.6))
+        assert point.angular_radius == 0 and abs(point.limb_darkening - 0.6) < 1e-7
+        light = coray.Light.parallel(device, (0, 0, -1), 1000.0, angular_radius=0.01, samples=256)
+        assert abs(light.angular_radius - 0.01) < 1e-9 and light.limb_darkening == 0
+        light.limb_darkening = 0.6
+        assert abs(light.params.limb_darkening - 0.6) < 1e-7
+        # Behind a straight edge through the disk's centre half the sun is hidden.
+        edge = coray.Geometry(device)
+        edge.set_vertices([[-5, -5, 1], [0, -5, 1], [0, 5, 1], [-5, 5, 1]])
+        edge.set_indices([[0, 1, 2], [0, 2, 3]])
+        edge.commit()
+        scene = coray.Scene(device)
+        scene.attach(coray.Instance(device, edge))
+        scene.attach_light(light)
+        scene.commit()
+        # (256 samples: the half-disk's fraction within 0.6 N^-0.75 = 9e-3.)
+        lux = scene.illuminance([[0, float(y), 0] for y in range(-2, 3)], [[0, 0, 1]] * 5)
+        assert all(abs(e - 500.0) < 9.0 for e in lux), lux
+        for bad, message in ((-0.1, "angular_radius = -0.1 rad"), (math.pi / 2, "is outside \\[0, pi/2\\)"),
+                             (math.nan, "angular_radius = nan")):
+            with pytest.raises(coray.InvalidArgument, match=message):
+                light.angular_radius = bad
+        with pytest.raises(coray.InvalidArgument, match="limb_darkening = 1.5 is outside"):
+            light.limb_darkening = 1.5
+        with pytest.raises(coray.InvalidArgument, match="sun_angular_radius_degrees = 90 is outside"):
+            coray.Light.sun(device, golden(sun_angular_radius_degrees=90))

@@ -984,7 +984,7 @@ pub const CORAY_LIGHT_RECTANGLE: CorayLightType = 6;
 pub const CORAY_LIGHT_GONIOMETRIC: CorayLightType = 7;
 pub const CORAY_LIGHT_TYPE_FORCE32: CorayLightType = 2147483647;
 pub type CorayLightType = ::core::ffi::c_uint;
-#[doc = " A light's parameters (coray_light_desc_init() fills the defaults for a type).\n intensity: candela along the brightest direction; for CORAY_LIGHT_PARALLEL the\n illuminance in lux on a surface facing it. color: a relative RGB tint normalized to\n luminance 1, so the luminous intensity is exactly `intensity`. A surface at\n distance r whose normal makes angle theta with the direction to the light receives\n E = I cos(theta) / r^2 lux. Angles are half-angles in radians,\n 0 <= inner_angle <= outer_angle <= pi/2 (spot); direction need not be unit length.\n Area lights (linear, disk, rectangle) are estimated with `samples` stratified\n points per shading point, each with its own shadow ray (soft shadows); a\n Lambertian area source of luminance L and area A has intensity = L * A. Near the\n light the points are chosen by the solid angle it subtends (rectangles with\n perpendicular edges, disks) or the angle (segments), far away by area: the estimate\n is unbiased and no sample's weight grows without bound as a surface nears the light\n (docs/rendering.md, section Area lights). The default of 16 samples was chosen by\n measured time to error (docs/benchmarks.md): for rectangles and segments a light's\n size away it is the fastest count to a 0.5% error at one pixel sample. A pixel's\n samples and the light's are stratified together, so with samples_per_pixel = 4\n about 4 light samples give the same error.\n Goniometric lights (type C photometry, docs/ies.md): I(direction) = intensity x the\n web's candela, bilinear between its angles, times the lamp-tilt factor of a\n TILT=INCLUDE file. `direction` is where the luminaire's nadir (vertical angle 0)\n points, `edge_u` the direction of its horizontal angle 0 (the 0-180 plane; made\n perpendicular to direction), `up` the world's up, from which the lamp's tilt is\n measured for the TILT table."]
+#[doc = " A light's parameters (coray_light_desc_init() fills the defaults for a type).\n intensity: candela along the brightest direction; for CORAY_LIGHT_PARALLEL the\n illuminance in lux on a surface facing it. color: a relative RGB tint normalized to\n luminance 1, so the luminous intensity is exactly `intensity`. A surface at\n distance r whose normal makes angle theta with the direction to the light receives\n E = I cos(theta) / r^2 lux. Angles are half-angles in radians,\n 0 <= inner_angle <= outer_angle <= pi/2 (spot); direction need not be unit length.\n Area lights (linear, disk, rectangle) are estimated with `samples` stratified\n points per shading point, each with its own shadow ray (soft shadows); a\n Lambertian area source of luminance L and area A has intensity = L * A. Near the\n light the points are chosen by the solid angle it subtends (rectangles with\n perpendicular edges, disks) or the angle (segments), far away by area: the estimate\n is unbiased and no sample's weight grows without bound as a surface nears the light\n (docs/rendering.md, section Area lights). The default of 16 samples was chosen by\n measured time to error (docs/benchmarks.md): for rectangles and segments a light's\n size away it is the fastest count to a 0.5% error at one pixel sample. A pixel's\n samples and the light's are stratified together, so with samples_per_pixel = 4\n about 4 light samples give the same error.\n Parallel lights with angular_radius r > 0 (the sun, coray_light_create_sun()) are a\n disk of half-angle r about -direction instead of one direction: soft shadows whose\n penumbra is the disk's width (2 r times the distance to the occluding edge, across\n the beam). The disk's luminance follows the linear limb-darkening law\n L(mu) = L0 (1 - limb_darkening (1 - mu)) (mu: the cosine at the source's surface),\n with L0 = intensity / (pi sin^2 r (1 - limb_darkening / 3)), so a surface facing it\n still receives intensity lux and any surface with the whole disk above its horizon\n intensity cos(theta). It is estimated with `samples` directions per shading point,\n uniform in the disk's solid angle and stratified as the area lights' are\n (docs/rendering.md, section The sun's disk); r = 0 (the default) is the exact\n parallel light of one direction and one shadow ray, at its old cost.\n Goniometric lights (type C photometry, docs/ies.md): I(direction) = intensity x the\n web's candela, bilinear between its angles, times the lamp-tilt factor of a\n TILT=INCLUDE file. `direction` is where the luminaire's nadir (vertical angle 0)\n points, `edge_u` the direction of its horizontal angle 0 (the 0-180 plane; made\n perpendicular to direction), `up` the world's up, from which the lamp's tilt is\n measured for the TILT table."]
 #[repr(C)]
 #[derive(Debug, Copy, Clone, PartialEq)]
 pub struct CorayLightDesc {
@@ -1002,10 +1002,12 @@ pub struct CorayLightDesc {
     pub radius: f32,
     pub samples: u32,
     pub up: [f32; 3usize],
+    pub angular_radius: f32,
+    pub limb_darkening: f32,
 }
 #[allow(clippy::unnecessary_operation, clippy::identity_op)]
 const _: () = {
-    ["Size of CorayLightDesc"][::core::mem::size_of::<CorayLightDesc>() - 104usize];
+    ["Size of CorayLightDesc"][::core::mem::size_of::<CorayLightDesc>() - 112usize];
     ["Alignment of CorayLightDesc"][::core::mem::align_of::<CorayLightDesc>() - 4usize];
     ["Offset of field: CorayLightDesc::struct_size"]
         [::core::mem::offset_of!(CorayLightDesc, struct_size) - 0usize];
@@ -1034,6 +1036,10 @@ const _: () = {
     ["Offset of field: CorayLightDesc::samples"]
         [::core::mem::offset_of!(CorayLightDesc, samples) - 88usize];
     ["Offset of field: CorayLightDesc::up"][::core::mem::offset_of!(CorayLightDesc, up) - 92usize];
+    ["Offset of field: CorayLightDesc::angular_radius"]
+        [::core::mem::offset_of!(CorayLightDesc, angular_radius) - 104usize];
+    ["Offset of field: CorayLightDesc::limb_darkening"]
+        [::core::mem::offset_of!(CorayLightDesc, limb_darkening) - 108usize];
 };
 impl Default for CorayLightDesc {
     fn default() -> Self {
@@ -1045,11 +1051,11 @@ impl Default for CorayLightDesc {
     }
 }
 unsafe extern "C" {
-    #[doc = " coray_light_desc_init — fill *desc with the defaults of type (100 cd, white,\n position 0, direction -z, spot 0.3/0.5 rad, exponent 1; goniometric: intensity 1,\n direction -y, edge_u +x).\n Filled within desc->struct_size as set by the caller (see \"Descriptors\" above).\n NULL: no-op. Thread-safe."]
+    #[doc = " coray_light_desc_init — fill *desc with the defaults of type (100 cd, white,\n position 0, direction -z, spot 0.3/0.5 rad, exponent 1, angular_radius 0 and\n limb_darkening 0; goniometric: intensity 1, direction -y, edge_u +x).\n Filled within desc->struct_size as set by the caller (see \"Descriptors\" above).\n NULL: no-op. Thread-safe."]
     pub fn coray_light_desc_init(type_: CorayLightType, desc: *mut CorayLightDesc);
 }
 unsafe extern "C" {
-    #[doc = " coray_light_create — CONSTRUCTOR (desc NULL: an omni light with the defaults).\n Errors: CORAY_ERROR_INVALID_ARGUMENT naming the bad field (\"inner_angle = 0.3 rad\n (...) is outside [0, outer_angle = 0.2 rad (...)]\", \"direction = (0, 0, 0) must be\n non-zero\"), or desc->struct_size < 8."]
+    #[doc = " coray_light_create — CONSTRUCTOR (desc NULL: an omni light with the defaults).\n The caller owns the one reference returned (coray_release()). Thread-safe.\n Errors: CORAY_ERROR_INVALID_ARGUMENT naming the bad field (\"inner_angle = 0.3 rad\n (...) is outside [0, outer_angle = 0.2 rad (...)]\", \"direction = (0, 0, 0) must be\n non-zero\"; for a parallel light \"angular_radius = -0.1 rad (-5.73 deg) is outside\n [0, pi/2)\", likewise for r >= pi/2 and NaN, \"limb_darkening = 1.5 is outside\n [0, 1]\", and with r > 0 \"samples = 0 is outside [1, 4096]\"), or\n desc->struct_size < 8."]
     pub fn coray_light_create(
         device: CorayDevice,
         desc: *const CorayLightDesc,
@@ -1489,7 +1495,7 @@ unsafe extern "C" {
         desc: *const CorayEnvironmentDesc,
     ) -> CorayStatus;
 }
-#[doc = " Where, when and how the scene is oriented (coray_daylight_desc_init(): 2000-01-01\n 12:00 UTC at (0, 0), standard atmosphere, turbidity 3, black ground, up +Y, north\n -Z, a 256 x 128 sky sampled 64 times). Local time = UTC + timezone_hours (no\n daylight-saving lookup). Latitude north positive, longitude east positive, degrees.\n The sun position is the NREL SPA (+-0.0003 degrees); the sun's illuminance follows\n the air mass (Kasten-Young); the sky is Preetham et al. 1999 (docs/natural_light.md)."]
+#[doc = " Where, when and how the scene is oriented (coray_daylight_desc_init(): 2000-01-01\n 12:00 UTC at (0, 0), standard atmosphere, turbidity 3, black ground, up +Y, north\n -Z, a 256 x 128 sky sampled 64 times, the sun a uniform disk of 0.26645 deg). Local time = UTC + timezone_hours (no\n daylight-saving lookup). Latitude north positive, longitude east positive, degrees.\n The sun position is the NREL SPA (+-0.0003 degrees); the sun's illuminance follows\n the air mass (Kasten-Young); the sky is Preetham et al. 1999 (docs/natural_light.md)."]
 #[repr(C)]
 #[derive(Debug, Default, Copy, Clone, PartialEq)]
 pub struct CorayDaylightDesc {
@@ -1513,10 +1519,12 @@ pub struct CorayDaylightDesc {
     pub sky_width: u32,
     pub sky_height: u32,
     pub sky_samples: u32,
+    pub sun_angular_radius_degrees: f64,
+    pub sun_limb_darkening: f64,
 }
 #[allow(clippy::unnecessary_operation, clippy::identity_op)]
 const _: () = {
-    ["Size of CorayDaylightDesc"][::core::mem::size_of::<CorayDaylightDesc>() - 136usize];
+    ["Size of CorayDaylightDesc"][::core::mem::size_of::<CorayDaylightDesc>() - 152usize];
     ["Alignment of CorayDaylightDesc"][::core::mem::align_of::<CorayDaylightDesc>() - 8usize];
     ["Offset of field: CorayDaylightDesc::struct_size"]
         [::core::mem::offset_of!(CorayDaylightDesc, struct_size) - 0usize];
@@ -1558,6 +1566,10 @@ const _: () = {
         [::core::mem::offset_of!(CorayDaylightDesc, sky_height) - 124usize];
     ["Offset of field: CorayDaylightDesc::sky_samples"]
         [::core::mem::offset_of!(CorayDaylightDesc, sky_samples) - 128usize];
+    ["Offset of field: CorayDaylightDesc::sun_angular_radius_degrees"]
+        [::core::mem::offset_of!(CorayDaylightDesc, sun_angular_radius_degrees) - 136usize];
+    ["Offset of field: CorayDaylightDesc::sun_limb_darkening"]
+        [::core::mem::offset_of!(CorayDaylightDesc, sun_limb_darkening) - 144usize];
 };
 #[doc = " What a daylight desc gives: the sun position and the illuminances."]
 #[repr(C)]
@@ -1599,7 +1611,7 @@ unsafe extern "C" {
     ) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_light_create_sun — CONSTRUCTOR: the sun of desc as a parallel light\n (direction = -to_sun, intensity = sun_illuminance_lux, white). At night its\n intensity is 0. Attach it like any light.\n Errors: as coray_daylight_compute()."]
+    #[doc = " coray_light_create_sun — CONSTRUCTOR: the sun of desc as a parallel light\n (direction = -to_sun, intensity = sun_illuminance_lux, white) with the sun's disk:\n angular_radius = desc->sun_angular_radius_degrees in radians (by default the real\n sun's, 0.26645 deg = 0.0046505 rad: soft shadows whose penumbra is 0.0093 times the\n distance from the occluding edge, across the beam), limb_darkening =\n desc->sun_limb_darkening, and the default 16 samples per shading point\n (coray_light_set() changes them; sun_angular_radius_degrees = 0 gives the old hard\n shadows of one direction at the cost of one shadow ray). At night its intensity is\n 0. Attach it like any light. The caller owns the one reference returned.\n Thread-safe.\n Errors: as coray_daylight_compute(), and CORAY_ERROR_INVALID_ARGUMENT naming\n   \"sun_angular_radius_degrees = 90 is outside [0, 90)\" (also NaN) or\n   \"sun_limb_darkening = 2 is outside [0, 1]\"."]
     pub fn coray_light_create_sun(
         device: CorayDevice,
         desc: *const CorayDaylightDesc,

@@ -16,7 +16,8 @@ use crate::error::{check, Result};
 /// (year -2000..6000, month 1..12, day 1..days of the month, hour 0..24, minute
 /// 0..59, second [0, 60), timezone [-18, 18], pressure [0, 5000] mbar (0: no
 /// refraction), turbidity 1.7..10, ground albedo [0, 1], north perpendicular to up,
-/// sky 8..8192 x 4..4096, 1..4096 samples) and names a bad field.
+/// sky 8..8192 x 4..4096, 1..4096 samples, the sun's disk [0, 90) degrees, limb
+/// darkening [0, 1]) and names a bad field.
 ///
 /// ```
 /// let noon = coray::DaylightDesc { latitude: 48.0, month: 6, day: 21, ..Default::default() };
@@ -56,6 +57,12 @@ pub struct DaylightDesc {
     pub sky_height: u32,
     /// Environment importance samples.
     pub sky_samples: u32,
+    /// The sun light's disk, degrees in [0, 90): default 0.26645, the sun's mean
+    /// apparent radius (soft shadows); 0: a parallel light of one direction.
+    pub sun_angular_radius_degrees: f64,
+    /// The sun's limb darkening, [0, 1] (u of the linear law); default 0, 0.6 is the
+    /// sun in the visible.
+    pub sun_limb_darkening: f64,
 }
 
 impl Default for DaylightDesc {
@@ -92,6 +99,8 @@ impl DaylightDesc {
         d.sky_width = self.sky_width;
         d.sky_height = self.sky_height;
         d.sky_samples = self.sky_samples;
+        d.sun_angular_radius_degrees = self.sun_angular_radius_degrees;
+        d.sun_limb_darkening = self.sun_limb_darkening;
         d
     }
 
@@ -116,6 +125,8 @@ impl DaylightDesc {
             sky_width: d.sky_width,
             sky_height: d.sky_height,
             sky_samples: d.sky_samples,
+            sun_angular_radius_degrees: d.sun_angular_radius_degrees,
+            sun_limb_darkening: d.sun_limb_darkening,
         }
     }
 }

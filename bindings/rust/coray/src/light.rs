@@ -85,6 +85,13 @@ impl LightType {
 /// relative tint normalized to luminance 1. A surface at distance r whose normal makes
 /// angle theta with the direction to the light receives E = I cos(theta) / r^2 lux.
 ///
+/// A parallel light with `angular_radius` r > 0 (radians, [0, pi/2); the sun's is
+/// 0.2666 deg = 0.004653 rad) is a disk of half-angle r about -`direction`, sampled
+/// with `samples` directions per shading point (uniform in its solid angle,
+/// stratified): soft shadows whose penumbra is the disk's width. `limb_darkening`
+/// ([0, 1]) is u of the linear law L(mu) = L0 (1 - u (1 - mu)) (0.6: the sun in the
+/// visible); a surface facing the disk still receives `intensity` lux.
+///
 /// A goniometric light (type C photometry) points its nadir (vertical angle 0) along
 /// `direction`, its horizontal angle 0 (the 0-180 plane) along `edge_u` made
 /// perpendicular to `direction`; `up` is the world's up, from which the lamp's tilt
@@ -94,8 +101,8 @@ impl LightType {
 /// use coray::{LightDesc, LightType};
 /// let spot = LightDesc::spot([0.0, 3.0, 0.0], [0.0, -1.0, 0.0], 1000.0).angles(0.2, 0.4);
 /// assert_eq!((spot.kind, spot.inner_angle, spot.outer_angle), (LightType::Spot, 0.2, 0.4));
-/// let sun = LightDesc::parallel([0.0, -1.0, -1.0], 80_000.0);
-/// assert_eq!(sun.intensity, 80_000.0);
+/// let sun = LightDesc::parallel([0.0, -1.0, -1.0], 80_000.0).angular_radius(0.2666_f32.to_radians()).limb_darkening(0.6);
+/// assert_eq!((sun.intensity, sun.limb_darkening), (80_000.0, 0.6));
 /// let aimed = LightDesc::goniometric([0.0, 4.0, 0.0], [0.0, -1.0, 0.2], [1.0, 0.0, 0.0]).intensity(2.0);
 /// assert_eq!((aimed.kind, aimed.up), (LightType::Goniometric, [0.0, 1.0, 0.0]));
 /// ```
@@ -132,6 +139,11 @@ pub struct LightDesc {
     /// Goniometric: the world's up (non-zero), from which the luminaire's tilt is
     /// measured for its lamp-tilt table; default +y.
     pub up: [f32; 3],
+    /// Parallel: the half-angle of the source's disk in radians, [0, pi/2); 0 (the
+    /// default): a point, one direction, hard shadows.
+    pub angular_radius: f32,
+    /// Parallel with a disk: u of the linear limb-darkening law, [0, 1]; default 0.
+    pub limb_darkening: f32,
 }
 
 fn raw_defaults(kind: LightType) -> sys::CorayLightDesc {
@@ -203,7 +215,16 @@ impl LightDesc {
         LightDesc { up, ..self }
     }
 
-    /// With this many samples per shading point (area lights).
+    /// With a disk of this half-angle in radians (parallel lights; 0: a point).
+    pub fn angular_radius(self, angular_radius: f32) -> LightDesc {
+        LightDesc { angular_radius, ..self }
+    }
+    /// With this limb darkening of the disk (parallel lights).
+    pub fn limb_darkening(self, limb_darkening: f32) -> LightDesc {
+        LightDesc { limb_darkening, ..self }
+    }
+
+    /// With this many samples per shading point (area lights, parallel lights with a disk).
     pub fn samples(self, samples: u32) -> LightDesc {
         LightDesc { samples, ..self }
     }
@@ -248,6 +269,8 @@ impl LightDesc {
         d.radius = self.radius;
         d.samples = self.samples;
         d.up = self.up;
+        d.angular_radius = self.angular_radius;
+        d.limb_darkening = self.limb_darkening;
         d
     }
 
@@ -266,6 +289,8 @@ impl LightDesc {
             radius: d.radius,
             samples: d.samples,
             up: d.up,
+            angular_radius: d.angular_radius,
+            limb_darkening: d.limb_darkening,
         }
     }
 }
@@ -336,8 +361,11 @@ impl Light {
     }
 
     /// The sun of `daylight` as a parallel light (`coray_light_create_sun`: direction
-    /// = -to_sun, intensity = the sun's illuminance in lux, white); at night its
-    /// intensity is 0. Errors: as [`daylight_compute`](crate::daylight_compute).
+    /// = -to_sun, intensity = the sun's illuminance in lux, white) with the sun's disk
+    /// (`sun_angular_radius_degrees`, by default its mean apparent radius 0.26645 deg:
+    /// soft shadows; `sun_limb_darkening`; 16 samples); at night its intensity is 0.
+    /// Errors: as [`daylight_compute`](crate::daylight_compute), and a bad disk field
+    /// named.
     pub fn sun(device: &Device, daylight: &DaylightDesc) -> Result<Light> {
         let raw_desc = daylight.to_raw();
         let mut raw: sys::CorayLight = ptr::null_mut();

@@ -97,3 +97,38 @@ fn errors() {
     let e = scene.set_sky(&bad_north).unwrap_err();
     assert!(e.message().contains("not perpendicular"), "{}", e.message());
 }
+
+#[test]
+fn the_sun_disk() {
+    // The sun's mean apparent radius by default; 0 and limb darkening on request.
+    let d = DaylightDesc::default();
+    assert!((d.sun_angular_radius_degrees - 0.26645).abs() < 1e-4 && d.sun_limb_darkening == 0.0);
+    let device = Device::with_defaults().unwrap();
+    let sun = Light::sun(&device, &golden()).unwrap().get().unwrap();
+    assert!((f64::from(sun.angular_radius) - 0.26645_f64.to_radians()).abs() < 1e-7);
+    assert_eq!(sun.samples, 16);
+    let point = DaylightDesc { sun_angular_radius_degrees: 0.0, sun_limb_darkening: 0.6, ..golden() };
+    let p = Light::sun(&device, &point).unwrap().get().unwrap();
+    assert_eq!((p.angular_radius, p.limb_darkening), (0.0, 0.6));
+    // A parallel light with a disk, unoccluded: E = I cos(theta).
+    let desc = LightDesc::parallel([0.0, 0.0, -1.0], 1000.0).angular_radius(0.05).limb_darkening(0.6).samples(256);
+    let light = Light::new(&device, &desc).unwrap();
+    assert_eq!(light.get().unwrap(), desc);
+    let mut scene = Scene::new(&device).unwrap();
+    scene.attach_light(&light).unwrap();
+    scene.commit().unwrap();
+    let lux = scene.illuminance(&[[0.0; 3]], &[[0.0, 0.6, 0.8]], 0).unwrap()[0];
+    assert!((lux - 800.0).abs() < 1.0, "{lux}");
+    // Errors name the value.
+    let e = Light::new(&device, &desc.angular_radius(-0.1)).unwrap_err();
+    assert_eq!(e.status(), Status::InvalidArgument);
+    assert!(e.message().contains("angular_radius = -0.1 rad"), "{}", e.message());
+    let e = Light::new(&device, &desc.angular_radius(f32::NAN)).unwrap_err();
+    assert!(e.message().contains("angular_radius = nan"), "{}", e.message());
+    let e = Light::new(&device, &desc.angular_radius(std::f32::consts::FRAC_PI_2)).unwrap_err();
+    assert!(e.message().contains("is outside [0, pi/2)"), "{}", e.message());
+    let e = Light::new(&device, &desc.limb_darkening(1.5)).unwrap_err();
+    assert!(e.message().contains("limb_darkening = 1.5 is outside [0, 1]"), "{}", e.message());
+    let e = Light::sun(&device, &DaylightDesc { sun_angular_radius_degrees: 90.0, ..golden() }).unwrap_err();
+    assert!(e.message().contains("sun_angular_radius_degrees = 90 is outside [0, 90)"), "{}", e.message());
+}
