@@ -430,6 +430,8 @@ CorayDaylightDesc daylight_desc(const json& fields, const std::string& where) {
     else if (key == "sky_width") d.sky_width = value.get<uint32_t>();
     else if (key == "sky_height") d.sky_height = value.get<uint32_t>();
     else if (key == "sky_samples") d.sky_samples = value.get<uint32_t>();
+    else if (key == "sun_angular_radius_degrees") d.sun_angular_radius_degrees = number64(value);
+    else if (key == "sun_limb_darkening") d.sun_limb_darkening = number64(value);
     else case_fail(where + ": unknown daylight field " + key);
   }
   return d;
@@ -471,6 +473,8 @@ CorayLightDesc light_desc(const json& fields, const std::string& where,
     else if (key == "radius") d.radius = number(value);
     else if (key == "samples") d.samples = value.get<uint32_t>();
     else if (key == "up") numbers_into(d.up, value, 3, where);
+    else if (key == "angular_radius") d.angular_radius = number(value);
+    else if (key == "limb_darkening") d.limb_darkening = number(value);
     else case_fail(where + ": unknown light field " + key);
   }
   return d;
@@ -491,6 +495,8 @@ void check_light(const CorayLightDesc& d, const json& expect, const std::string&
     else if (key == "edge_v") expect_floats(d.edge_v, value, 3, key, where);
     else if (key == "radius") expect_floats(&d.radius, value, 1, key, where);
     else if (key == "up") expect_floats(d.up, value, 3, key, where);
+    else if (key == "angular_radius") expect_floats(&d.angular_radius, value, 1, key, where);
+    else if (key == "limb_darkening") expect_floats(&d.limb_darkening, value, 1, key, where);
     else if (key == "samples") {
       if (d.samples != value.get<uint32_t>()) case_fail(where + ": samples = " + std::to_string(d.samples));
     } else case_fail(where + ": unknown light field " + key);

@@ -2173,6 +2173,122 @@ def case_scene_objects():
            "steps": steps})
 
 
+def case_sun_disk():
+    """A parallel light with a disk (angular_radius, limb_darkening) and the sun's default disk: the penumbra of
+    a straight edge seen by sensors facing the sun against the circular segment (uniform disk) and the
+    limb-darkened profile integrated over strips, exactly dark and fully lit outside it, the point light (r = 0)
+    unchanged, the fields through get, and errors naming the value."""
+    bad = "CORAY_ERROR_INVALID_ARGUMENT"
+    r = math.radians(0.2666)
+    e = math.radians(40.0)
+    h = 100.0
+    edge_x = h / math.tan(e)  # the geometric shadow's edge on the ground is x = 0
+    to_sun = [math.cos(e), 0.0, math.sin(e)]
+    direction = [-c for c in to_sun]
+    intensity = 1000.0
+
+    def beta(x):  # the edge's angular distance from the sun's centre seen from (x, 0, 0)
+        xr = x - edge_x
+        return math.asin((h * to_sun[0] + xr * to_sun[2]) / math.hypot(h, xr))
+
+    def x_at(t):  # the ground point whose edge is at t = tan(beta) / tan(r) disk radii
+        b = math.atan(t * math.tan(r))
+        lo, hi = edge_x - h / math.tan(e - 3 * r), edge_x - h / math.tan(e + 3 * r)
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if beta(mid) < b:
+                lo = mid
+            else:
+                hi = mid
+        return 0.5 * (lo + hi)
+
+    def segment(t):
+        t = max(-1.0, min(1.0, t))
+        return 0.5 + (t * math.sqrt(1 - t * t) + math.asin(t)) / math.pi
+
+    def limb(t, u, n=20000):  # Simpson over strips: 2 (1 - u) sqrt(1 - x^2) + u pi / 2 (1 - x^2)
+        t = max(-1.0, min(1.0, t))
+        strip = lambda x: 2 * (1 - u) * math.sqrt(max(1 - x * x, 0)) + u * math.pi / 2 * max(1 - x * x, 0)
+        step = (1 + t) / n
+        total = strip(-t) + strip(1.0) + sum(strip(-t + i * step) * (4 if i % 2 else 2) for i in range(1, n))
+        return total * step / 3 / (math.pi * (1 - u / 3))
+
+    ts = [-1.2, -0.6, 0.0, 0.6, 1.2]
+    points = [[x_at(t), 0.0, 0.0] for t in ts]
+    normals = [to_sun] * len(ts)
+    # 1024 samples: each sensor's fraction within 0.015 of I (4.5 times the stated RMS 0.6 N^-0.75, sun_disk_test);
+    # outside the penumbra exactly 0, or every sample (its cos(gamma) >= cos(r): rel 2e-5).
+    def lux_expect(fraction_of):
+        out = []
+        for t in ts:
+            if t < -1:
+                out.append({"value": 0.0})
+            elif t > 1:
+                out.append({"value": intensity, "rel": 1e-4})
+            else:
+                out.append({"value": intensity * fraction_of(t), "abs": 0.015 * intensity})
+        return out
+    x0, x1 = edge_x - 20.0, edge_x
+    disk = {"type": "parallel", "direction": direction, "intensity": intensity, "angular_radius": r, "samples": 1024}
+    steps = [{"op": "device_create", "as": "d"},
+             {"op": "geometry_create", "device": "d", "as": "edge"},
+             {"op": "geometry_set_vertices", "geometry": "edge",
+              "vertices": [[x0, -20, h], [x1, -20, h], [x1, 20, h], [x0, 20, h]]},
+             {"op": "geometry_set_indices", "geometry": "edge", "indices": [[0, 1, 2], [0, 2, 3]]},
+             {"op": "geometry_commit", "geometry": "edge"},
+             {"op": "instance_create", "device": "d", "geometry": "edge", "as": "i"},
+             {"op": "scene_create", "device": "d", "as": "s"},
+             {"op": "scene_attach_instance", "scene": "s", "instance": "i"},
+             {"op": "light_create", "device": "d", "fields": disk, "as": "sun"},
+             {"op": "light_get", "light": "sun", "expect": {"type": "parallel", "angular_radius": r,
+                                                             "limb_darkening": 0, "samples": 1024}},
+             {"op": "scene_attach_light", "scene": "s", "light": "sun"},
+             {"op": "scene_commit", "scene": "s"},
+             {"op": "illuminance", "scene": "s", "points": points, "normals": normals, "seed": 5,
+              "expect_lux": lux_expect(segment), "record": "penumbra"},
+             # Limb darkening 0.6: the profile integrated numerically.
+             {"op": "light_set", "light": "sun", "fields": dict(disk, limb_darkening=0.6)},
+             {"op": "light_get", "light": "sun", "expect": {"limb_darkening": 0.6}},
+             {"op": "scene_commit", "scene": "s"},
+             {"op": "illuminance", "scene": "s", "points": points, "normals": normals, "seed": 5,
+              "expect_lux": lux_expect(lambda t: limb(t, 0.6)), "record": "penumbra_limb"},
+             # r = 0: the parallel light of one direction, its hard edge at x = 0 and E = I cos(theta).
+             {"op": "light_set", "light": "sun", "fields": dict(disk, angular_radius=0)},
+             {"op": "scene_commit", "scene": "s"},
+             {"op": "illuminance", "scene": "s", "points": [[-0.05, 0, 0], [0.05, 0, 0]],
+              "normals": [[0, 0, 1], [0, 0, 1]], "seed": 5,
+              "expect_lux": [{"value": 0.0}, {"value": intensity * math.sin(e), "rel": 1e-6}], "record": "point"},
+             # The sun's disk by default.
+             {"op": "light_create_sun", "device": "d", "fields": {"latitude": 45}, "as": "day"},
+             {"op": "light_get", "light": "day", "expect": {"type": "parallel", "angular_radius": 0.0046505,
+                                                             "limb_darkening": 0, "samples": 16}},
+             {"op": "light_create_sun", "device": "d", "fields": {"latitude": 45, "sun_angular_radius_degrees": 0,
+                                                                  "sun_limb_darkening": 0.6}, "as": "hard"},
+             {"op": "light_get", "light": "hard", "expect": {"angular_radius": 0, "limb_darkening": 0.6}},
+             # Errors, naming the value.
+             {"op": "light_create", "device": "d", "fields": dict(disk, angular_radius=-0.1), "as": "x",
+              "expect_status": bad, "expect_message": "angular_radius = -0.1 rad (-5.729578 deg) is outside [0, pi/2)"},
+             {"op": "light_create", "device": "d", "fields": dict(disk, angular_radius=math.pi / 2), "as": "x",
+              "expect_status": bad, "expect_message": "is outside [0, pi/2)"},
+             {"op": "light_create", "device": "d", "fields": dict(disk, angular_radius="nan"), "as": "x",
+              "expect_status": bad, "expect_message": "angular_radius = nan rad"},
+             {"op": "light_set", "light": "sun", "fields": dict(disk, limb_darkening=1.5),
+              "expect_status": bad, "expect_message": "limb_darkening = 1.5 is outside [0, 1]"},
+             {"op": "light_set", "light": "sun", "fields": dict(disk, samples=0),
+              "expect_status": bad, "expect_message": "samples = 0 is outside [1, 4096]"},
+             {"op": "light_create_sun", "device": "d", "fields": {"sun_angular_radius_degrees": 90}, "as": "x",
+              "expect_status": bad, "expect_message": "sun_angular_radius_degrees = 90 is outside [0, 90)"},
+             {"op": "light_create_sun", "device": "d", "fields": {"sun_limb_darkening": -1}, "as": "x",
+              "expect_status": bad, "expect_message": "sun_limb_darkening = -1 is outside [0, 1]"}]
+    write({"name": "sun_disk", "description": "A parallel light with a disk (angular_radius 0.2666 deg, 1024 "
+           "samples): behind a straight edge 100 m up, sensors facing the sun receive the circular segment's fraction "
+           "of I (uniform disk) or the numerically integrated limb-darkened profile (limb_darkening 0.6) within 1.5% "
+           "of I, exactly 0 before the penumbra and I (rel 1e-4) after it; r = 0 keeps the hard edge and E = I cos "
+           "theta; coray_light_create_sun's default disk 0.26645 deg and its 0; errors for r < 0, r >= pi/2, NaN, "
+           "limb darkening outside [0, 1], samples 0, the daylight fields.",
+           "steps": steps})
+
+
 def case_packet_arrays():
     """Arrays of 16-ray packets (coray_intersect/occluded_packets16): camera-like rays
     from one eye in one direction octant, so that a run of four packets is traced as
@@ -2304,6 +2420,7 @@ def main():
     case_triangle_tests(random.Random(20261224))
     case_scene_objects()
     case_packet_arrays()
+    case_sun_disk()
 
 
 if __name__ == "__main__":

@@ -49,7 +49,8 @@ MATERIAL_VECTORS = {"diffuse": 3, "specular": 3, "transmission": 3, "emission": 
                     "uv_offset": 2}
 MATERIAL_SCALARS = ("exponent", "ior", "opacity")
 LIGHT_VECTORS = {"position": 3, "direction": 3, "color": 3, "edge_u": 3, "edge_v": 3, "up": 3}
-LIGHT_SCALARS = ("intensity", "inner_angle", "outer_angle", "exponent", "radius")
+LIGHT_SCALARS = ("intensity", "inner_angle", "outer_angle", "exponent", "radius", "angular_radius",
+                 "limb_darkening")
 LIGHT_INTS = ("samples",)
 CAMERA_VECTORS = {"position": 3, "look_at": 3, "up": 3}
 CAMERA_SCALARS = ("vertical_fov_degrees", "aperture_radius", "focus_distance")
@@ -839,7 +840,8 @@ class Runner:
 
     DAYLIGHT_INTS = ("year", "month", "day", "hour", "minute", "sky_width", "sky_height", "sky_samples")
     DAYLIGHT_DOUBLES = ("second", "timezone_hours", "latitude", "longitude", "elevation_m", "pressure_mbar",
-                        "temperature_c", "turbidity", "ground_albedo")
+                        "temperature_c", "turbidity", "ground_albedo", "sun_angular_radius_degrees",
+                        "sun_limb_darkening")
     DAYLIGHT_INFO = ("zenith_degrees", "azimuth_degrees", "sun_illuminance_lux", "sky_horizontal_lux")
 
     def daylight_params(self, fields: dict, where: str) -> coray.Daylight:

@@ -1491,6 +1491,8 @@ fn daylight_desc_from(fields: &Value) -> Result<DaylightDesc, Fail> {
             "sky_width" => d.sky_width = u32_of(v)?,
             "sky_height" => d.sky_height = u32_of(v)?,
             "sky_samples" => d.sky_samples = u32_of(v)?,
+            "sun_angular_radius_degrees" => d.sun_angular_radius_degrees = num(v)?,
+            "sun_limb_darkening" => d.sun_limb_darkening = num(v)?,
             other => return Err(format!("unknown daylight field {other}")),
         }
     }
@@ -1756,6 +1758,8 @@ fn light_desc_of(fields: &Value, default_kind: LightType) -> Result<LightDesc, F
             "radius" => d.radius = f32_of(v)?,
             "samples" => d.samples = u32_of(v)?,
             "up" => d.up = vec3(v)?,
+            "angular_radius" => d.angular_radius = f32_of(v)?,
+            "limb_darkening" => d.limb_darkening = f32_of(v)?,
             other => return Err(format!("unknown light field {other}")),
         }
     }
@@ -1868,6 +1872,8 @@ fn check_light(expect: &Value, d: &LightDesc, where_: &str) -> Result<(), Fail> 
             "edge_v" => expect_floats(&d.edge_v, v, key, where_)?,
             "radius" => expect_floats(&[d.radius], v, key, where_)?,
             "up" => expect_floats(&d.up, v, key, where_)?,
+            "angular_radius" => expect_floats(&[d.angular_radius], v, key, where_)?,
+            "limb_darkening" => expect_floats(&[d.limb_darkening], v, key, where_)?,
             "samples" => {
                 if d.samples != u32_of(v)? {
                     return Err(format!("{where_}: samples = {}", d.samples));
