@@ -60,6 +60,16 @@ struct World {
   CorayLight sun = nullptr;
 };
 
+// coray_light_desc_init's parallel light travelling along (dx, dy, dz), 1000 lux.
+CorayLightDesc parallel_desc(double dx, double dy, double dz) {
+  CorayLightDesc d{};
+  d.struct_size = sizeof d;
+  coray_light_desc_init(CORAY_LIGHT_PARALLEL, &d);
+  d.direction[0] = float(dx), d.direction[1] = float(dy), d.direction[2] = float(dz);
+  d.intensity = 1000.0f;
+  return d;
+}
+
 World make_world(double radius, double limb) {
   World w;
   CHECK_OK(coray_device_create(nullptr, &w.device));
@@ -70,11 +80,7 @@ World make_world(double radius, double limb) {
   m.indices = {0, 1, 2, 0, 2, 3};
   w.edge = make_geometry(w.device, m);
   CHECK_OK(coray_instance_create(w.device, w.edge, &w.instance));
-  CorayLightDesc d{};
-  d.struct_size = sizeof d;
-  coray_light_desc_init(CORAY_LIGHT_PARALLEL, &d);
-  for (int a = 0; a < 3; ++a) d.direction[a] = float(-kToSun[a]);
-  d.intensity = 1000.0f;
+  CorayLightDesc d = parallel_desc(-kToSun[0], -kToSun[1], -kToSun[2]);
   d.angular_radius = float(radius);
   d.limb_darkening = float(limb);
   d.samples = kSamples;
@@ -262,11 +268,7 @@ void test_penumbra_extent(void**) {
 void test_unoccluded(void**) {
   CorayDevice device = nullptr;
   CHECK_OK(coray_device_create(nullptr, &device));
-  CorayLightDesc d{};
-  d.struct_size = sizeof d;
-  coray_light_desc_init(CORAY_LIGHT_PARALLEL, &d);
-  d.direction[0] = 0.0f, d.direction[1] = 0.0f, d.direction[2] = -1.0f;
-  d.intensity = 1000.0f;
+  CorayLightDesc d = parallel_desc(0.0, 0.0, -1.0);
   d.angular_radius = float(5.0 * kPi / 180.0);
   d.limb_darkening = 0.6f;
   d.samples = 1024;
@@ -303,9 +305,7 @@ void test_unoccluded(void**) {
 void test_desc_and_errors(void**) {
   CorayDevice device = nullptr;
   CHECK_OK(coray_device_create(nullptr, &device));
-  CorayLightDesc d{};
-  d.struct_size = sizeof d;
-  coray_light_desc_init(CORAY_LIGHT_PARALLEL, &d);
+  CorayLightDesc d = parallel_desc(0.0, 0.0, -1.0);
   assert_true(d.angular_radius == 0.0f && d.limb_darkening == 0.0f);
   d.angular_radius = 0.01f, d.limb_darkening = 0.3f;
   CorayLight light = nullptr;
