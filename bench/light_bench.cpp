@@ -6,7 +6,7 @@
 // lights ("base": primary rays, surface fetch, materials, the framebuffer) and once
 // lit by a single light of each type; the light's cost is the difference: sampling
 // the light, the masks, the shadow packets and the BRDF for its lanes. Area lights
-// take their default 16 samples (16 shadow rays per lit pixel). Kernels: the scalar
+// and the sun's disk take their default 16 samples (16 shadow rays per lit pixel). Kernels: the scalar
 // one (W = 1), SSE4 at its 4 lanes (the seed's SSE), and the widest ISA the CPU runs
 // at its native width ("SIMD", what a device picks) and, where it is narrower than
 // 16, at 16 lanes. Each render is timed by the thread's CPU time, best of the
@@ -63,6 +63,17 @@ const LightCase kLightCases[] = {
        l.type = LightType::kParallel;
        l.direction[0] = 0.3f, l.direction[1] = 0.4f, l.direction[2] = -1.0f;
        l.intensity = 1000.0f;
+       return l;
+     }},
+    {"sun_disk",
+     [] {
+       // The parallel light as the sun's disk (0.2666 deg): 16 directions, 16 shadow
+       // rays per lit pixel, as an area light.
+       LightParams l;
+       l.type = LightType::kParallel;
+       l.direction[0] = 0.3f, l.direction[1] = 0.4f, l.direction[2] = -1.0f;
+       l.intensity = 1000.0f;
+       l.angular_radius = 0.0046530f;
        return l;
      }},
     {"directed",
