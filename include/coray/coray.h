@@ -1108,8 +1108,10 @@ typedef struct CorayLightDesc {
   /* Parallel lights (appended: a shorter struct_size gets the defaults, 0 and 0; other
      types ignore both). */
   float angular_radius;      /* the disk's half-angle in radians, [0, pi/2); 0: a point
-                                (one direction); the sun's is 0.2666 deg = 0.004653 rad;
-                                with r > 0 `samples` applies */
+                                (one direction); the sun's is about 0.2666 deg (0.2621 to
+                                0.2710 over a year; coray_light_create_sun() uses the
+                                mean, 0.26645 deg = 0.0046505 rad); with r > 0 `samples`
+                                applies */
   float limb_darkening;      /* u of the linear law L(mu) = L0 (1 - u (1 - mu)), [0, 1];
                                 0: a uniform disk (default); 0.6 is the grey-atmosphere
                                 (Eddington) law I(mu) = (2 + 3 mu) / 5, near the sun's
