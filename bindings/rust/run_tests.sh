@@ -47,6 +47,10 @@ package_check() {
   # extracts again for the same version: a copy left there by an earlier run would be
   # verified instead of this one. Those folders only ever hold our own packages.
   rm -rf "${CARGO_HOME:-$HOME/.cargo}"/registry/src/*/coray-sys-[0-9]* "${CARGO_HOME:-$HOME/.cargo}"/registry/src/*/coray-[0-9]*
+  # The same holds for the local registry cargo writes under the target folder: after a
+  # header change its old coray-sys made the verification of coray fail until it was
+  # removed (seen twice in a row in one checkout; clean clones never have one).
+  rm -rf "$CARGO_TARGET_DIR/package"
   cargo package --workspace --no-default-features --allow-dirty --quiet --color never || return 1
   local list
   list="$(cargo package -p coray-sys --list --allow-dirty --quiet --color never)" || return 1
