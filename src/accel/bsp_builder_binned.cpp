@@ -120,6 +120,10 @@ class BinnedBuilder {
     cells[0].hi[split.axis] = split.pos;
     cells[1].lo[split.axis] = split.pos;
     std::vector<Ref> child[2] = {pool.take(), pool.take()};
+    // The bin counts are the children's sizes up to references that only touch the
+    // plane: room for them at once, not by doubling.
+    child[0].reserve(split.left + 4);
+    child[1].reserve(split.right + 4);
     partition(refs, cell, cells, split.axis, split.pos, child);
     out.event_work += n;
     // The bin counts leave out references that only touch the plane: the budget
