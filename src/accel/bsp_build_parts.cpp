@@ -315,16 +315,25 @@ void splice(const Output& sub, Output& out, uint32_t root_index) {
   if (node_base + sub.nodes.size() > BspNode::kMaxIndex + 1ull)
     throw std::length_error("coray: kd-tree exceeds the node index range");
   if (ref_base + sub.refs.size() > 0xffffffffull) throw std::length_error("coray: kd-tree exceeds the reference range");
+  // An inner node's child index moves by node_base - 2 (bits 2..31 of its word), a
+  // non-empty leaf's offset by ref_base; without branches, so that the loop below runs
+  // at memory speed.
+  const uint32_t child_shift = uint32_t(node_base - 2) << 2, ref_shift = uint32_t(ref_base);
   auto relocate = [&](BspNode node) {
-    if (node.is_leaf()) {
-      if (node.leaf_count() > 0) node.payload += uint32_t(ref_base);
-      return node;
-    }
-    return BspNode::make_inner(node.axis(), node.split(), uint32_t(node.left_child() - 2 + node_base));
+    const bool leaf = node.is_leaf();
+    node.word += leaf ? 0u : child_shift;
+    node.payload += leaf && node.leaf_count() > 0 ? ref_shift : 0u;
+    return node;
   };
   out.nodes[root_index] = relocate(sub.nodes[0]);
-  out.nodes.reserve(node_base + sub.nodes.size() - 2);
-  for (std::size_t i = 2; i < sub.nodes.size(); ++i) out.nodes.push_back(relocate(sub.nodes[i]));
+  // Grow geometrically: the two halves of a pair are spliced one after the other, and an
+  // exact reserve would copy the whole vector again for the second.
+  const std::size_t count = sub.nodes.size() - 2;
+  if (out.nodes.capacity() < node_base + count) out.nodes.reserve(std::max(node_base + count, 2 * out.nodes.capacity()));
+  out.nodes.resize(node_base + count);
+  BspNode* to = out.nodes.data() + node_base;
+  const BspNode* from = sub.nodes.data() + 2;
+  for (std::size_t i = 0; i < count; ++i) to[i] = relocate(from[i]);
   out.refs.insert(out.refs.end(), sub.refs.begin(), sub.refs.end());
   out.leaf_count += sub.leaf_count;
   out.empty_leaf_count += sub.empty_leaf_count;
