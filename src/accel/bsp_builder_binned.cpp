@@ -39,9 +39,9 @@ namespace {
 // the bins would cost more than the counting (make bench: build_bench). Small nodes
 // mostly cut empty space, which the planes at the references' bounds do exactly: 4
 // bins up to 32 references instead of 8 took 9% fewer instructions (callgrind, bunny)
-// for the same primary-ray speed.
+// for the same primary-ray speed, and 8 instead of 16 up to 256 another 1.4%.
 constexpr int kMaxBins = 32;
-inline int bins_for(std::size_t n) { return n <= 32 ? 4 : n <= 256 ? 16 : kMaxBins; }
+inline int bins_for(std::size_t n) { return n <= 32 ? 4 : n <= 256 ? 8 : kMaxBins; }
 
 // Nodes of at least this many references count into two sets of bins (find_split).
 constexpr std::size_t kTwoCountsRefs = 128;
