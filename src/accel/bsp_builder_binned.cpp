@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -157,6 +158,9 @@ class BinnedBuilder {
     SplitSearch search(c_.settings, cell, n, max_child);
     if (!search.usable()) return SplitCandidates{};
     const int bin_count = bins_for(n);
+#if defined(__SSE2__)
+    if (bin_count == 4) return find_split_small(refs, cell, search, work);
+#endif
     const float last = float(bin_count - 1);
     float scale[3];
     for (int a = 0; a < 3; ++a) {
@@ -267,6 +271,62 @@ class BinnedBuilder {
     }
     return search.found();
   }
+
+#if defined(__SSE2__)
+  // A node of up to 32 references: the three planes of each axis where 4 bins would
+  // have their boundaries, counted exactly in SSE (a reference counts left when its
+  // lower bound is at or below the plane, right when its upper bound is at or above:
+  // the partition's closed cells), with no bins and no prefix sums.
+  SplitCandidates find_split_small(const std::vector<Ref>& refs, const Box3& cell, SplitSearch& search,
+                                   uint64_t& work) const {
+    const std::size_t n = refs.size();
+    __m128 planes[3];
+    for (int a = 0; a < 3; ++a) {
+      const double lo = cell.lo[a], width = (double(cell.hi[a]) - lo) / 4;
+      planes[a] = _mm_setr_ps(float(lo + width), float(lo + 2 * width), float(lo + 3 * width), cell.hi[a]);
+    }
+    __m128i left[3], right[3];
+    for (int a = 0; a < 3; ++a) left[a] = right[a] = _mm_setzero_si128();
+    __m128 bound_lo = _mm_set1_ps(std::numeric_limits<float>::infinity());
+    __m128 bound_hi = _mm_sub_ps(_mm_setzero_ps(), bound_lo);
+    auto count_axis = [&](auto axis, __m128 lo, __m128 hi) {
+      constexpr int a = decltype(axis)::value;
+      const __m128 l = _mm_shuffle_ps(lo, lo, _MM_SHUFFLE(a, a, a, a));
+      const __m128 h = _mm_shuffle_ps(hi, hi, _MM_SHUFFLE(a, a, a, a));
+      left[a] = _mm_sub_epi32(left[a], _mm_castps_si128(_mm_cmple_ps(l, planes[a])));
+      right[a] = _mm_sub_epi32(right[a], _mm_castps_si128(_mm_cmpge_ps(h, planes[a])));
+    };
+    for (const Ref& r : refs) {
+      const __m128 lo = _mm_loadu_ps(r.box.lo), hi = _mm_loadu_ps(r.box.hi);  // fourth lanes unused
+      bound_lo = _mm_min_ps(bound_lo, lo);
+      bound_hi = _mm_max_ps(bound_hi, hi);
+      count_axis(std::integral_constant<int, 0>{}, lo, hi);
+      count_axis(std::integral_constant<int, 1>{}, lo, hi);
+      count_axis(std::integral_constant<int, 2>{}, lo, hi);
+    }
+    work += n;
+    alignas(16) float bounds_lo[4], bounds_hi[4];
+    _mm_store_ps(bounds_lo, bound_lo);
+    _mm_store_ps(bounds_hi, bound_hi);
+    alignas(16) float pos_with_lo[8];
+    alignas(16) uint32_t nl[4], nr[4];
+    float* pos = pos_with_lo + 4;
+    for (uint32_t k = 0; k < 3; ++k) {
+      const float lo = cell.lo[k], hi = cell.hi[k];
+      if (!(lo < hi)) continue;
+      search.begin_axis(k);
+      pos[-1] = lo;
+      _mm_store_ps(pos, planes[k]);  // pos[3] = hi pads the step
+      _mm_store_si128(reinterpret_cast<__m128i*>(nl), left[k]);
+      _mm_store_si128(reinterpret_cast<__m128i*>(nr), right[k]);
+      nl[3] = nr[3] = 0;
+      search.consider_planes(pos, nl, nr, 4);
+      search.consider(float_below(bounds_lo[k]), 0, n);
+      search.consider(float_above(bounds_hi[k]), n, 0);
+    }
+    return search.found();
+  }
+#endif
 
   // The references of each child (closed cells: a reference touching the plane goes
   // to both, clipped to each), in the parent's order.
