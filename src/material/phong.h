@@ -28,4 +28,31 @@ CORAY_SIMD_INLINE Vec3P<W> phong_brdf(const Vec3P<W>& kd, const Vec3P<W>& ks, co
   return f;
 }
 
+// Sampling a cosine-power lobe about a unit axis: cos(alpha) = u1^(1 / (e + 1)),
+// azimuth 2 pi u2, so that pdf(wi) = (e + 1) / (2 pi) cos^e(alpha) (1/sr, 0 where
+// alpha >= 90 degrees). About r = reflect(-wo, n) with e the Phong exponent it is the
+// specular lobe's own shape (dot(reflect(-wi, n), wo) = dot(wi, r)); exponent 1 about
+// the normal is cosine-weighted sampling, pdf cos(theta) / pi. The power is fast_pow,
+// in the pdf and in the sample alike (relative error as for phong_brdf).
+template <int W>
+CORAY_SIMD_INLINE vfloat<W> cosine_power_pdf(const vfloat<W>& exponent, const Vec3P<W>& axis, const Vec3P<W>& wi) {
+  using V = vfloat<W>;
+  const V c = dot(axis, wi);
+  const V p = fast_pow(max(c, V(0.0f)), exponent) * (exponent + V(1.0f)) * V(0.5f * kPhongInvPi);
+  return select(c > V(0.0f), p, V(0.0f));
+}
+
+template <int W>
+CORAY_SIMD_INLINE Vec3P<W> cosine_power_sample(const vfloat<W>& exponent, const Vec3P<W>& axis, const vfloat<W>& u1,
+                                               const vfloat<W>& u2) {
+  using V = vfloat<W>;
+  const V cos_a = fast_pow(u1, V(1.0f) / (exponent + V(1.0f)));
+  const V sin_a = sqrt(max(V(1.0f) - cos_a * cos_a, V(0.0f)));
+  V s, c;
+  fast_sincos(u2 * V(6.28318530717958648f), s, c);
+  const Vec3P<W> t = any_perpendicular(axis);
+  const Vec3P<W> b = cross(axis, t);
+  return normalize(t * (sin_a * c) + b * (sin_a * s) + axis * cos_a);
+}
+
 CORAY_ISA_END

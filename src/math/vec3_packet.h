@@ -62,4 +62,14 @@ CORAY_SIMD_INLINE Vec3P<W> reflect(const Vec3P<W>& d, const Vec3P<W>& n) {
   return madd(n, vfloat<W>(-2.0f) * dot(d, n), d);
 }
 
+// A unit vector perpendicular to the unit vector n, continuous except where n.z
+// changes sign (Duff et al. 2017, "Building an orthonormal basis, revisited").
+template <int W>
+CORAY_SIMD_INLINE Vec3P<W> any_perpendicular(const Vec3P<W>& n) {
+  using V = vfloat<W>;
+  const V sign = select(n.z >= V(0.0f), V(1.0f), V(-1.0f));
+  const V a = V(-1.0f) / (sign + n.z);
+  return {madd(sign * n.x, n.x * a, V(1.0f)), sign * n.x * n.y * a, -sign * n.x};
+}
+
 CORAY_ISA_END
