@@ -1,5 +1,6 @@
 // An HDR environment: an equirectangular panorama of radiance that surrounds the
-// scene, seen by rays that miss and lighting Phong surfaces by importance sampling.
+// scene, seen by rays that miss and lighting Phong and tabulated surfaces by importance
+// sampling (glossy ones also by BRDF sampling, combined by MIS: docs/rendering.md).
 //
 // Frame: the panorama's own frame has +Y up. Texel (i, j) of a W x H image covers
 // azimuth phi in [2 pi i / W, 2 pi (i+1) / W) and polar angle theta (from +Y) in

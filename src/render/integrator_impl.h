@@ -15,6 +15,9 @@
 //      packet is traced; transparent surfaces attenuate shadow rays instead of
 //      blocking them (all-hits traversal, only when the scene has transparency).
 //      L += opacity * f * E, E = I cos(theta) / r^2, f the Phong lobe or the table.
+//      An environment is importance sampled; on glossy Phong and tabulated lanes
+//      also BRDF sampled, the two combined by the power heuristic (environment MIS,
+//      docs/rendering.md).
 //   5. secondary packets, each traced once for all lanes that need it: reflection
 //      (mirror: `specular`; glass: Fresnel R), refraction (glass: (1 - R) * tint /
 //      eta^2, the radiance compression of a change of medium), and pass-through
@@ -276,20 +279,22 @@ inline void area_sample_points(const RayPacketW<W>& ray, uint32_t li, uint32_t k
 // Importance sample k of `count` of the environment for every lane of `active`: the
 // direction, and radiance / (pdf * count) as the colour (scale 1), so that the sum
 // over k of f * colour * cos * visibility estimates the environment's reflected
-// radiance. Lanes whose sample has pdf 0 are masked.
+// radiance; pdf_out (if given) receives the pdf (1/sr, for MIS weights). Lanes whose
+// sample has pdf 0 are masked.
 template <int W>
 inline void environment_samples(const EnvironmentLight& env, const RayPacketW<W>& ray, const vmask<W>& active,
                                 uint32_t k, uint32_t count, const RenderParams& params, LightSample<W>& ls,
-                                Vec3P<W>& color) {
+                                Vec3P<W>& color, vfloat<W>* pdf_out = nullptr) {
   const uint32_t spp = params.samples_per_pixel > 0 ? uint32_t(params.samples_per_pixel) : 1u;
   alignas(64) int32_t pattern[W];
-  alignas(64) float d[3][W], c[3][W];
+  alignas(64) float d[3][W], c[3][W], p[W];
   alignas(64) int32_t ok[W];
   storeu(pattern, ray.pattern);
   const uint32_t bits = movemask(active);
   for (int i = 0; i < W; ++i) {
     d[0][i] = 0.0f, d[1][i] = 1.0f, d[2][i] = 0.0f;
     c[0][i] = c[1][i] = c[2][i] = 0.0f;
+    p[i] = 0.0f;
     ok[i] = 0;
     if (!((bits >> i) & 1u)) continue;
     float u1, u2, dir[3], pdf, rgb[3];
@@ -298,6 +303,7 @@ inline void environment_samples(const EnvironmentLight& env, const RayPacketW<W>
     if (!(pdf > 0.0f)) continue;
     const float w = 1.0f / (pdf * float(count));
     for (int a = 0; a < 3; ++a) d[a][i] = dir[a], c[a][i] = rgb[a] * w;
+    p[i] = pdf;
     ok[i] = -1;
   }
   ls.wi = Vec3P<W>(vfloat<W>::loadu(d[0]), vfloat<W>::loadu(d[1]), vfloat<W>::loadu(d[2]));
@@ -305,6 +311,27 @@ inline void environment_samples(const EnvironmentLight& env, const RayPacketW<W>
   ls.scale = vfloat<W>(1.0f);
   ls.mask = active & (vint<W>::loadu(ok) != vint<W>(0));
   color = Vec3P<W>(vfloat<W>::loadu(c[0]), vfloat<W>::loadu(c[1]), vfloat<W>::loadu(c[2]));
+  if (pdf_out) *pdf_out = vfloat<W>::loadu(p);
+}
+
+// Radiance of the environment along dir at the lanes of m (0 elsewhere), and its pdf
+// (1/sr) there when pdf is given.
+template <int W>
+inline Vec3P<W> environment_radiance(const EnvironmentLight& env, const vmask<W>& m, const Vec3P<W>& dir,
+                                     vfloat<W>* pdf = nullptr) {
+  alignas(64) float dx[W], dy[W], dz[W], r[3][W], p[W];
+  storeu(dx, dir.x), storeu(dy, dir.y), storeu(dz, dir.z);
+  for (int i = 0; i < W; ++i) r[0][i] = r[1][i] = r[2][i] = p[i] = 0.0f;
+  for (uint32_t bits = movemask(m); bits; bits &= bits - 1) {
+    const int i = __builtin_ctz(bits);
+    const float d[3] = {dx[i], dy[i], dz[i]};
+    float rgb[3];
+    env.radiance(d, rgb);
+    r[0][i] = rgb[0], r[1][i] = rgb[1], r[2][i] = rgb[2];
+    if (pdf) p[i] = env.pdf(d);
+  }
+  if (pdf) *pdf = vfloat<W>::loadu(p);
+  return Vec3P<W>(vfloat<W>::loadu(r[0]), vfloat<W>::loadu(r[1]), vfloat<W>::loadu(r[2]));
 }
 
 // Radiance of the environment (or the background colour) along the missing lanes.
@@ -312,23 +339,12 @@ template <int W, uint32_t F = kFeaturesAll>
 inline Vec3P<W> miss_radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray, const vmask<W>& missed) {
   if (!has_feature<F>(ctx.rs, kFeatureEnvironment))
     return select(missed, Vec3P<W>::broadcast(ctx.params.background), Vec3P<W>::splat(0.0f));
-  const EnvironmentLight& env = *ctx.rs.environment;
-  alignas(64) float dx[W], dy[W], dz[W], r[3][W];
-  storeu(dx, ray.dir.x), storeu(dy, ray.dir.y), storeu(dz, ray.dir.z);
-  for (int i = 0; i < W; ++i) r[0][i] = r[1][i] = r[2][i] = 0.0f;
-  for (uint32_t bits = movemask(missed); bits; bits &= bits - 1) {
-    const int i = __builtin_ctz(bits);
-    const float d[3] = {dx[i], dy[i], dz[i]};
-    float rgb[3];
-    env.radiance(d, rgb);
-    r[0][i] = rgb[0], r[1][i] = rgb[1], r[2][i] = rgb[2];
-  }
-  return Vec3P<W>(vfloat<W>::loadu(r[0]), vfloat<W>::loadu(r[1]), vfloat<W>::loadu(r[2]));
+  return environment_radiance<W>(*ctx.rs.environment, missed, ray.dir);
 }
 
 // The local shading frame of tabulated BRDFs: normal n, tangent dp/du made
 // perpendicular to n, or where that is degenerate (no tangents computed: isotropic
-// tables do not depend on it) any perpendicular (Duff et al. 2017, per lane).
+// tables do not depend on it) any perpendicular (math/vec3_packet.h).
 template <int W>
 struct ShadingFrame {
   Vec3P<W> t, b, n;
@@ -338,10 +354,7 @@ struct ShadingFrame {
 template <int W>
 inline ShadingFrame<W> shading_frame(const Vec3P<W>& n, const Vec3P<W>& dpdu) {
   using V = vfloat<W>;
-  const V sign = select(n.z >= V(0.0f), V(1.0f), V(-1.0f));
-  const V a = V(-1.0f) / (sign + n.z);
-  const V nb = n.x * n.y * a;
-  const Vec3P<W> any_t(madd(sign * n.x, n.x * a, V(1.0f)), sign * nb, -sign * n.x);
+  const Vec3P<W> any_t = any_perpendicular(n);
   const Vec3P<W> tp = dpdu - n * dot(n, dpdu);
   const V len2 = dot(tp, tp);
   const vmask<W> usable = len2 > V(1e-24f);
@@ -364,6 +377,72 @@ inline Vec3P<W> tabulated_brdf(const RenderScene& rs, const vint<W>& material, c
     f = select(vmask<W>::from_bits(group), fg, f);
   }
   return f;
+}
+
+// Veach's power heuristic (beta = 2) in the multi-sample model: the weight of a
+// strategy whose n_a samples have pdf p_a at x against one whose n_b have p_b,
+// (n_a p_a)^2 / ((n_a p_a)^2 + (n_b p_b)^2); 0 where n_a p_a = 0.
+template <int W>
+CORAY_SIMD_INLINE vfloat<W> power_heuristic(const vfloat<W>& na_pa, const vfloat<W>& nb_pb) {
+  using V = vfloat<W>;
+  const V a2 = na_pa * na_pa, b2 = nb_pb * nb_pb;
+  return select(a2 > V(0.0f), a2 / (a2 + b2), V(0.0f));
+}
+
+// The BRDF-sampling strategy of environment MIS: a mixture, per lane, of the Phong
+// specular lobe (cosine power e about r = reflect(-wo, n)) with probability `lobe`
+// and cosine-weighted directions about n otherwise. Phong lanes: lobe = lum(ks) /
+// (lum(kd) + lum(ks)), so the mixture follows the BRDF's two parts; tabulated lanes:
+// lobe = 0 (cosine-weighted: the table has no sampling routine, and cos / pi is an
+// exact pdf that covers every lobe, narrow or wide).
+template <int W>
+struct GlossyMixture {
+  Vec3P<W> n, r;
+  vfloat<W> exponent, lobe;
+
+  // pdf (1/sr) of drawing wi.
+  CORAY_SIMD_INLINE vfloat<W> pdf(const Vec3P<W>& wi) const {
+    using V = vfloat<W>;
+    const V cosine = max(dot(n, wi), V(0.0f)) * V(kPhongInvPi);
+    return madd(lobe, cosine_power_pdf<W>(exponent, r, wi) - cosine, cosine);
+  }
+  // The direction for (u1, u2) in [0,1)^2: u1 < lobe picks the lobe (u1 / lobe
+  // reused as its first coordinate), else the cosine part ((u1 - lobe) / (1 - lobe)).
+  CORAY_SIMD_INLINE Vec3P<W> sample(const vfloat<W>& u1, const vfloat<W>& u2) const {
+    using V = vfloat<W>;
+    const vmask<W> pick_lobe = u1 < lobe;
+    const V u = select(pick_lobe, u1 / select(pick_lobe, lobe, V(1.0f)),
+                       (u1 - lobe) / max(V(1.0f) - lobe, V(1e-30f)));
+    const V e = select(pick_lobe, exponent, V(1.0f));
+    return cosine_power_sample<W>(e, select(pick_lobe, r, n), min(u, V(0x1.fffffep-1f)), u2);
+  }
+};
+
+template <int W>
+CORAY_SIMD_INLINE vfloat<W> luminance(const Vec3P<W>& c) {
+  return madd(c.x, vfloat<W>(0.2126f), madd(c.y, vfloat<W>(0.7152f), c.z * vfloat<W>(0.0722f)));
+}
+
+template <int W>
+inline GlossyMixture<W> glossy_mixture(const MaterialPacket<W>& mat, const Vec3P<W>& n, const Vec3P<W>& wo) {
+  using V = vfloat<W>;
+  const V ks = luminance(mat.specular), kd = luminance(mat.diffuse);
+  const V lobe = select(mat.phong & (ks > V(0.0f)), ks / (ks + kd), V(0.0f));
+  return {n, reflect(-wo, n), mat.exponent, lobe};
+}
+
+// Lanes that light the environment by MIS: Phong with a specular lobe, and every
+// tabulated BRDF. Diffuse-only Phong keeps environment sampling alone: f cos is at
+// most 1 / pi there, so its variance is bounded by the environment's own (none at
+// all for a uniform map, whose pdf is then uniform), and BRDF samples would take
+// rays from the strategy that resolves small bright texels.
+template <int W>
+CORAY_SIMD_INLINE vmask<W> environment_mis_lanes(const MaterialPacket<W>& mat, const vmask<W>& lit, bool specular,
+                                                 bool tabulated) {
+  vmask<W> m(false);
+  if (specular) m |= mat.phong & (max3(mat.specular) > vfloat<W>(0.0f));
+  if (tabulated) m |= mat.tabulated;
+  return lit & m;
 }
 
 // Step 4: direct light from every light for the Phong and tabulated lanes.
@@ -418,13 +497,48 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
     }
   }
   if (has_feature<F>(ctx.rs, kFeatureEnvironment)) {
+    // Environment MIS (docs/rendering.md): every lane takes `count` environment
+    // samples; the lanes of environment_mis_lanes take (count + 1) / 2 BRDF samples
+    // (glossy_mixture) besides, and weight both by the power heuristic (the others
+    // weight their environment samples 1).
     const EnvironmentLight& env = *ctx.rs.environment;
     const uint32_t count = env.params().samples;
+    const uint32_t brdf_count = ctx.params.environment_mis ? (count + 1) / 2 : 0;
+    const vmask<W> mis = brdf_count > 0 ? environment_mis_lanes(mat, lit, specular, any_tabulated) : vmask<W>(false);
+    GlossyMixture<W> mixture;
+    if (any(mis)) mixture = glossy_mixture<W>(mat, n, wo);
+    const V n_env{float(count)}, n_brdf{float(brdf_count)};
     for (uint32_t k = 0; k < count; ++k) {
       LightSample<W> ls;
       Vec3P<W> radiance_over_pdf;
-      environment_samples<W>(env, ray, lit, k, count, ctx.params, ls, radiance_over_pdf);
+      V env_pdf;
+      environment_samples<W>(env, ray, lit, k, count, ctx.params, ls, radiance_over_pdf, &env_pdf);
+      const vmask<W> weighted = mis & ls.mask;
+      if (any(weighted)) {
+        const V w = power_heuristic<W>(n_env * env_pdf, n_brdf * mixture.pdf(ls.wi));
+        radiance_over_pdf = select(weighted, radiance_over_pdf * w, radiance_over_pdf);
+      }
       add(ls, radiance_over_pdf);
+    }
+    for (uint32_t k = 0; k < brdf_count && any(mis); ++k) {
+      // Point k of brdf_count * spp of a pattern of its own per lane (salt 0xb5d).
+      V u1, u2;
+      const uint32_t spp = ctx.params.samples_per_pixel > 0 ? uint32_t(ctx.params.samples_per_pixel) : 1u;
+      const vint<W> seed = ray.pattern;
+      const vint<W> mixed = seed ^ (vint<W>(int32_t(0xb5du + 0x9e3779b9u)) + (seed << 6) + srl(seed, 2));
+      cmj_sample_packet<W>(ray.sample * brdf_count + k, brdf_count * spp, hash32_packet<W>(mixed), u1, u2);
+      LightSample<W> ls;
+      ls.wi = mixture.sample(u1, u2);
+      ls.distance = V::pos_inf();
+      ls.scale = V(1.0f);
+      const V brdf_pdf = mixture.pdf(ls.wi);
+      ls.mask = mis & (brdf_pdf > V(0.0f)) & (dot(n, ls.wi) > V(0.0f)) & (dot(ng, ls.wi) > V(0.0f));
+      if (none(ls.mask)) continue;
+      V env_pdf;
+      const Vec3P<W> le = environment_radiance<W>(env, ls.mask, ls.wi, &env_pdf);
+      const V nb_pb = n_brdf * brdf_pdf;
+      const V w = power_heuristic<W>(nb_pb, n_env * env_pdf) / select(ls.mask, nb_pb, V(1.0f));
+      add(ls, le * w);
     }
   }
   return sum;

@@ -52,6 +52,11 @@ struct RenderParams {
   // whole image (renderer.h, render_frame).
   int image_width = 0, image_height = 0;
   int window_x = 0, window_y = 0;
+  // Environment light on glossy Phong and tabulated surfaces: true, multiple
+  // importance sampling of the environment and the BRDF (docs/rendering.md); false,
+  // environment importance sampling alone. Not in the C API (always true there): the
+  // tests and benches compare the two estimators with it.
+  bool environment_mis = true;
 };
 
 // "uniform", "off", "adaptive", "adaptive_high"; null for a value outside the enum.
