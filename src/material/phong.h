@@ -14,17 +14,22 @@ inline constexpr float kPhongInvPi = 0.318309886183790671f;
 
 // wi: unit direction to the light, wo: unit direction to the viewer, n: unit normal.
 // with_specular = false skips the lobe (a scene without specular materials).
+// The specular lobe's factor (n + 2) / (2 pi) max(0, dot(reflect(-wi, N), wo))^n,
+// which ks scales.
+template <int W>
+CORAY_SIMD_INLINE vfloat<W> phong_lobe(const vfloat<W>& exponent, const Vec3P<W>& wi, const Vec3P<W>& wo,
+                                       const Vec3P<W>& n) {
+  using V = vfloat<W>;
+  const V cos_r = max(dot(reflect(-wi, n), wo), V(0.0f));
+  return fast_pow(cos_r, exponent) * (exponent + V(2.0f)) * V(0.5f * kPhongInvPi);
+}
+
 template <int W>
 CORAY_SIMD_INLINE Vec3P<W> phong_brdf(const Vec3P<W>& kd, const Vec3P<W>& ks, const vfloat<W>& exponent,
                                       const Vec3P<W>& wi, const Vec3P<W>& wo, const Vec3P<W>& n,
                                       bool with_specular = true) {
-  using V = vfloat<W>;
-  Vec3P<W> f = kd * V(kPhongInvPi);
-  if (with_specular) {
-    const V cos_r = max(dot(reflect(-wi, n), wo), V(0.0f));
-    const V lobe = fast_pow(cos_r, exponent) * (exponent + V(2.0f)) * V(0.5f * kPhongInvPi);
-    f = madd(ks, lobe, f);
-  }
+  Vec3P<W> f = kd * vfloat<W>(kPhongInvPi);
+  if (with_specular) f = madd(ks, phong_lobe<W>(exponent, wi, wo, n), f);
   return f;
 }
 

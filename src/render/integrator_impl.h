@@ -391,10 +391,13 @@ CORAY_SIMD_INLINE vfloat<W> power_heuristic(const vfloat<W>& na_pa, const vfloat
 
 // The BRDF-sampling strategy of environment MIS: a mixture, per lane, of the Phong
 // specular lobe (cosine power e about r = reflect(-wo, n)) with probability `lobe`
-// and cosine-weighted directions about n otherwise. Phong lanes: lobe = lum(ks) /
-// (lum(kd) + lum(ks)), so the mixture follows the BRDF's two parts; tabulated lanes:
-// lobe = 0 (cosine-weighted: the table has no sampling routine, and cos / pi is an
-// exact pdf that covers every lobe, narrow or wide).
+// and cosine-weighted directions about n otherwise. Phong lanes: lobe = 1, the
+// specular lobe alone, which is all of the BRDF that takes part in MIS there (the
+// diffuse part keeps the environment samples alone: direct_light's add()); mixing in
+// cosine samples and weighing the whole BRDF measured 1.1-1.2x environment sampling's
+// RMSE on kd 0.3 surfaces, the lobe alone 0.79-1.04x (render_environment_mis_test).
+// Tabulated lanes: lobe = 0 (cosine-weighted: the table has no sampling routine, and
+// cos / pi is an exact pdf that covers every lobe, narrow or wide).
 template <int W>
 struct GlossyMixture {
   Vec3P<W> n, r;
@@ -419,15 +422,9 @@ struct GlossyMixture {
 };
 
 template <int W>
-CORAY_SIMD_INLINE vfloat<W> luminance(const Vec3P<W>& c) {
-  return madd(c.x, vfloat<W>(0.2126f), madd(c.y, vfloat<W>(0.7152f), c.z * vfloat<W>(0.0722f)));
-}
-
-template <int W>
 inline GlossyMixture<W> glossy_mixture(const MaterialPacket<W>& mat, const Vec3P<W>& n, const Vec3P<W>& wo) {
   using V = vfloat<W>;
-  const V ks = luminance(mat.specular), kd = luminance(mat.diffuse);
-  const V lobe = select(mat.phong & (ks > V(0.0f)), ks / (ks + kd), V(0.0f));
+  const V lobe = select(mat.phong & (max3(mat.specular) > V(0.0f)), V(1.0f), V(0.0f));
   return {n, reflect(-wo, n), mat.exponent, lobe};
 }
 
@@ -465,7 +462,10 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
     frame = shading_frame<W>(n, s.dpdu);
     wo_local = frame.to_local(wo);
   }
-  auto add = [&](const LightSample<W>& ls, const Vec3P<W>& color) {
+  // w_diffuse and w_specular weigh the Phong BRDF's two parts (environment MIS below:
+  // only the specular lobe takes part in it); a tabulated lane's BRDF takes w_specular.
+  auto add = [&](const LightSample<W>& ls, const Vec3P<W>& color, const V& w_diffuse = V(1.0f),
+                 const V& w_specular = V(1.0f)) {
     const V cos_l = dot(n, ls.wi);
     // Lit side: in front of both the shading and the geometric normal.
     vmask<W> m = ls.mask & (cos_l > V(0.0f)) & (dot(ng, ls.wi) > V(0.0f));
@@ -476,9 +476,11 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
     m &= vis > V(0.0f);
     if (none(m)) return;
     const V e = ls.scale * cos_l * vis;  // illuminance, lux per unit colour
-    Vec3P<W> f = phong_brdf(mat.diffuse, mat.specular, mat.exponent, ls.wi, wo, n, specular);
+    Vec3P<W> f = mat.diffuse * (V(kPhongInvPi) * w_diffuse);
+    if (specular) f = madd(mat.specular, phong_lobe<W>(mat.exponent, ls.wi, wo, n) * w_specular, f);
     if (any_tabulated && any(m & tabulated))
-      f = select(tabulated, tabulated_brdf<W>(ctx.rs, s.material, m & tabulated, frame, ls.wi, wo_local), f);
+      f = select(tabulated,
+                 tabulated_brdf<W>(ctx.rs, s.material, m & tabulated, frame, ls.wi, wo_local) * w_specular, f);
     const Vec3P<W> contribution = f * color * e;
     sum = select(m, sum + contribution, sum);
   };
@@ -514,11 +516,10 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
       V env_pdf;
       environment_samples<W>(env, ray, lit, k, count, ctx.params, ls, radiance_over_pdf, &env_pdf);
       const vmask<W> weighted = mis & ls.mask;
-      if (any(weighted)) {
-        const V w = power_heuristic<W>(n_env * env_pdf, n_brdf * mixture.pdf(ls.wi));
-        radiance_over_pdf = select(weighted, radiance_over_pdf * w, radiance_over_pdf);
-      }
-      add(ls, radiance_over_pdf);
+      V w_specular(1.0f);
+      if (any(weighted))
+        w_specular = select(weighted, power_heuristic<W>(n_env * env_pdf, n_brdf * mixture.pdf(ls.wi)), w_specular);
+      add(ls, radiance_over_pdf, V(1.0f), w_specular);
     }
     for (uint32_t k = 0; k < brdf_count && any(mis); ++k) {
       // Point k of brdf_count * spp of a pattern of its own per lane (salt 0xb5d).
@@ -538,7 +539,7 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
       const Vec3P<W> le = environment_radiance<W>(env, ls.mask, ls.wi, &env_pdf);
       const V nb_pb = n_brdf * brdf_pdf;
       const V w = power_heuristic<W>(nb_pb, n_env * env_pdf) / select(ls.mask, nb_pb, V(1.0f));
-      add(ls, le * w);
+      add(ls, le * w, V(0.0f), V(1.0f));  // the diffuse part is the environment samples' alone
     }
   }
   return sum;

@@ -271,9 +271,14 @@ Errors image_errors(const TestScene& s, const Variant& v, bool mis, const std::v
 //   n 1000, bright region     0.075 / 1.36   (ratio 0.055; asserted < 0.2)
 //   n 1000, hot patch         0.25  / 0.50   (0.51; < 0.75)
 //   n 200, bright region      0.089 / 0.27   (0.33; < 0.6)
-//   kd 0.3 n 4, bright region 0.038 / 0.035  (1.10; < 1.3)
-//   kd 0.3 n 4, hot patch     0.037 / 0.034  (1.09; < 1.3)
-//   kd 0.3 ks 0.6 n 64, bright region 0.110 / 0.092 (1.21; < 1.4)
+//   n 64, bright region       0.080 / 0.100  (0.80; < 0.9)
+//   kd 0.3 n 4, bright region 0.036 / 0.035  (1.03; < 1.15)
+//   kd 0.3 n 4, hot patch     0.035 / 0.034  (1.04; < 1.15)
+//   kd 0.3 ks 0.6 n 64, bright region 0.073 / 0.092 (0.79; < 0.9)
+//   kd 0.3 ks 0.6 n 200, bright region 0.081 / 0.243 (0.34; < 0.5)
+// Only the specular lobe takes part in MIS (the diffuse part keeps the environment
+// samples alone): weighing the whole BRDF, with a cosine part in the BRDF samples'
+// mixture, measured 1.10, 1.09, 1.21 and 0.58 on the kd 0.3 rows.
 // Bias of MIS (|mean - reference| / reference) at most 0.004, asserted < 0.02; the
 // reference quadrature converges to better than that (40 x 40 points per texel for
 // n 1000). Environment alone misses the dim sky on the narrow lobes (no sample
@@ -290,9 +295,11 @@ void test_patch_glossy(void**) {
       {"narrow lobe (n 1000), bright region", bright_region_environment(16), {0.0, 0.95, 1000.0}, 40, 0.2},
       {"narrow lobe (n 1000), hot patch", hot_patch_environment(16), {0.0, 0.95, 1000.0}, 40, 0.75},
       {"medium lobe (n 200), bright region", bright_region_environment(16), {0.0, 0.95, 200.0}, 24, 0.6},
-      {"wide lobe (kd 0.3, n 4), bright region", bright_region_environment(16), {0.3, 0.5, 4.0}, 12, 1.3},
-      {"wide lobe (kd 0.3, n 4), hot patch", hot_patch_environment(16), {0.3, 0.5, 4.0}, 12, 1.3},
-      {"kd 0.3, ks 0.6, n 64, bright region", bright_region_environment(16), {0.3, 0.6, 64.0}, 16, 1.4},
+      {"medium lobe (n 64), bright region", bright_region_environment(16), {0.0, 0.95, 64.0}, 16, 0.9},
+      {"wide lobe (kd 0.3, n 4), bright region", bright_region_environment(16), {0.3, 0.5, 4.0}, 12, 1.15},
+      {"wide lobe (kd 0.3, n 4), hot patch", hot_patch_environment(16), {0.3, 0.5, 4.0}, 12, 1.15},
+      {"kd 0.3, ks 0.6, n 64, bright region", bright_region_environment(16), {0.3, 0.6, 64.0}, 16, 0.9},
+      {"kd 0.3, ks 0.6, n 200, bright region", bright_region_environment(16), {0.3, 0.6, 200.0}, 24, 0.5},
   };
   const std::vector<Variant> all = render_variants();
   const Variant tested[2] = {all.front(), all.back()};
