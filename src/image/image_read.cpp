@@ -240,6 +240,32 @@ uint32_t exr_fixed_value_size(const std::string& type) {
   return 0;
 }
 
+// The bytes OpenEXR reads for a value whose length it takes from the value itself, not
+// from the declared size (0: not such a type, or the value runs past the file):
+//   chlist:  channels of a name (up to 255 bytes and its terminator) and 16 bytes,
+//            ended by an empty name;
+//   preview: width and height (uint32 each) and width x height RGBA bytes.
+uint64_t exr_self_sized_value(const std::string& type, const uint8_t* data, std::size_t size, std::size_t at) {
+  if (type == "chlist") {
+    std::size_t p = at;
+    for (;;) {
+      if (p >= size) return 0;
+      if (data[p] == 0) return p + 1 - at;
+      p = exr_string_end(data, size, p, 255);
+      if (p > size || data[p - 1] != 0) return 0;
+      p += 16;
+    }
+  }
+  if (type == "preview") {
+    if (at + 8 > size) return 0;
+    auto u32 = [&](std::size_t i) {
+      return uint32_t(data[i]) | uint32_t(data[i + 1]) << 8 | uint32_t(data[i + 2]) << 16 | uint32_t(data[i + 3]) << 24;
+    };
+    return 8 + 4 * uint64_t(u32(at)) * u32(at + 4);
+  }
+  return 0;
+}
+
 void check_exr_header(const uint8_t* data, std::size_t size, const std::string& name) {
   if (size < 8) return;
   std::size_t at = 8;  // magic and version
@@ -267,6 +293,16 @@ void check_exr_header(const uint8_t* data, std::size_t size, const std::string& 
     if (fixed != 0 && declared != fixed)
       fail(name, "cannot decode EXR: header attribute " + std::to_string(attribute) + " of type " + type +
                      " declares " + std::to_string(declared) + " bytes, its type has " + std::to_string(fixed));
+    // The same for the types OpenEXR sizes by their content (a channel list declaring
+    // 39 bytes whose channels ran on hid a string declaring 1.9 GB; a preview's width
+    // and height size its allocation).
+    if (type == "chlist" || type == "preview") {
+      const uint64_t read = exr_self_sized_value(type, data, size, size_at + 4);
+      if (read != declared)
+        fail(name, "cannot decode EXR: header attribute " + std::to_string(attribute) + " of type " + type +
+                       " declares " + std::to_string(declared) + " bytes, its content takes " +
+                       (read ? std::to_string(read) : std::string("more than the file holds")));
+    }
     at = size_at + 4 + declared;
   }
 }

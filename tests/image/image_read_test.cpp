@@ -324,6 +324,25 @@ void ImageRead_exr_fixed_size_attribute_of_another_size_is_refused(void** state)
   assert_true(e.find(" of type box2i declares 1 bytes, its type has 16") != std::string::npos);
 }
 
+// A channel list whose declared size differs from what its channels take (OpenEXR
+// reads it up to its empty name): refused, naming both sizes; the file as written
+// still loads.
+void ImageRead_exr_channel_list_of_another_size_is_refused(void** state) {
+  std::vector<float> rgba;
+  std::vector<uint8_t> exr = file_bytes(make_exr(rgba, ExrPixelType::kHalf, "chlist.exr"));
+  const uint8_t pattern[] = {'c', 'h', 'a', 'n', 'n', 'e', 'l', 's', 0, 'c', 'h', 'l', 'i', 's', 't', 0};
+  auto it = std::search(exr.begin(), exr.end(), std::begin(pattern), std::end(pattern));
+  assert_true(it != exr.end());
+  const std::size_t size_at = std::size_t(it - exr.begin()) + sizeof pattern;
+  assert_string_equal(memory_error_of(exr, "chlist.exr").c_str(), "");
+  const uint8_t declared = exr[size_at];
+  exr[size_at] = uint8_t(declared - 1);
+  const std::string e = memory_error_of(exr, "chlist.exr");
+  assert_true(e.find("chlist.exr: cannot decode EXR: header attribute ") == 0);
+  assert_true(e.find(" of type chlist declares " + std::to_string(declared - 1) + " bytes, its content takes " +
+                     std::to_string(declared)) != std::string::npos);
+}
+
 int remove_temp_dir(void** state) {
   std::error_code ec;
   fs::remove_all(temp_dir(), ec);
@@ -345,6 +364,7 @@ int main() {
       cmocka_unit_test(ImageRead_hdr_empty_run_is_refused),
       cmocka_unit_test(ImageRead_exr_attribute_beyond_the_file_is_refused),
       cmocka_unit_test(ImageRead_exr_fixed_size_attribute_of_another_size_is_refused),
+      cmocka_unit_test(ImageRead_exr_channel_list_of_another_size_is_refused),
   };
   return cmocka_run_group_tests(tests, nullptr, remove_temp_dir);
 }
