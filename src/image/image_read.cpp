@@ -55,6 +55,11 @@ uint32_t load_be32(const uint8_t* p) {
   return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | uint32_t(p[3]);
 }
 
+// A little-endian uint32 (EXR headers).
+uint32_t load_le32(const uint8_t* p) {
+  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
+}
+
 // The PNG header's size, checked before stb_image sees the file: stb_image's info call
 // reports a too-large header as "unknown image type" and its decoder reserves the
 // header's size before it reads any pixel data. Deflate expands at most 1032:1, so a
@@ -258,10 +263,7 @@ uint64_t exr_self_sized_value(const std::string& type, const uint8_t* data, std:
   }
   if (type == "preview") {
     if (at + 8 > size) return 0;
-    auto u32 = [&](std::size_t i) {
-      return uint32_t(data[i]) | uint32_t(data[i + 1]) << 8 | uint32_t(data[i + 2]) << 16 | uint32_t(data[i + 3]) << 24;
-    };
-    return 8 + 4 * uint64_t(u32(at)) * u32(at + 4);
+    return 8 + 4 * uint64_t(load_le32(data + at)) * load_le32(data + at + 4);
   }
   return 0;
 }
@@ -279,8 +281,7 @@ void check_exr_header(const uint8_t* data, std::size_t size, const std::string& 
     if (type_at >= size) return;
     const std::size_t size_at = exr_string_end(data, size, type_at, limit);
     if (size_at + 4 > size) return;
-    const uint32_t declared = uint32_t(data[size_at]) | uint32_t(data[size_at + 1]) << 8 |
-                              uint32_t(data[size_at + 2]) << 16 | uint32_t(data[size_at + 3]) << 24;
+    const uint32_t declared = load_le32(data + size_at);
     if (declared > size - (size_at + 4))
       fail(name, "cannot decode EXR: header attribute " + std::to_string(attribute) + " declares " +
                      std::to_string(declared) + " bytes, more than the file holds (" + std::to_string(size) + " bytes)");

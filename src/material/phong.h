@@ -24,12 +24,15 @@ CORAY_SIMD_INLINE vfloat<W> phong_lobe(const vfloat<W>& exponent, const Vec3P<W>
   return fast_pow(cos_r, exponent) * (exponent + V(2.0f)) * V(0.5f * kPhongInvPi);
 }
 
+// w_diffuse and w_specular weigh the two parts (the integrator's environment MIS
+// weighs only the lobe); 1 and 1 is the BRDF itself.
 template <int W>
 CORAY_SIMD_INLINE Vec3P<W> phong_brdf(const Vec3P<W>& kd, const Vec3P<W>& ks, const vfloat<W>& exponent,
                                       const Vec3P<W>& wi, const Vec3P<W>& wo, const Vec3P<W>& n,
-                                      bool with_specular = true) {
-  Vec3P<W> f = kd * vfloat<W>(kPhongInvPi);
-  if (with_specular) f = madd(ks, phong_lobe<W>(exponent, wi, wo, n), f);
+                                      bool with_specular = true, const vfloat<W>& w_diffuse = vfloat<W>(1.0f),
+                                      const vfloat<W>& w_specular = vfloat<W>(1.0f)) {
+  Vec3P<W> f = kd * (vfloat<W>(kPhongInvPi) * w_diffuse);
+  if (with_specular) f = madd(ks, phong_lobe<W>(exponent, wi, wo, n) * w_specular, f);
   return f;
 }
 

@@ -476,8 +476,7 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
     m &= vis > V(0.0f);
     if (none(m)) return;
     const V e = ls.scale * cos_l * vis;  // illuminance, lux per unit colour
-    Vec3P<W> f = mat.diffuse * (V(kPhongInvPi) * w_diffuse);
-    if (specular) f = madd(mat.specular, phong_lobe<W>(mat.exponent, ls.wi, wo, n) * w_specular, f);
+    Vec3P<W> f = phong_brdf(mat.diffuse, mat.specular, mat.exponent, ls.wi, wo, n, specular, w_diffuse, w_specular);
     if (any_tabulated && any(m & tabulated))
       f = select(tabulated,
                  tabulated_brdf<W>(ctx.rs, s.material, m & tabulated, frame, ls.wi, wo_local) * w_specular, f);
