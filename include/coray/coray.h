@@ -811,13 +811,17 @@ CORAY_API CorayStatus coray_occluded_packets16(const int32_t* valid, CorayScene 
 
 /**
  * coray_intersect_stream — METHOD: first hits of count arbitrary rays (AoS). The
- * library sorts them into coherent packets of its native width internally; hits[i]
- * belongs to rays[i]. count may be 0 (rays and hits may then be NULL).
+ * library sorts them into coherent packets of its native width internally; rays that
+ * share neither origin nor direction with their neighbours (bounce or ambient-occlusion
+ * rays from all over a scene) are traced one by one instead, several at a time. With
+ * the default (watertight) triangle test every hits[i] is bit for bit what
+ * coray_intersect1 gives rays[i]. count may be 0 (rays and hits may then be NULL).
  */
 CORAY_API CorayStatus coray_intersect_stream(CorayScene scene, const CorayRay* rays,
                                              CorayHit* hits, size_t count);
 
-/** coray_occluded_stream — METHOD: occluded[i] = 1 or 0 for rays[i]. */
+/** coray_occluded_stream — METHOD: occluded[i] = 1 or 0 for rays[i] (as
+ *  coray_occluded1 gives it; grouped as coray_intersect_stream groups). */
 CORAY_API CorayStatus coray_occluded_stream(CorayScene scene, const CorayRay* rays,
                                             uint8_t* occluded, size_t count);
 

@@ -133,17 +133,12 @@ CORAY_SIMD_INLINE void make_ray1(Ray1& r, const float org[3], const float dir[3]
   r.tnear = tnear;
 }
 
-// Traverses `tree` front to back and calls leaf(first_ref, count) for every leaf the
-// segment [ray.tnear, limit] touches; `limit` may shrink during traversal (the
-// closest hit so far). leaf returns true to stop traversal (occlusion).
-// Returns true when a leaf asked to stop.
-template <class LeafFn>
-inline bool traverse_bsp1(const BspTree& tree, const Ray1& ray, const float& limit,
-                                     LeafFn&& leaf) {
+// The segment [ray.tnear, limit] clipped to the root box of `tree`, widened (NaN from
+// a ray in a face plane is ignored). False when the ray misses the box.
+CORAY_SIMD_INLINE bool clip_to_root(const BspTree& tree, const Ray1& ray, float limit, float& tmin, float& tmax) {
   using namespace trav_detail;
-  if (tree.nodes.empty()) return false;
-  // Clip to the root box, widened.
-  float tmin = ray.tnear, tmax = limit;
+  tmin = ray.tnear;
+  tmax = limit;
   for (int a = 0; a < 3; ++a) {
     const float near_plane = ray.sign[a] ? tree.bounds.hi[a] : tree.bounds.lo[a];
     const float far_plane = ray.sign[a] ? tree.bounds.lo[a] : tree.bounds.hi[a];
@@ -153,19 +148,37 @@ inline bool traverse_bsp1(const BspTree& tree, const Ray1& ray, const float& lim
     if (lo > tmin) tmin = lo;  // NaN (ray in the face plane) is ignored
     if (hi < tmax) tmax = hi;
   }
-  if (!(tmin <= tmax)) return false;
+  return tmin <= tmax;
+}
 
-  struct Entry {
-    uint32_t node;
-    float tmin, tmax;
-  };
-  Entry stack[BspTree::kMaxDepth + 1];
-  int sp = 0;
+// A traversal stack entry: a far child still to visit and its segment.
+struct TraversalEntry1 {
+  uint32_t node;
+  float tmin, tmax;
+};
+
+// Traverses `tree` front to back and calls leaf(first_ref, count) for every leaf the
+// segment [ray.tnear, limit] touches; `limit` may shrink during traversal (the
+// closest hit so far). leaf returns true to stop traversal (occlusion).
+// Returns true when a leaf asked to stop.
+template <class LeafFn>
+inline bool traverse_bsp1(const BspTree& tree, const Ray1& ray, const float& limit,
+                                     LeafFn&& leaf) {
+  using namespace trav_detail;
+  if (tree.nodes.empty()) return false;
+  float tmin, tmax;
+  if (!clip_to_root(tree, ray, limit, tmin, tmax)) return false;
+  TraversalEntry1 stack[BspTree::kMaxDepth + 1];
+  TraversalEntry1* top = stack;
   const BspNode* nodes = tree.nodes.data();
   uint32_t node = 0;
   for (;;) {
     BspNode n = nodes[node];
     while (!n.is_leaf()) {
+      // Branches, not traverse_interleaved.h's branch-free step: coherent rays'
+      // branches are predicted, and a predicted branch starts the next node's load
+      // before this node's compare is done (the branch-free step puts the compare on
+      // the load chain: single primary rays measured 0.6x with it).
       const uint32_t axis = n.axis();
       const float d = (n.split() - ray.org[axis]) * ray.rdir[axis];
       const uint32_t first = n.left_child() + ray.sign[axis];
@@ -181,10 +194,10 @@ inline bool traverse_bsp1(const BspTree& tree, const Ray1& ray, const float& lim
       } else {
         float dlo, dhi;
         widen(d, dlo, dhi);
-        stack[sp].node = second;
-        stack[sp].tmin = dlo > tmin ? dlo : tmin;  // NaN -> unchanged
-        stack[sp].tmax = tmax;
-        ++sp;
+        top->node = second;
+        top->tmin = dlo > tmin ? dlo : tmin;  // NaN -> unchanged
+        top->tmax = tmax;
+        ++top;
         node = first;
         tmax = dhi < tmax ? dhi : tmax;
       }
@@ -193,15 +206,35 @@ inline bool traverse_bsp1(const BspTree& tree, const Ray1& ray, const float& lim
     }
     if (n.leaf_count() != 0 && leaf(n.leaf_offset(), n.leaf_count())) return true;
     // Pop the next entry that can still hold a closer hit.
-    for (;;) {
-      if (sp == 0) return false;
-      --sp;
-      if (stack[sp].tmin > limit) return false;  // front to back: all others lie further
-      node = stack[sp].node;
-      tmin = stack[sp].tmin;
-      tmax = stack[sp].tmax < limit ? stack[sp].tmax : limit;
-      break;
+    if (top == stack) return false;
+    --top;
+    if (top->tmin > limit) return false;  // front to back: all others lie further
+    node = top->node;
+    tmin = top->tmin;
+    tmax = top->tmax < limit ? top->tmax : limit;
+  }
+}
+
+// The triangles refs[first, first + count) of `mesh` against the object-space ray:
+// on_hit(t, u, v, compact_prim) for each hit with tnear <= t <= limit (it may lower
+// `limit`; true stops). `wray` is the ray's watertight set-up (Robust only).
+template <bool Robust, class OnHit>
+CORAY_SIMD_INLINE bool intersect_leaf1(const MeshAccel& mesh, const Ray1& ray, const WatertightRay1& wray,
+                                       uint32_t first, uint32_t count, float& limit, OnHit&& on_hit) {
+  const uint32_t* refs = mesh.tree.prim_refs.data();
+  if constexpr (Robust) {
+    return intersect_watertight_group(mesh.vertices.data(), refs + first, count, wray, ray.tnear, limit, on_hit);
+  } else {
+    // Built at the commit of every scene that uses the projection test (scene_build.cpp).
+    const ProjectionTriangle* projection = mesh.projection_if_built();
+    for (uint32_t j = 0; j < count; ++j) {
+      const uint32_t prim = refs[first + j];
+      float t, u, v;
+      if (intersect_projection1(projection[prim], ray.org, ray.dir, ray.tnear, limit, t, u, v) &&
+          on_hit(t, u, v, prim))
+        return true;
     }
+    return false;
   }
 }
 
@@ -212,22 +245,8 @@ template <bool Robust, class OnHit>
 inline bool traverse_mesh1(const MeshAccel& mesh, const Ray1& ray, float& limit, OnHit&& on_hit) {
   WatertightRay1 wray;
   if constexpr (Robust) wray = make_watertight_ray1(ray.org, ray.dir);
-  const uint32_t* refs = mesh.tree.prim_refs.data();
-  // Built at the commit of every scene that uses the projection test (scene_build.cpp).
-  const ProjectionTriangle* projection = Robust ? nullptr : mesh.projection_if_built();
   return traverse_bsp1(mesh.tree, ray, limit, [&](uint32_t first, uint32_t count) {
-    if constexpr (Robust) {
-      return intersect_watertight_group(mesh.vertices.data(), refs + first, count, wray, ray.tnear, limit, on_hit);
-    } else {
-      for (uint32_t j = 0; j < count; ++j) {
-        const uint32_t prim = refs[first + j];
-        float t, u, v;
-        if (intersect_projection1(projection[prim], ray.org, ray.dir, ray.tnear, limit, t, u, v) &&
-            on_hit(t, u, v, prim))
-          return true;
-      }
-      return false;
-    }
+    return intersect_leaf1<Robust>(mesh, ray, wray, first, count, limit, on_hit);
   });
 }
 
@@ -268,6 +287,23 @@ inline bool traverse_scene1(const SceneAccel& scene, const Ray1& world, float& l
 // ---------------------------------------------------------------------------
 // Queries
 
+// The public hit record of compact triangle `prim` of instance `inst_index`.
+CORAY_SIMD_INLINE void write_hit1(const SceneAccel& scene, uint32_t inst_index, uint32_t prim, float t, float u,
+                                  float v, CorayHit& hit) {
+  const InstanceRecord& inst = scene.instances[inst_index];
+  hit.t = t;
+  hit.u = u;
+  hit.v = v;
+  float ng[3];
+  trav_detail::world_normal(inst, prim, ng);
+  hit.Ng_x = ng[0];
+  hit.Ng_y = ng[1];
+  hit.Ng_z = ng[2];
+  hit.geometry_id = inst.geometry_id;
+  hit.primitive_id = inst.mesh->caller_index(prim);
+  hit.instance_id = inst.instance_id;
+}
+
 template <bool Robust>
 inline void intersect1_impl(const SceneAccel& scene, const CorayRay& r, CorayHit& hit) {
   using namespace trav_detail;
@@ -291,19 +327,7 @@ inline void intersect1_impl(const SceneAccel& scene, const CorayRay& r, CorayHit
     }
     return false;
   });
-  if (best_inst == kNoInstance) return;
-  const InstanceRecord& inst = scene.instances[best_inst];
-  hit.t = limit;
-  hit.u = best_u;
-  hit.v = best_v;
-  float ng[3];
-  world_normal(inst, best_prim, ng);
-  hit.Ng_x = ng[0];
-  hit.Ng_y = ng[1];
-  hit.Ng_z = ng[2];
-  hit.geometry_id = inst.geometry_id;
-  hit.primitive_id = inst.mesh->caller_index(best_prim);
-  hit.instance_id = inst.instance_id;
+  if (best_inst != kNoInstance) write_hit1(scene, best_inst, best_prim, limit, best_u, best_v, hit);
 }
 
 template <bool Robust>

@@ -7,12 +7,15 @@
 // coordinates (see ray_key); invalid rays get the key 0xFFFFFFFF and end up
 // together at the back. The
 // (key, index) pairs are radix-sorted (sort_chunk), unless the chunk is already in
-// coherent order (order_chunk). Consecutive runs of W rays are gathered into SoA
+// coherent order (coherent_order). Consecutive runs of W rays are gathered into SoA
 // packets, kFrustumRays of them at a time traced together (as one frustum where they
 // share an origin and an octant and are narrow, traverse_frustum.h; else packet by
-// packet), and the results scattered back to the caller's order. Rays of one camera
-// or of one light land in packets of neighbouring directions, and every packet is
-// (almost always) a single octant, so it is traversed without being split.
+// packet), and the results scattered back to the caller's order. A sorted group of
+// kFrustumRays rays far apart in origin and direction (incoherent rays,
+// group_is_scattered) is traced as single rays instead, several at a time with
+// interleaved traversals (traverse_interleaved.h). Rays of one camera or of one
+// light land in packets of neighbouring directions, and every packet is (almost
+// always) a single octant, so it is traversed without being split.
 // W = 1 (scalar ISA): the rays are traced one by one, in order.
 #pragma once
 #include <algorithm>
@@ -21,6 +24,7 @@
 #include <cstdint>
 
 #include "accel/traverse_frustum.h"
+#include "accel/traverse_interleaved.h"
 #include "accel/traverse_packet.h"
 #include "accel/traverse_ray1.h"
 
@@ -153,31 +157,96 @@ inline bool coherent_order(const CorayRay* rays, std::size_t n) {
   return true;
 }
 
-// The chunk's tracing order: its own when coherent, else sorted by ray_key.
-inline void order_chunk(const CorayRay* rays, std::size_t n, uint64_t* order, uint64_t* scratch) {
-  if (coherent_order(rays, n)) {
-    for (std::size_t i = 0; i < n; ++i) order[i] = i;
-    return;
+// Packets pay for the union of their lanes' cells, so rays that lie apart in origin
+// and in direction are traced as single rays (interleaved, traverse_interleaved.h)
+// instead. A sorted group goes to the single rays when its origins spread over more
+// than kPacketOriginSpread of the scene's largest extent on some axis and its unit
+// directions over more than kPacketDirectionSpread on some axis (about 6 degrees).
+// A camera's or a light's rays share one origin, and parallel rays (an orthographic
+// camera) one direction: both stay packets. Bounce, ambient-occlusion and
+// ray_bench's incoherent rays start all over the scene and sorting 4096 of them
+// leaves 20-30 degrees between the directions of a group of 64.
+inline constexpr float kPacketOriginSpread = 1.0f / 32.0f;
+inline constexpr float kPacketDirectionSpread = 0.1f;
+
+// The largest origin spread (any axis) a packet group may have in this scene.
+inline float packet_origin_limit(const SceneAccel& scene) {
+  const Box3& b = scene.top.bounds;
+  float extent = 0.0f;
+  for (int a = 0; a < 3; ++a) {
+    const float e = b.hi[a] - b.lo[a];
+    if (e > extent) extent = e;  // NaN ignored
   }
-  sort_chunk(rays, n, order, scratch);
+  return extent * kPacketOriginSpread;
 }
 
-// Traces count rays (W > 1) chunk by chunk in order_chunk's order, kFrustumRays at a
-// time through trace_frustum_valid, and hands each packet to
-// finish(ray_index_of(j), m, hit, ok): its m rays, the j-th of which is rays[ray_index_of(j)].
-template <int W, bool Occlusion, class Finish>
-inline void trace_stream(const SceneAccel& scene, const CorayRay* rays, std::size_t count, Finish&& finish) {
+// Per-axis spread (largest minus smallest) of v(rays[order[j]]) over j < m, false
+// when it exceeds `limit` on some axis (or is NaN: invalid rays, sorted to the back,
+// may send a group to the single rays, which give them their miss as well).
+template <class Vec>
+CORAY_SIMD_INLINE bool spread_within(const CorayRay* rays, const uint64_t* order, std::size_t m, float limit,
+                                     Vec&& v) {
+  float lo[3], hi[3];
+  v(rays[static_cast<uint32_t>(order[0])], lo);
+  std::copy(lo, lo + 3, hi);
+  for (std::size_t j = 1; j < m; ++j) {
+    float x[3];
+    v(rays[static_cast<uint32_t>(order[j])], x);
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = x[k] < lo[k] ? x[k] : lo[k];
+      hi[k] = x[k] > hi[k] ? x[k] : hi[k];
+    }
+  }
+  for (int k = 0; k < 3; ++k)
+    if (!(hi[k] - lo[k] <= limit)) return false;
+  return true;
+}
+
+// True when the m sorted rays rays[order[0 .. m-1]] are better traced one by one.
+inline bool group_is_scattered(const CorayRay* rays, const uint64_t* order, std::size_t m, float origin_limit) {
+  if (spread_within(rays, order, m, origin_limit, [](const CorayRay& r, float o[3]) {
+        o[0] = r.org_x, o[1] = r.org_y, o[2] = r.org_z;
+      }))
+    return false;
+  return !spread_within(rays, order, m, kPacketDirectionSpread, [](const CorayRay& r, float d[3]) {
+    const float inv = 1.0f / std::sqrt(r.dir_x * r.dir_x + r.dir_y * r.dir_y + r.dir_z * r.dir_z);
+    d[0] = r.dir_x * inv, d[1] = r.dir_y * inv, d[2] = r.dir_z * inv;
+  });
+}
+
+// Traces count rays (W > 1) chunk by chunk, in the chunk's own order when it is
+// coherent_order, else sorted by ray_key, kFrustumRays at a time: groups that are not
+// scattered through trace_frustum_valid, handing each packet to
+// finish(ray_index_of(j), m, hit, ok) (its m rays, the j-th of which is
+// rays[ray_index_of(j)]); the scattered groups' rays, collected per chunk, through
+// singles(ray_index_of, m), which traces rays[ray_index_of(0 .. m-1)] one by one.
+template <int W, bool Occlusion, class Finish, class Singles>
+inline void trace_stream(const SceneAccel& scene, const CorayRay* rays, std::size_t count, Finish&& finish,
+                         Singles&& singles) {
   constexpr int K = kFrustumRays / W;
   uint64_t order[kStreamChunk], scratch[kStreamChunk];
+  uint32_t scattered[kStreamChunk];
   PacketSoA<W> soa;
   PacketRay<W> ray[K];
   PacketHitState<W> hit[K];
   vmask<W> ok[K], requested[K];
+  const float origin_limit = packet_origin_limit(scene);
   for (std::size_t base = 0; base < count; base += kStreamChunk) {
     const std::size_t n = std::min(kStreamChunk, count - base);
     const CorayRay* chunk = rays + base;
-    order_chunk(chunk, n, order, scratch);
+    const bool in_order = coherent_order(chunk, n);
+    if (in_order) {
+      for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    } else {
+      sort_chunk(chunk, n, order, scratch);
+    }
+    std::size_t scattered_count = 0;
     for (std::size_t i = 0; i < n; i += std::size_t(K) * W) {
+      const std::size_t m = std::min<std::size_t>(std::size_t(K) * W, n - i);
+      if (!in_order && group_is_scattered(chunk, order + i, m, origin_limit)) {
+        for (std::size_t j = 0; j < m; ++j) scattered[scattered_count++] = static_cast<uint32_t>(order[i + j]);
+        continue;
+      }
       for (int k = 0; k < K; ++k) ok[k] = load_group_packet<W>(soa, chunk, order + i, n - i, k, ray[k], hit[k], requested[k]);
       if (scene.robust)
         trace_frustum_valid<W, K, true, Occlusion>(scene, ray, ok, hit);
@@ -191,6 +260,8 @@ inline void trace_stream(const SceneAccel& scene, const CorayRay* rays, std::siz
                std::min<std::size_t>(W, n - begin), hit[k], ok[k], requested[k]);
       }
     }
+    if (scattered_count > 0)
+      singles([&](std::size_t j) { return base + scattered[j]; }, scattered_count);
   }
 }
 }  // namespace stream_detail
@@ -219,7 +290,8 @@ inline void intersect_stream(const SceneAccel& scene, const CorayRay* rays, Cora
             h.primitive_id = prim[j];
             h.instance_id = inst[j];
           }
-        });
+        },
+        [&](auto ray_index_of, std::size_t m) { intersect_interleaved(scene, rays, m, ray_index_of, hits); });
   }
 }
 
@@ -233,7 +305,8 @@ inline void occluded_stream(const SceneAccel& scene, const CorayRay* rays, uint8
         [&](auto ray_index_of, std::size_t m, const PacketHitState<W>& hit, const vmask<W>& ok, const vmask<W>&) {
           const uint32_t bits = movemask(ok & (hit.limit == vfloat<W>::neg_inf()));
           for (std::size_t j = 0; j < m; ++j) occluded[ray_index_of(j)] = (bits >> j) & 1u;
-        });
+        },
+        [&](auto ray_index_of, std::size_t m) { occluded_interleaved(scene, rays, m, ray_index_of, occluded); });
   }
 }
 

@@ -2,6 +2,8 @@
 // SIMD table in traverse_test_<isa>.cpp; edge cases (axis-aligned rays, rays in split
 // and triangle planes, -0, NaN, Inf, empty and degenerate scenes, far offsets, tfar =
 // 0, tnear = tfar) for every table this CPU runs.
+#include <cstring>
+
 #include "accel/brute_force.h"
 
 #include "test_util.h"
@@ -255,6 +257,87 @@ static void far_from_origin(void**) {
   }
 }
 
+// Streams of scattered rays (origins all over the world: the stream traces them as
+// single rays with interleaved traversals, traverse_interleaved.h) give every ray
+// exactly what coray_intersect1 / coray_occluded1 give it: the same t, u, v and Ng
+// bits and ids, in both triangle modes, on a world of 48 overlapping instances
+// (rotated, scaled, mirrored; a top-level tree with inner nodes and leaves of several
+// instances). The stream mixes in a camera's rays (packets), invalid rays, short tfar
+// and tnear = tfar, and spans three chunks of 4096 with a ragged end.
+static void scattered_streams_match_single_rays(void**) {
+  World w;
+  {
+    std::mt19937 mesh_rng(23);
+    w.scene.meshes.push_back(make_soup(mesh_rng, 600, 1.0f, 0.2f));
+    const float c0[3] = {0, 0, 0};
+    w.scene.meshes.push_back(make_icosphere(2, 0.6f, c0));
+    const double axes[3][3] = {{1, 2, 3}, {-1, 0.5, 0.2}, {0, 0, 1}};
+    const double scales[3][3] = {{1, 1, 1}, {0.5, 1.7, 1.1}, {-1.2, 0.8, 1.0}};  // the last mirrors
+    uint32_t id = 0;
+    for (int z = 0; z < 3; ++z)
+      for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x, ++id) {
+          TestInstance in;
+          const double tr[3] = {1.4 * x - 2.1, 1.4 * y - 2.1, 1.6 * z - 1.6};  // boxes overlap
+          make_transform(in.m, axes[id % 3], 0.4 * id, scales[(id / 3) % 3], tr);
+          in.mesh = int(id % 2);
+          in.instance_id = id, in.geometry_id = id % 2, in.transparent = false;
+          w.scene.instances.push_back(in);
+        }
+    w.scene.build(false);
+    std::vector<coray::InstanceInput> in;
+    for (const auto& i : w.scene.instances) {
+      coray::InstanceInput x;
+      std::copy(i.m, i.m + 12, x.world_from_object);
+      x.mesh = w.scene.meshes[i.mesh].accel;
+      x.instance_id = i.instance_id, x.geometry_id = i.geometry_id, x.transparent = i.transparent;
+      in.push_back(x);
+    }
+    w.robust = coray::build_scene_accel(in.data(), in.size(), true);
+  }
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> U(-1.0f, 1.0f);
+  std::vector<CorayRay> rays;
+  const float eye[3] = {0.2f, 0.5f, -7.0f};
+  for (int block = 0; block < 3; ++block) {
+    for (int i = 0; i < 3900; ++i) {
+      float o[3] = {U(rng) * 4, U(rng) * 4, U(rng) * 4}, d[3];
+      random_unit(rng, d);
+      const float tnear = i % 7 == 0 ? 0.5f : 0.0f;
+      float tfar = i % 11 == 0 ? 0.8f : INFINITY;
+      for (float& x : o) x *= 0.85f;
+      if (i % 97 == 0) tfar = tnear;  // only hits at exactly tnear
+      rays.push_back(make_ray(o, d, tnear, tfar));
+      if (i % 501 == 0) rays.back().dir_y = NAN;  // invalid: misses
+      if (i % 503 == 0) rays.back().tnear = -1.0f;
+    }
+    camera_rays(rays, eye, 12, 0.5f);  // 144 rays of one origin
+  }
+  rays.resize(rays.size() - 37);
+  for (int robust = 0; robust < 2; ++robust) {
+    const coray::SceneAccel& scene = robust ? *w.robust : *w.scene.accel;
+    for (const coray::QueryKernels* k : tables()) {
+      std::vector<CorayHit> stream(rays.size());
+      std::vector<uint8_t> occluded(rays.size(), 7);
+      k->intersect_stream(scene, rays.data(), stream.data(), rays.size());
+      k->occluded_stream(scene, rays.data(), occluded.data(), rays.size());
+      uint64_t bad = 0, hits = 0;
+      for (size_t i = 0; i < rays.size(); ++i) {
+        CorayHit one;
+        k->intersect1(scene, rays[i], one);
+        hits += one.primitive_id != CORAY_INVALID_ID;
+        bad += std::memcmp(&one, &stream[i], sizeof one) != 0;
+        bad += occluded[i] != (k->occluded1(scene, rays[i]) ? 1 : 0);
+      }
+      std::printf(" [%s] %s: %zu scattered and camera rays, %llu hits, %llu disagreements with single rays\n",
+                  k->isa_name, robust ? "robust" : "fast", rays.size(), (unsigned long long)hits,
+                  (unsigned long long)bad);
+      assert_int_equal(bad, 0);
+      assert_true(hits > rays.size() / 4);
+    }
+  }
+}
+
 int main() {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(random_scenes_scalar),
@@ -262,6 +345,7 @@ int main() {
       cmocka_unit_test(special_values),
       cmocka_unit_test(empty_and_degenerate),
       cmocka_unit_test(far_from_origin),
+      cmocka_unit_test(scattered_streams_match_single_rays),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

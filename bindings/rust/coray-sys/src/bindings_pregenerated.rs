@@ -758,7 +758,7 @@ unsafe extern "C" {
     ) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_intersect_stream — METHOD: first hits of count arbitrary rays (AoS). The\n library sorts them into coherent packets of its native width internally; hits[i]\n belongs to rays[i]. count may be 0 (rays and hits may then be NULL)."]
+    #[doc = " coray_intersect_stream — METHOD: first hits of count arbitrary rays (AoS). The\n library sorts them into coherent packets of its native width internally; rays that\n share neither origin nor direction with their neighbours (bounce or ambient-occlusion\n rays from all over a scene) are traced one by one instead, several at a time. With\n the default (watertight) triangle test every hits[i] is bit for bit what\n coray_intersect1 gives rays[i]. count may be 0 (rays and hits may then be NULL)."]
     pub fn coray_intersect_stream(
         scene: CorayScene,
         rays: *const CorayRay,
@@ -767,7 +767,7 @@ unsafe extern "C" {
     ) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_occluded_stream — METHOD: occluded[i] = 1 or 0 for rays[i]."]
+    #[doc = " coray_occluded_stream — METHOD: occluded[i] = 1 or 0 for rays[i] (as\n  coray_occluded1 gives it; grouped as coray_intersect_stream groups)."]
     pub fn coray_occluded_stream(
         scene: CorayScene,
         rays: *const CorayRay,
