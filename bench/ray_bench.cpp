@@ -1382,10 +1382,10 @@ int main(int argc, char** argv) {
         return r.mrays;
     return 0;
   };
-  auto best_packet = [&](const std::string& scene, const std::string& kind, const std::string& engine, int threads,
-                         int* width) {
+  auto best_width = [&](const std::string& scene, const std::string& kind, const std::string& engine, int threads,
+                        int* width) {
     double best = 0;
-    for (int w : {4, 8, 16}) {
+    for (int w : {1, 4, 8, 16}) {
       double v = find(scene, kind, engine, w, threads);
       if (v > best) best = v, *width = w;
     }
@@ -1415,24 +1415,39 @@ int main(int argc, char** argv) {
                     "W=%s %.2fx\n", s.c_str(), kind, w1 / f1, label16.c_str(), w16 / f16);
     }
   if (use_embree) {
-    for (const char* kind : {"primary", "shadow", "incoherent"}) {
-      const double aim = std::string(kind) == "shadow" ? 1.5 : std::string(kind) == "primary" ? 1.2 : 0.0;
-      for (const char* engine : {"embree", "embree-flat"}) {
-        int cw = 0, ew = 0;
-        double c = best_packet("bunny", kind, "coray", 1, &cw);
-        const double frustum = find("bunny", kind, "coray-packets", 16, 1);
-        const bool frustum_best = frustum > c;
-        c = std::max(c, frustum);
-        double e = best_packet("bunny", kind, engine, 1, &ew);
-        if (c > 0 && e > 0) {
-          std::printf("  bunny %-10s 1 thr: coray best packet (%s%d) %.3f / %s best (W=%d) %.3f Mrays/s = %.2fx",
-                      kind, frustum_best ? "packets16 as frusta, W=" : "W=", frustum_best ? 16 : cw, c, engine, ew, e,
-                      c / e);
-          if (aim > 0) std::printf(" (aim %.1fx: %s)", aim, verdict(c / e, aim));
-          std::printf("\n");
-        }
+    // coray's best (every width, the frusta of coray_intersect_packets16, the stream)
+    // against Embree's best width (1 included); the aims: bunny primary 1.5x on the
+    // instanced scene and 1.2x against the bare mesh, bunny shadow 1.5x, the
+    // instanced scenes 1.2x, incoherent rays 0.6x.
+    auto best_coray = [&](const std::string& scene, const std::string& kind, int threads, std::string* label) {
+      double best = 0;
+      for (int w : {1, 4, 8, 16}) {
+        const double v = find(scene, kind, "coray", w, threads);
+        if (v > best) best = v, *label = "W=" + std::to_string(w);
       }
-    }
+      const double frustum = find(scene, kind, "coray-packets", 16, threads);
+      if (frustum > best) best = frustum, *label = "packets16 as frusta";
+      const double stream = find(scene, kind, "coray-stream", 16, threads);
+      if (stream > best) best = stream, *label = "stream";
+      return best;
+    };
+    for (const std::string& s : scene_names)
+      for (const char* kind : {"primary", "shadow", "incoherent"})
+        for (const char* engine : {"embree", "embree-flat"}) {
+          if (std::string(engine) == "embree-flat" && s != "bunny") continue;
+          const std::string k = kind;
+          double aim = k == "incoherent" ? 0.6 : s != "bunny" ? 1.2 : k == "shadow" ? 1.5 : 0.0;
+          if (s == "bunny" && k == "primary") aim = std::string(engine) == "embree" ? 1.5 : 1.2;
+          for (int threads : {1, all_threads}) {
+            std::string label;
+            int ew = 0;
+            const double c = best_coray(s, kind, threads, &label), e = best_width(s, kind, engine, threads, &ew);
+            if (c > 0 && e > 0)
+              std::printf("  %-12s %-10s %d thr: coray best (%s) %.3f / %s best (W=%d) %.3f Mrays/s = %.2fx "
+                          "(aim %.1fx: %s)\n",
+                          s.c_str(), kind, threads, label.c_str(), c, engine, ew, e, c / e, aim, verdict(c / e, aim));
+          }
+        }
     for (int threads : {1, all_threads}) {
       auto c = build_best.find("coray/" + std::to_string(threads));
       auto e = build_best.find("embree/" + std::to_string(threads));
