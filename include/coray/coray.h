@@ -696,7 +696,8 @@ typedef struct CORAY_ALIGN(64) CorayHit16 {
  * surface it leaves, at any distance from the world origin (Waechter and Binder
  * 2019, "A Fast and Robust Method for Avoiding Self-Intersection", Ray Tracing Gems
  * ch. 6). coray_render() and coray_illuminance() start their shadow, reflection and
- * refraction rays with the same code. Start the new ray at out_origins[i] with
+ * refraction rays with the same code (coray_render() moving points on large triangles
+ * first, see "Large triangles" below). Start the new ray at out_origins[i] with
  * tnear = 0.
  *
  * Three floats (x, y, z) per ray, packed, in each array:
@@ -721,6 +722,13 @@ typedef struct CORAY_ALIGN(64) CorayHit16 {
  * instead. In all, |out - point| <= (2^-16 + 2^-15 * max_i |p_i|) * (1 + 2^-13):
  * at most 1.5e-5 near the world origin, 0.003 at a distance of 100, 3 at 100000 (in
  * scene units; 256 float steps of the coordinates there).
+ *
+ * Large triangles: a barycentric point carries the rounding of the triangle's
+ * vertices, not of its own coordinates. Where the vertices lie much farther from the
+ * world origin than the point (a large floor seen near the origin), first move the
+ * point along n by 2^-15 * sum_i |n_i| * max_k |v_k,i| (v_k the world-space vertices),
+ * as coray_render() does: with the step above alone, shadow rays from points near the
+ * origin on a 120-unit quad found the quad itself (11% of the light lost).
  *
  * A pure function: no device, no scene; any thread, any number of threads at once.
  * The arrays are borrowed for the call only. The result is the same bits whatever

@@ -55,4 +55,24 @@ CORAY_SIMD_INLINE Vec3P<W> offset_ray_origin(const Vec3P<W>& p, const Vec3P<W>& 
   return offset_ray_origin(p, select(leaves_front, n, -n));
 }
 
+// A point interpolated on a triangle, p_error its rounding's bound along n (the
+// renderer's SurfacePacket::p_error): p moved p_error along n first, then as
+// offset_ray_origin moves it. Waechter and Binder's offset scales with |p|, which
+// covers a point's error only where the triangle's vertices are not much larger than
+// p: on a large quad, points near the world origin carry the vertices' rounding
+// (the renderer's shadow rays measured 11% of the light lost on a 120-unit tilted
+// quad seen near the origin).
+template <int W>
+CORAY_SIMD_INLINE Vec3P<W> offset_surface_point(const Vec3P<W>& p, const Vec3P<W>& n, const vfloat<W>& p_error) {
+  return offset_ray_origin(madd(n, p_error, p), n);
+}
+
+// As offset_ray_origin(p, n, dir), with the triangle's p_error.
+template <int W>
+CORAY_SIMD_INLINE Vec3P<W> offset_surface_point(const Vec3P<W>& p, const Vec3P<W>& n, const vfloat<W>& p_error,
+                                                const Vec3P<W>& dir) {
+  const vmask<W> leaves_front = dot(n, dir) >= vfloat<W>(0.0f);
+  return offset_surface_point(p, select(leaves_front, n, -n), p_error);
+}
+
 CORAY_ISA_END

@@ -451,7 +451,7 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
   Vec3P<W> sum = Vec3P<W>::splat(0.0f);
   if (none(lit)) return sum;
   // Shadow rays leave on ng's side: only lanes with dot(ng, wi) > 0 trace one (below).
-  const Vec3P<W> shadow_org = offset_ray_origin(s.p, ng);
+  const Vec3P<W> shadow_org = offset_surface_point(s.p, ng, s.p_error);
   const Vec3P<W> wo = -ray.dir;
   const bool specular = has_feature<F>(ctx.rs, kFeatureSpecular);
   const vmask<W> tabulated = lit & mat.tabulated;
@@ -612,7 +612,7 @@ inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray,
     next.active = m & (max3(next.weight) > V(kMinPathWeight));
     if (none(next.active)) return;
     ctx.counters.secondary_rays += uint64_t(popcount(next.active));
-    next.org = offset_ray_origin(s.p, ng, dir);
+    next.org = offset_surface_point(s.p, ng, s.p_error, dir);
     next.dir = dir;
     next.cone_width = madd(ray.cone_spread, hit.limit, ray.cone_width);
     next.cone_spread = ray.cone_spread;

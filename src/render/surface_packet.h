@@ -8,6 +8,7 @@
 // once and broadcast; a packet whose lanes all hit one triangle costs one pass. The
 // number of passes is the number of distinct triangles in the packet.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -21,6 +22,10 @@ template <int W>
 struct SurfacePacket {
   vmask<W> valid;     // lanes with a hit
   Vec3P<W> p;         // world position
+  // Bound on p's rounding along ng (world units): p is interpolated from the
+  // triangle's vertices, so its error grows with their magnitudes, not p's
+  // (interpolation_error). offset_surface_point moves secondary origins past it.
+  vfloat<W> p_error;
   Vec3P<W> ng;        // unit geometric normal (winding order convention, not flipped)
   Vec3P<W> n;         // unit shading normal (interpolated, else ng), same side as ng
   vfloat<W> u, v;     // texture coordinates (the barycentrics when the mesh has none)
@@ -44,6 +49,31 @@ inline void transform_point(const InstanceRecord& r, const float p[3], float out
   }
   const float* m = r.world_from_object;
   for (int i = 0; i < 3; ++i) out[i] = m[4 * i] * p[0] + m[4 * i + 1] * p[1] + m[4 * i + 2] * p[2] + m[4 * i + 3];
+}
+
+// Per axis, the largest magnitude in the computation of the world vertex v:
+// |v| itself, or for an instance sum_j |m_ij v_j| + |t_i| (the transform's terms can
+// be far larger than their sum).
+inline void vertex_magnitude(const InstanceRecord& r, const float v[3], float out[3]) {
+  if (r.identity) {
+    for (int i = 0; i < 3; ++i) out[i] = std::fabs(v[i]);
+    return;
+  }
+  const float* m = r.world_from_object;
+  for (int i = 0; i < 3; ++i)
+    out[i] = std::fabs(m[4 * i] * v[0]) + std::fabs(m[4 * i + 1] * v[1]) + std::fabs(m[4 * i + 2] * v[2]) +
+             std::fabs(m[4 * i + 3]);
+}
+
+// A bound on the rounding, along the unit normal n, of a point a + e1 u + e2 v
+// interpolated from world vertices whose computation reaches magnitudes `mag` (per
+// axis): the transform (4 roundings), the edges (1 more, 2x the magnitude) and the
+// interpolation (3) stay below 32 float epsilons (2^-19) of the magnitudes; the bound
+// is 2^-15 = 16 times that, sum_i |n_i| mag_i (the error's reach along n), as
+// Waechter and Binder take 256 ulps for theirs.
+inline float interpolation_error(const float n[3], const float mag[3]) {
+  constexpr float kScale = 1.0f / 32768.0f;
+  return kScale * (std::fabs(n[0]) * mag[0] + std::fabs(n[1]) * mag[1] + std::fabs(n[2]) * mag[2]);
 }
 
 inline void transform_normal(const InstanceRecord& r, const float n[3], float out[3]) {
@@ -77,6 +107,7 @@ inline void fetch_surfaces(const RenderScene& rs, const PacketHitState<W>& hit, 
   const SceneAccel& scene = *rs.accel;
   s.valid = hit_mask;
   s.p = s.ng = s.n = Vec3P<W>::splat(0.0f);
+  s.p_error = V(0.0f);
   s.ng.z = s.n.z = V(1.0f);
   s.u = s.v = V(0.0f);
   s.material = vint<W>(0);
@@ -104,6 +135,12 @@ inline void fetch_surfaces(const RenderScene& rs, const PacketHitState<W>& hit, 
     cross3(e1, e2, ng);
     const float world_area2 = std::sqrt(ng[0] * ng[0] + ng[1] * ng[1] + ng[2] * ng[2]);
     normalize3(ng);
+    float mag[3], mb[3], mc[3];
+    vertex_magnitude(rec, tv.v0, mag);
+    vertex_magnitude(rec, tv.v1, mb);
+    vertex_magnitude(rec, tv.v2, mc);
+    for (int i = 0; i < 3; ++i) mag[i] = std::max({mag[i], mb[i], mc[i]});
+    s.p_error = select(m, V(interpolation_error(ng, mag)), s.p_error);
 
     const V bu = hit.u, bv = hit.v;
     const Vec3P<W> pa = Vec3P<W>::broadcast(a);

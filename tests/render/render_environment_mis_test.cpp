@@ -11,6 +11,8 @@
 //     for wide ones;
 //   - a tabulated (Ward) table under the same map: MIS matches the table's reference
 //     integral too;
+//   - a large tilted Lambert quad seen near the world origin: every pixel rho Le (the
+//     shadow rays' origins clear the vertices' rounding, math/offset_ray.h);
 //   - the image is the same bits at 1 and 2 threads.
 #include <tbb/task_arena.h>
 
@@ -377,9 +379,47 @@ void test_deterministic_threads(void**) {
 
 }  // namespace
 
+// Secondary-ray origins on large triangles: a Lambert quad of side 120 tilted 0.5 rad,
+// seen near the world origin, under a uniform environment reflects rho Le at every
+// pixel, in both triangle modes. The points are interpolated from vertices 60 units
+// out, so their rounding is that of the vertices, not of |p| (< 1.2 here); with the
+// shadow rays' origins offset only by Waechter and Binder's |p|-relative step the
+// watertight test found the quad itself in front of 11% of them (mean 0.4445 instead
+// of 0.5, 24 of 144 pixels below 0.4). Worst pixel measured 0.57% off (256 samples).
+void test_furnace_large_tilted_quad(void**) {
+  const float rho = 0.5f;
+  for (int robust = 0; robust < 2; ++robust) {
+    TestScene s;
+    s.rs.materials = {default_material(), lambert(rho)};
+    MeshSpec q = quad_z(60.0f);
+    const float a = 0.5f, c = std::cos(a), sn = std::sin(a);
+    for (size_t i = 0; i < q.positions.size(); i += 3) {
+      const float y = q.positions[i + 1], z = q.positions[i + 2];
+      q.positions[i + 1] = c * y - sn * z;
+      q.positions[i + 2] = sn * y + c * z;
+    }
+    s.add(q, 1);
+    s.rs.environment = uniform_environment(1.0f, 256);
+    s.accel = build_scene_accel(s.inputs.data(), s.inputs.size(), robust != 0);
+    s.rs.accel = s.accel.get();
+    finalize_render_scene(s.rs);
+    for (const Variant& v : render_variants()) {
+      const Framebuffer fb = render(s, v, true, 0, 0, 0.5);
+      double worst = 0.0;
+      for (int y = 0; y < kImage; ++y)
+        for (int x = 0; x < kImage; ++x) worst = std::max(worst, std::fabs(double(fb.pixel(x, y)[1]) - rho) / rho);
+      if (getenv("CORAY_TEST_VERBOSE") || worst > 0.02)
+        std::fprintf(stderr, "tilted quad, %s triangles [%s W=%d]: worst pixel %.4g\n",
+                     robust ? "watertight" : "projection", v.isa, v.width, worst);
+      assert_true(worst <= 0.02);
+    }
+  }
+}
+
 int main() {
   const CMUnitTest tests[] = {
       cmocka_unit_test(test_white_furnace_glossy),
+      cmocka_unit_test(test_furnace_large_tilted_quad),
       cmocka_unit_test(test_patch_glossy),
       cmocka_unit_test(test_hot_patch_tabulated),
       cmocka_unit_test(test_deterministic_threads),
