@@ -560,6 +560,19 @@ inline SuiteResult run_suite(const coray::QueryKernels& k, TestScene& scene_fast
 
 // A random world: a soup and an icosphere, instanced with rotation, non-uniform
 // scale, mirroring and translation (one transparent), plus its rays and references.
+// The scene's instances built again with the watertight (robust) triangle test.
+inline std::unique_ptr<coray::SceneAccel> build_robust_accel(const TestScene& scene) {
+  std::vector<coray::InstanceInput> in;
+  for (const auto& i : scene.instances) {
+    coray::InstanceInput x;
+    std::copy(i.m, i.m + 12, x.world_from_object);
+    x.mesh = scene.meshes[i.mesh].accel;
+    x.instance_id = i.instance_id, x.geometry_id = i.geometry_id, x.transparent = i.transparent;
+    in.push_back(x);
+  }
+  return coray::build_scene_accel(in.data(), in.size(), true);
+}
+
 struct World {
   TestScene scene;
   std::unique_ptr<coray::SceneAccel> robust;
@@ -600,19 +613,7 @@ inline void build_world(World& w, uint32_t seed, int rays_per_kind) {
   add(0, ax3, 1.3, s3, t3, false);  // negative determinant
   add(0, ax2, -0.4, s2, t4, false);
   w.scene.build(false);
-  {
-    std::vector<coray::InstanceInput> in;
-    for (const auto& i : w.scene.instances) {
-      coray::InstanceInput x;
-      std::copy(i.m, i.m + 12, x.world_from_object);
-      x.mesh = w.scene.meshes[i.mesh].accel;
-      x.instance_id = i.instance_id;
-      x.geometry_id = i.geometry_id;
-      x.transparent = i.transparent;
-      in.push_back(x);
-    }
-    w.robust = coray::build_scene_accel(in.data(), in.size(), true);
-  }
+  w.robust = build_robust_accel(w.scene);
   // Coherent camera rays.
   const int n = int(std::sqrt(double(rays_per_kind)));
   const float eye[3] = {0.5f, 1.0f, -7.0f};

@@ -36,15 +36,7 @@ static void finish_world(World& w) {
     w.scene.instances.push_back(in);
   }
   w.scene.build(false);
-  std::vector<coray::InstanceInput> in;
-  for (const auto& i : w.scene.instances) {
-    coray::InstanceInput x;
-    std::copy(i.m, i.m + 12, x.world_from_object);
-    x.mesh = w.scene.meshes[i.mesh].accel;
-    x.instance_id = i.instance_id, x.geometry_id = i.geometry_id, x.transparent = i.transparent;
-    in.push_back(x);
-  }
-  w.robust = coray::build_scene_accel(in.data(), in.size(), true);
+  w.robust = build_robust_accel(w.scene);
   w.refs.resize(w.rays.size());
   for (size_t i = 0; i < w.rays.size(); ++i) reference_hits(w.scene, w.rays[i], w.refs[i]);
 }
@@ -285,15 +277,7 @@ static void scattered_streams_match_single_rays(void**) {
           w.scene.instances.push_back(in);
         }
     w.scene.build(false);
-    std::vector<coray::InstanceInput> in;
-    for (const auto& i : w.scene.instances) {
-      coray::InstanceInput x;
-      std::copy(i.m, i.m + 12, x.world_from_object);
-      x.mesh = w.scene.meshes[i.mesh].accel;
-      x.instance_id = i.instance_id, x.geometry_id = i.geometry_id, x.transparent = i.transparent;
-      in.push_back(x);
-    }
-    w.robust = coray::build_scene_accel(in.data(), in.size(), true);
+    w.robust = build_robust_accel(w.scene);
   }
   std::mt19937 rng(31);
   std::uniform_real_distribution<float> U(-1.0f, 1.0f);
