@@ -13,7 +13,7 @@ flattened by the library's own loader (scene_flatten), exported to POV-Ray
 (to_povray.py) and Cycles (to_blender.py), and each renderer renders a reference and
 a ladder of qualities at the same size and thread count (default: every core):
 
-  coray    `coray render` uniform 1/4/9/16/25 spp, adaptive, adaptive_high;
+  coray    `coray render` uniform 1/4/9/16/25/64/100 spp, adaptive, adaptive_high;
            reference 256 spp stratified (--quick: 64)
   POV-Ray  no AA, and +AM2 with +A 0.3/0.1/0.03 at +R2 and +R3, jitter on;
            reference +AM2 +A0.0 +R5 for the edges (every pixel split 16 x 16, 256
@@ -151,7 +151,7 @@ def run_coray(cfg, name, scene, work):
     print("  coray reference %d spp: %.2f s" % (cfg.coray_ref_spp, seconds), flush=True)
     ref = cfg.images.load(ref_path)
     rows = []
-    ladder = [("uniform %d" % n, n, "uniform") for n in (1, 4, 9, 16, 25)]
+    ladder = [("uniform %d" % n, n, "uniform") for n in (1, 4, 9, 16, 25, 64, 100)]
     ladder += [("adaptive", 1, "adaptive"), ("adaptive_high", 1, "adaptive_high")]
     for setting, spp, aa in ladder:
         out = os.path.join(work, "coray_%s.exr" % setting.replace(" ", "_"))
