@@ -4,11 +4,12 @@ direct light): the time each needs to reach a relative error, on equivalent scen
 each renderer against its own reference.
 
 usage: peer_bench.py [--quick] --out DIR [--build DIR] [--tools DIR] [--threads N]
-                     [--scenes edges,demo,room] [--renderers coray,povray,cycles]
+                     [--scenes edges,demo,room,cornell] [--renderers coray,povray,cycles]
        peer_bench.py --table-only --out DIR      (table and plot from DIR/peer_error.csv)
 
 For each scene (the synthetic edge scene of aa_bench and scenes/demo.json at 512x384,
-scenes/room.json at 256x192; --quick: 192x144 and 128x96), coray's scene file is
+scenes/room.json at 256x192, scenes/cornell.json at 1024x768; --quick: 192x144, 128x96
+and 256x192), coray's scene file is
 flattened by the library's own loader (scene_flatten), exported to POV-Ray
 (to_povray.py) and Cycles (to_blender.py), and each renderer renders a reference and
 a ladder of qualities at the same size and thread count (default: every core):
@@ -151,7 +152,9 @@ def run_coray(cfg, name, scene, work):
     print("  coray reference %d spp: %.2f s" % (cfg.coray_ref_spp, seconds), flush=True)
     ref = cfg.images.load(ref_path)
     rows = []
-    ladder = [("uniform %d" % n, n, "uniform") for n in (1, 4, 9, 16, 25, 64, 100)]
+    # Rungs below the reference's count only: the same seed at the same count is the
+    # reference itself (--quick's reference has 64).
+    ladder = [("uniform %d" % n, n, "uniform") for n in (1, 4, 9, 16, 25, 64, 100) if n < cfg.coray_ref_spp]
     ladder += [("adaptive", 1, "adaptive"), ("adaptive_high", 1, "adaptive_high")]
     for setting, spp, aa in ladder:
         out = os.path.join(work, "coray_%s.exr" % setting.replace(" ", "_"))
@@ -361,6 +364,9 @@ SCENES = {
     "edges": (None, (512, 384), (192, 144), (5, 3)),
     "demo": ("scenes/demo.json", (512, 384), (192, 144), (4, 3)),
     "room": ("scenes/room.json", (256, 192), (128, 96), (4, 3)),
+    # The classic Cornell box with its ceiling panel as a rectangle light (issue 15's
+    # time-to-error scene): 1024x768 as the issue asks.
+    "cornell": ("scenes/cornell.json", (1024, 768), (256, 192), (4, 3)),
 }
 
 
