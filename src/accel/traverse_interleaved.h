@@ -3,11 +3,12 @@
 // per round.
 //
 // Why: a single incoherent ray's kd-tree walk is a chain of dependent loads (node ->
-// split -> child -> node), and on a tree larger than the L1 cache most of them miss
-// it; measured on the bunny, about 12 ns a node step, most of it waiting. Packets do
-// not help rays that share nothing (their traversal visits the union of the lanes'
-// cells). The lanes' chains are independent, so interleaving them lets the core
-// keep several node loads in flight at once, as hardware threads would.
+// split -> child -> node), and on a tree larger than the L1 cache many of them miss
+// it; measured on the bunny, about 12 ns a node step. Packets do not help rays that
+// share nothing (their traversal visits the union of the lanes' cells). The lanes'
+// chains are independent, so interleaving them lets the core keep several node loads
+// in flight at once, as hardware threads would: against one coray_intersect1 call per
+// ray, 1 lane measured 0.9x, 2 lanes 1.07x, 8 lanes 1.25x.
 //
 // Each lane runs exactly traverse_scene1's algorithm (the same clip, steps, leaf
 // tests, front-to-back pops, instance mailbox and tie rule), so its result is
@@ -43,10 +44,10 @@ CORAY_SIMD_INLINE uint32_t branch_free_step(const BspNode& n, const Ray1& ray, f
   // traverse_bsp1's decisions (the same widened tests, so the same cells), without
   // branches: for incoherent rays the three-way choice is a coin toss that a branch
   // mispredicts about every other node, and the compare this puts on the node-to-node
-  // chain costs nothing here, where the other lanes fill the wait (compilers turn the
-  // plain ?: form back into branches, hence the SSE compare masks). The far child's entry is written
-  // every step and kept (top advanced) only when both children are visited; the
-  // stack holds one entry per level, kMaxDepth + 1 of them, so the write stays inside.
+  // chain is hidden here by the other lanes' work (compilers turn the plain ?: form
+  // back into branches, hence the SSE compare masks). The far child's entry is
+  // written every step and kept (top advanced) only when both children are visited;
+  // the caller's stack has room for one entry beyond its deepest push.
   // Where both are visited d >= tmin (1 - 2^-20) >= 0 (or NaN), so d's widened
   // bounds are d (1 -+ 2^-20) without widen's sign test. The near child's segment
   // ends at the plane; "near only" leaves tmax (< d) as it is, "far only" keeps the
@@ -78,8 +79,8 @@ CORAY_SIMD_INLINE uint32_t branch_free_step(const BspNode& n, const Ray1& ray, f
 #endif
 }
 
-// Lanes in flight: measured on the bunny's incoherent rays (ray_bench), 8 is where the
-// gain levels off.
+// Lanes in flight: on the bunny's incoherent rays 4, 8 and 16 lanes measured alike
+// (alternating runs of one probe; 2 lanes gave 1.07x, 1 lane 0.9x of single calls).
 inline constexpr int kInterleavedLanes = 8;
 
 struct Lane {

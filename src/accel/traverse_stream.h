@@ -164,8 +164,8 @@ inline bool coherent_order(const CorayRay* rays, std::size_t n) {
 // directions over more than kPacketDirectionSpread on some axis (about 6 degrees).
 // A camera's or a light's rays share one origin, and parallel rays (an orthographic
 // camera) one direction: both stay packets. Bounce, ambient-occlusion and
-// ray_bench's incoherent rays start all over the scene and sorting 4096 of them
-// leaves 20-30 degrees between the directions of a group of 64.
+// ray_bench's incoherent rays start all over the scene, and a group of 64 of 4096
+// sorted random directions covers about 4 pi / 64 sr (a cap some 25 degrees across).
 inline constexpr float kPacketOriginSpread = 1.0f / 32.0f;
 inline constexpr float kPacketDirectionSpread = 0.1f;
 

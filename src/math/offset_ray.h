@@ -46,13 +46,18 @@ CORAY_SIMD_INLINE Vec3P<W> offset_ray_origin(const Vec3P<W>& p, const Vec3P<W>& 
           offset_detail::offset_axis(p.z, n.z)};
 }
 
-// p moved off the surface to the side a ray along dir leaves toward: along n where
-// dot(n, dir) >= 0 (a direction in the surface's plane takes n's side), along -n where
-// it is < 0. n: the unit geometric normal, either orientation; dir need not be unit.
+// The side a ray along dir leaves toward: n where dot(n, dir) >= 0 (a direction in
+// the surface's plane takes n's side), -n where it is < 0. n: the unit geometric
+// normal, either orientation; dir need not be unit.
+template <int W>
+CORAY_SIMD_INLINE Vec3P<W> leaving_side(const Vec3P<W>& n, const Vec3P<W>& dir) {
+  return select(dot(n, dir) >= vfloat<W>(0.0f), n, -n);
+}
+
+// p moved off the surface to the side a ray along dir leaves toward (leaving_side).
 template <int W>
 CORAY_SIMD_INLINE Vec3P<W> offset_ray_origin(const Vec3P<W>& p, const Vec3P<W>& n, const Vec3P<W>& dir) {
-  const vmask<W> leaves_front = dot(n, dir) >= vfloat<W>(0.0f);
-  return offset_ray_origin(p, select(leaves_front, n, -n));
+  return offset_ray_origin(p, leaving_side(n, dir));
 }
 
 // A point interpolated on a triangle, p_error its rounding's bound along n (the
@@ -71,8 +76,7 @@ CORAY_SIMD_INLINE Vec3P<W> offset_surface_point(const Vec3P<W>& p, const Vec3P<W
 template <int W>
 CORAY_SIMD_INLINE Vec3P<W> offset_surface_point(const Vec3P<W>& p, const Vec3P<W>& n, const vfloat<W>& p_error,
                                                 const Vec3P<W>& dir) {
-  const vmask<W> leaves_front = dot(n, dir) >= vfloat<W>(0.0f);
-  return offset_surface_point(p, select(leaves_front, n, -n), p_error);
+  return offset_surface_point(p, leaving_side(n, dir), p_error);
 }
 
 CORAY_ISA_END
