@@ -14,8 +14,9 @@ flattened by the library's own loader (scene_flatten), exported to POV-Ray
 (to_povray.py) and Cycles (to_blender.py), and each renderer renders a reference and
 a ladder of qualities at the same size and thread count (default: every core):
 
-  coray    `coray render` uniform 1/4/9/16/25/64/100 spp, adaptive, adaptive_high;
-           reference 256 spp stratified (--quick: 64)
+  coray    `coray render` uniform 1/4/9/16/25/64/100 spp, adaptive, adaptive_high
+           (render seed 3); references: two renders of 256 spp stratified (--quick:
+           64) with render seeds 1 and 2, averaged
   POV-Ray  no AA, and +AM2 with +A 0.3/0.1/0.03 at +R2 and +R3, jitter on;
            reference +AM2 +A0.0 +R5 for the edges (every pixel split 16 x 16, 256
            samples), +R4 for the others (8 x 8; --quick: +R3)
@@ -26,15 +27,21 @@ Time: the render alone, wall clock, the best of up to 3 runs while they add up t
 than 2 s: coray's own CorayRenderStats.seconds, POV-Ray's "Trace Time", Cycles' status
 times from "Sample 0/N" to "Finished" (scene loading, parsing, BVH builds are not
 counted). Error: RMSE of the linear RGB (float images, read by image_to_npy) against
-the reference, divided by the reference's mean. The Cycles references carry noise: the
-variance of their average, from the two seeds' difference, is subtracted from each
-squared error (rel_rmse_corrected; equal to rel_rmse for coray and POV-Ray, whose
-references are deterministic). Linear RMSE is dominated by a few pixels of lamps and
+the reference, divided by the reference's mean. The coray and Cycles references carry
+sampling noise: the variance of their average, from the two seeds' difference, is
+subtracted from each squared error (rel_rmse_corrected; equal to rel_rmse for POV-Ray,
+whose reference is taken as exact). Linear RMSE is dominated by a few pixels of lamps and
 sky hundreds of times the mean, so rel_rmse_clamped repeats it with both images
 clamped at 10 times the reference's mean. The table is printed for both.
 
-Writes DIR/peer_error.csv, DIR/peer_error.png, DIR/peer_table.txt (the table it
-prints), DIR/peer_refs.png (the references, tone mapped alike; each one also as
+Means: each peer's reference mean over coray's, as rendered and on a matte variant of
+the scene (every Phong material's specular lobe removed, DIR/peers/SCENE/matte/; one
+reference each): coray's normalized Phong lobe has no exact counterpart in the peers
+(Cycles' GGX, POV-Ray's highlight without the cosine), so the first ratio carries the
+lobe's conversion and the second the light transport alone.
+
+Writes DIR/peer_error.csv, DIR/peer_error.png, DIR/peer_table.txt (the tables it
+prints), DIR/peer_means.json (the means table's ratios), DIR/peer_refs.png (the references, tone mapped alike; each one also as
 DIR/peers/SCENE/RENDERER_ref.png), DIR/peer_machine.txt, and the work files under
 DIR/peers/SCENE/ (the ladder's images are deleted once measured). A peer whose
 program is missing is skipped with a message; coray itself must run.
@@ -147,23 +154,37 @@ def coray_render(cfg, scene, out, spp, aa, repeat):
 
 
 def run_coray(cfg, name, scene, work):
-    ref_path = os.path.join(work, "coray_ref.exr")
-    seconds, rays, _ = coray_render(cfg, scene, ref_path, cfg.coray_ref_spp, "uniform", 1)
-    print("  coray reference %d spp: %.2f s" % (cfg.coray_ref_spp, seconds), flush=True)
-    ref = cfg.images.load(ref_path)
+    """coray's references are Monte Carlo estimates too (stratified pixel samples, light
+    samples): two of them with render seeds 1 and 2, averaged, their variance taken off
+    the ladder's errors as for Cycles; the ladder renders with seed 3, so that its
+    samples are not the references' own."""
+    paths = []
+    for seed in (1, 2):
+        seeded = os.path.join(work, "coray_seed%d.json" % seed)
+        seeded_scene(scene, seeded, seed)
+        ref_path = os.path.join(work, "coray_ref%d.exr" % seed)
+        seconds, rays, _ = coray_render(cfg, seeded, ref_path, cfg.coray_ref_spp, "uniform", 1)
+        print("  coray reference %d spp, seed %d: %.2f s" % (cfg.coray_ref_spp, seed, seconds), flush=True)
+        paths.append(ref_path)
+    ref_a, ref_b = cfg.images.load(paths[0]), cfg.images.load(paths[1])
+    ref = 0.5 * (ref_a + ref_b)
+    ref_noise = reference_noise(ref_a, ref_b)
+    print("  coray reference noise (of the average): %.5f of the mean, clamped %.5f"
+          % (math.sqrt(ref_noise[0]) / float(ref.mean()), math.sqrt(ref_noise[1]) / float(ref.mean())), flush=True)
+    ladder_scene = os.path.join(work, "coray_seed3.json")
+    seeded_scene(scene, ladder_scene, 3)
     rows = []
-    # Rungs below the reference's count only: the same seed at the same count is the
-    # reference itself (--quick's reference has 64).
     ladder = [("uniform %d" % n, n, "uniform") for n in (1, 4, 9, 16, 25, 64, 100) if n < cfg.coray_ref_spp]
     ladder += [("adaptive", 1, "adaptive"), ("adaptive_high", 1, "adaptive_high")]
     for setting, spp, aa in ladder:
         out = os.path.join(work, "coray_%s.exr" % setting.replace(" ", "_"))
-        seconds, rays, samples = coray_render(cfg, scene, out, spp, aa, cfg.repeat)
-        err = rel_errors(cfg.images.load(out, keep=False), ref)
+        seconds, rays, samples = coray_render(cfg, ladder_scene, out, spp, aa, cfg.repeat)
+        err = rel_errors(cfg.images.load(out, keep=False), ref, ref_noise)
         rows.append(dict(scene=name, renderer="coray", setting=setting, seconds=seconds, rays_or_samples=samples,
                          rays=rays, **err))
-        print("  coray %-14s %8.3f s  rel. RMSE %.5f, clamped %.5f  (%.2f samples/px)"
-              % (setting, seconds, err["rel_rmse"], err["rel_rmse_clamped"], samples), flush=True)
+        print("  coray %-14s %8.3f s  rel. RMSE %.5f (corrected %.5f), clamped %.5f  (%.2f samples/px)"
+              % (setting, seconds, err["rel_rmse"], err["rel_rmse_corrected"], err["rel_rmse_clamped"], samples),
+              flush=True)
     return ref, rows
 
 
@@ -240,12 +261,9 @@ def cycles_sampling_times(log):
     return renders
 
 
-def run_cycles(cfg, name, flat_path, work, exposure):
-    jobs = [{"samples": cfg.cycles_ref_samples, "seed": seed, "out": os.path.join(work, "cycles_ref%d.exr" % seed),
-             "repeat": 1} for seed in (1, 2)]
-    for n in cfg.cycles_ladder:
-        jobs.append({"samples": n, "seed": 3, "out": os.path.join(work, "cycles_%d.exr" % n),
-                     "repeat": cfg.repeat if n <= 8 else 1})
+def cycles_jobs(cfg, flat_path, work, exposure, jobs):
+    """Renders `jobs` (to_blender.py's job list) in one Blender run; returns its results
+    and its standard output (the status lines)."""
     spec = {"width": cfg.width, "height": cfg.height, "threads": cfg.threads, "exposure": exposure, "jobs": jobs}
     spec_path, results_path = os.path.join(work, "cycles_jobs.json"), os.path.join(work, "cycles_results.json")
     with open(spec_path, "w") as f:
@@ -255,7 +273,16 @@ def run_cycles(cfg, name, flat_path, work, exposure):
     with open(os.path.join(work, "cycles.log"), "w") as f:
         f.write(stdout + stderr)
     with open(results_path) as f:
-        results = json.load(f)
+        return json.load(f), stdout
+
+
+def run_cycles(cfg, name, flat_path, work, exposure):
+    jobs = [{"samples": cfg.cycles_ref_samples, "seed": seed, "out": os.path.join(work, "cycles_ref%d.exr" % seed),
+             "repeat": 1} for seed in (1, 2)]
+    for n in cfg.cycles_ladder:
+        jobs.append({"samples": n, "seed": 3, "out": os.path.join(work, "cycles_%d.exr" % n),
+                     "repeat": cfg.repeat if n <= 8 else 1})
+    results, stdout = cycles_jobs(cfg, flat_path, work, exposure, jobs)
     renders = cycles_sampling_times(stdout)
     done = results["jobs"]
     expected = [job["samples"] for job in done for _ in job["call_seconds"]]
@@ -283,6 +310,104 @@ def run_cycles(cfg, name, flat_path, work, exposure):
               % ("%d spp" % job["samples"], job["seconds"], err["rel_rmse"], err["rel_rmse_corrected"],
                  err["rel_rmse_clamped"]), flush=True)
     return ref / exposure, rows
+
+
+# ------------------------------------------------------------------ matte references
+
+def scene_variant(scene, out, edit):
+    """Writes `scene` to `out` after edit(data) (which returns False to write nothing),
+    its relative file names made absolute so that it loads from anywhere; returns what
+    edit returned."""
+    with open(scene) as f:
+        data = json.load(f)
+    base = os.path.dirname(os.path.abspath(scene))
+
+    def absolute(node):
+        if isinstance(node, dict):
+            return {k: absolute(v) for k, v in node.items()}
+        if isinstance(node, list):
+            return [absolute(v) for v in node]
+        if isinstance(node, str) and not os.path.isabs(node) and os.path.exists(os.path.join(base, node)):
+            return os.path.join(base, node)
+        return node
+
+    data = absolute(data)
+    if not edit(data):
+        return False
+    with open(out, "w") as f:
+        json.dump(data, f)
+    return True
+
+
+def matte_scene(scene, out):
+    """Writes `scene` to `out` with every Phong material's specular lobe removed; False
+    when the scene has no specular lobe to remove. coray's normalized Phong lobe has no
+    exact counterpart in either peer (Cycles' GGX, POV-Ray's highlight without the
+    cosine), so their references' means differ from coray's by the lobe's conversion as
+    well as by the light transport; the matte scene compares the light transport alone."""
+    def remove_lobes(data):
+        glossy = False
+        for m in data.get("materials", []):
+            if m.get("type", "phong") != "phong":
+                continue
+            glossy = glossy or m.get("specular", 0) not in (0, [0, 0, 0])
+            m.pop("specular", None)
+            m.pop("exponent", None)
+        return glossy
+    return scene_variant(scene, out, remove_lobes)
+
+
+def seeded_scene(scene, out, seed):
+    """`scene` with its render seed set to `seed` (coray's samples are deterministic per
+    seed: independent references need different seeds)."""
+    def set_seed(data):
+        data.setdefault("render", {})["seed"] = seed
+        return True
+    return scene_variant(scene, out, set_seed)
+
+
+def matte_means(cfg, name, scene, renderers, work):
+    """Each peer's reference mean over coray's on the scene's matte variant (see
+    matte_scene): {renderer: ratio}, empty when the scene has no specular lobe."""
+    work = os.path.join(work, "matte")
+    os.makedirs(work, exist_ok=True)
+    path = os.path.join(work, "scene.json")
+    if not matte_scene(scene, path):
+        return {}
+    flat_path = os.path.join(work, "flat.json")
+    run([os.path.join(cfg.tools, "scene_flatten"), path, flat_path])
+    with open(flat_path) as f:
+        flat = json.load(f)
+    coray_render(cfg, path, os.path.join(work, "coray_ref.exr"), cfg.coray_ref_spp, "uniform", 1)
+    coray_mean = float(cfg.images.load(os.path.join(work, "coray_ref.exr")).mean())
+    exposure = EXPOSURE_MEAN / coray_mean
+    ratios = {}
+    if "povray" in renderers:
+        to_povray.write_pov(flat, os.path.join(work, "scene.pov"), exposure, cfg.width, cfg.height)
+        pov_render(cfg, work, "pov_ref.exr", ["+AM2", "+A0.0", "+R%d" % cfg.pov_ref_depth, "+J"], 1)
+        ratios["povray"] = float(cfg.images.load(os.path.join(work, "pov_ref.exr")).mean()) / exposure / coray_mean
+    if "cycles" in renderers:
+        job = {"samples": cfg.cycles_ref_samples, "seed": 1, "out": os.path.join(work, "cycles_ref.exr"), "repeat": 1}
+        cycles_jobs(cfg, flat_path, work, exposure, [job])
+        ratios["cycles"] = float(cfg.images.load(job["out"]).mean()) / exposure / coray_mean
+    for renderer, ratio in ratios.items():
+        print("  %s reference mean / coray's, matte (Phong's specular lobe removed): %.4f" % (renderer, ratio),
+              flush=True)
+    return ratios
+
+
+def means_table(means, scenes, renderers):
+    """The references' means over coray's, as rendered and matte."""
+    peers = [r for r in renderers if r != "coray"]
+    lines = ["Reference mean / coray's reference mean (matte: every Phong material's specular lobe removed)",
+             "%-10s" % "scene" + "".join("%18s%18s" % (p, p + " matte") for p in peers)]
+    for scene in scenes:
+        row = "%-10s" % scene
+        for p in peers:
+            full, matte = means.get((scene, p)), means.get((scene, p + " matte"))
+            row += "%18s%18s" % ("%.4f" % full if full else "-", "%.4f" % matte if matte else "-")
+        lines.append(row)
+    return "\n".join(lines)
 
 
 # ----------------------------------------------------------------------------- report
@@ -442,7 +567,7 @@ def main():
     if "cycles" in renderers:
         versions["cycles"] = run(["blender", "--version"])[0].splitlines()[0].strip()
     scenes = [s for s in args.scenes.split(",") if s in SCENES]
-    rows, refs, failures, sizes = [], {}, [], {}
+    rows, refs, failures, sizes, means = [], {}, [], {}, {}
     start = time.time()
     for name in scenes:
         scene_size(cfg, name)
@@ -469,11 +594,18 @@ def main():
                 ref, peer_rows = function(cfg, name, arg, work, exposure)
                 rows += peer_rows
                 refs[(name, renderer)] = ref
-                print("  %s reference mean / coray's: %.3f" % (renderer, float(ref.mean()) / float(coray_ref.mean())),
-                      flush=True)
+                means[(name, renderer)] = float(ref.mean()) / float(coray_ref.mean())
+                print("  %s reference mean / coray's: %.4f" % (renderer, means[(name, renderer)]), flush=True)
             except Failed as error:
                 failures.append("%s on %s: %s" % (renderer, name, error))
                 print("peer_bench: %s failed on %s, skipped:\n%s" % (renderer, name, error), file=sys.stderr)
+        if SCENES[name][0] and len(renderers) > 1:
+            try:
+                for renderer, ratio in matte_means(cfg, name, scene, renderers, work).items():
+                    means[(name, renderer + " matte")] = ratio
+            except Failed as error:
+                failures.append("matte references on %s: %s" % (name, error))
+                print("peer_bench: matte references failed on %s:\n%s" % (name, error), file=sys.stderr)
     fields = ["scene", "renderer", "setting", "seconds", "rel_rmse", "rays_or_samples", "rel_rmse_corrected",
               "rel_rmse_clamped", "rays"]
     with open(os.path.join(out, "peer_error.csv"), "w", newline="") as f:
@@ -492,6 +624,10 @@ def main():
         plot_peers.save_image(image, os.path.join(out, "peers", scene, "%s_ref.png" % renderer))
     plot_peers.references(shown, scenes, renderers, os.path.join(out, "peer_refs.png"))
     table = report(rows, scenes, renderers) + "\n\n" + report(rows, scenes, renderers, "rel_rmse_clamped")
+    if len(renderers) > 1:
+        table += "\n\n" + means_table(means, scenes, renderers)
+        with open(os.path.join(out, "peer_means.json"), "w") as f:
+            json.dump({"renderers": renderers, "means": [[s, r, m] for (s, r), m in means.items()]}, f, indent=1)
     print(table)
     with open(os.path.join(out, "peer_table.txt"), "w") as f:
         f.write(table + "\n")
@@ -512,6 +648,11 @@ def table_only(out):
     renderers = list(dict.fromkeys(r["renderer"] for r in rows))
     plot_peers.plot(os.path.join(out, "peer_error.csv"), os.path.join(out, "peer_error.png"))
     print(report(rows, scenes, renderers) + "\n\n" + report(rows, scenes, renderers, "rel_rmse_clamped"))
+    means_path = os.path.join(out, "peer_means.json")
+    if os.path.exists(means_path):
+        with open(means_path) as f:
+            saved = json.load(f)
+        print("\n" + means_table({(s, r): m for s, r, m in saved["means"]}, scenes, saved["renderers"]))
     return 0
 
 

@@ -29,7 +29,10 @@ What makes Cycles (a path tracer) compute coray's Whitted direct lighting:
   (smoothstep between the cone cosines; cos^n), 0.25 degree steps. Cycles scales IES
   candela by 0.0706650768394 (measured against the plain point light: 1 / 14.15).
 * Phong: Diffuse BSDF + GGX Glossy BSDF of colour `specular` and roughness
-  sqrt(sqrt(2 / (4 n + 2))) (the inverse of coray's glTF mapping). Mirror: sharp
+  sqrt(sqrt(2 / (4 n + 2))) (the inverse of coray's glTF mapping). An approximation:
+  GGX's lobe is brighter than coray's normalized Phong lobe towards grazing incidence
+  (the room reads 1.8% brighter in Cycles, 0.06% matte; peer_bench.py's means table
+  shows both). Cycles has no Phong closure without OSL. Mirror: sharp
   Glossy. Glass: sharp Glass BSDF (its colour tints the reflection too).
 * Box pixel filter of one pixel, no denoising, no clamping, light threshold 0,
   adaptive sampling off, fixed seed, fixed thread count.
