@@ -127,6 +127,69 @@ void test_spot_edges(void**) {
   assert_true(inside > 0 && outside > 0 && between > 0);
 }
 
+// A spot aimed obliquely at the plane: every pixel, the penumbra included, against
+// I smoothstep(cos outer, cos inner, cos axis) cos(theta) / r^2 (the room's reading lamp
+// is aimed so; its peers' references disagreed until the specular lobes were removed,
+// and this pins coray's side of it).
+void test_oblique_spot(void**) {
+  const float rho = 0.7f, I = 300.0f;
+  const double inner = 15.0 * kPi / 180.0, outer = 30.0 * kPi / 180.0;
+  const double pos[3] = {0.2, -0.1, 1.0}, target[3] = {0.7, 0.35, 0.0};
+  double axis[3] = {target[0] - pos[0], target[1] - pos[1], target[2] - pos[2]};
+  const double len = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+  for (double& a : axis) a /= len;
+  TestScene s = lambert_plane(rho);
+  LightParams l;
+  l.type = LightType::kSpot;
+  for (int a = 0; a < 3; ++a) l.position[a] = float(pos[a]), l.direction[a] = float(axis[a]);
+  l.intensity = I;
+  l.inner_angle = float(inner);
+  l.outer_angle = float(outer);
+  s.rs.lights = {l};
+  s.commit();
+  const CameraParams cam = camera_looking_down(2.0f, 70.0f);
+  const int w = 64, h = 64;
+  const double co = std::cos(outer), ci = std::cos(inner);
+  // The peak is at most I / (height^2): the closed form's scale for the tolerances.
+  const double peak = rho / kPi * I / (pos[2] * pos[2]);
+  for (const Variant& v : variants()) {
+    const Framebuffer fb = render(s, cam, w, h, v);
+    int lit = 0, penumbra = 0, dark = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        float p[3];
+        pixel_on_plane(cam, w, h, x, y, p);
+        const double d[3] = {pos[0] - p[0], pos[1] - p[1], pos[2] - p[2]};
+        const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], r = std::sqrt(r2);
+        const double cos_axis = -(d[0] * axis[0] + d[1] * axis[1] + d[2] * axis[2]) / r;
+        const double t = std::clamp((cos_axis - co) / (ci - co), 0.0, 1.0);
+        const double want = rho / kPi * I * t * t * (3.0 - 2.0 * t) * (d[2] / r) / r2;
+        const float got = luminance_at(fb, x, y);
+        if (cos_axis < co - 1e-5) {
+          if (got != 0.0f) {
+            std::fprintf(stderr, "oblique spot outside [%s W=%d] (%d, %d): %g\n", v.isa, v.width, x, y, got);
+            fail();
+          }
+          ++dark;
+        } else if (want > 1e-3 * peak) {
+          // 0.1% of the value, plus the falloff's slope times a cone cosine good to 1e-5
+          // (the kernels' float normalizations, a few ulp of the cosine, move a pixel
+          // near the outer edge by up to 0.25% of its small value).
+          const double full = rho / kPi * I * (d[2] / r) / r2;
+          const double slope = full * 6.0 * t * (1.0 - t) / (ci - co);
+          const double tol = 1e-3 * want + slope * 1e-5;
+          if (std::fabs(double(got) - want) > tol) {
+            std::fprintf(stderr, "oblique spot [%s W=%d] (%d, %d): got %.7g, want %.7g (tolerance %.3g)\n", v.isa,
+                         v.width, x, y, double(got), want, tol);
+            fail();
+          }
+          ++(t < 1.0 ? penumbra : lit);
+        }
+      }
+    assert_true(lit > 20 && penumbra > 20 && dark > 20);
+  }
+}
+
 void test_parallel_and_directed(void**) {
   const float rho = 0.6f;
   for (int kind = 0; kind < 2; ++kind) {
@@ -409,6 +472,7 @@ void test_white_furnace(void**) {
 int main() {
   const CMUnitTest tests[] = {
       cmocka_unit_test(test_omni_lambert),       cmocka_unit_test(test_spot_edges),
+      cmocka_unit_test(test_oblique_spot),
       cmocka_unit_test(test_parallel_and_directed), cmocka_unit_test(test_shadows_and_transparency),
       cmocka_unit_test(test_see_through),        cmocka_unit_test(test_mirror_image),
       cmocka_unit_test(test_glass_fresnel_image), cmocka_unit_test(test_area_lights),
