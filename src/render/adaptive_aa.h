@@ -26,8 +26,9 @@
 //                   along v (the high gradient), alternating between two columns.
 //                   Even points are traced; an odd point is traced where its zone was
 //                   marked by the visibility map (geometry may be thinner than 1/10
-//                   pixel) or its two neighbours contrast, else interpolated as their
-//                   mean. The box filter then writes the pixel at once: each zone
+//                   pixel), in a pixel whose corners contrast strongly along both
+//                   axes (kDiagonalContrastRelative: every zone then), or where its
+//                   two neighbours contrast, else interpolated as their mean. The box filter then writes the pixel at once: each zone
 //                   weighs its area, a flagged zone by the mean of its points, an
 //                   unflagged one by its fixed level-1/2 samples (kZoneSampleWeights).
 //
@@ -64,6 +65,15 @@ inline constexpr int kVisibilityFactorHigh = 6;
 // of any scale; the absolute floor only keeps 0 and 1e-20 from counting as an edge.
 inline constexpr float kContrastRelative = 0.1f;
 inline constexpr float kContrastAbsolute = 1.0e-6f;
+// A pixel whose corners contrast along both axes by more than this share of the
+// brighter one (plus kContrastAbsolute), in some channel, has an edge across the
+// zigzag's two columns (a corner cut, a diagonal): it traces all its zigzag points in
+// all five zones instead of interpolating the odd ones (30 rays). Stricter than
+// kContrastRelative so that sampling noise (area lights, glossy lobes), which rarely
+// reaches it along both axes, does not pay for it: measured on aa_bench's scenes, 0.1
+// cost the car, glass and room 24-39% more shaded rays for no change in error, 0.3
+// 11-14% (the demo, with its textured and mirrored edges: 0.0333 -> 0.0228 RMSE).
+inline constexpr float kDiagonalContrastRelative = 0.3f;
 // Visibility discontinuity between two samples of the same object (different
 // triangles): normals more than kNormalAngle apart (cosine below this) or depths
 // differing by more than kDepthRelative of the nearer one.

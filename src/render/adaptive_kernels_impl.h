@@ -114,6 +114,7 @@ struct RefinePixel {
   float sample[adaptive_aa::kFixedSamples][4];
   uint32_t zones;
   uint32_t vis_zones;
+  bool diagonal;  // the corners change strongly along x and along y: every point traced
 };
 
 // Zigzag slot of point k of zone z (slots of one pixel: 5 + 5 + 5 + 5 + 10).
@@ -238,6 +239,8 @@ class AdaptiveTile {
         pixel.vertical = gradient_x_[i] > gradient_y_[i] ||
                          (gradient_x_[i] == gradient_y_[i] && votes[i].votes_x > votes[i].votes_y);
         pixel.vis_zones = m.zones[pixel.vertical ? 1 : 0] | (near_thin_feature[i] ? kAllZones : 0u);
+        pixel.diagonal = corners_change_both_ways(px, py);
+        if (pixel.diagonal) pixel.vis_zones = kAllZones;
         for (int k = 0; k < 4; ++k) {
           const Point2 o = local_corner(pixel.vertical, k);
           const std::size_t ci =
@@ -443,6 +446,28 @@ class AdaptiveTile {
   static RenderParams one_sample(RenderParams params) {
     params.samples_per_pixel = 1;
     return params;
+  }
+
+  // The zone tables and the zigzag's interpolation describe a discontinuity that runs
+  // along one axis of the local frame: an odd point, in the other column, is
+  // interpolated from its even neighbours in the first. Corners that contrast strongly
+  // (kDiagonalContrastRelative) along x (A-B or C-D) and along y (A-C or B-D), in some
+  // channel, have an edge that cuts a corner or runs diagonally, across the columns:
+  // those pixels trace every zigzag point (a 45-degree shadow edge read 1.75 times its
+  // value, half of each pixel taken from the lit column).
+  bool corners_change_both_ways(int px, int py) const {
+    const std::size_t a = std::size_t(py) * std::size_t(corner_width_) + std::size_t(px), b = a + 1;
+    const std::size_t c = a + std::size_t(corner_width_), d = c + 1;
+    bool along_x = false, along_y = false;
+    auto strong = [](float p, float q) {
+      return std::fabs(p - q) > kDiagonalContrastRelative * std::fmax(std::fabs(p), std::fabs(q)) + kContrastAbsolute;
+    };
+    for (int ch = 0; ch < 3; ++ch) {
+      const float* v = plane_[ch];
+      along_x = along_x || strong(v[a], v[b]) || strong(v[c], v[d]);
+      along_y = along_y || strong(v[a], v[c]) || strong(v[b], v[d]);
+    }
+    return along_x && along_y;
   }
 
   std::size_t pixel_index(int px, int py) const { return std::size_t(py) * std::size_t(tile_width_) + std::size_t(px); }

@@ -259,6 +259,59 @@ void test_lit_scene_edges(void**) {
   check_edge_scene("lit sphere", s, cam, 0.0f, 0.01, 0.4, 6.0);
 }
 
+// A hard shadow edge on a Lambert wall (z = 0) from an omni light at (2, 2, 2) and a
+// blocker at z = 1 out of the camera's view, whose edge through (1, 1, 1) at `degrees`
+// casts a straight edge through the wall's origin at the same angle. At 135 degrees it
+// runs along the image diagonal, through pixel corners: the zone tables, written for a
+// discontinuity along one axis of the pixel, valued half of each such pixel by samples
+// on the lit side (1.75 times the reference) until pixels whose corners change along
+// both axes traced every zigzag point.
+TestScene shadow_edge_scene(float degrees) {
+  TestScene s;
+  s.rs.materials = {default_material(), lambert(0.8f)};
+  s.add(quad_z(5.0f), 1);
+  const float a = degrees * kPi / 180.0f;
+  const float d[2] = {std::cos(a), std::sin(a)};
+  float n[2] = {-d[1], d[0]};
+  if (n[0] + n[1] < 0.0f) n[0] = -n[0], n[1] = -n[1];  // away from the camera's axis
+  MeshSpec blocker;
+  const float p[4][2] = {{1.0f - 3.0f * d[0], 1.0f - 3.0f * d[1]},
+                         {1.0f + 3.0f * d[0], 1.0f + 3.0f * d[1]},
+                         {1.0f + 3.0f * d[0] + 3.0f * n[0], 1.0f + 3.0f * d[1] + 3.0f * n[1]},
+                         {1.0f - 3.0f * d[0] + 3.0f * n[0], 1.0f - 3.0f * d[1] + 3.0f * n[1]}};
+  for (const auto& q : p) blocker.positions.insert(blocker.positions.end(), {q[0], q[1], 1.0f});
+  blocker.indices = {0, 1, 2, 0, 2, 3};
+  s.add(blocker, 1);
+  LightParams omni;
+  omni.position[0] = omni.position[1] = omni.position[2] = 2.0f;
+  omni.intensity = 5.0f;
+  s.rs.lights = {omni};
+  s.commit();
+  return s;
+}
+
+// The rule for interpolation: adaptive's per-pixel error never above uniform
+// 4 spp's, against a 1024-spp reference (and its RMSE not either).
+void test_hard_shadow_edges(void**) {
+  const int n = 64;
+  const CameraParams cam = camera_looking_down(2.0f, 40.0f);
+  for (float degrees : {135.0f, 120.0f, 150.0f}) {
+    const TestScene s = shadow_edge_scene(degrees);
+    const Rendered ref = render(s, cam, n, n, AaMode::kUniform, 1024, nullptr, 0, 2, 0.0f);
+    const ImageError e4 = error_against(render(s, cam, n, n, AaMode::kUniform, 4, nullptr, 0, 2, 0.0f).fb, ref.fb);
+    for (const IsaWidth& k : all_kernels())
+      for (AaMode mode : {AaMode::kAdaptive, AaMode::kAdaptiveHigh}) {
+        const Rendered r = render(s, cam, n, n, mode, 1, k.isa, k.width, 2, 0.0f);
+        const ImageError e = error_against(r.fb, ref.fb);
+        std::printf("shadow edge at %.0f deg %s W=%d %s: rmse %.5f max %.5f (uniform 4: rmse %.5f max %.5f), %.3f "
+                    "shaded rays/px\n",
+                    degrees, k.isa, k.width, aa_mode_name(mode), e.rmse, e.max, e4.rmse, e4.max, rays_per_pixel(r));
+        assert_true(e.max <= e4.max);
+        assert_true(e.rmse <= e4.rmse);
+      }
+  }
+}
+
 // ---- Thin geometry --------------------------------------------------------------------
 
 // Wires 0.1 pixel wide, at several angles: the share of the pixels on a wire's centre
@@ -381,6 +434,7 @@ int main() {
       cmocka_unit_test(test_flat_region_costs_one_ray),
       cmocka_unit_test(test_half_plane_edge),
       cmocka_unit_test(test_lit_scene_edges),
+      cmocka_unit_test(test_hard_shadow_edges),
       cmocka_unit_test(test_thin_wires_are_caught),
       cmocka_unit_test(test_rotation_symmetry),
       cmocka_unit_test(test_same_image_any_thread_count),
