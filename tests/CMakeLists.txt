@@ -36,7 +36,7 @@ foreach(src IN LISTS CORAY_TEST_SOURCES)
 endforeach()
 
 # Optional per-directory additions (install checks, symbol checks, conformance).
-foreach(sub install capi conformance fuzz)
+foreach(sub install capi conformance fuzz cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

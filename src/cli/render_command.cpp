@@ -1,8 +1,10 @@
 // `coray render SCENE -o out.exr [--png out.png] [...]`: loads a scene file through
 // the C API, renders it with a progress bar on a terminal, writes EXR (and PNG) and
-// prints a summary (time, rays, Mrays/s).
+// prints a summary (time, rays, Mrays/s). The EXR has half channels unless a value
+// exceeds half's range (65504), then float ones.
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -13,6 +15,24 @@
 
 namespace coray::cli {
 namespace {
+
+// Half channels hold at most 65504; physical radiance goes beyond (a lamp's or the sun's
+// reflection: the car's softbox highlight reads 70,000 cd/m^2) and a half EXR would
+// store inf there. The EXR is written in half unless some value needs float.
+uint32_t exr_pixel_type(CorayFramebuffer fb) {
+  uint32_t width = 0, height = 0;
+  void* data = nullptr;
+  size_t stride = 0;
+  if (coray_framebuffer_get_size(fb, &width, &height, nullptr) != CORAY_OK ||
+      coray_framebuffer_map(fb, CORAY_PLANE_RGBA, &data, &stride) != CORAY_OK)
+    return CORAY_EXR_FLOAT;
+  for (uint32_t y = 0; y < height; ++y) {
+    const float* row = reinterpret_cast<const float*>(static_cast<const char*>(data) + size_t(y) * stride);
+    for (uint32_t i = 0; i < 4 * width; ++i)
+      if (std::fabs(row[i]) > 65504.0f) return CORAY_EXR_FLOAT;
+  }
+  return CORAY_EXR_HALF;
+}
 
 struct Options {
   std::string scene, exr, png;
@@ -180,7 +200,7 @@ int run_render(int argc, char** argv) {
     } else if (coray_render(scene, camera, fb, &settings, &ProgressBar::callback, &bar, &stats) != CORAY_OK) {
       rc = fail("render");
     } else if (!o.exr.empty() &&
-               coray_framebuffer_write_exr(fb, o.exr.c_str(), CORAY_EXR_HALF | (o.aovs ? CORAY_EXR_AOVS : 0)) !=
+               coray_framebuffer_write_exr(fb, o.exr.c_str(), exr_pixel_type(fb) | (o.aovs ? CORAY_EXR_AOVS : 0)) !=
                    CORAY_OK) {
       rc = fail("cannot write the EXR");
     } else if (!o.png.empty() && coray_framebuffer_write_png(fb, o.png.c_str(), &tonemap) != CORAY_OK) {
