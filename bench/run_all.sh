@@ -6,7 +6,7 @@
 #
 # Environment: BENCH_ARGS is appended to every program's arguments (e.g.
 # BENCH_ARGS=--quick for a smoke run); BENCH_TIMEOUT caps each program (seconds,
-# default 900); PEER_TIMEOUT caps bench/peers/peer_bench.py (default 2400: about 17
+# default 900); PEER_TIMEOUT caps bench/peers/peer_bench.py (default 2400: about 17-20
 # minutes on 2 cores, 2 with --quick).
 #
 # To add a benchmark: append its program name to BENCHES (its arguments, if any,
