@@ -1,4 +1,8 @@
 # The `coray` program's choices: the EXR is half unless a value exceeds half's range.
+# (Builds without the program, CORAY_BUILD_CLI=OFF as the TSan preset has it, skip them.)
+if(NOT TARGET coray_cli)
+  return()
+endif()
 foreach(case bright:float dim:half)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 name)
