@@ -30,8 +30,8 @@ counted). Error: RMSE of the linear RGB (float images, read by image_to_npy) aga
 the reference, divided by the reference's mean. The coray and Cycles references carry
 sampling noise: the variance of their average, from the two seeds' difference, is
 subtracted from each squared error (rel_rmse_corrected; equal to rel_rmse for POV-Ray,
-whose reference is taken as exact). Linear RMSE is dominated by a few pixels of lamps and
-sky hundreds of times the mean, so rel_rmse_clamped repeats it with both images
+whose reference is taken as exact). Linear RMSE is dominated by a few pixels of lamps
+and sky hundreds of times the mean, so rel_rmse_clamped repeats it with both images
 clamped at 10 times the reference's mean. The table is printed for both.
 
 Means: each peer's reference mean over coray's, as rendered and on a matte variant of
@@ -41,8 +41,8 @@ reference each): coray's normalized Phong lobe has no exact counterpart in the p
 lobe's conversion and the second the light transport alone.
 
 Writes DIR/peer_error.csv, DIR/peer_error.png, DIR/peer_table.txt (the tables it
-prints), DIR/peer_means.json (the means table's ratios), DIR/peer_refs.png (the references, tone mapped alike; each one also as
-DIR/peers/SCENE/RENDERER_ref.png), DIR/peer_machine.txt, and the work files under
+prints), DIR/peer_means.json (the means table's ratios), DIR/peer_refs.png (the
+references, tone mapped alike; each one also as DIR/peers/SCENE/RENDERER_ref.png), DIR/peer_machine.txt, and the work files under
 DIR/peers/SCENE/ (the ladder's images are deleted once measured). A peer whose
 program is missing is skipped with a message; coray itself must run.
 """
@@ -215,9 +215,15 @@ def pov_render(cfg, work, out, aa_args, repeat):
     return best, samples if samples > 0 else 1.0, int(r.group(1)) if r else 0  # no AA reports 0
 
 
+def pov_reference(cfg, work):
+    """POV-Ray's reference render of work/scene.pov into work/pov_ref.exr: (seconds, samples)."""
+    seconds, samples, _ = pov_render(cfg, work, "pov_ref.exr", ["+AM2", "+A0.0", "+R%d" % cfg.pov_ref_depth, "+J"], 1)
+    return seconds, samples
+
+
 def run_povray(cfg, name, flat, work, exposure):
     to_povray.write_pov(flat, os.path.join(work, "scene.pov"), exposure, cfg.width, cfg.height)
-    seconds, samples, _ = pov_render(cfg, work, "pov_ref.exr", ["+AM2", "+A0.0", "+R%d" % cfg.pov_ref_depth, "+J"], 1)
+    seconds, samples = pov_reference(cfg, work)
     print("  POV-Ray reference +AM2 +A0.0 +R%d: %.2f s, %.1f samples/px" % (cfg.pov_ref_depth, seconds, samples),
           flush=True)
     ref = cfg.images.load(os.path.join(work, "pov_ref.exr"))
@@ -384,7 +390,7 @@ def matte_means(cfg, name, scene, renderers, work):
     ratios = {}
     if "povray" in renderers:
         to_povray.write_pov(flat, os.path.join(work, "scene.pov"), exposure, cfg.width, cfg.height)
-        pov_render(cfg, work, "pov_ref.exr", ["+AM2", "+A0.0", "+R%d" % cfg.pov_ref_depth, "+J"], 1)
+        pov_reference(cfg, work)
         ratios["povray"] = float(cfg.images.load(os.path.join(work, "pov_ref.exr")).mean()) / exposure / coray_mean
     if "cycles" in renderers:
         job = {"samples": cfg.cycles_ref_samples, "seed": 1, "out": os.path.join(work, "cycles_ref.exr"), "repeat": 1}

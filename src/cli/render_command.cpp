@@ -17,7 +17,7 @@ namespace coray::cli {
 namespace {
 
 // Half channels hold at most 65504; physical radiance goes beyond (a lamp's or the sun's
-// reflection: the car's softbox highlight reads 70,000 cd/m^2) and a half EXR would
+// reflection: the car's softbox highlight reads 263,580 cd/m^2) and a half EXR would
 // store inf there. The EXR is written in half unless some value needs float.
 uint32_t exr_pixel_type(CorayFramebuffer fb) {
   uint32_t width = 0, height = 0;

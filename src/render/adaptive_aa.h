@@ -28,8 +28,8 @@
 //                   marked by the visibility map (geometry may be thinner than 1/10
 //                   pixel), in a pixel whose corners contrast strongly along both
 //                   axes (kDiagonalContrastRelative: every zone then), or where its
-//                   two neighbours contrast, else interpolated as their mean. The box filter then writes the pixel at once: each zone
-//                   weighs its area, a flagged zone by the mean of its points, an
+//                   two neighbours contrast, else interpolated as their mean. The box
+//                   filter then writes the pixel at once: each zone weighs its area, a flagged zone by the mean of its points, an
 //                   unflagged one by its fixed level-1/2 samples (kZoneSampleWeights).
 //
 // Local frame: (u, v) in [0, 1]^2, u to the right, v downwards for a horizontal

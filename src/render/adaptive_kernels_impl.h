@@ -101,9 +101,10 @@ CORAY_SIMD_INLINE vmask<W> contrast(const vfloat<W>& a, const vfloat<W>& b) {
   return abs(a - b) > madd(max(abs(a), abs(b)), vfloat<W>(kContrastRelative), vfloat<W>(kContrastAbsolute));
 }
 
-inline bool contrast1(float a, float b) {
-  using namespace adaptive_aa;
-  return std::fabs(a - b) > kContrastRelative * std::fmax(std::fabs(a), std::fabs(b)) + kContrastAbsolute;
+// contrast() for one sample pair; `relative` replaces kContrastRelative where a rule
+// asks for a stronger contrast.
+inline bool contrast1(float a, float b, float relative = adaptive_aa::kContrastRelative) {
+  return std::fabs(a - b) > relative * std::fmax(std::fabs(a), std::fabs(b)) + adaptive_aa::kContrastAbsolute;
 }
 
 // A pixel past level 1: where it is, its frame, its eight fixed samples (A..H in the
@@ -114,7 +115,6 @@ struct RefinePixel {
   float sample[adaptive_aa::kFixedSamples][4];
   uint32_t zones;
   uint32_t vis_zones;
-  bool diagonal;  // the corners change strongly along x and along y: every point traced
 };
 
 // Zigzag slot of point k of zone z (slots of one pixel: 5 + 5 + 5 + 5 + 10).
@@ -239,8 +239,7 @@ class AdaptiveTile {
         pixel.vertical = gradient_x_[i] > gradient_y_[i] ||
                          (gradient_x_[i] == gradient_y_[i] && votes[i].votes_x > votes[i].votes_y);
         pixel.vis_zones = m.zones[pixel.vertical ? 1 : 0] | (near_thin_feature[i] ? kAllZones : 0u);
-        pixel.diagonal = corners_change_both_ways(px, py);
-        if (pixel.diagonal) pixel.vis_zones = kAllZones;
+        if (corners_change_both_ways(px, py)) pixel.vis_zones = kAllZones;  // every point traced
         for (int k = 0; k < 4; ++k) {
           const Point2 o = local_corner(pixel.vertical, k);
           const std::size_t ci =
@@ -459,9 +458,7 @@ class AdaptiveTile {
     const std::size_t a = std::size_t(py) * std::size_t(corner_width_) + std::size_t(px), b = a + 1;
     const std::size_t c = a + std::size_t(corner_width_), d = c + 1;
     bool along_x = false, along_y = false;
-    auto strong = [](float p, float q) {
-      return std::fabs(p - q) > kDiagonalContrastRelative * std::fmax(std::fabs(p), std::fabs(q)) + kContrastAbsolute;
-    };
+    auto strong = [](float p, float q) { return contrast1(p, q, kDiagonalContrastRelative); };
     for (int ch = 0; ch < 3; ++ch) {
       const float* v = plane_[ch];
       along_x = along_x || strong(v[a], v[b]) || strong(v[c], v[d]);
