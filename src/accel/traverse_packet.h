@@ -45,6 +45,11 @@ struct PacketHitState {
   vfloat<W> u, v;
   vint<W> inst;
   vint<W> prim;
+  // Occlusion queries only: when set, a transparent instance (InstanceRecord::
+  // transparent) retires no lane; the lanes that hit one are added to it instead, so
+  // one query tells blocked lanes (an opaque hit), free ones and those that only
+  // cross transparent surfaces apart (the renderer's shadow rays).
+  vmask<W>* crossed_transparent = nullptr;
   // No hit yet in any lane (limit is set by the caller).
   CORAY_SIMD_INLINE void clear_hit() {
     u = v = vfloat<W>(0.0f);
@@ -287,6 +292,17 @@ template <int W, bool Robust, bool Occlusion, bool CommonOrigin>
 inline void trace_instance_packet(const InstanceRecord& inst, uint32_t inst_index, uint32_t lane_bits,
                                              const PacketRay<W>& world, const float world_org_s[3],
                                              const uint32_t world_sign[3], PacketHitState<W>& hit) {
+  if constexpr (Occlusion) {
+    if (inst.transparent && hit.crossed_transparent) {
+      // The same any-hit query into a state of its own: its retired lanes crossed.
+      PacketHitState<W> probe;
+      probe.limit = hit.limit;
+      trace_instance_packet<W, Robust, true, CommonOrigin>(inst, inst_index, lane_bits, world, world_org_s,
+                                                           world_sign, probe);
+      *hit.crossed_transparent |= vmask<W>::from_bits(lane_bits) & (probe.limit == vfloat<W>::neg_inf());
+      return;
+    }
+  }
   if (inst.identity) {
     traverse_mesh_packet<W, Robust, Occlusion, CommonOrigin>(*inst.mesh, vmask<W>::from_bits(lane_bits), world,
                                                              world_org_s, world_sign, hit, inst_index);

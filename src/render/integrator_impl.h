@@ -246,18 +246,22 @@ inline vfloat<W> shadow_visibility(const IntegratorContext& ctx, const vmask<W>&
     const vmask<W> blocked = trace_occluded(scene, mask, org, dir, tfar);
     return select(blocked, V(0.0f), V(1.0f));
   }
-  // Most segments meet no surface at all: one packet occlusion query settles those
-  // (visibility 1, the value the walk below would give: no hit, no factor), and only
-  // the lanes it finds blocked walk their hits one ray at a time for the transparent
-  // layers. (On the car at 1024x768 the walk for every lane was 73% of the frame.)
-  const vmask<W> blocked = trace_occluded(scene, mask, org, dir, tfar);
-  if (none(blocked)) return select(mask, V(1.0f), V(0.0f));
+  // One packet occlusion query in which only opaque surfaces block settles most
+  // lanes with the values the walk below would give: an opaque hit anywhere on the
+  // segment, 0; no hit at all, 1 (no factor). Only the lanes that cross transparent
+  // surfaces and nothing opaque walk their hits one ray at a time for the layers'
+  // factors. (On the car at 1024x768 the walk for every lane was 73% of the frame, for
+  // every lane the packet found blocked by anything 22%.)
+  vmask<W> crossed(false);
+  const vmask<W> blocked = trace_occluded(scene, mask, org, dir, tfar, &crossed);
+  const vmask<W> walk = andnot(blocked, crossed & mask);
+  if (none(walk)) return select(andnot(blocked, mask), V(1.0f), V(0.0f));
   alignas(64) float vis[W];
   alignas(64) float ox[W], oy[W], oz[W], dx[W], dy[W], dz[W], tf[W];
   storeu(vis, select(andnot(blocked, mask), V(1.0f), V(0.0f)));
   storeu(ox, org.x), storeu(oy, org.y), storeu(oz, org.z);
   storeu(dx, dir.x), storeu(dy, dir.y), storeu(dz, dir.z), storeu(tf, tfar);
-  for (uint32_t bits = movemask(blocked); bits; bits &= bits - 1) {
+  for (uint32_t bits = movemask(walk); bits; bits &= bits - 1) {
     const int i = __builtin_ctz(bits);
     const float o[3] = {ox[i], oy[i], oz[i]}, d[3] = {dx[i], dy[i], dz[i]};
     vis[i] = scene.robust ? shadow_transmittance1<true>(ctx.rs, o, d, tf[i])

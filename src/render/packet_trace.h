@@ -93,17 +93,26 @@ inline void trace_closest_group(const SceneAccel& scene, const vmask<W>* active,
 }
 
 // Lanes of `active` that something blocks between org and org + tfar * dir.
+// With `crossed_transparent`: only opaque surfaces block, and the lanes that hit a
+// transparent instance are added to *crossed_transparent (W = 1: a lane that meets
+// any surface is added to it and none is reported blocked, the conservative answer
+// that sends it to the caller's walk).
 template <int W>
 inline vmask<W> trace_occluded(const SceneAccel& scene, const vmask<W>& active, const Vec3P<W>& org,
-                               const Vec3P<W>& dir, const vfloat<W>& tfar) {
+                               const Vec3P<W>& dir, const vfloat<W>& tfar,
+                               vmask<W>* crossed_transparent = nullptr) {
   if (none(active)) return active;
   if constexpr (W == 1) {
     const CorayRay r{org.x[0], org.y[0], org.z[0], 0.0f, dir.x[0], dir.y[0], dir.z[0], tfar[0]};
-    return vmask<W>(occluded1(scene, r));
+    const vmask<W> blocked(occluded1(scene, r));
+    if (!crossed_transparent) return blocked;
+    *crossed_transparent |= blocked;
+    return vmask<W>(false);
   } else {
     PacketRay<W> ray;
     make_packet_ray(org, dir, vfloat<W>(0.0f), ray);
     PacketHitState<W> hit;
+    hit.crossed_transparent = crossed_transparent;
     hit.limit = select(active, tfar, vfloat<W>(0.0f));
     if (scene.robust)
       trace_packet_valid<W, true, true>(scene, active, ray, hit);

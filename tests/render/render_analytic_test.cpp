@@ -281,6 +281,55 @@ void test_shadows_and_transparency(void**) {
   }
 }
 
+// Shadow rays that meet a transparent layer, an opaque one, both, or neither: the
+// packet's occlusion query settles the opaque and the free lanes and sends only the
+// transparent-only ones through the layer walk (integrator_impl.h shadow_visibility).
+// An omni light at (2, 0, 1) above the plane z = 0; out of the camera's view, a
+// transparent square (opacity 0.25) at z = 0.9 shades the plane where y < 0 and an
+// opaque one at z = 0.8 where x > 0.3 (both cover the corner x > 0.3, y < 0).
+void test_shadows_through_layers(void**) {
+  TestScene s;
+  MaterialParams veil = lambert(0.5f);
+  veil.opacity = 0.25f;
+  s.rs.materials = {default_material(), lambert(0.5f), veil, lambert(0.5f)};
+  s.add(quad_z(100.0f), 1);
+  // On the plane, the segment to the light crosses z = h at (2 + (1 - h)(x - 2), (1 - h) y).
+  const float veil_at[3] = {2.0f, -0.5f, 0.9f};  // x in [1.5, 2.5], y in [-1, 0]: all y < 0
+  s.add(quad_z(0.5f), 2, veil_at, true);
+  const float wall_at[3] = {2.16f, 0.0f, 0.8f};  // x in [1.66, 2.66], |y| <= 0.5: x > 0.3
+  s.add(quad_z(0.5f), 3, wall_at);
+  LightParams l;
+  l.position[0] = 2.0f, l.position[1] = 0, l.position[2] = 1.0f;
+  l.intensity = 100.0f;
+  s.rs.lights = {l};
+  s.commit();
+  const CameraParams cam = camera_looking_down(3.0f, 30.0f);  // sees |x|, |y| <= 0.8
+  const int w = 41, h = 41;
+  for (const Variant& v : variants()) {
+    const Framebuffer fb = render(s, cam, w, h, v);
+    int counts[3] = {0, 0, 0};  // free, through the veil, blocked
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        float p[3];
+        pixel_on_plane(cam, w, h, x, y, p);
+        if (std::fabs(p[0] - 0.3f) < 0.03f || std::fabs(p[1]) < 0.03f) continue;  // shadow edges
+        const float dx = 2.0f - p[0], r2 = dx * dx + p[1] * p[1] + 1.0f;
+        const float full = 0.5f / kPi * 100.0f * (1.0f / std::sqrt(r2)) / r2;
+        if (p[0] > 0.3f) {
+          ++counts[2];
+          assert_true(luminance_at(fb, x, y) == 0.0f);
+        } else if (p[1] < 0.0f) {
+          ++counts[1];
+          expect_rel(luminance_at(fb, x, y), 0.75f * full, 0.01f, "through the veil", v, x, y);
+        } else {
+          ++counts[0];
+          expect_rel(luminance_at(fb, x, y), full, 0.01f, "free", v, x, y);
+        }
+      }
+    assert_true(counts[0] > 0 && counts[1] > 0 && counts[2] > 0);
+  }
+}
+
 // Camera rays through a transparent surface: opacity * its shading + (1 - opacity) *
 // what lies behind.
 void test_see_through(void**) {
@@ -474,6 +523,7 @@ int main() {
       cmocka_unit_test(test_omni_lambert),       cmocka_unit_test(test_spot_edges),
       cmocka_unit_test(test_oblique_spot),
       cmocka_unit_test(test_parallel_and_directed), cmocka_unit_test(test_shadows_and_transparency),
+      cmocka_unit_test(test_shadows_through_layers),
       cmocka_unit_test(test_see_through),        cmocka_unit_test(test_mirror_image),
       cmocka_unit_test(test_glass_fresnel_image), cmocka_unit_test(test_area_lights),
       cmocka_unit_test(test_white_furnace),
