@@ -74,6 +74,30 @@ inline constexpr float kContrastAbsolute = 1.0e-6f;
 // cost the car, glass and room 24-39% more shaded rays for no change in error, 0.3
 // 11-14% (the demo, with its textured and mirrored edges: 0.0333 -> 0.0228 RMSE).
 inline constexpr float kDiagonalContrastRelative = 0.3f;
+// Level 4, high-dynamic-range pixels: a refined pixel whose traced samples differ, in
+// some channel, by more than kHdrContrastLevels times the tile's level (the mean of
+// its level-1 corners over the three channels) is estimated afresh from n x n samples
+// of a correlated multi-jittered pattern over the pixel (a plain box-filter estimate,
+// which converges to the box-filtered pixel as n grows), with
+// n = clamp(ceil(sqrt(ratio / kHdrSideRatio)), kHdrMinSide, kHdrMaxSide). The zigzag's
+// error along an edge is a fixed share of the contrast (its points lie 1/20 pixel
+// apart, in two columns): against a highlight or an emitter thousands of times the
+// image's level (the car's chrome under its spots, the room's sky through the window
+// frame) that one pixel outweighs the rest of the image.
+inline constexpr float kHdrContrastLevels = 256.0f;
+inline constexpr float kHdrSideRatio = 8.0f;
+inline constexpr int kHdrMinSide = 8;
+inline constexpr int kHdrMaxSide = 16;
+
+constexpr int hdr_side(float ratio) {
+  if (!(ratio > 0.0f)) return kHdrMinSide;
+  const float q = ratio / kHdrSideRatio;
+  // ceil(sqrt(q)) by integer search (constexpr; q below 256 is all that matters).
+  int n = 1;
+  while (n < kHdrMaxSide && float(n) * float(n) < q) ++n;
+  return n < kHdrMinSide ? kHdrMinSide : n;
+}
+
 // Visibility discontinuity between two samples of the same object (different
 // triangles): normals more than kNormalAngle apart (cosine below this) or depths
 // differing by more than kDepthRelative of the nearer one.

@@ -373,6 +373,56 @@ class AdaptiveTile {
     }
   }
 
+  // 5. Level 4: the refined pixels whose samples span more than kHdrContrastLevels
+  // times the tile's level are estimated afresh from n x n multi-jittered samples
+  // (adaptive_aa.h, hdr_side); returns how many.
+  std::size_t supersample_hdr_pixels() {
+    double level = 0;
+    const std::size_t corner_count = std::size_t(corner_width_) * std::size_t(tile_height_ + 1);
+    for (std::size_t i = 0; i < corner_count; ++i) level += double(plane_[0][i]) + plane_[1][i] + plane_[2][i];
+    level /= 3.0 * double(corner_count);
+    const float floor_level = std::max(float(level), kContrastAbsolute);
+    Pass pass;
+    std::vector<std::pair<std::size_t, int>> chosen;  // refined pixel, its n
+    for (std::size_t p = 0; p < refine_.size(); ++p) {
+      const RefinePixel& pixel = refine_[p];
+      float lo[3], hi[3];
+      for (int c = 0; c < 3; ++c) lo[c] = hi[c] = pixel.sample[0][c];
+      auto grow = [&](const float* v) {
+        for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], v[c]), hi[c] = std::max(hi[c], v[c]);
+      };
+      for (int k = 1; k < kFixedSamples; ++k) grow(pixel.sample[k]);
+      for (int slot = 0; slot < kSlots; ++slot)
+        if (zigzag_state_[p * kSlots + std::size_t(slot)] == kTraced) grow(&zigzag_[(p * kSlots + std::size_t(slot)) * 4]);
+      float span = 0.0f;
+      for (int c = 0; c < 3; ++c) span = std::max(span, hi[c] - lo[c]);
+      const float ratio = span / floor_level;
+      if (!(ratio > kHdrContrastLevels)) continue;
+      const int n = hdr_side(ratio);
+      const uint32_t pattern = hash_combine(hash_combine(params_.seed ^ 0x4d5a4452u, uint32_t(rect_.x0 + pixel.px)),
+                                            uint32_t(rect_.y0 + pixel.py));
+      for (int s = 0; s < n * n; ++s) {
+        float jx, jy;
+        cmj_sample(uint32_t(s), uint32_t(n * n), pattern, jx, jy);
+        pass.points.add(float(rect_.x0 + pixel.px) + jx, float(rect_.y0 + pixel.py) + jy);
+      }
+      chosen.emplace_back(p, n);
+    }
+    if (chosen.empty()) return 0;
+    shade_points<W>(ctx_, cam_, pass.points);
+    std::size_t i = 0;
+    for (const auto& [p, n] : chosen) {
+      double acc[4] = {0, 0, 0, 0};
+      for (int s = 0; s < n * n; ++s, ++i) {
+        acc[0] += pass.points.r[i], acc[1] += pass.points.g[i];
+        acc[2] += pass.points.b[i], acc[3] += pass.points.hit[i];
+      }
+      float* res = &result_[pixel_index(refine_[p].px, refine_[p].py) * 4];
+      for (int c = 0; c < 4; ++c) res[c] = float(acc[c] / double(n * n));
+    }
+    return chosen.size();
+  }
+
   // Every pixel of the tile into the framebuffer (non-finite colour as 0).
   void write_pixels() {
     for (int py = 0; py < tile_height_; ++py)
@@ -525,6 +575,7 @@ inline void render_tile_adaptive(const TileJob& job, AdaptiveTileCounters& out) 
   tile.flag_zones();
   tile.trace_zigzags();
   tile.box_filter_refined();
+  tile.supersample_hdr_pixels();
   tile.write_pixels();
   tile.write_aovs();
   out.shading.primary_rays += tile.counters().primary_rays;

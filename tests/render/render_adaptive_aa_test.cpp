@@ -312,6 +312,50 @@ void test_hard_shadow_edges(void**) {
   }
 }
 
+// Highlights thousands of times the image's level, a few pixels wide (the car's chrome
+// and tail lamps under its spots): a sharp Phong lobe (n = 4000) on a dark sphere under
+// an omni light, seen from above. The zigzag's two columns cannot integrate such a peak
+// (the car's brightest pixel read 0.82 of its reference, that one pixel 0.32 of the
+// image's relative RMSE); level 4 estimates pixels past kHdrContrastLevels times the
+// tile's level from n x n samples. The aim is the bar here: adaptive's largest
+// pixel error and RMSE never above uniform 25 spp's, against 1024 spp (without level 4:
+// RMSE 0.209 and largest error 12.1 against uniform 25's 0.084 and 5.19).
+void test_highlights(void**) {
+  const int n = 64;
+  TestScene s;
+  MaterialParams chrome = lambert(0.02f);
+  chrome.specular[0] = chrome.specular[1] = chrome.specular[2] = 0.9f;
+  chrome.exponent = 4000.0f;
+  s.rs.materials = {default_material(), lambert(0.05f), chrome};
+  s.add(quad_z(5.0f), 1);
+  const float at[3] = {0.013f, -0.021f, 0.4f};
+  s.add(sphere(0.4f, 96, 48), 2, at);
+  LightParams omni;
+  omni.position[0] = 0.6f, omni.position[1] = 0.4f, omni.position[2] = 3.0f;
+  omni.intensity = 20.0f;
+  s.rs.lights = {omni};
+  s.commit();
+  const CameraParams cam = camera_looking_down(2.5f, 40.0f);
+  const Rendered ref = render(s, cam, n, n, AaMode::kUniform, 1024, nullptr, 0, 2, 0.0f);
+  float peak = 0.0f;
+  double mean = 0.0;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) peak = std::max(peak, ref.fb.pixel(x, y)[0]), mean += ref.fb.pixel(x, y)[0];
+  mean /= double(n) * n;
+  std::printf("highlight: brightest pixel %.1f, image mean %.3f\n", peak, mean);
+  assert_true(peak > 1000.0 * mean);  // the case this test is about
+  const ImageError e25 = error_against(render(s, cam, n, n, AaMode::kUniform, 25, nullptr, 0, 2, 0.0f).fb, ref.fb);
+  for (const IsaWidth& k : all_kernels())
+    for (AaMode mode : {AaMode::kAdaptive, AaMode::kAdaptiveHigh}) {
+      const Rendered r = render(s, cam, n, n, mode, 1, k.isa, k.width, 2, 0.0f);
+      const ImageError e = error_against(r.fb, ref.fb);
+      std::printf("highlight %s W=%d %s: rmse %.4f max %.4f (uniform 25: rmse %.4f max %.4f), %.3f shaded rays/px\n",
+                  k.isa, k.width, aa_mode_name(mode), e.rmse, e.max, e25.rmse, e25.max, rays_per_pixel(r));
+      assert_true(e.max <= e25.max);
+      assert_true(e.rmse <= e25.rmse);
+    }
+}
+
 // ---- Thin geometry --------------------------------------------------------------------
 
 // Wires 0.1 pixel wide, at several angles: the share of the pixels on a wire's centre
@@ -435,6 +479,7 @@ int main() {
       cmocka_unit_test(test_half_plane_edge),
       cmocka_unit_test(test_lit_scene_edges),
       cmocka_unit_test(test_hard_shadow_edges),
+      cmocka_unit_test(test_highlights),
       cmocka_unit_test(test_thin_wires_are_caught),
       cmocka_unit_test(test_rotation_symmetry),
       cmocka_unit_test(test_same_image_any_thread_count),
