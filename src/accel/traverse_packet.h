@@ -45,10 +45,11 @@ struct PacketHitState {
   vfloat<W> u, v;
   vint<W> inst;
   vint<W> prim;
-  // Occlusion queries only: when set, a transparent instance (InstanceRecord::
-  // transparent) retires no lane; the lanes that hit one are added to it instead, so
-  // one query tells blocked lanes (an opaque hit), free ones and those that only
-  // cross transparent surfaces apart (the renderer's shadow rays).
+  // Occlusion queries through traverse_scene_packet (trace_packet_valid) only: when
+  // set, a transparent instance (InstanceRecord::transparent) retires no lane; the
+  // lanes that hit one are added to it instead, so one query tells blocked lanes (an
+  // opaque hit), free ones and those that only cross transparent surfaces apart (the
+  // renderer's shadow rays).
   vmask<W>* crossed_transparent = nullptr;
   // No hit yet in any lane (limit is set by the caller).
   CORAY_SIMD_INLINE void clear_hit() {
@@ -292,17 +293,6 @@ template <int W, bool Robust, bool Occlusion, bool CommonOrigin>
 inline void trace_instance_packet(const InstanceRecord& inst, uint32_t inst_index, uint32_t lane_bits,
                                              const PacketRay<W>& world, const float world_org_s[3],
                                              const uint32_t world_sign[3], PacketHitState<W>& hit) {
-  if constexpr (Occlusion) {
-    if (inst.transparent && hit.crossed_transparent) {
-      // The same any-hit query into a state of its own: its retired lanes crossed.
-      PacketHitState<W> probe;
-      probe.limit = hit.limit;
-      trace_instance_packet<W, Robust, true, CommonOrigin>(inst, inst_index, lane_bits, world, world_org_s,
-                                                           world_sign, probe);
-      *hit.crossed_transparent |= vmask<W>::from_bits(lane_bits) & (probe.limit == vfloat<W>::neg_inf());
-      return;
-    }
-  }
   if (inst.identity) {
     traverse_mesh_packet<W, Robust, Occlusion, CommonOrigin>(*inst.mesh, vmask<W>::from_bits(lane_bits), world,
                                                              world_org_s, world_sign, hit, inst_index);
@@ -325,6 +315,21 @@ inline void trace_instance_packet(const InstanceRecord& inst, uint32_t inst_inde
   }
 }
 
+// An occlusion query's visit of a transparent instance when the query marks crossed
+// lanes (PacketHitState::crossed_transparent): the same any-hit query into a state of
+// its own, whose retired lanes are the ones that crossed. Out of line, so that the
+// traversal that inlines trace_instance_packet stays as it was for every other query.
+template <int W, bool Robust, bool CommonOrigin>
+[[gnu::noinline]] void mark_crossed_transparent(const InstanceRecord& inst, uint32_t inst_index, uint32_t lane_bits,
+                                                const PacketRay<W>& world, const float world_org_s[3],
+                                                const uint32_t world_sign[3], PacketHitState<W>& hit) {
+  PacketHitState<W> probe;
+  probe.limit = hit.limit;
+  trace_instance_packet<W, Robust, true, CommonOrigin>(inst, inst_index, lane_bits, world, world_org_s, world_sign,
+                                                       probe);
+  *hit.crossed_transparent |= vmask<W>::from_bits(lane_bits) & (probe.limit == vfloat<W>::neg_inf());
+}
+
 // Two-level traversal of one octant sub-packet.
 template <int W, bool Robust, bool Occlusion, bool CommonOrigin>
 inline void traverse_scene_packet(const SceneAccel& scene, const vmask<W>& active,
@@ -341,6 +346,13 @@ inline void traverse_scene_packet(const SceneAccel& scene, const vmask<W>& activ
           const uint32_t live = bits & movemask(hit.limit >= world.tnear);
           const uint32_t fresh = mailbox.claim(index, live);
           if (!fresh) continue;
+          if constexpr (Occlusion) {
+            if (hit.crossed_transparent && scene.instances[index].transparent) {
+              mark_crossed_transparent<W, Robust, CommonOrigin>(scene.instances[index], index, fresh, world, org_s,
+                                                                sign, hit);
+              continue;
+            }
+          }
           trace_instance_packet<W, Robust, Occlusion, CommonOrigin>(scene.instances[index], index, fresh, world,
                                                                     org_s, sign, hit);
         }

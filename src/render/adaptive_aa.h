@@ -31,6 +31,10 @@
 //                   two neighbours contrast, else interpolated as their mean. The box
 //                   filter then writes the pixel at once: each zone weighs its area, a flagged zone by the mean of its points, an
 //                   unflagged one by its fixed level-1/2 samples (kZoneSampleWeights).
+//   level 4         a refined pixel whose traced samples span more than
+//                   kHdrContrastLevels times the tile's level (a sharp highlight, an
+//                   emitter's edge) is estimated afresh from n x n multi-jittered
+//                   samples (hdr_side).
 //
 // Local frame: (u, v) in [0, 1]^2, u to the right, v downwards for a horizontal
 // discontinuity (identity); for a vertical one the frame is the pixel turned by 90

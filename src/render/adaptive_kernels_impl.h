@@ -13,7 +13,9 @@
 //      comparison quads and the table lookups (W pixels a lane each);
 //   4. level 3: zigzag packets into the flagged zones, in two passes (the points to
 //      trace outright, then the odd points whose neighbours contrast); the others are
-//      interpolated; the box filter writes each pixel once.
+//      interpolated; the box filter writes each pixel once;
+//   5. level 4: pixels whose samples span far more than the tile's level, estimated
+//      afresh from n x n samples.
 // Shaded rays of all pixels of a level are gathered into packets of W, in tile order,
 // so the image does not depend on the thread count or the tile order (a corner on a
 // tile border is traced by both tiles, with the same ray and the same sample seed).
