@@ -72,22 +72,35 @@ TestScene white_on_black(const std::vector<MeshSpec>& parts) {
   return s;
 }
 
-// A Phong sphere on a floor under an omni light: silhouette, shading and a shadow edge.
-TestScene lit_scene() {
+// A sphere of material `ball` (radius r, centre at, smooth normals) on a floor of
+// material `floor` under an omni light at `light`.
+struct SphereOnFloor {
+  MaterialParams floor, ball;
+  float r;
+  float at[3];
+  int segments, rings;
+  float light[3];
+  float intensity;
+};
+TestScene sphere_on_floor(const SphereOnFloor& d) {
   TestScene s;
-  MaterialParams shiny = lambert(0.6f);
-  shiny.specular[0] = shiny.specular[1] = shiny.specular[2] = 0.3f;
-  shiny.exponent = 30.0f;
-  s.rs.materials = {default_material(), lambert(0.7f), shiny};
+  s.rs.materials = {default_material(), d.floor, d.ball};
   s.add(quad_z(5.0f), 1);
-  const float at[3] = {0.1f, 0.05f, 0.35f};
-  s.add(sphere(0.35f, 48, 24), 2, at);
+  s.add(sphere(d.r, d.segments, d.rings), 2, d.at);
   LightParams omni;
-  omni.position[0] = 1.5f, omni.position[1] = 1.0f, omni.position[2] = 2.5f;
-  omni.intensity = 20.0f;
+  for (int a = 0; a < 3; ++a) omni.position[a] = d.light[a];
+  omni.intensity = d.intensity;
   s.rs.lights = {omni};
   s.commit();
   return s;
+}
+
+// A Phong sphere on a floor under an omni light: silhouette, shading and a shadow edge.
+TestScene lit_scene() {
+  MaterialParams shiny = lambert(0.6f);
+  shiny.specular[0] = shiny.specular[1] = shiny.specular[2] = 0.3f;
+  shiny.exponent = 30.0f;
+  return sphere_on_floor({lambert(0.7f), shiny, 0.35f, {0.1f, 0.05f, 0.35f}, 48, 24, {1.5f, 1.0f, 2.5f}, 20.0f});
 }
 
 struct Rendered {
@@ -322,19 +335,11 @@ void test_hard_shadow_edges(void**) {
 // RMSE 0.209 and largest error 12.1 against uniform 25's 0.084 and 5.19).
 void test_highlights(void**) {
   const int n = 64;
-  TestScene s;
   MaterialParams chrome = lambert(0.02f);
   chrome.specular[0] = chrome.specular[1] = chrome.specular[2] = 0.9f;
   chrome.exponent = 4000.0f;
-  s.rs.materials = {default_material(), lambert(0.05f), chrome};
-  s.add(quad_z(5.0f), 1);
-  const float at[3] = {0.013f, -0.021f, 0.4f};
-  s.add(sphere(0.4f, 96, 48), 2, at);
-  LightParams omni;
-  omni.position[0] = 0.6f, omni.position[1] = 0.4f, omni.position[2] = 3.0f;
-  omni.intensity = 20.0f;
-  s.rs.lights = {omni};
-  s.commit();
+  const TestScene s =
+      sphere_on_floor({lambert(0.05f), chrome, 0.4f, {0.013f, -0.021f, 0.4f}, 96, 48, {0.6f, 0.4f, 3.0f}, 20.0f});
   const CameraParams cam = camera_looking_down(2.5f, 40.0f);
   const Rendered ref = render(s, cam, n, n, AaMode::kUniform, 1024, nullptr, 0, 2, 0.0f);
   float peak = 0.0f;
