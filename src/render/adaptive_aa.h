@@ -78,6 +78,20 @@ inline constexpr float kContrastAbsolute = 1.0e-6f;
 // cost the car, glass and room 24-39% more shaded rays for no change in error, 0.3
 // 11-14% (the demo, with its textured and mirrored edges: 0.0333 -> 0.0228 RMSE).
 inline constexpr float kDiagonalContrastRelative = 0.3f;
+// Noise-aware contrast: every shaded sample carries the light-sampling variance of its
+// value (per channel, estimated from its area-light and environment samples); two
+// samples contrast only where their difference also exceeds kNoiseSigmas standard
+// deviations of it, sqrt(var a + var b). A pixel whose corners contrast by the colour
+// rule but within the noise is refined to level 2 only (E..H traced, the box filter
+// over the eight samples) instead of into zigzags, and where the eight samples' mean
+// is still noisier than the colour rule's own resolution (its variance, the mean of
+// the samples' variances over 8, above (kContrastRelative value + kContrastAbsolute)^2
+// in some channel), m more samples of a multi-jittered pattern over the pixel, m =
+// min(kMaxNoiseSamples, ceil(8 (ratio - 1))) for that variance ratio; the pixel is
+// then (8 box + the m samples) / (8 + m). More samples where the noise is, spread over
+// the pixel, and no 1/20-pixel points for an edge that is not there.
+inline constexpr float kNoiseSigmas = 5.0f;
+inline constexpr int kMaxNoiseSamples = 24;
 // Level 4, high-dynamic-range pixels: a refined pixel whose traced samples differ, in
 // some channel, by more than kHdrContrastLevels times the tile's level (the mean of
 // its level-1 corners over the three channels) is estimated afresh from n x n samples

@@ -40,10 +40,12 @@ CORAY_ISA_BEGIN
 
 namespace adaptive_detail {
 
-// Shaded samples at image positions (x, y): radiance and hit (0/1), SoA.
+// Shaded samples at image positions (x, y): radiance, hit (0/1) and the radiance's
+// light-sampling variance per channel, SoA.
 struct ShadedPoints {
   std::vector<float> x, y;
   std::vector<float> r, g, b, hit;
+  std::vector<float> var_r, var_g, var_b;
   void add(float px, float py) {
     x.push_back(px);
     y.push_back(py);
@@ -63,6 +65,7 @@ inline void shade_points(const IntegratorContext& ctx, const CameraFrame& cam, S
   using V = vfloat<W>;
   const std::size_t n = pts.size();
   pts.r.resize(n), pts.g.resize(n), pts.b.resize(n), pts.hit.resize(n);
+  pts.var_r.resize(n), pts.var_g.resize(n), pts.var_b.resize(n);
   const PrimaryRays<W> camera_rays(cam);
   const V cone_spread(0.5f * cam.pixel_spread_angle);
   for (std::size_t i0 = 0; i0 < n; i0 += W) {
@@ -82,31 +85,38 @@ inline void shade_points(const IntegratorContext& ctx, const CameraFrame& cam, S
     ctx.counters.primary_rays += uint64_t(popcount(valid));
     PrimaryAov<W> aov;
     aov.attributes = false;
-    const Vec3P<W> L = radiance<W>(ctx, ray, 0, &aov);
-    alignas(64) float r[W], g[W], b[W], h[W];
+    Vec3P<W> variance;
+    const Vec3P<W> L = radiance<W>(ctx, ray, 0, &aov, &variance);
+    alignas(64) float r[W], g[W], b[W], h[W], vr[W], vg[W], vb[W];
     storeu(r, L.x), storeu(g, L.y), storeu(b, L.z), storeu(h, select(aov.hit, V(1.0f), V(0.0f)));
+    storeu(vr, variance.x), storeu(vg, variance.y), storeu(vb, variance.z);
+    auto finite_or_0 = [](float x) { return std::isfinite(x) ? x : 0.0f; };
     for (int l = 0; l < W && i0 + std::size_t(l) < n; ++l) {
       const std::size_t k = i0 + std::size_t(l);
       // Non-finite radiance would spread through the filter: such a sample counts as 0.
-      pts.r[k] = std::isfinite(r[l]) ? r[l] : 0.0f;
-      pts.g[k] = std::isfinite(g[l]) ? g[l] : 0.0f;
-      pts.b[k] = std::isfinite(b[l]) ? b[l] : 0.0f;
+      pts.r[k] = finite_or_0(r[l]), pts.g[k] = finite_or_0(g[l]), pts.b[k] = finite_or_0(b[l]);
       pts.hit[k] = h[l];
+      pts.var_r[k] = finite_or_0(vr[l]), pts.var_g[k] = finite_or_0(vg[l]), pts.var_b[k] = finite_or_0(vb[l]);
     }
   }
 }
 
-// Per channel: |a - b| > kContrastRelative * max(a, b) + kContrastAbsolute.
+// Per channel: |a - b| > kContrastRelative * max(a, b) + kContrastAbsolute, and (noise
+// aware, adaptive_aa.h) > kNoiseSigmas * sqrt(var_sum), var_sum = var a + var b.
 template <int W>
-CORAY_SIMD_INLINE vmask<W> contrast(const vfloat<W>& a, const vfloat<W>& b) {
+CORAY_SIMD_INLINE vmask<W> contrast(const vfloat<W>& a, const vfloat<W>& b, const vfloat<W>& var_sum) {
   using namespace adaptive_aa;
-  return abs(a - b) > madd(max(abs(a), abs(b)), vfloat<W>(kContrastRelative), vfloat<W>(kContrastAbsolute));
+  const vfloat<W> d = abs(a - b);
+  return (d > madd(max(abs(a), abs(b)), vfloat<W>(kContrastRelative), vfloat<W>(kContrastAbsolute))) &
+         (d > vfloat<W>(kNoiseSigmas) * sqrt(var_sum));
 }
 
 // contrast() for one sample pair; `relative` replaces kContrastRelative where a rule
 // asks for a stronger contrast.
-inline bool contrast1(float a, float b, float relative = adaptive_aa::kContrastRelative) {
-  return std::fabs(a - b) > relative * std::fmax(std::fabs(a), std::fabs(b)) + adaptive_aa::kContrastAbsolute;
+inline bool contrast1(float a, float b, float var_sum, float relative = adaptive_aa::kContrastRelative) {
+  const float d = std::fabs(a - b);
+  return d > relative * std::fmax(std::fabs(a), std::fabs(b)) + adaptive_aa::kContrastAbsolute &&
+         d > adaptive_aa::kNoiseSigmas * std::sqrt(var_sum);
 }
 
 // A pixel past level 1: where it is, its frame, its eight fixed samples (A..H in the
@@ -115,8 +125,10 @@ struct RefinePixel {
   int px, py;  // tile-relative
   bool vertical;
   float sample[adaptive_aa::kFixedSamples][4];
+  float variance[adaptive_aa::kFixedSamples][3];  // of sample[k]'s r, g, b
   uint32_t zones;
   uint32_t vis_zones;
+  bool noise_only;  // corners that contrast only within their noise: level 2 only
 };
 
 // Zigzag slot of point k of zone z (slots of one pixel: 5 + 5 + 5 + 5 + 10).
@@ -163,9 +175,13 @@ class AdaptiveTile {
     for (int j = 0; j < corner_height; ++j)
       for (int i = 0; i < corner_width_; ++i) corners_.add(float(rect_.x0 + i), float(rect_.y0 + j));
     shade_points<W>(ctx_, cam_, corners_);
-    for (std::vector<float>* c : {&corners_.r, &corners_.g, &corners_.b, &corners_.hit}) c->resize(c->size() + W, 0.0f);
+    for (std::vector<float>* c : {&corners_.r, &corners_.g, &corners_.b, &corners_.hit, &corners_.var_r,
+                                  &corners_.var_g, &corners_.var_b})
+      c->resize(c->size() + W, 0.0f);
     plane_[0] = corners_.r.data(), plane_[1] = corners_.g.data();
     plane_[2] = corners_.b.data(), plane_[3] = corners_.hit.data();
+    variance_plane_[0] = corners_.var_r.data(), variance_plane_[1] = corners_.var_g.data();
+    variance_plane_[2] = corners_.var_b.data();
   }
 
   // 2b. W pixels at a time: the average of each pixel's corners (its level-1 value),
@@ -179,7 +195,7 @@ class AdaptiveTile {
       for (int px0 = 0; px0 < tile_width_; px0 += W) {
         const std::size_t top = std::size_t(py) * std::size_t(corner_width_) + std::size_t(px0);
         const std::size_t bottom = top + std::size_t(corner_width_);
-        vmask<W> any_contrast(false);
+        vmask<W> any_contrast(false), any_colour_contrast(false);
         V du(0.0f), dv(0.0f);
         alignas(64) float average[4][W];
         for (int c = 0; c < 4; ++c) {
@@ -189,17 +205,24 @@ class AdaptiveTile {
           storeu(average[c], ((a + b) + (cc + d)) * V(0.25f));
           if (c == 3) break;
           const V lo = min(min(a, b), min(cc, d)), hi = max(max(a, b), max(cc, d));
-          any_contrast |= contrast(lo, hi);
+          // The range of four corners against twice the largest corner variance.
+          const float* var = variance_plane_[c];
+          const V var_max = max(max(V::loadu(var + top), V::loadu(var + top + 1)),
+                                max(V::loadu(var + bottom), V::loadu(var + bottom + 1)));
+          any_contrast |= contrast(lo, hi, var_max + var_max);
+          any_colour_contrast |= contrast(lo, hi, V(0.0f));
           du += abs(a - b) + abs(cc - d);
           dv += abs(a - cc) + abs(b - d);
         }
         alignas(64) float du_lanes[W], dv_lanes[W];
         storeu(du_lanes, du), storeu(dv_lanes, dv);
-        const uint32_t contrast_bits = movemask(any_contrast);
+        const uint32_t contrast_bits = movemask(any_contrast), colour_bits = movemask(any_colour_contrast);
         for (int l = 0; l < W && px0 + l < tile_width_; ++l) {
           const std::size_t i = pixel_index(px0 + l, py);
           for (int c = 0; c < 4; ++c) result_[i * 4 + std::size_t(c)] = average[c][l];
-          corner_contrast_[i] = uint8_t((contrast_bits >> l) & 1u);
+          corner_contrast_[i] = ((contrast_bits >> l) & 1u) ? kCornersContrast
+                                : ((colour_bits >> l) & 1u) ? kCornersWithinNoise
+                                                            : kCornersAgree;
           gradient_x_[i] = du_lanes[l], gradient_y_[i] = dv_lanes[l];
         }
       }
@@ -218,7 +241,7 @@ class AdaptiveTile {
     for (int py = 0; py < tile_height_; ++py)
       for (int px = 0; px < tile_width_; ++px) {
         const std::size_t i = pixel_index(px, py);
-        if (!marks_[i].inner || corner_contrast_[i]) continue;
+        if (!marks_[i].inner || corner_contrast_[i] != kCornersAgree) continue;
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             const int qx = px + dx, qy = py + dy;
@@ -233,20 +256,22 @@ class AdaptiveTile {
       for (int px = 0; px < tile_width_; ++px) {
         const std::size_t i = pixel_index(px, py);
         const PixelMarks& m = marks_[i];
-        if (!m.marked && !corner_contrast_[i] && !near_thin_feature[i]) continue;
+        if (!m.marked && corner_contrast_[i] == kCornersAgree && !near_thin_feature[i]) continue;
         RefinePixel pixel{};
         pixel.px = px, pixel.py = py;
+        pixel.noise_only = corner_contrast_[i] == kCornersWithinNoise && !m.marked && !near_thin_feature[i];
         // Colour changing more along x than along y: a vertical discontinuity. Equal
         // (e.g. a thin wire all corners miss): the visibility map's votes decide.
         pixel.vertical = gradient_x_[i] > gradient_y_[i] ||
                          (gradient_x_[i] == gradient_y_[i] && votes[i].votes_x > votes[i].votes_y);
         pixel.vis_zones = m.zones[pixel.vertical ? 1 : 0] | (near_thin_feature[i] ? kAllZones : 0u);
-        if (corners_change_both_ways(px, py)) pixel.vis_zones = kAllZones;  // every point traced
+        if (!pixel.noise_only && corners_change_both_ways(px, py)) pixel.vis_zones = kAllZones;  // every point traced
         for (int k = 0; k < 4; ++k) {
           const Point2 o = local_corner(pixel.vertical, k);
           const std::size_t ci =
               std::size_t(py + int(o.v)) * std::size_t(corner_width_) + std::size_t(px + int(o.u));
           for (int c = 0; c < 4; ++c) pixel.sample[k][c] = plane_[c][ci];
+          for (int c = 0; c < 3; ++c) pixel.variance[k][c] = variance_plane_[c][ci];
         }
         refine_.push_back(pixel);
       }
@@ -269,6 +294,8 @@ class AdaptiveTile {
         const std::size_t i = 4 * p + std::size_t(k);
         pixel.sample[kE + k][0] = level2.r[i], pixel.sample[kE + k][1] = level2.g[i];
         pixel.sample[kE + k][2] = level2.b[i], pixel.sample[kE + k][3] = level2.hit[i];
+        pixel.variance[kE + k][0] = level2.var_r[i], pixel.variance[kE + k][1] = level2.var_g[i];
+        pixel.variance[kE + k][2] = level2.var_b[i];
       }
     }
   }
@@ -279,15 +306,18 @@ class AdaptiveTile {
     for (std::size_t p0 = 0; p0 < refine_.size(); p0 += W) {
       uint32_t zones[W] = {};
       for (int c = 0; c < 3; ++c) {
-        alignas(64) float s[kFixedSamples][W];
+        alignas(64) float s[kFixedSamples][W], var[kFixedSamples][W];
         for (int l = 0; l < W; ++l) {
           const std::size_t p = p0 + std::size_t(l) < refine_.size() ? p0 + std::size_t(l) : p0;
-          for (int k = 0; k < kFixedSamples; ++k) s[k][l] = refine_[p].sample[k][c];
+          for (int k = 0; k < kFixedSamples; ++k) s[k][l] = refine_[p].sample[k][c], var[k][l] = refine_[p].variance[k][c];
         }
+        auto pair = [&](int a, int b) {
+          return movemask(contrast(V::loadu(s[a]), V::loadu(s[b]), V::loadu(var[a]) + V::loadu(var[b])));
+        };
         uint32_t bit[4], column[2];
-        for (int k = 0; k < 4; ++k) bit[k] = movemask(contrast(V::loadu(s[k]), V::loadu(s[kE + k])));
-        column[0] = movemask(contrast(V::loadu(s[kA]), V::loadu(s[kC])));
-        column[1] = movemask(contrast(V::loadu(s[kB]), V::loadu(s[kD])));
+        for (int k = 0; k < 4; ++k) bit[k] = pair(k, kE + k);
+        column[0] = pair(kA, kC);
+        column[1] = pair(kB, kD);
         for (int l = 0; l < W; ++l) {
           const uint32_t mask = ((bit[0] >> l) & 1u) | (((bit[1] >> l) & 1u) << 1) | (((bit[2] >> l) & 1u) << 2) |
                                 (((bit[3] >> l) & 1u) << 3);
@@ -298,7 +328,9 @@ class AdaptiveTile {
       for (int l = 0; l < W && p0 + std::size_t(l) < refine_.size(); ++l) {
         RefinePixel& pixel = refine_[p0 + std::size_t(l)];
         pixel.zones = zones[l] | pixel.vis_zones;
-        if (pixel.zones == 0) pixel.zones = 1u << 4;
+        // No zone flagged: z4, unless the corners contrasted only within their noise
+        // (then the eight samples' box filter is the pixel).
+        if (pixel.zones == 0 && !pixel.noise_only) pixel.zones = 1u << 4;
       }
     }
   }
@@ -308,6 +340,7 @@ class AdaptiveTile {
   // contrasting neighbours; the rest are interpolated.
   void trace_zigzags() {
     zigzag_.assign(refine_.size() * kSlots * 4, 0.0f);
+    zigzag_variance_.assign(refine_.size() * kSlots * 3, 0.0f);
     zigzag_state_.assign(refine_.size() * kSlots, kNotNeeded);
     {
       Pass pass;
@@ -335,12 +368,18 @@ class AdaptiveTile {
             const float* prev = &zigzag_[zigzag_slot_of(p, z, k - 1) * 4];
             const float* next = k + 1 < count ? &zigzag_[zigzag_slot_of(p, z, k + 1) * 4]
                                               : pixel.sample[kZigzagEndSample[std::size_t(z)]];
-            if (contrast1(prev[0], next[0]) || contrast1(prev[1], next[1]) || contrast1(prev[2], next[2]) ||
-                prev[3] != next[3]) {
+            const float* prev_var = &zigzag_variance_[zigzag_slot_of(p, z, k - 1) * 3];
+            const float* next_var = k + 1 < count ? &zigzag_variance_[zigzag_slot_of(p, z, k + 1) * 3]
+                                                  : pixel.variance[kZigzagEndSample[std::size_t(z)]];
+            bool differ = prev[3] != next[3];
+            for (int c = 0; c < 3 && !differ; ++c) differ = contrast1(prev[c], next[c], prev_var[c] + next_var[c]);
+            if (differ) {
               add_zigzag_point(pass, p, z, k);
             } else {
               float* v = &zigzag_[slot * 4];
               for (int c = 0; c < 4; ++c) v[c] = 0.5f * (prev[c] + next[c]);
+              float* var = &zigzag_variance_[slot * 3];
+              for (int c = 0; c < 3; ++c) var[c] = 0.25f * (prev_var[c] + next_var[c]);
               zigzag_state_[slot] = kInterpolated;
             }
           }
@@ -373,6 +412,52 @@ class AdaptiveTile {
       float* res = &result_[pixel_index(pixel.px, pixel.py) * 4];
       for (int c = 0; c < 4; ++c) res[c] = acc[c];
     }
+  }
+
+  // 4c. The pixels whose corners contrasted only within their noise: m more samples
+  // where their eight samples' mean is still too noisy (adaptive_aa.h,
+  // kMaxNoiseSamples); returns the samples added.
+  std::size_t sample_noisy_pixels() {
+    Pass pass;
+    std::vector<std::pair<std::size_t, int>> chosen;  // refined pixel, its m
+    for (std::size_t p = 0; p < refine_.size(); ++p) {
+      const RefinePixel& pixel = refine_[p];
+      if (!pixel.noise_only) continue;
+      const float* value = &result_[pixel_index(pixel.px, pixel.py) * 4];
+      float ratio = 0.0f;
+      for (int c = 0; c < 3; ++c) {
+        float var = 0.0f;
+        for (int k = 0; k < kFixedSamples; ++k) var += pixel.variance[k][c];
+        var /= float(kFixedSamples) * float(kFixedSamples);  // of the mean of the eight
+        const float target = kContrastRelative * std::fabs(value[c]) + kContrastAbsolute;
+        ratio = std::max(ratio, var / (target * target));
+      }
+      if (!(ratio > 1.0f)) continue;
+      const float wanted = std::ceil(float(kFixedSamples) * (ratio - 1.0f));
+      const int m = wanted < float(kMaxNoiseSamples) ? std::max(1, int(wanted)) : kMaxNoiseSamples;
+      const uint32_t pattern = hash_combine(hash_combine(params_.seed ^ 0x4e4f4953u, uint32_t(rect_.x0 + pixel.px)),
+                                            uint32_t(rect_.y0 + pixel.py));
+      for (int k = 0; k < m; ++k) {
+        float jx, jy;
+        cmj_sample(uint32_t(k), uint32_t(m), pattern, jx, jy);
+        pass.points.add(float(rect_.x0 + pixel.px) + jx, float(rect_.y0 + pixel.py) + jy);
+      }
+      chosen.emplace_back(p, m);
+    }
+    if (chosen.empty()) return 0;
+    shade_points<W>(ctx_, cam_, pass.points);
+    std::size_t i = 0;
+    for (const auto& [p, m] : chosen) {
+      float* res = &result_[pixel_index(refine_[p].px, refine_[p].py) * 4];
+      double acc[4];
+      for (int c = 0; c < 4; ++c) acc[c] = double(kFixedSamples) * res[c];
+      for (int k = 0; k < m; ++k, ++i) {
+        acc[0] += pass.points.r[i], acc[1] += pass.points.g[i];
+        acc[2] += pass.points.b[i], acc[3] += pass.points.hit[i];
+      }
+      for (int c = 0; c < 4; ++c) res[c] = float(acc[c] / double(kFixedSamples + m));
+    }
+    return i;
   }
 
   // 5. Level 4: the refined pixels whose samples span more than kHdrContrastLevels
@@ -485,6 +570,9 @@ class AdaptiveTile {
 
  private:
   static constexpr int kSlots = kMaxZigzagPoints;
+  // corner_contrast_ per pixel: the corners agree; contrast by the colour rule only
+  // within their noise (kNoiseSigmas); contrast beyond it.
+  enum CornerContrast : uint8_t { kCornersAgree = 0, kCornersWithinNoise = 1, kCornersContrast = 2 };
   enum ZigzagState : uint8_t { kNotNeeded = 0, kTraced = 1, kInterpolated = 2 };
 
   // The zigzag points one pass traces, and the slots their samples go to.
@@ -510,11 +598,14 @@ class AdaptiveTile {
     const std::size_t a = std::size_t(py) * std::size_t(corner_width_) + std::size_t(px), b = a + 1;
     const std::size_t c = a + std::size_t(corner_width_), d = c + 1;
     bool along_x = false, along_y = false;
-    auto strong = [](float p, float q) { return contrast1(p, q, kDiagonalContrastRelative); };
     for (int ch = 0; ch < 3; ++ch) {
       const float* v = plane_[ch];
-      along_x = along_x || strong(v[a], v[b]) || strong(v[c], v[d]);
-      along_y = along_y || strong(v[a], v[c]) || strong(v[b], v[d]);
+      const float* var = variance_plane_[ch];
+      auto strong = [&](std::size_t p, std::size_t q) {
+        return contrast1(v[p], v[q], var[p] + var[q], kDiagonalContrastRelative);
+      };
+      along_x = along_x || strong(a, b) || strong(c, d);
+      along_y = along_y || strong(a, c) || strong(b, d);
     }
     return along_x && along_y;
   }
@@ -536,6 +627,8 @@ class AdaptiveTile {
     for (std::size_t i = 0; i < pass.slots.size(); ++i) {
       float* v = &zigzag_[pass.slots[i] * 4];
       v[0] = pass.points.r[i], v[1] = pass.points.g[i], v[2] = pass.points.b[i], v[3] = pass.points.hit[i];
+      float* var = &zigzag_variance_[pass.slots[i] * 3];
+      var[0] = pass.points.var_r[i], var[1] = pass.points.var_g[i], var[2] = pass.points.var_b[i];
       zigzag_state_[pass.slots[i]] = kTraced;
     }
   }
@@ -555,11 +648,13 @@ class AdaptiveTile {
   std::vector<PixelMarks> marks_;              // the discontinuity map, per pixel
   ShadedPoints corners_;                       // level 1, (w + 1) x (h + 1) + W padding
   const float* plane_[4] = {};                 // corners_' r, g, b, hit
+  const float* variance_plane_[3] = {};        // corners_' var_r, var_g, var_b
   std::vector<float> result_;                  // each pixel's RGBA: level 1, then the box filter
-  std::vector<uint8_t> corner_contrast_;       // level 1: the corners contrast
+  std::vector<uint8_t> corner_contrast_;       // level 1: a CornerContrast per pixel
   std::vector<float> gradient_x_, gradient_y_;  // level 1: colour change along x, y
   std::vector<RefinePixel> refine_;            // the pixels past level 1
   std::vector<float> zigzag_;                  // level 3 samples, kSlots a pixel, RGBA
+  std::vector<float> zigzag_variance_;         // their r, g, b variances
   std::vector<uint8_t> zigzag_state_;          // a ZigzagState per slot
 };
 
@@ -577,6 +672,7 @@ inline void render_tile_adaptive(const TileJob& job, AdaptiveTileCounters& out) 
   tile.flag_zones();
   tile.trace_zigzags();
   tile.box_filter_refined();
+  tile.sample_noisy_pixels();
   tile.supersample_hdr_pixels();
   tile.write_pixels();
   tile.write_aovs();

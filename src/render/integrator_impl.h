@@ -453,10 +453,32 @@ CORAY_SIMD_INLINE vmask<W> environment_mis_lanes(const MaterialPacket<W>& mat, c
 }
 
 // Step 4: direct light from every light for the Phong and tabulated lanes.
+// The variance of one sampled light's estimate, the sum of its n samples'
+// contributions c (a blocked or unlit sample contributing 0), estimated from them:
+// n / (n - 1) (sum c^2 - (sum c)^2 / n), per channel. The adaptive anti-aliasing tells
+// light-sampling noise from edges by it.
+template <int W>
+struct SampleSpread {
+  Vec3P<W> s1 = Vec3P<W>::splat(0.0f), s2 = Vec3P<W>::splat(0.0f);
+  CORAY_SIMD_INLINE void add(const Vec3P<W>& c) {
+    s1 += c;
+    s2 += c * c;
+  }
+  CORAY_SIMD_INLINE Vec3P<W> variance(uint32_t n) const {
+    if (n < 2) return Vec3P<W>::splat(0.0f);
+    const vfloat<W> inv_n(1.0f / float(n)), scale(float(n) / float(n - 1));
+    const Vec3P<W> v = (s2 - s1 * s1 * inv_n) * scale;
+    return {max(v.x, vfloat<W>(0.0f)), max(v.y, vfloat<W>(0.0f)), max(v.z, vfloat<W>(0.0f))};
+  }
+};
+
+// Direct light at the lanes of `lit`. variance (optional): receives, added per lane,
+// the light-sampling variance of the result (SampleSpread per sampled light and
+// environment sample set; point lights add none).
 template <int W, uint32_t F = kFeaturesAll>
 inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& ray, const SurfacePacket<W>& s,
                              const Vec3P<W>& n, const Vec3P<W>& ng, const MaterialPacket<W>& mat,
-                             const vmask<W>& lit) {
+                             const vmask<W>& lit, Vec3P<W>* variance = nullptr) {
   using V = vfloat<W>;
   Vec3P<W> sum = Vec3P<W>::splat(0.0f);
   if (none(lit)) return sum;
@@ -501,11 +523,15 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
       continue;
     }
     const AreaLightSampler<W> sampler(light, s.p, lit);
+    SampleSpread<W> spread;
     for (uint32_t k = 0; k < light.samples; ++k) {
       V su, sv;
       area_sample_points<W>(ray, uint32_t(li), k, light, ctx.params, su, sv);
+      const Vec3P<W> before = sum;
       add(sampler.sample(su, sv), Vec3P<W>::broadcast(light.color));
+      if (variance) spread.add(sum - before);
     }
+    if (variance) *variance += spread.variance(light.samples);
   }
   if (has_feature<F>(ctx.rs, kFeatureEnvironment)) {
     // Environment MIS (docs/rendering.md): every lane takes `count` environment
@@ -519,7 +545,9 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
     GlossyMixture<W> mixture;
     if (any(mis)) mixture = glossy_mixture<W>(mat, n, wo);
     const V n_env{float(count)}, n_brdf{float(brdf_count)};
+    SampleSpread<W> env_spread, brdf_spread;
     for (uint32_t k = 0; k < count; ++k) {
+      const Vec3P<W> before = sum;
       LightSample<W> ls;
       Vec3P<W> radiance_over_pdf;
       V env_pdf;
@@ -529,8 +557,11 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
       if (any(weighted))
         w_specular = select(weighted, power_heuristic<W>(n_env * env_pdf, n_brdf * mixture.pdf(ls.wi)), w_specular);
       add(ls, radiance_over_pdf, V(1.0f), w_specular);
+      if (variance) env_spread.add(sum - before);
     }
+    if (variance) *variance += env_spread.variance(count);
     for (uint32_t k = 0; k < brdf_count && any(mis); ++k) {
+      const Vec3P<W> before = sum;
       // Point k of brdf_count * spp of a pattern of its own per lane (salt 0xb5d).
       V u1, u2;
       const uint32_t spp = ctx.params.samples_per_pixel > 0 ? uint32_t(ctx.params.samples_per_pixel) : 1u;
@@ -543,13 +574,18 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
       ls.scale = V(1.0f);
       const V brdf_pdf = mixture.pdf(ls.wi);
       ls.mask = mis & (brdf_pdf > V(0.0f)) & (dot(n, ls.wi) > V(0.0f)) & (dot(ng, ls.wi) > V(0.0f));
-      if (none(ls.mask)) continue;
+      if (none(ls.mask)) {
+        if (variance) brdf_spread.add(Vec3P<W>::splat(0.0f));
+        continue;
+      }
       V env_pdf;
       const Vec3P<W> le = environment_radiance<W>(env, ls.mask, ls.wi, &env_pdf);
       const V nb_pb = n_brdf * brdf_pdf;
       const V w = power_heuristic<W>(nb_pb, n_env * env_pdf) / select(ls.mask, nb_pb, V(1.0f));
       add(ls, le * w, V(0.0f), V(1.0f));  // the diffuse part is the environment samples' alone
+      if (variance) brdf_spread.add(sum - before);
     }
+    if (variance && brdf_count > 0 && any(mis)) *variance += brdf_spread.variance(brdf_count);
   }
   return sum;
 }
@@ -558,13 +594,17 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
 
 // Radiance (cd/m^2) arriving along each active lane of `ray`. depth: bounces so far.
 // aov (primary packets only, else null) receives the first hit's attributes.
+// variance (optional): receives the light-sampling variance of the result per lane
+// (direct_light's at every hit on the path, times the squared path weight).
 // F: the kernel's feature mask (kFeaturesAll: the general kernel; a scene may use only
 // features inside a specialised kernel's mask, render_kernels.h picks it).
 template <int W, uint32_t F = kFeaturesAll>
-inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray, int depth, PrimaryAov<W>* aov) {
+inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray, int depth, PrimaryAov<W>* aov,
+                         Vec3P<W>* variance = nullptr) {
   using namespace integrator_detail;
   using V = vfloat<W>;
   const RenderScene& rs = ctx.rs;
+  if (variance) *variance = Vec3P<W>::splat(0.0f);
   PacketHitState<W> hit;
   trace_closest(*rs.accel, ray.active, ray.org, ray.dir, V::pos_inf(), hit);
   const vmask<W> hit_mask = ray.active & (hit.inst >= vint<W>(0));
@@ -609,8 +649,10 @@ inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray,
   // Lit lanes: Phong and tabulated BRDFs (mirrors and glass only pass rays on).
   const vmask<W> lit = hit_mask & (mat.phong | mat.tabulated);
   L = select(lit, madd(mat.diffuse * ambient, mat.opacity, L), L);
-  const Vec3P<W> direct = direct_light<W, F>(ctx, ray, s, n, ng, mat, lit);
+  Vec3P<W> direct_variance = Vec3P<W>::splat(0.0f);
+  const Vec3P<W> direct = direct_light<W, F>(ctx, ray, s, n, ng, mat, lit, variance ? &direct_variance : nullptr);
   L = select(lit, madd(direct, mat.opacity, L), L);
+  if (variance) *variance = select(lit, direct_variance * (mat.opacity * mat.opacity), *variance);
 
   if (depth >= ctx.params.max_depth) return L;
   const uint32_t features = rs.features & F;
@@ -628,8 +670,10 @@ inline Vec3P<W> radiance(const IntegratorContext& ctx, const RayPacketW<W>& ray,
     next.cone_spread = ray.cone_spread;
     next.pattern = ray.pattern * vint<W>(int32_t(0x9e3779b1u)) + vint<W>(depth + 1);
     next.sample = ray.sample;
-    const Vec3P<W> Li = radiance<W, F>(ctx, next, depth + 1, nullptr);
+    Vec3P<W> Li_variance = Vec3P<W>::splat(0.0f);
+    const Vec3P<W> Li = radiance<W, F>(ctx, next, depth + 1, nullptr, variance ? &Li_variance : nullptr);
     L = select(next.active, L + Li * w, L);
+    if (variance) *variance = select(next.active, *variance + Li_variance * (w * w), *variance);
   };
 
   // Reflection: mirrors and the Fresnel part of glass.

@@ -361,6 +361,46 @@ void test_highlights(void**) {
     }
 }
 
+// Light-sampling noise is not an edge: a Lambert plane under a rectangle light of 4
+// samples (neighbouring corners differ by tens of percent) has no discontinuity, so
+// no pixel may be split into zigzags for it; the pixels whose corners contrast within
+// their noise (kNoiseSigmas) get level 2 and the extra samples of kMaxNoiseSamples.
+// Measured against 256 spp: the colour rule alone spent 3.88 shaded rays a pixel for
+// RMSE 0.249; noise-aware 2.27 for 0.255 (uniform 1: 0.531, uniform 2: 0.222). Asserted:
+// fewer than 3 rays a pixel, and at most uniform 1's error.
+void test_noise_is_not_an_edge(void**) {
+  const int n = 64;
+  TestScene s;
+  s.rs.materials = {default_material(), lambert(0.6f)};
+  s.add(quad_z(5.0f), 1);
+  LightParams l;
+  l.type = LightType::kRectangle;  // 1 x 1 at height 0.6, facing down
+  l.position[0] = -0.5f, l.position[1] = 0.5f, l.position[2] = 0.6f;
+  l.edge_u[0] = 1.0f, l.edge_u[1] = 0.0f, l.edge_u[2] = 0.0f;
+  l.edge_v[0] = 0.0f, l.edge_v[1] = -1.0f, l.edge_v[2] = 0.0f;
+  l.intensity = 100.0f;
+  l.samples = 4;
+  s.rs.lights = {l};
+  s.commit();
+  const CameraParams cam = camera_looking_down(2.0f, 40.0f);
+  const Rendered ref = render(s, cam, n, n, AaMode::kUniform, 256, nullptr, 0, 2, 0.0f);
+  const ImageError e4 = error_against(render(s, cam, n, n, AaMode::kUniform, 4, nullptr, 0, 2, 0.0f).fb, ref.fb);
+  const ImageError e1 = error_against(render(s, cam, n, n, AaMode::kUniform, 1, nullptr, 0, 2, 0.0f).fb, ref.fb);
+  const ImageError e2 = error_against(render(s, cam, n, n, AaMode::kUniform, 2, nullptr, 0, 2, 0.0f).fb, ref.fb);
+  std::printf("noisy plane uniform 1: rmse %.4f; uniform 2: rmse %.4f\n", e1.rmse, e2.rmse);
+  for (const IsaWidth& k : all_kernels())
+    for (AaMode mode : {AaMode::kAdaptive, AaMode::kAdaptiveHigh}) {
+      const Rendered r = render(s, cam, n, n, mode, 1, k.isa, k.width, 2, 0.0f);
+      const ImageError e = error_against(r.fb, ref.fb);
+      std::printf("noisy plane %s W=%d %s: rmse %.4f max %.4f (uniform 4: rmse %.4f max %.4f), %.3f shaded rays/px, "
+                  "%.1f%% refined\n",
+                  k.isa, k.width, aa_mode_name(mode), e.rmse, e.max, e4.rmse, e4.max, rays_per_pixel(r),
+                  100.0 * double(r.stats.refined_pixels) / double(n * n));
+      assert_true(e.rmse <= e1.rmse);
+      assert_true(rays_per_pixel(r) < 3.0);
+    }
+}
+
 // ---- Thin geometry --------------------------------------------------------------------
 
 // Wires 0.1 pixel wide, at several angles: the share of the pixels on a wire's centre
@@ -485,6 +525,7 @@ int main() {
       cmocka_unit_test(test_lit_scene_edges),
       cmocka_unit_test(test_hard_shadow_edges),
       cmocka_unit_test(test_highlights),
+      cmocka_unit_test(test_noise_is_not_an_edge),
       cmocka_unit_test(test_thin_wires_are_caught),
       cmocka_unit_test(test_rotation_symmetry),
       cmocka_unit_test(test_same_image_any_thread_count),
