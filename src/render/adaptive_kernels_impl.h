@@ -418,7 +418,6 @@ class AdaptiveTile {
   // where their eight samples' mean is still too noisy (adaptive_aa.h,
   // kMaxNoiseSamples); returns the samples added.
   std::size_t sample_noisy_pixels() {
-    Pass pass;
     std::vector<std::pair<std::size_t, int>> chosen;  // refined pixel, its m
     for (std::size_t p = 0; p < refine_.size(); ++p) {
       const RefinePixel& pixel = refine_[p];
@@ -435,29 +434,9 @@ class AdaptiveTile {
       if (!(ratio > 1.0f)) continue;
       const float wanted = std::ceil(float(kFixedSamples) * (ratio - 1.0f));
       const int m = wanted < float(kMaxNoiseSamples) ? std::max(1, int(wanted)) : kMaxNoiseSamples;
-      const uint32_t pattern = hash_combine(hash_combine(params_.seed ^ 0x4e4f4953u, uint32_t(rect_.x0 + pixel.px)),
-                                            uint32_t(rect_.y0 + pixel.py));
-      for (int k = 0; k < m; ++k) {
-        float jx, jy;
-        cmj_sample(uint32_t(k), uint32_t(m), pattern, jx, jy);
-        pass.points.add(float(rect_.x0 + pixel.px) + jx, float(rect_.y0 + pixel.py) + jy);
-      }
       chosen.emplace_back(p, m);
     }
-    if (chosen.empty()) return 0;
-    shade_points<W>(ctx_, cam_, pass.points);
-    std::size_t i = 0;
-    for (const auto& [p, m] : chosen) {
-      float* res = &result_[pixel_index(refine_[p].px, refine_[p].py) * 4];
-      double acc[4];
-      for (int c = 0; c < 4; ++c) acc[c] = double(kFixedSamples) * res[c];
-      for (int k = 0; k < m; ++k, ++i) {
-        acc[0] += pass.points.r[i], acc[1] += pass.points.g[i];
-        acc[2] += pass.points.b[i], acc[3] += pass.points.hit[i];
-      }
-      for (int c = 0; c < 4; ++c) res[c] = float(acc[c] / double(kFixedSamples + m));
-    }
-    return i;
+    return add_jittered_samples(chosen, 0x4e4f4953u, double(kFixedSamples));
   }
 
   // 5. Level 4: the refined pixels whose samples span more than kHdrContrastLevels
@@ -469,8 +448,7 @@ class AdaptiveTile {
     for (std::size_t i = 0; i < corner_count; ++i) level += double(plane_[0][i]) + plane_[1][i] + plane_[2][i];
     level /= 3.0 * double(corner_count);
     const float floor_level = std::max(float(level), kContrastAbsolute);
-    Pass pass;
-    std::vector<std::pair<std::size_t, int>> chosen;  // refined pixel, its n
+    std::vector<std::pair<std::size_t, int>> chosen;  // refined pixel, its n x n
     for (std::size_t p = 0; p < refine_.size(); ++p) {
       const RefinePixel& pixel = refine_[p];
       float lo[3], hi[3];
@@ -486,27 +464,9 @@ class AdaptiveTile {
       const float ratio = span / floor_level;
       if (!(ratio > kHdrContrastLevels)) continue;
       const int n = hdr_side(ratio);
-      const uint32_t pattern = hash_combine(hash_combine(params_.seed ^ 0x4d5a4452u, uint32_t(rect_.x0 + pixel.px)),
-                                            uint32_t(rect_.y0 + pixel.py));
-      for (int s = 0; s < n * n; ++s) {
-        float jx, jy;
-        cmj_sample(uint32_t(s), uint32_t(n * n), pattern, jx, jy);
-        pass.points.add(float(rect_.x0 + pixel.px) + jx, float(rect_.y0 + pixel.py) + jy);
-      }
-      chosen.emplace_back(p, n);
+      chosen.emplace_back(p, n * n);
     }
-    if (chosen.empty()) return 0;
-    shade_points<W>(ctx_, cam_, pass.points);
-    std::size_t i = 0;
-    for (const auto& [p, n] : chosen) {
-      double acc[4] = {0, 0, 0, 0};
-      for (int s = 0; s < n * n; ++s, ++i) {
-        acc[0] += pass.points.r[i], acc[1] += pass.points.g[i];
-        acc[2] += pass.points.b[i], acc[3] += pass.points.hit[i];
-      }
-      float* res = &result_[pixel_index(refine_[p].px, refine_[p].py) * 4];
-      for (int c = 0; c < 4; ++c) res[c] = float(acc[c] / double(n * n));
-    }
+    add_jittered_samples(chosen, 0x4d5a4452u, 0.0);
     return chosen.size();
   }
 
@@ -620,6 +580,40 @@ class AdaptiveTile {
     const Point2 o = local_to_pixel(pixel.vertical, zigzag_point(zone, k));
     pass.points.add(float(rect_.x0 + pixel.px) + o.u, float(rect_.y0 + pixel.py) + o.v);
     pass.slots.push_back(zigzag_slot_of(p, zone, k));
+  }
+
+  // Traces `count` samples of a multi-jittered pattern (hashed from the seed, `salt`
+  // and the pixel) in each (refined pixel, count) of `chosen`, and sets the pixel to
+  // (prior_weight * its value + their sum) / (prior_weight + count). Returns the
+  // samples traced.
+  std::size_t add_jittered_samples(const std::vector<std::pair<std::size_t, int>>& chosen, uint32_t salt,
+                                   double prior_weight) {
+    if (chosen.empty()) return 0;
+    ShadedPoints points;
+    for (const auto& [p, count] : chosen) {
+      const RefinePixel& pixel = refine_[p];
+      const float x0 = float(rect_.x0 + pixel.px), y0 = float(rect_.y0 + pixel.py);
+      const uint32_t pattern = hash_combine(hash_combine(params_.seed ^ salt, uint32_t(rect_.x0 + pixel.px)),
+                                            uint32_t(rect_.y0 + pixel.py));
+      for (int k = 0; k < count; ++k) {
+        float jx, jy;
+        cmj_sample(uint32_t(k), uint32_t(count), pattern, jx, jy);
+        points.add(x0 + jx, y0 + jy);
+      }
+    }
+    shade_points<W>(ctx_, cam_, points);
+    std::size_t i = 0;
+    for (const auto& [p, count] : chosen) {
+      float* res = &result_[pixel_index(refine_[p].px, refine_[p].py) * 4];
+      double acc[4];
+      for (int c = 0; c < 4; ++c) acc[c] = prior_weight * double(res[c]);
+      for (int k = 0; k < count; ++k, ++i) {
+        acc[0] += points.r[i], acc[1] += points.g[i];
+        acc[2] += points.b[i], acc[3] += points.hit[i];
+      }
+      for (int c = 0; c < 4; ++c) res[c] = float(acc[c] / (prior_weight + double(count)));
+    }
+    return i;
   }
 
   void trace(Pass& pass) {
