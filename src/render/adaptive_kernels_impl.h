@@ -378,8 +378,6 @@ class AdaptiveTile {
             } else {
               float* v = &zigzag_[slot * 4];
               for (int c = 0; c < 4; ++c) v[c] = 0.5f * (prev[c] + next[c]);
-              float* var = &zigzag_variance_[slot * 3];
-              for (int c = 0; c < 3; ++c) var[c] = 0.25f * (prev_var[c] + next_var[c]);
               zigzag_state_[slot] = kInterpolated;
             }
           }
@@ -416,8 +414,8 @@ class AdaptiveTile {
 
   // 4c. The pixels whose corners contrasted only within their noise: m more samples
   // where their eight samples' mean is still too noisy (adaptive_aa.h,
-  // kMaxNoiseSamples); returns the samples added.
-  std::size_t sample_noisy_pixels() {
+  // kMaxNoiseSamples).
+  void sample_noisy_pixels() {
     std::vector<std::pair<std::size_t, int>> chosen;  // refined pixel, its m
     for (std::size_t p = 0; p < refine_.size(); ++p) {
       const RefinePixel& pixel = refine_[p];
@@ -436,13 +434,13 @@ class AdaptiveTile {
       const int m = wanted < float(kMaxNoiseSamples) ? std::max(1, int(wanted)) : kMaxNoiseSamples;
       chosen.emplace_back(p, m);
     }
-    return add_jittered_samples(chosen, 0x4e4f4953u, double(kFixedSamples));
+    add_jittered_samples(chosen, 0x4e4f4953u, double(kFixedSamples));
   }
 
   // 5. Level 4: the refined pixels whose samples span more than kHdrContrastLevels
   // times the tile's level are estimated afresh from n x n multi-jittered samples
-  // (adaptive_aa.h, hdr_side); returns how many.
-  std::size_t supersample_hdr_pixels() {
+  // (adaptive_aa.h, hdr_side).
+  void supersample_hdr_pixels() {
     double level = 0;
     const std::size_t corner_count = std::size_t(corner_width_) * std::size_t(tile_height_ + 1);
     for (std::size_t i = 0; i < corner_count; ++i) level += double(plane_[0][i]) + plane_[1][i] + plane_[2][i];
@@ -467,7 +465,6 @@ class AdaptiveTile {
       chosen.emplace_back(p, n * n);
     }
     add_jittered_samples(chosen, 0x4d5a4452u, 0.0);
-    return chosen.size();
   }
 
   // Every pixel of the tile into the framebuffer (non-finite colour as 0).
@@ -584,11 +581,10 @@ class AdaptiveTile {
 
   // Traces `count` samples of a multi-jittered pattern (hashed from the seed, `salt`
   // and the pixel) in each (refined pixel, count) of `chosen`, and sets the pixel to
-  // (prior_weight * its value + their sum) / (prior_weight + count). Returns the
-  // samples traced.
-  std::size_t add_jittered_samples(const std::vector<std::pair<std::size_t, int>>& chosen, uint32_t salt,
-                                   double prior_weight) {
-    if (chosen.empty()) return 0;
+  // (prior_weight * its value + their sum) / (prior_weight + count).
+  void add_jittered_samples(const std::vector<std::pair<std::size_t, int>>& chosen, uint32_t salt,
+                            double prior_weight) {
+    if (chosen.empty()) return;
     ShadedPoints points;
     for (const auto& [p, count] : chosen) {
       const RefinePixel& pixel = refine_[p];
@@ -613,7 +609,6 @@ class AdaptiveTile {
       }
       for (int c = 0; c < 4; ++c) res[c] = float(acc[c] / (prior_weight + double(count)));
     }
-    return i;
   }
 
   void trace(Pass& pass) {
@@ -648,7 +643,7 @@ class AdaptiveTile {
   std::vector<float> gradient_x_, gradient_y_;  // level 1: colour change along x, y
   std::vector<RefinePixel> refine_;            // the pixels past level 1
   std::vector<float> zigzag_;                  // level 3 samples, kSlots a pixel, RGBA
-  std::vector<float> zigzag_variance_;         // their r, g, b variances
+  std::vector<float> zigzag_variance_;         // the traced ones' r, g, b variances
   std::vector<uint8_t> zigzag_state_;          // a ZigzagState per slot
 };
 

@@ -574,10 +574,7 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
       ls.scale = V(1.0f);
       const V brdf_pdf = mixture.pdf(ls.wi);
       ls.mask = mis & (brdf_pdf > V(0.0f)) & (dot(n, ls.wi) > V(0.0f)) & (dot(ng, ls.wi) > V(0.0f));
-      if (none(ls.mask)) {
-        if (variance) brdf_spread.add(Vec3P<W>::splat(0.0f));
-        continue;
-      }
+      if (none(ls.mask)) continue;  // contributes 0: nothing to add to the spread
       V env_pdf;
       const Vec3P<W> le = environment_radiance<W>(env, ls.mask, ls.wi, &env_pdf);
       const V nb_pb = n_brdf * brdf_pdf;
@@ -585,7 +582,7 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
       add(ls, le * w, V(0.0f), V(1.0f));  // the diffuse part is the environment samples' alone
       if (variance) brdf_spread.add(sum - before);
     }
-    if (variance && brdf_count > 0 && any(mis)) *variance += brdf_spread.variance(brdf_count);
+    if (variance) *variance += brdf_spread.variance(brdf_count);  // 0 where nothing was added
   }
   return sum;
 }
