@@ -9,6 +9,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "accel/bsp_split_bounds.h"
 #include "math/box.h"
 
 namespace coray::bsp_build {
@@ -87,7 +88,8 @@ void SplitSearch::consider_planes(const float* pos, const uint32_t* nl, const ui
 #endif
 }
 
-uint64_t max_child_refs(const NodeState& s, std::size_t n) { return uint64_t(std::floor(s.budget * double(n))); }
+// Truncation is the floor here (a non-negative product), without a libm call.
+uint64_t max_child_refs(const NodeState& s, std::size_t n) { return uint64_t(s.budget * double(n)); }
 
 namespace {
 bool too_large_for_a_leaf(const Context& c, std::size_t n) {
@@ -211,13 +213,9 @@ inline Box3 finite_box_intersection(const Box3& a, const Box3& b) {
   return r;
 }
 
-// The bounds of the parts of triangle t on each side of the plane x_k = p (out[0]
-// below, out[1] above; a side the triangle misses stays empty), in float: the
-// vertices on each side and the points where edges cross the plane. A crossing point
-// a + s (b - a), s = (p - a_k) / (b_k - a_k), is off by a few units in the last
-// place of the triangle's largest coordinate; it is widened by 2^-18 of that (32
-// units), so the bounds hold the exact parts. On the plane's own axis the crossing
-// points are p exactly.
+#if !defined(__SSE2__)
+// The scalar form of bsp_split_bounds.h's split_triangle_bounds (the same operations
+// in the same order): out[0] below, out[1] above.
 void split_triangle_bounds(const TriangleVertices& t, uint32_t k, float p, Box3 (&out)[2]) {
   // Plain comparisons (finite input), which compile to minss / maxss, not calls.
   auto grow = [](Box3& b, int axis, float lo, float hi) {
@@ -256,6 +254,8 @@ void split_triangle_bounds(const TriangleVertices& t, uint32_t k, float p, Box3 
   }
 }
 
+#endif
+
 }  // namespace
 
 void child_boxes(const Context& c, const Ref& r, const Box3& cell, const Box3 (&cells)[2], uint32_t k, float p,
@@ -272,10 +272,25 @@ void child_boxes(const Context& c, const Ref& r, const Box3& cell, const Box3 (&
   // the cell (build_bench, bunny and spheres: 11-15% shorter medium builds in double,
   // primary rays about 1.5% slower; in float 10% fewer instructions again).
   if (!c.clip_to_cell) {
+#if defined(__SSE2__)
+    // Both sides intersected: an invalid box stays invalid.
+    __m128 lo[2], hi[2];
+    split_triangle_bounds(c.tris[r.prim], k, p, lo, hi);
+    for (int side = 0; side < 2; ++side) {
+      alignas(16) float l[4], h[4];
+      _mm_store_ps(l, lo[side]);
+      _mm_store_ps(h, hi[side]);
+      for (int a = 0; a < 3; ++a) {
+        out[side].lo[a] = out[side].lo[a] > l[a] ? out[side].lo[a] : l[a];
+        out[side].hi[a] = out[side].hi[a] < h[a] ? out[side].hi[a] : h[a];
+      }
+    }
+#else
     Box3 parts[2];
     split_triangle_bounds(c.tris[r.prim], k, p, parts);
     for (int side = 0; side < 2; ++side)
       if (box_is_valid(out[side])) out[side] = finite_box_intersection(out[side], parts[side]);
+#endif
     return;
   }
   ClipPolygon poly, half;

@@ -31,6 +31,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include "accel/bsp_build_parts.h"
+#include "accel/bsp_split_bounds.h"
 #include "math/box.h"
 
 namespace coray::bsp_build {
@@ -82,6 +83,20 @@ inline int bin_of(float x, float lo, float scale, float last) {
   return f <= 0.0f ? 0 : int(f < last ? f : last);
 }
 
+// What find_split counted in a node. A split at a plane outside the references'
+// bounds (an empty cut: two thirds of the bunny's inner nodes) hands the same
+// references to a cell that differs on the split axis only, so its child keeps the
+// other two axes' counts and the bounds and recounts one axis (find_split's
+// `recount_axis`).
+struct NodeCounts {
+  Box3 bounds;  // of the references
+  // Nodes of up to 32 references: per axis, the references at or below (left) and at
+  // or above (right) the three planes (lane 3: the cell's hi).
+  alignas(16) uint32_t left[3][4], right[3][4];
+  // Larger nodes: the bins.
+  uint32_t lower[3][kMaxBins], upper[3][kMaxBins];
+};
+
 // Vectors of references reused by the nodes of one task's subtree, so that nodes do
 // not allocate (vectors keep their capacity).
 class RefPool {
@@ -105,12 +120,17 @@ class BinnedBuilder {
  public:
   explicit BinnedBuilder(const Context& c) : c_(c) {}
 
+  // Builds the subtree of refs in cell at out.nodes[node_index]. A child of an empty
+  // cut passes its parent's counts (inherited) and the axis the cut moved.
   void build(std::vector<Ref>&& refs, const Box3& cell, const NodeState& state, Output& out, uint32_t node_index,
-             RefPool& pool) const {
+             RefPool& pool, NodeCounts* inherited = nullptr, int recount_axis = -1) const {
     const std::size_t n = refs.size();
+    NodeCounts own;
+    NodeCounts& counts = inherited ? *inherited : own;
     SplitCandidates candidates;
     if (may_split(c_, state, n))
-      candidates = find_split(refs, cell, max_child_refs(state, n), out.event_work);
+      candidates = find_split(refs, cell, max_child_refs(state, n), counts, inherited ? recount_axis : -1,
+                              out.event_work);
     const SplitChoice split = choose_split(c_, candidates, state, n);
     if (!split.found) {
       make_leaf(refs, state.depth, out, node_index, candidates.separating_over_budget);
@@ -120,6 +140,22 @@ class BinnedBuilder {
     Box3 cells[2] = {cell, cell};
     cells[0].hi[split.axis] = split.pos;
     cells[1].lo[split.axis] = split.pos;
+    // A plane outside the references' bounds: every reference goes to one side as it
+    // is (closed cells: none reaches the plane), so there is nothing to partition. The
+    // same tree as through the partition, built in place whatever the thread count
+    // (one side is an empty leaf).
+    const uint32_t k = split.axis;
+    const int empty_side = split.pos < counts.bounds.lo[k] ? 0 : split.pos > counts.bounds.hi[k] ? 1 : -1;
+    if (empty_side >= 0) {
+      const uint32_t pair = add_inner(out, node_index, k, split.pos);
+      const NodeState full_state = child_state(state, n, n, n);
+      const std::vector<Ref> none;
+      if (empty_side == 0) make_leaf(none, state.depth + 1, out, pair);
+      build(std::move(refs), cells[1 - empty_side], full_state, out, pair + uint32_t(1 - empty_side), pool, &counts,
+            int(k));
+      if (empty_side == 1) make_leaf(none, state.depth + 1, out, pair + 1);
+      return;
+    }
     std::vector<Ref> child[2] = {pool.take(), pool.take()};
     // The bin counts are the children's sizes up to references that only touch the
     // plane: room for them at once, not by doubling.
@@ -153,13 +189,16 @@ class BinnedBuilder {
   }
 
  private:
-  SplitCandidates find_split(const std::vector<Ref>& refs, const Box3& cell, uint64_t max_child, uint64_t& work) const {
+  // The split candidates of a node; counts receives what was counted. recount_axis
+  // >= 0: counts holds this node's counts but for that axis (an empty cut's child).
+  SplitCandidates find_split(const std::vector<Ref>& refs, const Box3& cell, uint64_t max_child, NodeCounts& counts,
+                             int recount_axis, uint64_t& work) const {
     const std::size_t n = refs.size();
     SplitSearch search(c_.settings, cell, n, max_child);
     if (!search.usable()) return SplitCandidates{};
     const int bin_count = bins_for(n);
 #if defined(__SSE2__)
-    if (bin_count == 4) return find_split_small(refs, cell, search, work);
+    if (bin_count == 4) return find_split_small(refs, cell, search, counts, recount_axis, work);
 #endif
     const float last = float(bin_count - 1);
     float scale[3];
@@ -167,6 +206,26 @@ class BinnedBuilder {
       const float extent = cell.hi[a] - cell.lo[a];
       scale[a] = extent > 0 ? float(bin_count) / extent : 0.0f;
     }
+    if (recount_axis >= 0) {
+      const int k = recount_axis;
+      std::memset(counts.lower[k], 0, sizeof(uint32_t) * std::size_t(bin_count));
+      std::memset(counts.upper[k], 0, sizeof(uint32_t) * std::size_t(bin_count));
+      for (const Ref& r : refs) {
+        ++counts.lower[k][bin_of(r.box.lo[k], cell.lo[k], scale[k], last)];
+        ++counts.upper[k][bin_of(r.box.hi[k], cell.lo[k], scale[k], last)];
+      }
+    } else {
+      count_all(refs, cell, bin_count, scale, counts);
+    }
+    work += n;
+    return sweep_bins(cell, n, bin_count, counts, search);
+  }
+
+  // The bins of every axis, in parallel chunks for large nodes.
+  void count_all(const std::vector<Ref>& refs, const Box3& cell, int bin_count, const float (&scale)[3],
+                 NodeCounts& counts) const {
+    const std::size_t n = refs.size();
+    const float last = float(bin_count - 1);
     auto count = [&](std::size_t begin, std::size_t end, BinCounts& bins) {
 #if defined(__SSE2__)
       // The three lower and three upper bins of a reference in two 4-lane steps.
@@ -241,7 +300,17 @@ class BinnedBuilder {
             return a;
           });
     }
-    work += n;
+    for (int a = 0; a < 3; ++a) {
+      std::memcpy(counts.lower[a], bins.lower[a], sizeof(uint32_t) * std::size_t(bin_count));
+      std::memcpy(counts.upper[a], bins.upper[a], sizeof(uint32_t) * std::size_t(bin_count));
+    }
+    counts.bounds = bins.bounds;
+  }
+
+  // The candidate planes of every axis from the bins, and the planes just outside the
+  // references' bounds.
+  static SplitCandidates sweep_bins(const Box3& cell, std::size_t n, int bin_count, const NodeCounts& counts,
+                                    SplitSearch& search) {
     // Planes j = 1 .. bins - 1 at pos[j - 1], pos[-1] = lo; the last slot pads the
     // count to a multiple of 4 with the cell's hi (never inside).
     alignas(16) float pos_with_lo[kMaxBins + 4];
@@ -255,8 +324,8 @@ class BinnedBuilder {
       uint32_t left = 0, right = uint32_t(n);
       pos[-1] = lo;
       for (int j = 1; j < bin_count; ++j) {
-        left += bins.lower[k][j - 1];
-        right -= bins.upper[k][j - 1];
+        left += counts.lower[k][j - 1];
+        right -= counts.upper[k][j - 1];
         pos[j - 1] = float(double(lo) + width * j);
         nl[j - 1] = left;
         nr[j - 1] = right;
@@ -266,25 +335,15 @@ class BinnedBuilder {
       search.consider_planes(pos, nl, nr, bin_count);
       // And the planes just outside the references' bounds: an empty cut there takes
       // in one split what the bin boundaries approach over several levels.
-      search.consider(float_below(bins.bounds.lo[k]), 0, n);
-      search.consider(float_above(bins.bounds.hi[k]), n, 0);
+      search.consider(float_below(counts.bounds.lo[k]), 0, n);
+      search.consider(float_above(counts.bounds.hi[k]), n, 0);
     }
     return search.found();
   }
 
 #if defined(__SSE2__)
-  // A node of up to 32 references: the three planes of each axis where 4 bins would
-  // have their boundaries, counted exactly in SSE (a reference counts left when its
-  // lower bound is at or below the plane, right when its upper bound is at or above:
-  // the partition's closed cells), with no bins and no prefix sums.
-  SplitCandidates find_split_small(const std::vector<Ref>& refs, const Box3& cell, SplitSearch& search,
-                                   uint64_t& work) const {
-    const std::size_t n = refs.size();
-    __m128 planes[3];
-    for (int a = 0; a < 3; ++a) {
-      const double lo = cell.lo[a], width = (double(cell.hi[a]) - lo) / 4;
-      planes[a] = _mm_setr_ps(float(lo + width), float(lo + 2 * width), float(lo + 3 * width), cell.hi[a]);
-    }
+  // Every axis of a small node: the counts at its three planes, and the bounds.
+  static void count_small(const std::vector<Ref>& refs, const __m128 (&planes)[3], NodeCounts& counts) {
     __m128i left[3], right[3];
     for (int a = 0; a < 3; ++a) left[a] = right[a] = _mm_setzero_si128();
     __m128 bound_lo = _mm_set1_ps(std::numeric_limits<float>::infinity());
@@ -304,10 +363,42 @@ class BinnedBuilder {
       count_axis(std::integral_constant<int, 1>{}, lo, hi);
       count_axis(std::integral_constant<int, 2>{}, lo, hi);
     }
-    work += n;
     alignas(16) float bounds_lo[4], bounds_hi[4];
     _mm_store_ps(bounds_lo, bound_lo);
     _mm_store_ps(bounds_hi, bound_hi);
+    for (int a = 0; a < 3; ++a) {
+      _mm_store_si128(reinterpret_cast<__m128i*>(counts.left[a]), left[a]);
+      _mm_store_si128(reinterpret_cast<__m128i*>(counts.right[a]), right[a]);
+      counts.bounds.lo[a] = bounds_lo[a];
+      counts.bounds.hi[a] = bounds_hi[a];
+    }
+  }
+
+  // A node of up to 32 references: the three planes of each axis where 4 bins would
+  // have their boundaries, counted exactly in SSE (a reference counts left when its
+  // lower bound is at or below the plane, right when its upper bound is at or above:
+  // the partition's closed cells), with no bins and no prefix sums.
+  SplitCandidates find_split_small(const std::vector<Ref>& refs, const Box3& cell, SplitSearch& search,
+                                   NodeCounts& counts, int recount_axis, uint64_t& work) const {
+    const std::size_t n = refs.size();
+    __m128 planes[3];
+    for (int a = 0; a < 3; ++a) {
+      const double lo = cell.lo[a], width = (double(cell.hi[a]) - lo) / 4;
+      planes[a] = _mm_setr_ps(float(lo + width), float(lo + 2 * width), float(lo + 3 * width), cell.hi[a]);
+    }
+    if (recount_axis >= 0) {
+      const int k = recount_axis;
+      __m128i left = _mm_setzero_si128(), right = _mm_setzero_si128();
+      for (const Ref& r : refs) {
+        left = _mm_sub_epi32(left, _mm_castps_si128(_mm_cmple_ps(_mm_set1_ps(r.box.lo[k]), planes[k])));
+        right = _mm_sub_epi32(right, _mm_castps_si128(_mm_cmpge_ps(_mm_set1_ps(r.box.hi[k]), planes[k])));
+      }
+      _mm_store_si128(reinterpret_cast<__m128i*>(counts.left[k]), left);
+      _mm_store_si128(reinterpret_cast<__m128i*>(counts.right[k]), right);
+    } else {
+      count_small(refs, planes, counts);
+    }
+    work += n;
     alignas(16) float pos_with_lo[8];
     alignas(16) uint32_t nl[4], nr[4];
     float* pos = pos_with_lo + 4;
@@ -317,12 +408,12 @@ class BinnedBuilder {
       search.begin_axis(k);
       pos[-1] = lo;
       _mm_store_ps(pos, planes[k]);  // pos[3] = hi pads the step
-      _mm_store_si128(reinterpret_cast<__m128i*>(nl), left[k]);
-      _mm_store_si128(reinterpret_cast<__m128i*>(nr), right[k]);
+      std::memcpy(nl, counts.left[k], sizeof nl);
+      std::memcpy(nr, counts.right[k], sizeof nr);
       nl[3] = nr[3] = 0;
       search.consider_planes(pos, nl, nr, 4);
-      search.consider(float_below(bounds_lo[k]), 0, n);
-      search.consider(float_above(bounds_hi[k]), n, 0);
+      search.consider(float_below(counts.bounds.lo[k]), 0, n);
+      search.consider(float_above(counts.bounds.hi[k]), n, 0);
     }
     return search.found();
   }
@@ -332,6 +423,14 @@ class BinnedBuilder {
   // to both, clipped to each), in the parent's order.
   void partition(const std::vector<Ref>& refs, const Box3& cell, const Box3 (&cells)[2], uint32_t k, float p,
                  std::vector<Ref> (&child)[2]) const {
+#if defined(__SSE2__)
+    // child_boxes of the binned builds in SSE, inline (the vectors are the boxes, with
+    // no stores and loads between the steps): the same floats.
+    const bool split_in_sse = c_.clip && !c_.clip_to_cell;
+    const __m128 cell_lo[2] = {_mm_loadu_ps(cells[0].lo), _mm_loadu_ps(cells[1].lo)};  // lane 3 unused
+    const __m128 cell_hi[2] = {_mm_setr_ps(cells[0].hi[0], cells[0].hi[1], cells[0].hi[2], 0.0f),
+                               _mm_setr_ps(cells[1].hi[0], cells[1].hi[1], cells[1].hi[2], 0.0f)};
+#endif
     auto classify = [&](std::size_t begin, std::size_t end, std::vector<Ref>& left, std::vector<Ref>& right) {
       for (std::size_t i = begin; i < end; ++i) {
         const Ref& r = refs[i];
@@ -340,6 +439,25 @@ class BinnedBuilder {
         } else if (r.box.lo[k] > p) {
           right.push_back(r);
         } else {
+#if defined(__SSE2__)
+          if (split_in_sse) {
+            __m128 part_lo[2], part_hi[2];
+            split_triangle_bounds(c_.tris[r.prim], k, p, part_lo, part_hi);
+            // Lane 3: hi[0] and the prim field (unused; stored over below).
+            const __m128 box_lo = _mm_loadu_ps(r.box.lo), box_hi = _mm_loadu_ps(r.box.hi);
+            for (int side = 0; side < 2; ++side) {
+              const __m128 lo = _mm_max_ps(_mm_max_ps(box_lo, cell_lo[side]), part_lo[side]);
+              const __m128 hi = _mm_min_ps(_mm_min_ps(box_hi, cell_hi[side]), part_hi[side]);
+              if ((_mm_movemask_ps(_mm_cmple_ps(lo, hi)) & 7) != 7) continue;  // box_is_valid
+              Ref part;
+              _mm_storeu_ps(part.box.lo, lo);  // and hi[0], stored over next
+              _mm_storeu_ps(part.box.hi, hi);  // and the prim field, stored over next
+              part.prim = r.prim;
+              (side == 0 ? left : right).push_back(part);
+            }
+            continue;
+          }
+#endif
           Box3 b[2];
           child_boxes(c_, r, cell, cells, k, p, b);
           if (box_is_valid(b[0])) left.push_back(Ref{b[0], r.prim});
