@@ -12,6 +12,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "accel/bsp_build_order.h"
 #include "accel/bsp_build_parts.h"
 #include "math/box.h"
 
@@ -22,6 +23,10 @@ using bsp_build::Ref;
 
 // Primitives per chunk of the parallel pass that gathers the root's references.
 constexpr std::size_t kRootChunk = 65536;
+
+// Meshes of at least this many triangles are built in spatial order (bsp_build_order.h);
+// smaller ones stay in cache whatever their order.
+constexpr std::size_t kSpatialOrderMin = 4096;
 
 // Threads the build may use: the arena's, capped by a tbb::global_control.
 int build_threads() {
@@ -85,8 +90,12 @@ BspTree build_tree(const TriangleVertices* tris, const Box3* boxes, uint32_t cou
   uint32_t max_depth = settings.max_depth;
   if (max_depth == 0) max_depth = n > 0 ? uint32_t(8.0 + 1.3 * std::log2(double(n))) : 0u;
   max_depth = std::min(max_depth, BspTree::kMaxDepth - 2);
-  const bsp_build::Context context{tris, settings, max_depth,
-                                   tris != nullptr && settings.clip_triangles && settings.quality != BuildQuality::kLow,
+  const bool clip = tris != nullptr && settings.clip_triangles && settings.quality != BuildQuality::kLow;
+  // Builds that clip read the triangles of straddling references: in spatial order.
+  bsp_build::SpatialOrder order;
+  const bool reorder = clip && n >= kSpatialOrderMin;
+  if (reorder) order = bsp_build::spatial_order(tris, refs, bounds);
+  const bsp_build::Context context{reorder ? order.tris.get() : tris, settings, max_depth, clip,
                                    settings.quality == BuildQuality::kHigh, build_threads() > 1};
   bsp_build::NodeState root;
   root.budget = bsp_build::kDuplicationBudget;
@@ -97,6 +106,10 @@ BspTree build_tree(const TriangleVertices* tris, const Box3* boxes, uint32_t cou
     bsp_build::build_binned(context, std::move(refs), bounds, root, out, 0);
   const bool root_is_leaf = out.nodes[0].is_leaf();
   if (root_is_leaf) out.nodes.resize(1);
+  if (reorder) {
+    order.tris.reset();
+    bsp_build::restore_input_order(order, out.refs);
+  }
 
   BspTree tree;
   tree.nodes = std::move(out.nodes);

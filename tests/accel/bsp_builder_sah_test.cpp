@@ -1,6 +1,7 @@
 // Tests of the SAH kd-tree builder (accel/bsp_builder_sah.h): tree validity,
 // conservativeness (closed cells: every triangle touching a cell is in its leaf),
-// pathological inputs, O(N log N) work, boxes, determinism across thread counts.
+// pathological inputs, O(N log N) work, boxes, determinism across thread counts and
+// input orders.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -546,6 +547,38 @@ void bsp_same_tree_for_any_thread_count(void** state) {
   }
 }
 
+// Builds that clip run over the triangles in spatial order (bsp_build_order.h) and
+// map the leaves back: whatever the input's order, the same nodes, and each leaf the
+// same triangles (listed in the spatial order, where ties keep the input's order).
+void bsp_same_tree_for_any_input_order(void** state) {
+  const std::vector<TriangleVertices> t = sphere(60, 120, 40);  // 14400 triangles: reordered
+  std::vector<uint32_t> perm(t.size());
+  for (uint32_t i = 0; i < perm.size(); ++i) perm[i] = i;
+  std::shuffle(perm.begin(), perm.end(), std::mt19937(5));
+  std::vector<TriangleVertices> shuffled(t.size());
+  for (uint32_t i = 0; i < perm.size(); ++i) shuffled[i] = t[perm[i]];  // shuffled[i] is t[perm[i]]
+  for (BuildQuality q : kLevels) {
+    const BspTree a = build_bsp_triangles(t.data(), uint32_t(t.size()), at_level(q));
+    const BspTree b = build_bsp_triangles(shuffled.data(), uint32_t(shuffled.size()), at_level(q));
+    check_tree(b, uint32_t(t.size()));
+    check_conservative(b, shuffled, true, 3);
+    assert_int_equal(a.nodes.size(), b.nodes.size());
+    assert_memory_equal(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(BspNode));
+    assert_int_equal(a.prim_refs.size(), b.prim_refs.size());
+    std::vector<uint32_t> mapped(b.prim_refs.size());
+    for (std::size_t i = 0; i < mapped.size(); ++i) mapped[i] = perm[b.prim_refs[i]];
+    for (const BspNode& n : a.nodes) {
+      if (!n.is_leaf() || n.leaf_count() == 0) continue;
+      const auto first = std::ptrdiff_t(n.leaf_offset()), last = first + std::ptrdiff_t(n.leaf_count());
+      std::vector<uint32_t> x(a.prim_refs.begin() + first, a.prim_refs.begin() + last);
+      std::vector<uint32_t> y(mapped.begin() + first, mapped.begin() + last);
+      std::sort(x.begin(), x.end());
+      std::sort(y.begin(), y.end());
+      assert_true(x == y);
+    }
+  }
+}
+
 }  // namespace
 
 int main(void) {
@@ -566,6 +599,7 @@ int main(void) {
       cmocka_unit_test(bsp_boxes_valid_and_conservative),
       cmocka_unit_test(bsp_settings_are_honoured),
       cmocka_unit_test(bsp_same_tree_for_any_thread_count),
+      cmocka_unit_test(bsp_same_tree_for_any_input_order),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
