@@ -194,12 +194,12 @@ class BinnedBuilder {
   SplitCandidates find_split(const std::vector<Ref>& refs, const Box3& cell, uint64_t max_child, NodeCounts& counts,
                              int recount_axis, uint64_t& work) const {
     const std::size_t n = refs.size();
-    SplitSearch search(c_.settings, cell, n, max_child);
-    if (!search.usable()) return SplitCandidates{};
     const int bin_count = bins_for(n);
 #if defined(__SSE2__)
-    if (bin_count == 4) return find_split_small(refs, cell, search, counts, recount_axis, work);
+    if (bin_count == 4) return find_split_small(refs, cell, max_child, counts, recount_axis, work);
 #endif
+    SplitSearch search(c_.settings, cell, n, max_child);
+    if (!search.usable()) return SplitCandidates{};
     const float last = float(bin_count - 1);
     float scale[3];
     for (int a = 0; a < 3; ++a) {
@@ -378,9 +378,11 @@ class BinnedBuilder {
   // have their boundaries, counted exactly in SSE (a reference counts left when its
   // lower bound is at or below the plane, right when its upper bound is at or above:
   // the partition's closed cells), with no bins and no prefix sums.
-  SplitCandidates find_split_small(const std::vector<Ref>& refs, const Box3& cell, SplitSearch& search,
+  SplitCandidates find_split_small(const std::vector<Ref>& refs, const Box3& cell, uint64_t max_child,
                                    NodeCounts& counts, int recount_axis, uint64_t& work) const {
     const std::size_t n = refs.size();
+    const double area = box_surface_area(cell);
+    if (!(area > 0 && std::isfinite(area))) return SplitCandidates{};  // SplitSearch::usable
     __m128 planes[3];
     for (int a = 0; a < 3; ++a) {
       const double lo = cell.lo[a], width = (double(cell.hi[a]) - lo) / 4;
@@ -399,23 +401,101 @@ class BinnedBuilder {
       count_small(refs, planes, counts);
     }
     work += n;
-    alignas(16) float pos_with_lo[8];
-    alignas(16) uint32_t nl[4], nr[4];
-    float* pos = pos_with_lo + 4;
-    for (uint32_t k = 0; k < 3; ++k) {
+    return small_candidates(cell, area, n, max_child, planes, counts);
+  }
+
+  // SplitSearch's choice among a small node's planes (per axis the three of the
+  // counts, then the two just outside the bounds; the first of the least cost) with
+  // its rules for each plane, in float SSE for all fifteen at once: the three axes'
+  // costs do not wait for each other, as they do through SplitSearch's running best.
+  SplitCandidates small_candidates(const Box3& cell, double area, std::size_t n, uint64_t max_child,
+                                   const __m128 (&planes)[3], const NodeCounts& counts) const {
+    const BspBuildSettings& st = c_.settings;
+    const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+    const __m128 kt = _mm_set1_ps(st.traversal_cost), bonus = _mm_set1_ps(st.empty_bonus);
+    const __m128 k_area = _mm_set1_ps(float(2.0 * double(st.intersection_cost) / area));
+    // Unsigned comparisons through the sign bit (counts below 2^31).
+    const __m128i sign = _mm_set1_epi32(int32_t(0x80000000u)), zero = _mm_setzero_si128();
+    const uint32_t max_total = max_child < 0xffffffffull ? uint32_t(max_child) : 0xffffffffu;
+    const __m128i max_biased = _mm_xor_si128(_mm_set1_epi32(int32_t(max_total)), sign);
+    const __m128i n_biased = _mm_xor_si128(_mm_set1_epi32(int32_t(n)), sign);
+    const __m128i n_lanes = _mm_set1_epi32(int32_t(n));
+    // Candidates 2k (the three planes of axis k; lane 3 the cell's hi, never inside)
+    // and 2k + 1 (below and above the bounds; lanes 2, 3 the cell's hi): cost, cost as
+    // a separating plane, position and counts; an infinite cost where not valid.
+    __m128 cost[6], separating_cost[6], pos[6];
+    __m128i nl[6], nr[6];
+    int over_budget = 0;
+    for (int k = 0; k < 3; ++k) {
       const float lo = cell.lo[k], hi = cell.hi[k];
-      if (!(lo < hi)) continue;
-      search.begin_axis(k);
-      pos[-1] = lo;
-      _mm_store_ps(pos, planes[k]);  // pos[3] = hi pads the step
-      std::memcpy(nl, counts.left[k], sizeof nl);
-      std::memcpy(nr, counts.right[k], sizeof nr);
-      nl[3] = nr[3] = 0;
-      search.consider_planes(pos, nl, nr, 4);
-      search.consider(float_below(counts.bounds.lo[k]), 0, n);
-      search.consider(float_above(counts.bounds.hi[k]), n, 0);
+      if (!(lo < hi)) {
+        for (int t = 2 * k; t < 2 * k + 2; ++t) {
+          cost[t] = separating_cost[t] = inf;
+          pos[t] = _mm_setzero_ps();
+          nl[t] = nr[t] = zero;
+        }
+        continue;
+      }
+      const int u = (k + 1) % 3, v = (k + 2) % 3;
+      const double eu = double(cell.hi[u]) - cell.lo[u], ev = double(cell.hi[v]) - cell.lo[v];
+      const __m128 cap = _mm_set1_ps(float(eu * ev)), perim = _mm_set1_ps(float(eu + ev));
+      const __m128 lo4 = _mm_set1_ps(lo), hi4 = _mm_set1_ps(hi);
+      pos[2 * k] = planes[k];
+      nl[2 * k] = _mm_load_si128(reinterpret_cast<const __m128i*>(counts.left[k]));
+      nr[2 * k] = _mm_load_si128(reinterpret_cast<const __m128i*>(counts.right[k]));
+      pos[2 * k + 1] = _mm_setr_ps(float_below(counts.bounds.lo[k]), float_above(counts.bounds.hi[k]), hi, hi);
+      nl[2 * k + 1] = _mm_and_si128(n_lanes, _mm_setr_epi32(0, -1, 0, 0));
+      nr[2 * k + 1] = _mm_and_si128(n_lanes, _mm_setr_epi32(-1, 0, 0, 0));
+      // Equal neighbouring planes count once (the first); the bound planes differ.
+      const __m128 before[2] = {
+          _mm_move_ss(_mm_castsi128_ps(_mm_slli_si128(_mm_castps_si128(planes[k]), 4)), _mm_set_ss(lo)),
+          _mm_castsi128_ps(_mm_set1_epi32(-1))};  // NaN: equal to nothing
+      for (int t = 2 * k; t < 2 * k + 2; ++t) {
+        const __m128 p = pos[t];
+        const __m128i l = nl[t], r = nr[t];
+        const __m128 inside =
+            _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(p, lo4), _mm_cmplt_ps(p, hi4)), _mm_cmpneq_ps(p, before[t - 2 * k]));
+        const __m128 over = _mm_castsi128_ps(_mm_cmpgt_epi32(_mm_xor_si128(_mm_add_epi32(l, r), sign), max_biased));
+        const __m128 separating = _mm_castsi128_ps(_mm_and_si128(_mm_cmplt_epi32(_mm_xor_si128(l, sign), n_biased),
+                                                                 _mm_cmplt_epi32(_mm_xor_si128(r, sign), n_biased)));
+        const __m128 empty = _mm_castsi128_ps(_mm_or_si128(_mm_cmpeq_epi32(l, zero), _mm_cmpeq_epi32(r, zero)));
+        const __m128 area_left = _mm_add_ps(cap, _mm_mul_ps(_mm_sub_ps(p, lo4), perim));
+        const __m128 area_right = _mm_add_ps(cap, _mm_mul_ps(_mm_sub_ps(hi4, p), perim));
+        __m128 c = _mm_add_ps(kt, _mm_mul_ps(k_area, _mm_add_ps(_mm_mul_ps(area_left, _mm_cvtepi32_ps(l)),
+                                                                 _mm_mul_ps(area_right, _mm_cvtepi32_ps(r)))));
+        c = _mm_or_ps(_mm_and_ps(empty, _mm_mul_ps(c, bonus)), _mm_andnot_ps(empty, c));
+        const __m128 valid = _mm_andnot_ps(over, inside), valid_separating = _mm_and_ps(valid, separating);
+        cost[t] = _mm_or_ps(_mm_and_ps(valid, c), _mm_andnot_ps(valid, inf));
+        separating_cost[t] = _mm_or_ps(_mm_and_ps(valid_separating, c), _mm_andnot_ps(valid_separating, inf));
+        over_budget |= _mm_movemask_ps(_mm_and_ps(_mm_and_ps(inside, over), separating));
+      }
     }
-    return search.found();
+    SplitCandidates found;
+    found.separating_over_budget = over_budget != 0;
+    // The first candidate of the least cost, in the order above.
+    auto cheapest = [&](const __m128 (&costs)[6], SplitChoice& choice) {
+      __m128 m = costs[0];
+      for (int t = 1; t < 6; ++t) m = _mm_min_ps(m, costs[t]);
+      m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
+      m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+      const float least = _mm_cvtss_f32(m);
+      if (!(least < std::numeric_limits<float>::infinity())) return;
+      for (int t = 0; t < 6; ++t) {
+        const int lanes = _mm_movemask_ps(_mm_cmpeq_ps(costs[t], m));
+        if (!lanes) continue;
+        const int lane = __builtin_ctz(unsigned(lanes));
+        alignas(16) float p[4];
+        alignas(16) uint32_t l[4], r[4];
+        _mm_store_ps(p, pos[t]);
+        _mm_store_si128(reinterpret_cast<__m128i*>(l), nl[t]);
+        _mm_store_si128(reinterpret_cast<__m128i*>(r), nr[t]);
+        choice = SplitChoice{true, uint32_t(t / 2), p[lane], double(least), l[lane], r[lane]};
+        return;
+      }
+    };
+    cheapest(cost, found.best);
+    cheapest(separating_cost, found.separating);
+    return found;
   }
 #endif
 
