@@ -44,8 +44,8 @@ SpatialOrder spatial_order(const TriangleVertices* tris, std::vector<Ref>& refs,
     const float extent = bounds.hi[a] - bounds.lo[a];
     scale[a] = extent > 0 ? kCells / extent : 0.0f;
   }
-  // Keys: the code in the high half, the position in refs in the low half (arrays
-  // without initialisation: every element is written before it is read).
+  // Keys: the code in the high half, the triangle in the low half (arrays without
+  // initialisation: every element is written before it is read).
   std::unique_ptr<uint64_t[]> keys(new uint64_t[n]), spare(new uint64_t[n]);
   parallel_chunks(n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
@@ -55,10 +55,10 @@ SpatialOrder spatial_order(const TriangleVertices* tris, std::vector<Ref>& refs,
         const uint32_t cell = q <= 0.0f ? 0u : q >= kCells - 1.0f ? (1u << kBitsPerAxis) - 1 : uint32_t(q);
         code |= kSpread[cell] << a;
       }
-      keys[i] = (uint64_t(code) << 32) | uint64_t(i);
+      keys[i] = (uint64_t(code) << 32) | uint64_t(refs[i].prim);
     }
   });
-  // LSD radix sort on the code (stable: equal codes keep the input order).
+  // LSD radix sort on the code (stable: equal codes keep the references' order).
   for (int shift = 32; shift < 32 + kCodeBits; shift += kRadixBits) {
     std::array<uint32_t, 1u << kRadixBits> offset{};
     constexpr uint64_t mask = (1u << kRadixBits) - 1;
@@ -76,16 +76,17 @@ SpatialOrder spatial_order(const TriangleVertices* tris, std::vector<Ref>& refs,
   SpatialOrder order;
   order.tris.reset(new TriangleVertices[n]);
   order.input_index.reset(new uint32_t[n]);
-  std::vector<Ref> sorted(n);
+  // The references are the root's: each one its triangle's bounds (finite, or it
+  // would not be there), so they are written over in place from the sorted copy.
   parallel_chunks(n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
-      const Ref& r = refs[uint32_t(keys[i])];
-      order.tris[i] = tris[r.prim];
-      order.input_index[i] = r.prim;
-      sorted[i] = Ref{r.box, uint32_t(i)};
+      const uint32_t prim = uint32_t(keys[i]);
+      order.tris[i] = tris[prim];
+      order.input_index[i] = prim;
+      refs[i].prim = uint32_t(i);
+      finite_triangle_bounds(order.tris[i], refs[i].box);
     }
   });
-  refs.swap(sorted);
   return order;
 }
 

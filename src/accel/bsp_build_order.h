@@ -23,9 +23,9 @@ struct SpatialOrder {
   std::unique_ptr<uint32_t[]> input_index;   // input_index[i]: the input triangle of tris[i]
 };
 
-// Reorders refs (over the input triangles `tris`, within `bounds`) by the Morton code
-// of their boxes' centres, stable for equal codes; their prim fields become indices
-// into the returned copy.
+// Reorders the root's references (refs: each the bounds of input triangle `prim` of
+// `tris`, all within `bounds`) by the Morton code of their boxes' centres, stable for
+// equal codes; their prim fields become indices into the returned copy.
 SpatialOrder spatial_order(const TriangleVertices* tris, std::vector<Ref>& refs, const Box3& bounds);
 
 // Maps the references of a tree built over order.tris back to input triangles.

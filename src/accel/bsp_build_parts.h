@@ -23,6 +23,21 @@ struct Ref {
   uint32_t prim;
 };
 
+// The bounds of a triangle; false when a coordinate is not finite (x * 0 is 0 for a
+// finite x and NaN for an infinite or NaN one: one test for all nine).
+inline bool finite_triangle_bounds(const TriangleVertices& t, Box3& b) {
+  const float* v[3] = {t.v0, t.v1, t.v2};
+  float zero = 0.0f;
+  for (int a = 0; a < 3; ++a) {
+    const float x = v[0][a], y = v[1][a], z = v[2][a];
+    zero += x * 0.0f + y * 0.0f + z * 0.0f;
+    const float lo = x < y ? x : y, hi = x > y ? x : y;
+    b.lo[a] = z < lo ? z : lo;
+    b.hi[a] = z > hi ? z : hi;
+  }
+  return zero == 0.0f;
+}
+
 // A (sub)tree in the final layout: nodes[0] its root, nodes[1] padding, pairs from 2.
 struct Output {
   AlignedVector<BspNode> nodes;

@@ -34,21 +34,6 @@ int build_threads() {
                        int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
 }
 
-// The bounds of a triangle; false when a coordinate is not finite (x * 0 is 0 for a
-// finite x and NaN for an infinite or NaN one: one test for all nine).
-bool finite_triangle_bounds(const TriangleVertices& t, Box3& b) {
-  const float* v[3] = {t.v0, t.v1, t.v2};
-  float zero = 0.0f;
-  for (int a = 0; a < 3; ++a) {
-    const float x = v[0][a], y = v[1][a], z = v[2][a];
-    zero += x * 0.0f + y * 0.0f + z * 0.0f;
-    const float lo = x < y ? x : y, hi = x > y ? x : y;
-    b.lo[a] = z < lo ? z : lo;
-    b.hi[a] = z > hi ? z : hi;
-  }
-  return zero == 0.0f;
-}
-
 BspTree build_tree(const TriangleVertices* tris, const Box3* boxes, uint32_t count, const BspBuildSettings& settings,
                    BspBuildStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -62,7 +47,7 @@ BspTree build_tree(const TriangleVertices* tris, const Box3* boxes, uint32_t cou
     for (uint32_t i = begin; i < end; ++i) {
       Box3 b;
       if (tris) {
-        if (!finite_triangle_bounds(tris[i], b)) continue;
+        if (!bsp_build::finite_triangle_bounds(tris[i], b)) continue;
       } else {
         b = boxes[i];
         if (!box_is_valid(b) || !box_is_finite(b)) continue;

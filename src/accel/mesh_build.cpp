@@ -50,39 +50,30 @@ bool make_projection_triangle(const float a[3], const float b[3], const float c[
 
 namespace {
 
-// The records of triangles [begin, end) that are not degenerate, in order.
-struct RecordChunk {
-  std::vector<TriangleVertices> vertices;
-  std::vector<uint32_t> primitive_ids;
-  uint32_t degenerate = 0;
-};
-
-void make_records(const MeshInput& input, std::size_t begin, std::size_t end, RecordChunk& out) {
+// Writes the records of the triangles [begin, end) that are not degenerate, in order,
+// to vertices and primitive_ids from index begin on; returns how many.
+std::size_t make_records(const MeshInput& input, std::size_t begin, std::size_t end, TriangleVertices* vertices,
+                         uint32_t* primitive_ids) {
   const auto* vbytes = reinterpret_cast<const unsigned char*>(input.vertices);
   const auto* ibytes = reinterpret_cast<const unsigned char*>(input.indices);
   const std::size_t vstride = input.vertex_stride_bytes ? input.vertex_stride_bytes : 12;
   const std::size_t istride = input.index_stride_bytes ? input.index_stride_bytes : 12;
-  out.vertices.reserve(end - begin);
-  out.primitive_ids.reserve(end - begin);
+  std::size_t kept = begin;
   for (std::size_t i = begin; i < end; ++i) {
     uint32_t idx[3];
     std::memcpy(idx, ibytes + i * istride, sizeof idx);
-    if (idx[0] == idx[1] || idx[1] == idx[2] || idx[0] == idx[2]) {
-      ++out.degenerate;
-      continue;
-    }
+    if (idx[0] == idx[1] || idx[1] == idx[2] || idx[0] == idx[2]) continue;
     TriangleVertices tv;
     std::memcpy(tv.v0, vbytes + idx[0] * vstride, 12);
     std::memcpy(tv.v1, vbytes + idx[1] * vstride, 12);
     std::memcpy(tv.v2, vbytes + idx[2] * vstride, 12);
     ProjectionTriangle pt;  // decides degeneracy for both tests; kept only on demand
-    if (!make_projection_triangle(tv.v0, tv.v1, tv.v2, &pt)) {
-      ++out.degenerate;
-      continue;
-    }
-    out.vertices.push_back(tv);
-    out.primitive_ids.push_back(uint32_t(i));
+    if (!make_projection_triangle(tv.v0, tv.v1, tv.v2, &pt)) continue;
+    vertices[kept] = tv;
+    primitive_ids[kept] = uint32_t(i);
+    ++kept;
   }
+  return kept - begin;
 }
 
 // Triangles per chunk of the parallel record pass (the chunks are concatenated in
@@ -96,27 +87,32 @@ std::shared_ptr<MeshAccel> build_mesh_accel(const MeshInput& input, const BspBui
   auto mesh = std::make_shared<MeshAccel>();
   const std::size_t n = input.triangle_count;
   mesh->triangle_count = uint32_t(n);
+  // Each chunk writes its records where its triangles are, then the chunks close up in
+  // order (no second copy of the records).
   const std::size_t chunks = (n + kRecordChunk - 1) / kRecordChunk;
-  std::vector<RecordChunk> parts(chunks);
+  mesh->vertices.resize(n);
+  mesh->primitive_ids.resize(n);
+  std::vector<std::size_t> kept_in(chunks);
   tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
-    make_records(input, c * kRecordChunk, std::min(n, (c + 1) * kRecordChunk), parts[c]);
+    kept_in[c] = make_records(input, c * kRecordChunk, std::min(n, (c + 1) * kRecordChunk), mesh->vertices.data(),
+                              mesh->primitive_ids.data());
   });
   std::size_t kept = 0;
-  uint32_t degenerate = 0;
-  for (const RecordChunk& part : parts) {
-    kept += part.vertices.size();
-    degenerate += part.degenerate;
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const std::size_t from = c * kRecordChunk;
+    if (kept != from) {
+      std::memmove(mesh->vertices.data() + kept, mesh->vertices.data() + from, kept_in[c] * sizeof(TriangleVertices));
+      std::memmove(mesh->primitive_ids.data() + kept, mesh->primitive_ids.data() + from, kept_in[c] * sizeof(uint32_t));
+    }
+    kept += kept_in[c];
   }
+  const uint32_t degenerate = uint32_t(n - kept);
   mesh->vertices.resize(kept);
   mesh->primitive_ids.resize(kept);
-  std::vector<std::size_t> offset(chunks + 1, 0);
-  for (std::size_t c = 0; c < chunks; ++c) offset[c + 1] = offset[c] + parts[c].vertices.size();
-  tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
-    RecordChunk& part = parts[c];
-    std::copy(part.vertices.begin(), part.vertices.end(), mesh->vertices.begin() + offset[c]);
-    std::copy(part.primitive_ids.begin(), part.primitive_ids.end(), mesh->primitive_ids.begin() + offset[c]);
-    part = RecordChunk{};
-  });
+  if (degenerate > 0) {  // the records hold what they need, not the input's count
+    mesh->vertices.shrink_to_fit();
+    mesh->primitive_ids.shrink_to_fit();
+  }
   mesh->degenerate_count = degenerate;
   if (degenerate == 0) mesh->primitive_ids = {};  // the identity: caller_index() needs no table
   mesh->tree = build_bsp_triangles(mesh->vertices.data(), uint32_t(mesh->vertices.size()), settings);
