@@ -1047,16 +1047,6 @@ int main(int argc, char** argv) {
   if (!widest) widest = device_for("sse4");
   CorayDeviceSlot* dev16 = device_for("avx512") ? device_for("avx512") : device_for("avx2");
 
-#ifdef CORAY_HAVE_EMBREE
-  RTCDevice edevice = nullptr;
-  RTCScene emesh = nullptr;
-  if (use_embree) {
-    edevice = rtcNewDevice(nullptr);
-    rtcSetDeviceErrorFunction(edevice, embree_error_callback, nullptr);
-    emesh = embree_mesh_scene(edevice, mesh, true);
-  }
-#endif
-
   // ---- build times
   CsvFile build_csv(opt.out + "/build.csv", "item,scene,engine,threads,seconds,triangles,bytes,bytes_per_triangle,note");
   std::map<std::string, double> build_best;  // "engine/threads" -> best bunny build seconds
@@ -1131,6 +1121,19 @@ int main(int argc, char** argv) {
       build_best["embree/" + std::to_string(threads)] = best;
       rtcReleaseDevice(dev);
     }
+  }
+#endif
+
+#ifdef CORAY_HAVE_EMBREE
+  // The tracing device is made after the build times: while a device of all threads
+  // exists, a later "threads=1" device builds on all of them too (its one-thread build
+  // time was the two-thread one, with twice the CPU time).
+  RTCDevice edevice = nullptr;
+  RTCScene emesh = nullptr;
+  if (use_embree) {
+    edevice = rtcNewDevice(nullptr);
+    rtcSetDeviceErrorFunction(edevice, embree_error_callback, nullptr);
+    emesh = embree_mesh_scene(edevice, mesh, true);
   }
 #endif
 
