@@ -22,7 +22,7 @@ namespace {
 using bsp_build::Ref;
 
 // Primitives per chunk of the parallel pass that gathers the root's references.
-constexpr std::size_t kRootChunk = 65536;
+constexpr std::size_t kRootChunk = 8192;
 
 // Meshes of at least this many triangles are built in spatial order (bsp_build_order.h);
 // smaller ones stay in cache whatever their order.

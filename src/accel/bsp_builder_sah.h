@@ -25,7 +25,10 @@
 // Layout: see bsp_node.h. nodes[0] is the root; when the root is split, nodes[1] is
 // padding (an empty leaf that no inner node points to) and every child pair starts
 // at an even index. Large nodes and subtrees are built in parallel with oneTBB; the
-// result is the same for any number of threads.
+// result is the same for any number of threads. Builds that clip (kMedium, kHigh) of
+// 4096 triangles or more run over a copy of the triangles in Morton order
+// (bsp_build_order.h): the nodes are those of any input order, and a leaf lists its
+// triangles in that spatial order.
 #pragma once
 #include <cstdint>
 

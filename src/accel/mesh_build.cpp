@@ -78,7 +78,7 @@ std::size_t make_records(const MeshInput& input, std::size_t begin, std::size_t 
 
 // Triangles per chunk of the parallel record pass (the chunks are concatenated in
 // order, so the records do not depend on the thread count).
-constexpr std::size_t kRecordChunk = 65536;
+constexpr std::size_t kRecordChunk = 8192;
 
 }  // namespace
 
