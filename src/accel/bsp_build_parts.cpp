@@ -37,41 +37,15 @@ void SplitSearch::consider_planes(const float* pos, const uint32_t* nl, const ui
   for (int j = 0; j < count; ++j)
     if (pos[j] != pos[j - 1]) consider(pos[j], nl[j], nr[j]);
 #else
-  // cost = kt + 2 ki / A ((cap + (p - lo) perim) nl + (cap + (hi - p) perim) nr), the
-  // empty bonus where a side is empty; planes outside (lo, hi), repeated or over the
-  // budget are left out as in consider().
   alignas(16) float costs[4], separating_costs[4];
-  const __m128 lo = _mm_set1_ps(lo_), hi = _mm_set1_ps(hi_), cap = _mm_set1_ps(float(cap_));
-  const __m128 perim = _mm_set1_ps(float(perim_)), kt = _mm_set1_ps(float(kt_));
-  const __m128 k_area = _mm_set1_ps(float(2.0 * ki_ * inv_area_)), bonus = _mm_set1_ps(float(bonus_));
-  const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
-  // Unsigned comparisons through the sign bit (references per node < 2^30, sums < 2^31).
-  const __m128i sign = _mm_set1_epi32(int32_t(0x80000000u));
-  const uint32_t max_child = max_child_refs_ < 0xffffffffull ? uint32_t(max_child_refs_) : 0xffffffffu;
-  const __m128i max_total = _mm_xor_si128(_mm_set1_epi32(int32_t(max_child)), sign);
-  const __m128i node_refs = _mm_xor_si128(_mm_set1_epi32(int32_t(uint32_t(n_))), sign);
-  const __m128i zero = _mm_setzero_si128();
+  const PlaneCosts4 plane_costs(lo_, hi_, cap_, perim_, float(kt_), 2.0 * ki_ * inv_area_, float(bonus_),
+                                max_child_refs_, n_);
   int over_budget = 0;
   for (int j = 0; j < count; j += 4) {
-    const __m128 p = _mm_loadu_ps(pos + j), before = _mm_loadu_ps(pos + j - 1);
-    const __m128i l = _mm_loadu_si128(reinterpret_cast<const __m128i*>(nl + j));
-    const __m128i r = _mm_loadu_si128(reinterpret_cast<const __m128i*>(nr + j));
-    const __m128 inside = _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(p, lo), _mm_cmplt_ps(p, hi)), _mm_cmpneq_ps(p, before));
-    const __m128 over = _mm_castsi128_ps(_mm_cmpgt_epi32(_mm_xor_si128(_mm_add_epi32(l, r), sign), max_total));
-    const __m128 separating = _mm_castsi128_ps(_mm_and_si128(_mm_cmplt_epi32(_mm_xor_si128(l, sign), node_refs),
-                                                             _mm_cmplt_epi32(_mm_xor_si128(r, sign), node_refs)));
-    const __m128 empty = _mm_castsi128_ps(_mm_or_si128(_mm_cmpeq_epi32(l, zero), _mm_cmpeq_epi32(r, zero)));
-    const __m128 area_left = _mm_add_ps(cap, _mm_mul_ps(_mm_sub_ps(p, lo), perim));
-    const __m128 area_right = _mm_add_ps(cap, _mm_mul_ps(_mm_sub_ps(hi, p), perim));
-    // Counts below 2^30 convert exactly enough through the signed conversion.
-    __m128 cost = _mm_add_ps(kt, _mm_mul_ps(k_area, _mm_add_ps(_mm_mul_ps(area_left, _mm_cvtepi32_ps(l)),
-                                                                _mm_mul_ps(area_right, _mm_cvtepi32_ps(r)))));
-    cost = _mm_or_ps(_mm_and_ps(empty, _mm_mul_ps(cost, bonus)), _mm_andnot_ps(empty, cost));
-    const __m128 valid = _mm_andnot_ps(over, inside);
-    const __m128 valid_cost = _mm_or_ps(_mm_and_ps(valid, cost), _mm_andnot_ps(valid, inf));
-    const __m128 valid_separating = _mm_and_ps(valid, separating);
-    const __m128 separating_cost = _mm_or_ps(_mm_and_ps(valid_separating, cost), _mm_andnot_ps(valid_separating, inf));
-    over_budget |= _mm_movemask_ps(_mm_and_ps(_mm_and_ps(inside, over), separating));
+    __m128 valid_cost, separating_cost;
+    plane_costs(_mm_loadu_ps(pos + j), _mm_loadu_ps(pos + j - 1),
+                _mm_loadu_si128(reinterpret_cast<const __m128i*>(nl + j)),
+                _mm_loadu_si128(reinterpret_cast<const __m128i*>(nr + j)), valid_cost, separating_cost, over_budget);
     // Most steps find nothing cheaper: test all four planes at once first.
     if (!_mm_movemask_ps(_mm_or_ps(_mm_cmplt_ps(valid_cost, _mm_set1_ps(float(found_.best.cost))),
                                    _mm_cmplt_ps(separating_cost, _mm_set1_ps(float(found_.separating.cost))))))

@@ -11,6 +11,10 @@
 
 #include <tbb/parallel_invoke.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "accel/bsp_builder_sah.h"
 #include "accel/bsp_tree.h"
 #include "math/box3.h"
@@ -131,6 +135,52 @@ struct SplitCandidates {
   SplitChoice best, separating;
   bool separating_over_budget = false;
 };
+
+#if defined(__SSE2__)
+// The SAH cost of four candidate planes of one axis in float SSE, by SplitSearch's
+// rules: cost = kt + 2 ki / A ((cap + (p - lo) perim) nl + (cap + (hi - p) perim) nr),
+// times the empty bonus where a side is empty; planes outside (lo, hi), equal to the
+// plane before them or over the budget get an infinite cost (and an infinite
+// separating cost, which only planes sending fewer than the node's n references to
+// each side have).
+struct PlaneCosts4 {
+  __m128 lo, hi, cap, perim;  // the axis: the cell's extent, the cross-section's area and half-perimeter
+  __m128 kt, k_area, bonus;   // traversal cost, 2 ki / A, empty bonus
+  __m128i max_total, n;       // the budget's limit on nl + nr and the node's n, biased by the sign bit
+
+  PlaneCosts4(float lo_, float hi_, double cap_, double perim_, float kt_, double k_area_, float bonus_,
+              uint64_t max_child, uint64_t n_)
+      : lo(_mm_set1_ps(lo_)), hi(_mm_set1_ps(hi_)), cap(_mm_set1_ps(float(cap_))), perim(_mm_set1_ps(float(perim_))),
+        kt(_mm_set1_ps(kt_)), k_area(_mm_set1_ps(float(k_area_))), bonus(_mm_set1_ps(bonus_)),
+        max_total(biased(max_child < 0xffffffffull ? uint32_t(max_child) : 0xffffffffu)), n(biased(uint32_t(n_))) {}
+
+  // Planes p (before: the plane before each), nl = l, nr = r; over_budget gets a bit for
+  // each separating plane the budget left out.
+  void operator()(__m128 p, __m128 before, __m128i l, __m128i r, __m128& cost, __m128& separating_cost,
+                  int& over_budget) const {
+    const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+    const __m128i sign = _mm_set1_epi32(int32_t(0x80000000u)), zero = _mm_setzero_si128();
+    const __m128 inside = _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(p, lo), _mm_cmplt_ps(p, hi)), _mm_cmpneq_ps(p, before));
+    const __m128 over = _mm_castsi128_ps(_mm_cmpgt_epi32(_mm_xor_si128(_mm_add_epi32(l, r), sign), max_total));
+    const __m128 separating = _mm_castsi128_ps(
+        _mm_and_si128(_mm_cmplt_epi32(_mm_xor_si128(l, sign), n), _mm_cmplt_epi32(_mm_xor_si128(r, sign), n)));
+    const __m128 empty = _mm_castsi128_ps(_mm_or_si128(_mm_cmpeq_epi32(l, zero), _mm_cmpeq_epi32(r, zero)));
+    const __m128 area_left = _mm_add_ps(cap, _mm_mul_ps(_mm_sub_ps(p, lo), perim));
+    const __m128 area_right = _mm_add_ps(cap, _mm_mul_ps(_mm_sub_ps(hi, p), perim));
+    // Counts below 2^30 convert exactly enough through the signed conversion.
+    __m128 c = _mm_add_ps(kt, _mm_mul_ps(k_area, _mm_add_ps(_mm_mul_ps(area_left, _mm_cvtepi32_ps(l)),
+                                                             _mm_mul_ps(area_right, _mm_cvtepi32_ps(r)))));
+    c = _mm_or_ps(_mm_and_ps(empty, _mm_mul_ps(c, bonus)), _mm_andnot_ps(empty, c));
+    const __m128 valid = _mm_andnot_ps(over, inside), valid_separating = _mm_and_ps(valid, separating);
+    cost = _mm_or_ps(_mm_and_ps(valid, c), _mm_andnot_ps(valid, inf));
+    separating_cost = _mm_or_ps(_mm_and_ps(valid_separating, c), _mm_andnot_ps(valid_separating, inf));
+    over_budget |= _mm_movemask_ps(_mm_and_ps(_mm_and_ps(inside, over), separating));
+  }
+
+ private:
+  static __m128i biased(uint32_t x) { return _mm_set1_epi32(int32_t(x ^ 0x80000000u)); }
+};
+#endif
 
 // The SAH cost of the candidate planes of one cell, keeping the cheapest: each
 // plane with nl references on its left and nr on its right costs

@@ -412,14 +412,8 @@ class BinnedBuilder {
                                    const __m128 (&planes)[3], const NodeCounts& counts) const {
     const BspBuildSettings& st = c_.settings;
     const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
-    const __m128 kt = _mm_set1_ps(st.traversal_cost), bonus = _mm_set1_ps(st.empty_bonus);
-    const __m128 k_area = _mm_set1_ps(float(2.0 * double(st.intersection_cost) / area));
-    // Unsigned comparisons through the sign bit (counts below 2^31).
-    const __m128i sign = _mm_set1_epi32(int32_t(0x80000000u)), zero = _mm_setzero_si128();
-    const uint32_t max_total = max_child < 0xffffffffull ? uint32_t(max_child) : 0xffffffffu;
-    const __m128i max_biased = _mm_xor_si128(_mm_set1_epi32(int32_t(max_total)), sign);
-    const __m128i n_biased = _mm_xor_si128(_mm_set1_epi32(int32_t(n)), sign);
-    const __m128i n_lanes = _mm_set1_epi32(int32_t(n));
+    const __m128i zero = _mm_setzero_si128(), n_lanes = _mm_set1_epi32(int32_t(n));
+    const double k_area = 2.0 * double(st.intersection_cost) / area;
     // Candidates 2k (the three planes of axis k; lane 3 the cell's hi, never inside)
     // and 2k + 1 (below and above the bounds; lanes 2, 3 the cell's hi): cost, cost as
     // a separating plane, position and counts; an infinite cost where not valid.
@@ -438,8 +432,7 @@ class BinnedBuilder {
       }
       const int u = (k + 1) % 3, v = (k + 2) % 3;
       const double eu = double(cell.hi[u]) - cell.lo[u], ev = double(cell.hi[v]) - cell.lo[v];
-      const __m128 cap = _mm_set1_ps(float(eu * ev)), perim = _mm_set1_ps(float(eu + ev));
-      const __m128 lo4 = _mm_set1_ps(lo), hi4 = _mm_set1_ps(hi);
+      const PlaneCosts4 plane_costs(lo, hi, eu * ev, eu + ev, st.traversal_cost, k_area, st.empty_bonus, max_child, n);
       pos[2 * k] = planes[k];
       nl[2 * k] = _mm_load_si128(reinterpret_cast<const __m128i*>(counts.left[k]));
       nr[2 * k] = _mm_load_si128(reinterpret_cast<const __m128i*>(counts.right[k]));
@@ -450,25 +443,8 @@ class BinnedBuilder {
       const __m128 before[2] = {
           _mm_move_ss(_mm_castsi128_ps(_mm_slli_si128(_mm_castps_si128(planes[k]), 4)), _mm_set_ss(lo)),
           _mm_castsi128_ps(_mm_set1_epi32(-1))};  // NaN: equal to nothing
-      for (int t = 2 * k; t < 2 * k + 2; ++t) {
-        const __m128 p = pos[t];
-        const __m128i l = nl[t], r = nr[t];
-        const __m128 inside =
-            _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(p, lo4), _mm_cmplt_ps(p, hi4)), _mm_cmpneq_ps(p, before[t - 2 * k]));
-        const __m128 over = _mm_castsi128_ps(_mm_cmpgt_epi32(_mm_xor_si128(_mm_add_epi32(l, r), sign), max_biased));
-        const __m128 separating = _mm_castsi128_ps(_mm_and_si128(_mm_cmplt_epi32(_mm_xor_si128(l, sign), n_biased),
-                                                                 _mm_cmplt_epi32(_mm_xor_si128(r, sign), n_biased)));
-        const __m128 empty = _mm_castsi128_ps(_mm_or_si128(_mm_cmpeq_epi32(l, zero), _mm_cmpeq_epi32(r, zero)));
-        const __m128 area_left = _mm_add_ps(cap, _mm_mul_ps(_mm_sub_ps(p, lo4), perim));
-        const __m128 area_right = _mm_add_ps(cap, _mm_mul_ps(_mm_sub_ps(hi4, p), perim));
-        __m128 c = _mm_add_ps(kt, _mm_mul_ps(k_area, _mm_add_ps(_mm_mul_ps(area_left, _mm_cvtepi32_ps(l)),
-                                                                 _mm_mul_ps(area_right, _mm_cvtepi32_ps(r)))));
-        c = _mm_or_ps(_mm_and_ps(empty, _mm_mul_ps(c, bonus)), _mm_andnot_ps(empty, c));
-        const __m128 valid = _mm_andnot_ps(over, inside), valid_separating = _mm_and_ps(valid, separating);
-        cost[t] = _mm_or_ps(_mm_and_ps(valid, c), _mm_andnot_ps(valid, inf));
-        separating_cost[t] = _mm_or_ps(_mm_and_ps(valid_separating, c), _mm_andnot_ps(valid_separating, inf));
-        over_budget |= _mm_movemask_ps(_mm_and_ps(_mm_and_ps(inside, over), separating));
-      }
+      for (int t = 2 * k; t < 2 * k + 2; ++t)
+        plane_costs(pos[t], before[t - 2 * k], nl[t], nr[t], cost[t], separating_cost[t], over_budget);
     }
     SplitCandidates found;
     found.separating_over_budget = over_budget != 0;
