@@ -172,26 +172,36 @@ class BinnedBuilder {
       return;
     }
     const uint32_t pair = add_inner(out, node_index, split.axis, split.pos);
-    const bool parallel = c_.threads && n >= kParallelRefs;
-    if (parallel)
-      std::vector<Ref>().swap(refs);  // free the parent's references before the subtrees
-    else
-      pool.give(std::move(refs));
-
     const std::size_t total = child[0].size() + child[1].size();
     const NodeState states[2] = {child_state(state, n, child[0].size(), total),
                                  child_state(state, n, child[1].size(), total)};
-    build_pair(out, pair, parallel, [&](int side, Output& o, uint32_t index) {
-      if (!parallel) return build(std::move(child[side]), cells[side], states[side], o, index, pool);
+    if (c_.threads && n >= kParallelRefs) {
+      std::vector<Ref>().swap(refs);  // free the parent's references before the subtrees
+      build_in_parallel(child, cells, states, out, pair);
+      return;
+    }
+    pool.give(std::move(refs));
+    build(std::move(child[0]), cells[0], states[0], out, pair, pool);
+    build(std::move(child[1]), cells[1], states[1], out, pair + 1, pool);
+  }
+
+ private:
+  // The children of a large node as two tasks (build_pair: each into its own output,
+  // spliced in order). Out of line, like find_split, so that the tasks' state is not
+  // part of build()'s recursive frame.
+  [[gnu::noinline]] void build_in_parallel(std::vector<Ref> (&child)[2], const Box3 (&cells)[2],
+                                           const NodeState (&states)[2], Output& out, uint32_t pair) const {
+    build_pair(out, pair, true, [&](int side, Output& o, uint32_t index) {
       RefPool own;  // a task of its own: its own pool
       build(std::move(child[side]), cells[side], states[side], o, index, own);
     });
   }
 
- private:
   // The split candidates of a node; counts receives what was counted. recount_axis
   // >= 0: counts holds this node's counts but for that axis (an empty cut's child).
-  SplitCandidates find_split(const std::vector<Ref>& refs, const Box3& cell, uint64_t max_child, NodeCounts& counts,
+  // Out of line: inlined, its scratch (bins, planes, costs) made every level of the
+  // recursive build() a 5 kB frame, most of a node's work touching fresh stack.
+  [[gnu::noinline]] SplitCandidates find_split(const std::vector<Ref>& refs, const Box3& cell, uint64_t max_child, NodeCounts& counts,
                              int recount_axis, uint64_t& work) const {
     const std::size_t n = refs.size();
     const int bin_count = bins_for(n);
@@ -477,8 +487,8 @@ class BinnedBuilder {
 
   // The references of each child (closed cells: a reference touching the plane goes
   // to both, clipped to each), in the parent's order.
-  void partition(const std::vector<Ref>& refs, const Box3& cell, const Box3 (&cells)[2], uint32_t k, float p,
-                 std::vector<Ref> (&child)[2]) const {
+  void partition(const std::vector<Ref>& refs, const Box3& cell, const Box3 (&cells)[2], uint32_t k,
+                                   float p, std::vector<Ref> (&child)[2]) const {
 #if defined(__SSE2__)
     // child_boxes of the binned builds in SSE, inline (the vectors are the boxes, with
     // no stores and loads between the steps): the same floats.
