@@ -247,17 +247,15 @@ void child_boxes(const Context& c, const Ref& r, const Box3& cell, const Box3 (&
   // primary rays about 1.5% slower; in float 10% fewer instructions again).
   if (!c.clip_to_cell) {
 #if defined(__SSE2__)
-    // Both sides intersected: an invalid box stays invalid.
-    __m128 lo[2], hi[2];
-    split_triangle_bounds(c.tris[r.prim], k, p, lo, hi);
+    // The binned partition's own form (split_reference); an invalid side stays invalid.
+    __m128 cell_lo[2], cell_hi[2], lo[2], hi[2];
+    cell_vectors(cells, cell_lo, cell_hi);
+    split_reference(c.tris[r.prim], r.box.lo, r.box.hi, cell_lo, cell_hi, k, p, lo, hi);
     for (int side = 0; side < 2; ++side) {
       alignas(16) float l[4], h[4];
       _mm_store_ps(l, lo[side]);
       _mm_store_ps(h, hi[side]);
-      for (int a = 0; a < 3; ++a) {
-        out[side].lo[a] = out[side].lo[a] > l[a] ? out[side].lo[a] : l[a];
-        out[side].hi[a] = out[side].hi[a] < h[a] ? out[side].hi[a] : h[a];
-      }
+      out[side] = Box3{{l[0], l[1], l[2]}, {h[0], h[1], h[2]}};
     }
 #else
     Box3 parts[2];

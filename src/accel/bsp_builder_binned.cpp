@@ -201,8 +201,8 @@ class BinnedBuilder {
   // >= 0: counts holds this node's counts but for that axis (an empty cut's child).
   // Out of line: inlined, its scratch (bins, planes, costs) made every level of the
   // recursive build() a 5 kB frame, most of a node's work touching fresh stack.
-  [[gnu::noinline]] SplitCandidates find_split(const std::vector<Ref>& refs, const Box3& cell, uint64_t max_child, NodeCounts& counts,
-                             int recount_axis, uint64_t& work) const {
+  [[gnu::noinline]] SplitCandidates find_split(const std::vector<Ref>& refs, const Box3& cell, uint64_t max_child,
+                                               NodeCounts& counts, int recount_axis, uint64_t& work) const {
     const std::size_t n = refs.size();
     const int bin_count = bins_for(n);
 #if defined(__SSE2__)
@@ -487,15 +487,14 @@ class BinnedBuilder {
 
   // The references of each child (closed cells: a reference touching the plane goes
   // to both, clipped to each), in the parent's order.
-  void partition(const std::vector<Ref>& refs, const Box3& cell, const Box3 (&cells)[2], uint32_t k,
-                                   float p, std::vector<Ref> (&child)[2]) const {
+  void partition(const std::vector<Ref>& refs, const Box3& cell, const Box3 (&cells)[2], uint32_t k, float p,
+                 std::vector<Ref> (&child)[2]) const {
 #if defined(__SSE2__)
-    // child_boxes of the binned builds in SSE, inline (the vectors are the boxes, with
-    // no stores and loads between the steps): the same floats.
+    // child_boxes of the binned builds in SSE, inline (split_reference: the vectors are
+    // the boxes, with no stores and loads between the steps): the same floats.
     const bool split_in_sse = c_.clip && !c_.clip_to_cell;
-    const __m128 cell_lo[2] = {_mm_loadu_ps(cells[0].lo), _mm_loadu_ps(cells[1].lo)};  // lane 3 unused
-    const __m128 cell_hi[2] = {_mm_setr_ps(cells[0].hi[0], cells[0].hi[1], cells[0].hi[2], 0.0f),
-                               _mm_setr_ps(cells[1].hi[0], cells[1].hi[1], cells[1].hi[2], 0.0f)};
+    __m128 cell_lo[2], cell_hi[2];
+    cell_vectors(cells, cell_lo, cell_hi);
 #endif
     auto classify = [&](std::size_t begin, std::size_t end, std::vector<Ref>& left, std::vector<Ref>& right) {
       for (std::size_t i = begin; i < end; ++i) {
@@ -507,17 +506,13 @@ class BinnedBuilder {
         } else {
 #if defined(__SSE2__)
           if (split_in_sse) {
-            __m128 part_lo[2], part_hi[2];
-            split_triangle_bounds(c_.tris[r.prim], k, p, part_lo, part_hi);
-            // Lane 3: hi[0] and the prim field (unused; stored over below).
-            const __m128 box_lo = _mm_loadu_ps(r.box.lo), box_hi = _mm_loadu_ps(r.box.hi);
+            __m128 lo[2], hi[2];
+            const int valid = split_reference(c_.tris[r.prim], r.box.lo, r.box.hi, cell_lo, cell_hi, k, p, lo, hi);
             for (int side = 0; side < 2; ++side) {
-              const __m128 lo = _mm_max_ps(_mm_max_ps(box_lo, cell_lo[side]), part_lo[side]);
-              const __m128 hi = _mm_min_ps(_mm_min_ps(box_hi, cell_hi[side]), part_hi[side]);
-              if ((_mm_movemask_ps(_mm_cmple_ps(lo, hi)) & 7) != 7) continue;  // box_is_valid
+              if (!(valid & (1 << side))) continue;
               Ref part;
-              _mm_storeu_ps(part.box.lo, lo);  // and hi[0], stored over next
-              _mm_storeu_ps(part.box.hi, hi);  // and the prim field, stored over next
+              _mm_storeu_ps(part.box.lo, lo[side]);  // and hi[0], stored over next
+              _mm_storeu_ps(part.box.hi, hi[side]);  // and the prim field, stored over next
               part.prim = r.prim;
               (side == 0 ? left : right).push_back(part);
             }

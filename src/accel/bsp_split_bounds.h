@@ -62,5 +62,33 @@ inline void split_triangle_bounds(const TriangleVertices& t, uint32_t k, float p
   }
 }
 
+// The bounds of a reference straddling x_k = p within each child cell: its box, the
+// child cell (cell_lo, cell_hi: lane 3 unused) and its triangle's part on that side,
+// intersected (lanes 0-2 of lo[side], hi[side]); returns a bit per side whose bounds
+// are a valid box (bit 0 below, bit 1 above). box_lo and box_hi are read four floats
+// each (within a Ref: lo and hi[0], hi and the prim field).
+inline int split_reference(const TriangleVertices& t, const float* box_lo, const float* box_hi,
+                           const __m128 (&cell_lo)[2], const __m128 (&cell_hi)[2], uint32_t k, float p,
+                           __m128 (&lo)[2], __m128 (&hi)[2]) {
+  __m128 part_lo[2], part_hi[2];
+  split_triangle_bounds(t, k, p, part_lo, part_hi);
+  const __m128 b_lo = _mm_loadu_ps(box_lo), b_hi = _mm_loadu_ps(box_hi);
+  int valid = 0;
+  for (int side = 0; side < 2; ++side) {
+    lo[side] = _mm_max_ps(_mm_max_ps(b_lo, cell_lo[side]), part_lo[side]);
+    hi[side] = _mm_min_ps(_mm_min_ps(b_hi, cell_hi[side]), part_hi[side]);
+    if ((_mm_movemask_ps(_mm_cmple_ps(lo[side], hi[side])) & 7) == 7) valid |= 1 << side;  // box_is_valid
+  }
+  return valid;
+}
+
+// A child cell's bounds as split_reference reads them.
+inline void cell_vectors(const Box3 (&cells)[2], __m128 (&lo)[2], __m128 (&hi)[2]) {
+  for (int side = 0; side < 2; ++side) {
+    lo[side] = _mm_setr_ps(cells[side].lo[0], cells[side].lo[1], cells[side].lo[2], 0.0f);
+    hi[side] = _mm_setr_ps(cells[side].hi[0], cells[side].hi[1], cells[side].hi[2], 0.0f);
+  }
+}
+
 }  // namespace coray::bsp_build
 #endif
