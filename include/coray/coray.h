@@ -328,7 +328,8 @@ typedef enum CorayGeometryFlags {
  * (bench/build_bench.cpp). On meshes of 10^4 to 10^6 triangles (2026-12, one core
  * of an AMD EPYC): LOW builds in 0.7-1.0 of MEDIUM's time and HIGH in 7-8 times it;
  * primary rays on LOW's and MEDIUM's trees run at 0.88-1.06 of their speed on HIGH's;
- * a geometry takes 55-63 bytes a triangle at every level (48 more once a scene with
+ * a geometry takes 58-61 bytes a triangle at LOW, 62-65 at MEDIUM and 64-68 at HIGH
+ * (the tree and its box nodes for single rays; 48 more once a scene with
  * CORAY_SCENE_FAST_TRIANGLES uses it).
  */
 typedef enum CorayBuildQuality {

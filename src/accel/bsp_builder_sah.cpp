@@ -1,6 +1,7 @@
 // The kd-tree builds' entry points (see bsp_builder_sah.h): the root's references and
 // bounds, the depth limit, and the builder of the quality level (bsp_build_parts.h).
 #include "accel/bsp_builder_sah.h"
+#include "accel/bsp_box_nodes.h"
 
 #include <algorithm>
 #include <chrono>
@@ -35,7 +36,7 @@ int build_threads() {
 }
 
 BspTree build_tree(const TriangleVertices* tris, const Box3* boxes, uint32_t count, const BspBuildSettings& settings,
-                   BspBuildStats* stats) {
+                   BspBuildStats* stats, bool box_nodes) {
   const auto t0 = std::chrono::steady_clock::now();
   // The root's references and bounds, in parallel chunks concatenated in order.
   const std::size_t chunks = (std::size_t(count) + kRootChunk - 1) / kRootChunk;
@@ -103,6 +104,7 @@ BspTree build_tree(const TriangleVertices* tris, const Box3* boxes, uint32_t cou
   tree.depth = out.depth;
   tree.leaf_count = uint32_t(out.leaf_count);
   tree.empty_leaf_count = uint32_t(out.empty_leaf_count);
+  if (box_nodes) build_box_nodes(tree);  // single rays walk meshes by box nodes (bsp_box_node.h)
   if (stats) {
     *stats = BspBuildStats{};
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -121,11 +123,11 @@ BspTree build_tree(const TriangleVertices* tris, const Box3* boxes, uint32_t cou
 
 BspTree build_bsp_triangles(const TriangleVertices* tris, uint32_t count, const BspBuildSettings& settings,
                             BspBuildStats* stats) {
-  return build_tree(tris, nullptr, count, settings, stats);
+  return build_tree(tris, nullptr, count, settings, stats, true);
 }
 
 BspTree build_bsp_boxes(const Box3* boxes, uint32_t count, const BspBuildSettings& settings, BspBuildStats* stats) {
-  return build_tree(nullptr, boxes, count, settings, stats);
+  return build_tree(nullptr, boxes, count, settings, stats, false);
 }
 
 }  // namespace coray

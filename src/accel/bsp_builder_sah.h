@@ -73,15 +73,16 @@ struct BspBuildStats {
   uint64_t budget_limited_leaves = 0;
 };
 
-// Builds a tree over count triangles (v0 v1 v2 each). prim_refs hold triangle
-// indices. Triangles with a non-finite coordinate are left out of the tree;
+// Builds a tree over count triangles (v0 v1 v2 each), with its box nodes for single
+// rays (bsp_box_node.h). prim_refs hold triangle indices. Triangles with a non-finite coordinate are left out of the tree;
 // degenerate (zero-area) ones are kept (the mesh builder skips them before).
 // Throws std::bad_alloc, or std::length_error when the tree would exceed the node
 // format (BspNode::kMaxIndex nodes or references per leaf, 2^32 references).
 BspTree build_bsp_triangles(const TriangleVertices* tris, uint32_t count, const BspBuildSettings& settings,
                             BspBuildStats* stats = nullptr);
 
-// Same over boxes; prim_refs hold box indices. A box with lo > hi on some axis (an
+// Same over boxes, without box nodes (the top level's walk is the binary one);
+// prim_refs hold box indices. A box with lo > hi on some axis (an
 // empty box) or a non-finite bound is left out of the tree (no reference at all).
 BspTree build_bsp_boxes(const Box3* boxes, uint32_t count, const BspBuildSettings& settings,
                         BspBuildStats* stats = nullptr);

@@ -15,7 +15,8 @@
 // bit-identical to coray_intersect1 / coray_occluded1 for the same ray; only the
 // order in which the lanes' work is done differs. The state machine per lane:
 //   top-level inner node -> step; top-level leaf -> enter its instances one by one
-//   (mailbox, object-space ray, root clip); mesh inner node -> step; mesh leaf ->
+//   (mailbox, object-space ray, root clip); mesh box node -> box_step
+//   (traverse_box1.h); mesh leaf ->
 //   triangle tests, then `advance`: the mesh's next stack entry, else back to the
 //   top-level leaf's next instance, else the top level's next stack entry.
 // Both levels share one stack (the mesh's entries above `mesh_base`).
@@ -90,6 +91,7 @@ struct Lane {
   const Ray1* ray;            // &world at the top level, the instance's ray in a mesh
   const MeshAccel* mesh;      // null at the top level
   const BspNode* nodes;       // the current tree's nodes
+  const BspBoxNode* boxes;    // in a mesh: its box nodes (bsp_box_node.h)
   uint32_t node;
   float tmin, tmax, limit;
   TraversalEntry1* top;       // the stack's first free entry
@@ -101,9 +103,9 @@ struct Lane {
   bool occluded;
   std::size_t ray_index;
   trav_detail::InstanceMailbox1 mailbox;
-  // Top-level entries below mesh_base, the mesh's above: each level needs at most
-  // kMaxDepth, and branch_free_step writes one entry past the top.
-  TraversalEntry1 stack[2 * (BspTree::kMaxDepth + 1)];
+  // Top-level entries below mesh_base (at most kMaxDepth, and branch_free_step writes
+  // one entry past the top), the mesh's above (box_step pushes at most three a level).
+  TraversalEntry1 stack[4 * (BspTree::kMaxDepth + 1)];
 };
 
 // Enters instance `index` of the current top-level leaf: false when the mailbox has
@@ -113,7 +115,7 @@ CORAY_SIMD_INLINE bool enter_instance(const SceneAccel& scene, Lane& lane, uint3
   if (lane.mailbox.test_and_set(index)) return false;
   const InstanceRecord& inst = scene.instances[index];
   const MeshAccel& mesh = *inst.mesh;
-  if (mesh.tree.nodes.empty()) return false;
+  if (mesh.tree.box_nodes.empty()) return false;
   const Ray1& obj = object_ray1(inst, lane.world, lane.object);
   float tmin, tmax;
   if (!clip_to_root(mesh.tree, obj, lane.limit, tmin, tmax)) return false;
@@ -122,6 +124,7 @@ CORAY_SIMD_INLINE bool enter_instance(const SceneAccel& scene, Lane& lane, uint3
   lane.mesh = &mesh;
   lane.inst = index;
   lane.nodes = mesh.tree.nodes.data();
+  lane.boxes = mesh.tree.box_nodes.data();
   lane.node = 0;
   lane.tmin = tmin;
   lane.tmax = tmax;
@@ -129,12 +132,22 @@ CORAY_SIMD_INLINE bool enter_instance(const SceneAccel& scene, Lane& lane, uint3
   return true;
 }
 
+// Starts the load of the lane's next node: the lane reads it only a round later.
+CORAY_SIMD_INLINE void prefetch_next(const Lane& lane) {
+  if (!lane.mesh)
+    __builtin_prefetch(&lane.nodes[lane.node]);
+  else if (lane.node & (BspBoxNode::kLeafBit | BspBoxNode::kBinaryBit))
+    __builtin_prefetch(&lane.nodes[lane.node & ~(BspBoxNode::kLeafBit | BspBoxNode::kBinaryBit)]);
+  else
+    __builtin_prefetch(&lane.boxes[lane.node]);
+}
+
 // Sets the lane's segment from stack entry `e` (its far end clipped to the hit).
 CORAY_SIMD_INLINE void resume(Lane& lane, const TraversalEntry1& e) {
   lane.node = e.node;
   lane.tmin = e.tmin;
   lane.tmax = e.tmax < lane.limit ? e.tmax : lane.limit;
-  __builtin_prefetch(&lane.nodes[lane.node]);
+  prefetch_next(lane);
 }
 
 // The current leaf is done: moves the lane to the next node it must visit, as
@@ -195,19 +208,37 @@ inline bool start(const SceneAccel& scene, Lane& lane, const CorayRay& r, std::s
 // True when the ray is done.
 template <bool Robust, bool Occlusion>
 CORAY_SIMD_INLINE bool step(const SceneAccel& scene, Lane& lane) {
-  const BspNode n = lane.nodes[lane.node];
-  if (!n.is_leaf()) {
-    lane.node = branch_free_step(n, *lane.ray, lane.tmin, lane.tmax, lane.top);
-    // Start the next node's load now: the lane reads it only a round later.
-    __builtin_prefetch(&lane.nodes[lane.node]);
+  if (lane.mesh && (lane.node & BspBoxNode::kBinaryBit)) {  // a small subtree: binary steps
+    const uint32_t b = lane.node & ~BspBoxNode::kBinaryBit;
+    const BspNode bn = lane.nodes[b];
+    if (!bn.is_leaf()) {
+      TraversalEntry1* entry = lane.top;
+      lane.node = branch_free_step(bn, *lane.ray, lane.tmin, lane.tmax, lane.top) | BspBoxNode::kBinaryBit;
+      entry->node |= BspBoxNode::kBinaryBit;  // kept or not, the entry it wrote
+      __builtin_prefetch(&lane.nodes[lane.node & ~BspBoxNode::kBinaryBit]);
+      return false;
+    }
+    if (bn.leaf_count() == 0) return advance<Robust>(scene, lane);
+    lane.node = b | BspBoxNode::kLeafBit;
+  } else if (lane.mesh && !(lane.node & BspBoxNode::kLeafBit)) {  // a mesh's box node
+    if (!box_step(lane.boxes[lane.node], *lane.ray, lane.node, lane.tmin, lane.tmax, lane.top))
+      return advance<Robust>(scene, lane);
+    prefetch_next(lane);
     return false;
   }
-  if (!lane.mesh) {  // a top-level leaf: its instances, one by one
+  const BspNode n = lane.nodes[lane.node & ~BspBoxNode::kLeafBit];
+  if (!lane.mesh) {
+    if (!n.is_leaf()) {
+      lane.node = branch_free_step(n, *lane.ray, lane.tmin, lane.tmax, lane.top);
+      prefetch_next(lane);
+      return false;
+    }
+    // A top-level leaf: its instances, one by one.
     lane.cursor = n.leaf_offset();
     lane.cursor_end = n.leaf_offset() + n.leaf_count();
     return advance<Robust>(scene, lane);
   }
-  if (n.leaf_count() != 0) {
+  {
     const bool stop = intersect_leaf1<Robust>(
         *lane.mesh, *lane.ray, lane.wray, n.leaf_offset(), n.leaf_count(), lane.limit,
         [&](float t, float u, float v, uint32_t prim) {

@@ -102,6 +102,81 @@ void check_node(const BspTree& t, uint32_t index, uint32_t depth, uint32_t prim_
   check_node(t, l + 1, depth + 1, prim_count, seen, c);
 }
 
+// The kd cells of the tree's non-empty leaves (live[i] set), by node index.
+void leaf_cells(const BspTree& t, uint32_t index, const Box3& cell, std::vector<Box3>& cells, std::vector<uint8_t>& live) {
+  const BspNode& n = t.nodes[index];
+  if (n.is_leaf()) {
+    if (n.leaf_count()) cells[index] = cell, live[index] = 1;
+    return;
+  }
+  const uint32_t a = n.axis();
+  Box3 left = cell, right = cell;
+  left.hi[a] = std::min(left.hi[a], n.split());
+  right.lo[a] = std::max(right.lo[a], n.split());
+  leaf_cells(t, n.left_child(), left, cells, live);
+  leaf_cells(t, n.left_child() + 1, right, cells, live);
+}
+
+// A box node (accel/bsp_box_node.h): its children's boxes lie in `outer` (the box its
+// parent gives it), a leaf child's box is exactly that leaf's kd cell, unused slots
+// are empty boxes (+inf, -inf).
+void check_box_node(const BspTree& t, uint32_t index, const Box3& outer, const std::vector<Box3>& cells,
+                    const std::vector<uint8_t>& live, std::vector<uint8_t>& seen, uint32_t depth) {
+  assert_true(index < t.box_nodes.size());
+  assert_true(depth <= BspTree::kMaxDepth);
+  const BspBoxNode& b = t.box_nodes[index];
+  for (int c = 0; c < 4; ++c) {
+    Box3 box;
+    for (int a = 0; a < 3; ++a) box.lo[a] = b.lo[a][c], box.hi[a] = b.hi[a][c];
+    if (box.lo[0] > box.hi[0]) {
+      for (int a = 0; a < 3; ++a) assert_true(box.lo[a] == INFINITY && box.hi[a] == -INFINITY);
+      continue;
+    }
+    for (int a = 0; a < 3; ++a) assert_true(outer.lo[a] <= box.lo[a] && box.hi[a] <= outer.hi[a]);
+    if (b.child[c] & BspBoxNode::kLeafBit) {
+      const uint32_t leaf = b.child[c] & ~BspBoxNode::kLeafBit;
+      assert_true(leaf < t.nodes.size() && live[leaf]);
+      assert_false(seen[leaf]);  // every leaf once
+      seen[leaf] = 1;
+      assert_memory_equal(&box, &cells[leaf], sizeof box);
+    } else if (b.child[c] & BspBoxNode::kBinaryBit) {
+      // A small binary subtree: its non-empty leaves (at most a few) lie in the box.
+      const uint32_t root = b.child[c] & ~BspBoxNode::kBinaryBit;
+      assert_true(root < t.nodes.size() && !t.nodes[root].is_leaf());
+      std::vector<uint32_t> todo = {root};
+      uint32_t leaves = 0;
+      while (!todo.empty()) {
+        const uint32_t i = todo.back();
+        todo.pop_back();
+        if (!t.nodes[i].is_leaf()) {
+          todo.push_back(t.nodes[i].left_child());
+          todo.push_back(t.nodes[i].left_child() + 1);
+        } else if (live[i]) {
+          assert_false(seen[i]);
+          seen[i] = 1;
+          ++leaves;
+          for (int a = 0; a < 3; ++a) assert_true(box.lo[a] <= cells[i].lo[a] && cells[i].hi[a] <= box.hi[a]);
+        }
+      }
+      assert_true(leaves >= 2 && leaves <= 6);  // bsp_box_nodes.cpp kBinaryBelow
+    } else {
+      check_box_node(t, b.child[c], box, cells, live, seen, depth + 1);
+    }
+  }
+}
+
+// Every non-empty leaf of a triangle tree is a child of exactly one box node or lies
+// in exactly one of their binary subtrees.
+void check_box_nodes(const BspTree& t) {
+  assert_false(t.box_nodes.empty());
+  assert_int_equal(reinterpret_cast<uintptr_t>(t.box_nodes.data()) % 64, 0);
+  std::vector<Box3> cells(t.nodes.size());
+  std::vector<uint8_t> live(t.nodes.size(), 0), seen(t.nodes.size(), 0);
+  leaf_cells(t, 0, t.bounds, cells, live);
+  check_box_node(t, 0, t.bounds, cells, live, seen, 0);
+  assert_true(seen == live);
+}
+
 TreeCheck check_tree(const BspTree& t, uint32_t prim_count) {
   assert_true(!t.nodes.empty());
   assert_int_equal(reinterpret_cast<uintptr_t>(t.nodes.data()) % 64, 0);
@@ -114,6 +189,7 @@ TreeCheck check_tree(const BspTree& t, uint32_t prim_count) {
   assert_int_equal(c.leaves, t.leaf_count);
   assert_int_equal(c.empty, t.empty_leaf_count);
   assert_int_equal(c.depth, t.depth);
+  if (!t.box_nodes.empty()) check_box_nodes(t);  // triangle trees have them (box trees do not)
   return c;
 }
 
@@ -179,6 +255,7 @@ void bsp_empty_input_gives_empty_leaf(void** state) {
   assert_int_equal(t.nodes[0].leaf_count(), 0);
   assert_true(t.empty());
   check_tree(t, 0);
+  check_box_nodes(t);  // one box node without children
   assert_int_equal(st.ref_count, 0);
 }
 
@@ -328,6 +405,7 @@ void bsp_sphere_valid_and_conservative(void** state) {
   for (BuildQuality q : kLevels) {
     tree = build_bsp_triangles(t.data(), uint32_t(t.size()), at_level(q), &st);
     check_tree(tree, uint32_t(t.size()));
+    check_box_nodes(tree);
     check_conservative(tree, t, true, 3);
     assert_true(st.ref_count <= 12 * t.size());
   }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "accel/brute_force.h"
+#include "accel/bsp_box_nodes.h"
 #include "isa_kernel_lookup.h"
 #include "math/box.h"
 // CMocka last: its fail() macro must not meet the standard headers.
@@ -129,6 +130,7 @@ std::shared_ptr<MeshAccel> single_leaf_copy(const MeshAccel& mesh) {
   copy->tree.depth = 0;
   copy->tree.leaf_count = 1;
   copy->tree.empty_leaf_count = n == 0;
+  build_box_nodes(copy->tree);  // the single rays' view of the one leaf
   return copy;
 }
 
