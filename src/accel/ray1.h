@@ -134,4 +134,35 @@ struct TraversalEntry1 {
   float tmin, tmax;
 };
 
+// One step through kd inner node `n` on the segment [tmin, tmax] (traverse_bsp1's,
+// and traverse_box1's below a box node): returns the child to visit next and narrows
+// the segment to it; where the ray visits both children, pushes the far one (its
+// index | tag) with its segment at *top.
+CORAY_SIMD_INLINE uint32_t kd_step(const BspNode& n, const Ray1& ray, float& tmin, float& tmax, TraversalEntry1*& top,
+                                   uint32_t tag) {
+  using namespace trav_detail;
+  // Branches, not traverse_interleaved.h's branch-free step: coherent rays'
+  // branches are predicted, and a predicted branch starts the next node's load
+  // before this node's compare is done (the branch-free step puts the compare on
+  // the load chain: single primary rays measured 0.6x with it).
+  const uint32_t axis = n.axis();
+  const float d = (n.split() - ray.org[axis]) * ray.rdir[axis];
+  const uint32_t first = n.left_child() + ray.sign[axis];
+  const uint32_t second = first ^ 1u;
+  // The widening moves to the segment's ends, off the node-to-node dependency
+  // chain: tmin >= 0, so a negative d is always "far only", and for d >= 0
+  // d < tmin (1 - 2^-20) is the test d (1 + 2^-20) < tmin within an ulp (the
+  // margin, not its last bit, is what covers the rounding of d).
+  if (d < tmin * kWidenLo) return second;  // the plane lies before the segment: far only
+  if (d > tmax * kWidenHi) return first;   // the plane lies behind the segment: near only
+  float dlo, dhi;
+  widen(d, dlo, dhi);
+  top->node = second | tag;
+  top->tmin = dlo > tmin ? dlo : tmin;  // NaN -> unchanged
+  top->tmax = tmax;
+  ++top;
+  tmax = dhi < tmax ? dhi : tmax;
+  return first;
+}
+
 CORAY_ISA_END

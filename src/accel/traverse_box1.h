@@ -119,21 +119,7 @@ inline bool traverse_box1(const BspTree& tree, const Ray1& ray, const float& lim
         uint32_t b = node & ~BspBoxNode::kBinaryBit;
         BspNode n = nodes[b];
         while (!n.is_leaf()) {
-          const uint32_t axis = n.axis();
-          const float d = (n.split() - ray.org[axis]) * ray.rdir[axis];
-          const uint32_t first = n.left_child() + ray.sign[axis];
-          const uint32_t second = first ^ 1u;
-          if (d < tmin * trav_detail::kWidenLo) {
-            b = second;
-          } else if (d > tmax * trav_detail::kWidenHi) {
-            b = first;
-          } else {
-            float dlo, dhi;
-            trav_detail::widen(d, dlo, dhi);
-            *top++ = TraversalEntry1{second | BspBoxNode::kBinaryBit, dlo > tmin ? dlo : tmin, tmax};
-            b = first;
-            tmax = dhi < tmax ? dhi : tmax;
-          }
+          b = kd_step(n, ray, tmin, tmax, top, BspBoxNode::kBinaryBit);
           n = nodes[b];
         }
         to_leaf = n.leaf_count() != 0;

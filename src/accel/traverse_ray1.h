@@ -53,32 +53,7 @@ inline bool traverse_bsp1(const BspTree& tree, const Ray1& ray, const float& lim
   for (;;) {
     BspNode n = nodes[node];
     while (!n.is_leaf()) {
-      // Branches, not traverse_interleaved.h's branch-free step: coherent rays'
-      // branches are predicted, and a predicted branch starts the next node's load
-      // before this node's compare is done (the branch-free step puts the compare on
-      // the load chain: single primary rays measured 0.6x with it).
-      const uint32_t axis = n.axis();
-      const float d = (n.split() - ray.org[axis]) * ray.rdir[axis];
-      const uint32_t first = n.left_child() + ray.sign[axis];
-      const uint32_t second = first ^ 1u;
-      // The widening moves to the segment's ends, off the node-to-node dependency
-      // chain: tmin >= 0, so a negative d is always "far only", and for d >= 0
-      // d < tmin (1 - 2^-20) is the test d (1 + 2^-20) < tmin within an ulp (the
-      // margin, not its last bit, is what covers the rounding of d).
-      if (d < tmin * kWidenLo) {
-        node = second;  // the plane lies before the segment: far only
-      } else if (d > tmax * kWidenHi) {
-        node = first;  // the plane lies behind the segment: near only
-      } else {
-        float dlo, dhi;
-        widen(d, dlo, dhi);
-        top->node = second;
-        top->tmin = dlo > tmin ? dlo : tmin;  // NaN -> unchanged
-        top->tmax = tmax;
-        ++top;
-        node = first;
-        tmax = dhi < tmax ? dhi : tmax;
-      }
+      node = kd_step(n, ray, tmin, tmax, top, 0);
       n = nodes[node];
       if (!n.is_leaf()) __builtin_prefetch(&nodes[n.left_child()]);
     }
