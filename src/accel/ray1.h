@@ -134,6 +134,20 @@ struct TraversalEntry1 {
   float tmin, tmax;
 };
 
+// Pops the next stack entry that can still hold a hit closer than `limit` into node
+// and [tmin, tmax] (its far end clipped to the limit). False when the walk is done:
+// the stack is empty, or (entries are front to back) the top one starts behind it.
+CORAY_SIMD_INLINE bool pop_entry(const TraversalEntry1* stack, TraversalEntry1*& top, float limit, uint32_t& node,
+                                 float& tmin, float& tmax) {
+  if (top == stack) return false;
+  --top;
+  if (top->tmin > limit) return false;
+  node = top->node;
+  tmin = top->tmin;
+  tmax = top->tmax < limit ? top->tmax : limit;
+  return true;
+}
+
 // One step through kd inner node `n` on the segment [tmin, tmax] (traverse_bsp1's,
 // and traverse_box1's below a box node): returns the child to visit next and narrows
 // the segment to it; where the ray visits both children, pushes the far one (its

@@ -135,12 +135,7 @@ inline bool traverse_box1(const BspTree& tree, const Ray1& ray, const float& lim
       const BspNode n = nodes[node & ~BspBoxNode::kLeafBit];
       if (leaf(n.leaf_offset(), n.leaf_count())) return true;
     }
-    if (top == stack) return false;
-    --top;
-    if (top->tmin > limit) return false;  // front to back: all others lie further
-    node = top->node;
-    tmin = top->tmin;
-    tmax = top->tmax < limit ? top->tmax : limit;
+    if (!pop_entry(stack, top, limit, node, tmin, tmax)) return false;
   }
 }
 

@@ -58,13 +58,7 @@ inline bool traverse_bsp1(const BspTree& tree, const Ray1& ray, const float& lim
       if (!n.is_leaf()) __builtin_prefetch(&nodes[n.left_child()]);
     }
     if (n.leaf_count() != 0 && leaf(n.leaf_offset(), n.leaf_count())) return true;
-    // Pop the next entry that can still hold a closer hit.
-    if (top == stack) return false;
-    --top;
-    if (top->tmin > limit) return false;  // front to back: all others lie further
-    node = top->node;
-    tmin = top->tmin;
-    tmax = top->tmax < limit ? top->tmax : limit;
+    if (!pop_entry(stack, top, limit, node, tmin, tmax)) return false;
   }
 }
 
