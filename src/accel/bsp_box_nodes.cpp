@@ -62,12 +62,11 @@ uint32_t count_leaves(const BspNode* nodes, uint32_t node, std::vector<uint32_t>
 
 struct Builder {
   const BspNode* nodes;
-  std::vector<uint32_t> leaves;
-  uint32_t binary_below;  // subtrees of at most this many leaves stay binary
+  std::vector<uint32_t> leaves;  // count_leaves
   AlignedVector<BspBoxNode>& out;
 
   // A child as it is stored: a kd leaf, a binary subtree, or a box node to build.
-  bool stays(const Sub& s) const { return nodes[s.node].is_leaf() || leaves[s.node] <= binary_below; }
+  bool stays(const Sub& s) const { return nodes[s.node].is_leaf() || leaves[s.node] <= kBinaryBelow; }
   uint32_t code(const Sub& s) const {
     return nodes[s.node].is_leaf() ? (s.node | BspBoxNode::kLeafBit) : (s.node | BspBoxNode::kBinaryBit);
   }
@@ -114,7 +113,7 @@ struct Builder {
 void build_box_nodes(BspTree& tree) {
   tree.box_nodes.clear();
   if (tree.nodes.empty()) return;
-  Builder b{tree.nodes.data(), std::vector<uint32_t>(tree.nodes.size()), kBinaryBelow, tree.box_nodes};
+  Builder b{tree.nodes.data(), std::vector<uint32_t>(tree.nodes.size()), tree.box_nodes};
   count_leaves(b.nodes, 0, b.leaves);
   b.build(skip_empty_cuts(tree.nodes.data(), 0, tree.bounds));
 }

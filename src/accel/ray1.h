@@ -104,7 +104,7 @@ CORAY_SIMD_INLINE void make_ray1(Ray1& r, const float org[3], const float dir[3]
   for (int a = 0; a < 3; ++a) {
     r.org[a] = org[a];
     r.dir[a] = dir[a];
-    r.rdir[a] = 1.0f / dir[a];  // +-inf for +-0: see the header comment
+    r.rdir[a] = 1.0f / dir[a];  // +-inf for +-0: see traverse_ray1.h
     r.sign[a] = std::signbit(dir[a]) ? 1u : 0u;
   }
   r.tnear = tnear;

@@ -12,8 +12,8 @@
 //   * the boxes lie in disjoint kd cells, so a ray meets them in the kd-tree's front
 //     to back order: children are pushed farthest first, entries popped front to back,
 //     and the first entry that starts behind the closest hit ends traversal.
-// Measured on the bunny's incoherent rays: 1.27x faster than the binary walk alone
-// (docs/benchmarks.md, "Box nodes for single rays").
+// Measured on the bunny's incoherent rays: 0.79-0.93x the binary walk's time in paired
+// runs under load (docs/benchmarks.md, "Box nodes for single rays").
 #pragma once
 #include <cstdint>
 

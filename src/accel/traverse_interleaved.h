@@ -215,7 +215,7 @@ CORAY_SIMD_INLINE bool step(const SceneAccel& scene, Lane& lane) {
       TraversalEntry1* entry = lane.top;
       lane.node = branch_free_step(bn, *lane.ray, lane.tmin, lane.tmax, lane.top) | BspBoxNode::kBinaryBit;
       entry->node |= BspBoxNode::kBinaryBit;  // kept or not, the entry it wrote
-      __builtin_prefetch(&lane.nodes[lane.node & ~BspBoxNode::kBinaryBit]);
+      prefetch_next(lane);
       return false;
     }
     if (bn.leaf_count() == 0) return advance<Robust>(scene, lane);
