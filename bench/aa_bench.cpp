@@ -4,8 +4,10 @@
 // wires at several angles, and a lit sphere, on black), the demo scene
 // (scenes/demo.json) and the seed's three scenes (scenes/car.json, glass.json,
 // room.json). Writes DIR/aa_error.csv:
-//   scene,mode,spp,shaded_rays_per_pixel,id_rays_per_pixel,refined_share,seconds,rmse,max_error
-// (id_rays_per_pixel: the visibility map's samples per pixel, traced as id-only rays
+//   scene,mode,spp,shaded_rays_per_pixel,id_rays_per_pixel,refined_share,seconds,rmse,max_error,
+//   shadow_rays_per_pixel
+// (shadow_rays_per_pixel: the light samples, counted apart from the shaded rays;
+// id_rays_per_pixel: the visibility map's samples per pixel, traced as id-only rays
 // or rasterized, whichever the renderer's default picks; visibility_bench compares
 // the two.)
 // Errors are on the linear RGB in cd/m^2 divided by the reference image's mean
@@ -125,7 +127,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "aa_bench: cannot write %s/aa_error.csv\n", out.c_str());
     return 1;
   }
-  std::fprintf(csv, "scene,mode,spp,shaded_rays_per_pixel,id_rays_per_pixel,refined_share,seconds,rmse,max_error\n");
+  std::fprintf(csv,
+               "scene,mode,spp,shaded_rays_per_pixel,id_rays_per_pixel,refined_share,seconds,rmse,max_error,"
+               "shadow_rays_per_pixel\n");
   for (const SceneRun& run : scene_runs) {
     if (only.find(std::string(",") + run.name + ",") == std::string::npos) continue;
     const char* name = run.name;
@@ -169,12 +173,14 @@ int main(int argc, char** argv) {
       }
       const double pixels = double(w) * h;
       const double rmse = std::sqrt(sum / double(r.image.rgb.size()));
-      std::fprintf(csv, "%s,%s,%u,%.4f,%.3f,%.4f,%.4f,%.6f,%.6f\n", name, c.mode, c.spp,
+      const double shadow = double(r.stats.shadow_rays) / pixels;
+      std::fprintf(csv, "%s,%s,%u,%.4f,%.3f,%.4f,%.4f,%.6f,%.6f,%.3f\n", name, c.mode, c.spp,
                    double(r.stats.primary_rays) / pixels, double(r.stats.visibility_rays) / pixels,
-                   double(r.stats.refined_pixels) / pixels, r.seconds, rmse, worst);
-      std::printf("%-6s %-14s spp %2u: %6.3f shaded + %5.2f map samples/px, %5.1f%% refined, %7.3f s, rmse %.5f, max %.4f\n",
+                   double(r.stats.refined_pixels) / pixels, r.seconds, rmse, worst, shadow);
+      std::printf("%-6s %-14s spp %2u: %6.3f shaded + %5.2f map samples + %6.1f shadow rays/px, %5.1f%% refined, "
+                  "%7.3f s, rmse %.5f, max %.4f\n",
                   name, c.mode, c.spp, double(r.stats.primary_rays) / pixels, double(r.stats.visibility_rays) / pixels,
-                  100.0 * double(r.stats.refined_pixels) / pixels, r.seconds, rmse, worst);
+                  shadow, 100.0 * double(r.stats.refined_pixels) / pixels, r.seconds, rmse, worst);
     }
     coray_release(l.camera);
     coray_release(l.scene);
