@@ -127,9 +127,12 @@ class AreaLightSampler {
   using V = vfloat<W>;
 
   // light: finalized, light_is_sampled() (an area type or a sun disk); p: the lanes'
-  // points; active: the lanes to light.
+  // points; active: the lanes to light; count: the samples each lane takes (each
+  // sample's weight is 1 / count), the light's own `samples` unless the render scales them.
   AreaLightSampler(const LightParams& light, const Vec3P<W>& p, const vmask<W>& active)
-      : light_(light), p_(p), count_(float(light.samples)) {
+      : AreaLightSampler(light, p, active, light.samples) {}
+  AreaLightSampler(const LightParams& light, const Vec3P<W>& p, const vmask<W>& active, uint32_t count)
+      : light_(light), p_(p), count_(float(count)) {
     using namespace area_light_detail;
     mask_ = active & vmask<W>(light.intensity > 0.0f);
     solid_ = vmask<W>(false);

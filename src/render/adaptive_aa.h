@@ -10,8 +10,11 @@
 //                   the pixels they touch, the zones their midpoint lies in, and vote
 //                   for the edge's direction (visibility_map_impl.h).
 //   level 1         rays through the pixel corners, a (w+1) x (h+1) matrix shared by
-//                   neighbouring pixels. A pixel with no mark and no corner contrast
-//                   is the corners' average. Otherwise the corner differences decide
+//                   neighbouring pixels; corners of pixels whose mean is noisy are
+//                   re-shaded with more light samples (kNoiseRelative). A pixel with
+//                   no mark and no corner contrast beyond the noise is the corners'
+//                   average; one whose contrast is its texture's alone stops at
+//                   level 2 (kTextureMinAlbedo). Otherwise the corner differences decide
 //                   the direction: a discontinuity whose colour changes along x
 //                   ("vertical") is handled in a frame rotated by 90 degrees, so one
 //                   code path, written for a horizontal discontinuity (colour changing
@@ -81,17 +84,34 @@ inline constexpr float kDiagonalContrastRelative = 0.3f;
 // Noise-aware contrast: every shaded sample carries the light-sampling variance of its
 // value (per channel, estimated from its area-light and environment samples); two
 // samples contrast only where their difference also exceeds kNoiseSigmas standard
-// deviations of it, sqrt(var a + var b). A pixel whose corners contrast by the colour
-// rule but within the noise is refined to level 2 only (E..H traced, the box filter
-// over the eight samples) instead of into zigzags, and where the eight samples' mean
-// is still noisier than the colour rule's own resolution (its variance, the mean of
-// the samples' variances over 8, above (kContrastRelative value + kContrastAbsolute)^2
-// in some channel), m more samples of a multi-jittered pattern over the pixel, m =
-// min(kMaxNoiseSamples, ceil(8 (ratio - 1))) for that variance ratio; the pixel is
-// then (8 box + the m samples) / (8 + m). More samples where the noise is, spread over
-// the pixel, and no 1/20-pixel points for an edge that is not there.
+// deviations of it, sqrt(var a + var b).
 inline constexpr float kNoiseSigmas = 5.0f;
-inline constexpr int kMaxNoiseSamples = 24;
+// Light samples where the noise is, not pixel samples: right after level 1, a pixel
+// whose corners' mean has a light-sampling variance above (kNoiseRelative value +
+// kContrastAbsolute)^2 in some channel, ratio times that, asks for L = min(
+// kMaxLightScale, ceil(ratio)) light sample sets at its corners. Each corner is
+// re-shaded once, at the same image position, with the largest L of its pixels (every
+// sampled light and the environment take L times their samples there, a pattern of
+// their own), and the new sample replaces the first: the corner mean's variance falls
+// by L, to the target. (Kept with any weight, the first sample would bias the pixel:
+// it is replaced because it looked noisy, and a bright sample has the larger spread.) A pixel whose corners then
+// contrast only within their noise is not refined at all (no zigzag for an edge that
+// is not there): its corners' mean is the pixel. Penumbrae and glossy reflections of
+// area lights so get adaptive shadow sampling, and a shaded ray a pixel.
+// 0.03: on aa_bench's scenes 0.1 / 0.05 / 0.03 cost the same shaded rays within 11 %
+// for errors within 3 % (their error is edges and texture there); on a plane under a
+// rectangle light of 4 samples (render_adaptive_aa_test) the RMSE was 0.265 / 0.210 /
+// 0.085 at 1.03 / 1.70 / 2.05 shaded rays a pixel (uniform 4 spp: 0.090).
+inline constexpr float kNoiseRelative = 0.03f;
+inline constexpr int kMaxLightScale = 24;
+// Texture contrast: a pixel not marked by the visibility map whose corners contrast in
+// colour but not in shading (the radiance over the first hit's diffuse reflectance,
+// noise aware, where that reflectance is at least kTextureMinAlbedo in every channel
+// at every corner; mirrors, glass and misses never pass) is refined to level 2 only
+// and is the box filter of its eight samples, whose texture lookups are each filtered
+// over about a quarter pixel, unless the eight samples' shading contrasts too (a
+// shadow or highlight edge inside it): then its zones are flagged as for any edge.
+inline constexpr float kTextureMinAlbedo = 0.02f;
 // Level 4, high-dynamic-range pixels: a refined pixel whose traced samples differ, in
 // some channel, by more than kHdrContrastLevels times the tile's level (the mean of
 // its level-1 corners over the three channels) is estimated afresh from n x n samples

@@ -7,8 +7,9 @@
 //   1. the discontinuity map (S x S sub-pixel samples, traced as id-only packets or
 //      rasterized, visibility_map_impl.h);
 //   2. level 1: shaded packets through the (w+1) x (h+1) pixel corners, kept as a
-//      matrix (a corner serves up to four pixels), then W pixels at a time: the
-//      corners' contrast and average, and the direction of the discontinuity;
+//      matrix (a corner serves up to four pixels); the corners of noisy pixels
+//      re-shaded with more light samples; then W pixels at a time: the corners'
+//      contrast and average, and the direction of the discontinuity;
 //   3. level 2: packets through E, F, G, H of the pixels left, the per-channel
 //      comparison quads and the table lookups (W pixels a lane each);
 //   4. level 3: zigzag packets into the flagged zones, in two passes (the points to
@@ -39,13 +40,14 @@
 CORAY_ISA_BEGIN
 
 namespace adaptive_detail {
-
-// Shaded samples at image positions (x, y): radiance, hit (0/1) and the radiance's
-// light-sampling variance per channel, SoA.
+// Shaded samples at image positions (x, y): radiance, hit (0/1), the radiance's
+// light-sampling variance and the first hit's diffuse reflectance (textured) per
+// channel, SoA.
 struct ShadedPoints {
   std::vector<float> x, y;
   std::vector<float> r, g, b, hit;
   std::vector<float> var_r, var_g, var_b;
+  std::vector<float> alb_r, alb_g, alb_b;
   void add(float px, float py) {
     x.push_back(px);
     y.push_back(py);
@@ -66,6 +68,7 @@ inline void shade_points(const IntegratorContext& ctx, const CameraFrame& cam, S
   const std::size_t n = pts.size();
   pts.r.resize(n), pts.g.resize(n), pts.b.resize(n), pts.hit.resize(n);
   pts.var_r.resize(n), pts.var_g.resize(n), pts.var_b.resize(n);
+  pts.alb_r.resize(n), pts.alb_g.resize(n), pts.alb_b.resize(n);
   const PrimaryRays<W> camera_rays(cam);
   const V cone_spread(0.5f * cam.pixel_spread_angle);
   for (std::size_t i0 = 0; i0 < n; i0 += W) {
@@ -84,12 +87,12 @@ inline void shade_points(const IntegratorContext& ctx, const CameraFrame& cam, S
     const RayPacketW<W> ray = camera_rays.packet(sx, sy, lx, ly, valid, pattern, 0, cone_spread);
     ctx.counters.primary_rays += uint64_t(popcount(valid));
     PrimaryAov<W> aov;
-    aov.attributes = false;
     Vec3P<W> variance;
     const Vec3P<W> L = radiance<W>(ctx, ray, 0, &aov, &variance);
-    alignas(64) float r[W], g[W], b[W], h[W], vr[W], vg[W], vb[W];
+    alignas(64) float r[W], g[W], b[W], h[W], vr[W], vg[W], vb[W], ar[W], ag[W], ab[W];
     storeu(r, L.x), storeu(g, L.y), storeu(b, L.z), storeu(h, select(aov.hit, V(1.0f), V(0.0f)));
     storeu(vr, variance.x), storeu(vg, variance.y), storeu(vb, variance.z);
+    storeu(ar, aov.albedo.x), storeu(ag, aov.albedo.y), storeu(ab, aov.albedo.z);
     auto finite_or_0 = [](float x) { return std::isfinite(x) ? x : 0.0f; };
     for (int l = 0; l < W && i0 + std::size_t(l) < n; ++l) {
       const std::size_t k = i0 + std::size_t(l);
@@ -97,6 +100,7 @@ inline void shade_points(const IntegratorContext& ctx, const CameraFrame& cam, S
       pts.r[k] = finite_or_0(r[l]), pts.g[k] = finite_or_0(g[l]), pts.b[k] = finite_or_0(b[l]);
       pts.hit[k] = h[l];
       pts.var_r[k] = finite_or_0(vr[l]), pts.var_g[k] = finite_or_0(vg[l]), pts.var_b[k] = finite_or_0(vb[l]);
+      pts.alb_r[k] = finite_or_0(ar[l]), pts.alb_g[k] = finite_or_0(ag[l]), pts.alb_b[k] = finite_or_0(ab[l]);
     }
   }
 }
@@ -128,7 +132,8 @@ struct RefinePixel {
   float variance[adaptive_aa::kFixedSamples][3];  // of sample[k]'s r, g, b
   uint32_t zones;
   uint32_t vis_zones;
-  bool noise_only;  // corners that contrast only within their noise: level 2 only
+  float albedo[adaptive_aa::kFixedSamples][3];    // of the first hit (textured)
+  bool texture_only;  // a colour contrast the reflectance explains (no shading one): level 2 only
 };
 
 // Zigzag slot of point k of zone z (slots of one pixel: 5 + 5 + 5 + 5 + 10).
@@ -176,15 +181,70 @@ class AdaptiveTile {
       for (int i = 0; i < corner_width_; ++i) corners_.add(float(rect_.x0 + i), float(rect_.y0 + j));
     shade_points<W>(ctx_, cam_, corners_);
     for (std::vector<float>* c : {&corners_.r, &corners_.g, &corners_.b, &corners_.hit, &corners_.var_r,
-                                  &corners_.var_g, &corners_.var_b})
+                                  &corners_.var_g, &corners_.var_b, &corners_.alb_r, &corners_.alb_g, &corners_.alb_b})
       c->resize(c->size() + W, 0.0f);
     plane_[0] = corners_.r.data(), plane_[1] = corners_.g.data();
     plane_[2] = corners_.b.data(), plane_[3] = corners_.hit.data();
     variance_plane_[0] = corners_.var_r.data(), variance_plane_[1] = corners_.var_g.data();
     variance_plane_[2] = corners_.var_b.data();
+    albedo_plane_[0] = corners_.alb_r.data(), albedo_plane_[1] = corners_.alb_g.data();
+    albedo_plane_[2] = corners_.alb_b.data();
   }
 
-  // 2b. W pixels at a time: the average of each pixel's corners (its level-1 value),
+  // 2b. Light samples where the noise is (adaptive_aa.h, kNoiseRelative): a pixel
+  // whose corners' mean is noisier than kNoiseRelative of its value asks for L light
+  // sample sets at its corners; each corner is re-shaded once with the largest L of
+  // its pixels (its lights take L times their samples, a pattern of their own), and
+  // the new sample replaces the first: a value chosen for being noisy, kept with any
+  // weight, would bias the pixel (a bright sample has the larger spread).
+  void resample_noisy_corners() {
+    const std::size_t corner_count = std::size_t(corner_width_) * std::size_t(tile_height_ + 1);
+    std::vector<uint16_t> scale(corner_count, 0);
+    for (int py = 0; py < tile_height_; ++py)
+      for (int px = 0; px < tile_width_; ++px) {
+        const std::size_t a = std::size_t(py) * std::size_t(corner_width_) + std::size_t(px);
+        const std::size_t idx[4] = {a, a + 1, a + std::size_t(corner_width_), a + std::size_t(corner_width_) + 1};
+        float ratio = 0.0f;
+        for (int c = 0; c < 3; ++c) {
+          float value = 0.0f, var = 0.0f;
+          for (std::size_t i : idx) value += plane_[c][i], var += variance_plane_[c][i];
+          value *= 0.25f, var *= 1.0f / 16.0f;  // the mean's variance
+          const float target = kNoiseRelative * std::fabs(value) + kContrastAbsolute;
+          ratio = std::max(ratio, var / (target * target));
+        }
+        if (!(ratio > 1.0f)) continue;
+        const float wanted = std::ceil(ratio);
+        const uint16_t l = wanted < float(kMaxLightScale) ? uint16_t(std::max(1.0f, wanted)) : uint16_t(kMaxLightScale);
+        for (std::size_t i : idx) scale[i] = std::max(scale[i], l);
+      }
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < corner_count; ++i)
+      if (scale[i] > 0) order.push_back(i);
+    if (order.empty()) return;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return scale[a] < scale[b]; });
+    for (std::size_t g0 = 0; g0 < order.size();) {
+      const uint16_t l = scale[order[g0]];
+      std::size_t g1 = g0;
+      ShadedPoints points;
+      for (; g1 < order.size() && scale[order[g1]] == l; ++g1)
+        points.add(corners_.x[order[g1]], corners_.y[order[g1]]);
+      RenderParams scaled = params_;
+      scaled.light_sample_scale = int(l);
+      scaled.seed = hash_combine(params_.seed, 0x4c534353u);  // a pattern of its own
+      const IntegratorContext ctx{rs_, scaled, counters_};
+      shade_points<W>(ctx, cam_, points);
+      for (std::size_t k = 0; k < points.size(); ++k) {
+        const std::size_t i = order[g0 + k];
+        corners_.r[i] = points.r[k], corners_.g[i] = points.g[k], corners_.b[i] = points.b[k];
+        corners_.hit[i] = points.hit[k];
+        corners_.var_r[i] = points.var_r[k], corners_.var_g[i] = points.var_g[k], corners_.var_b[i] = points.var_b[k];
+        corners_.alb_r[i] = points.alb_r[k], corners_.alb_g[i] = points.alb_g[k], corners_.alb_b[i] = points.alb_b[k];
+      }
+      g0 = g1;
+    }
+  }
+
+  // 2c. W pixels at a time: the average of each pixel's corners (its level-1 value),
   // whether they contrast, and the colour gradients along x and y.
   void average_corners() {
     result_.assign(pixel_count_ * 4, 0.0f);
@@ -229,7 +289,7 @@ class AdaptiveTile {
     }
   }
 
-  // 2c. The pixels past level 1: marked by the map, with contrasting corners, or next
+  // 2d. The pixels past level 1: marked by the map, with contrasting corners, or next
   // to a thin feature. A pixel with a discontinuity inside it whose corners agree holds
   // something the corners missed (a wire, a small object; a straight edge through a
   // pixel always separates a corner), which likely goes on into the neighbours where
@@ -256,23 +316,26 @@ class AdaptiveTile {
       for (int px = 0; px < tile_width_; ++px) {
         const std::size_t i = pixel_index(px, py);
         const PixelMarks& m = marks_[i];
-        if (!m.marked && corner_contrast_[i] == kCornersAgree && !near_thin_feature[i]) continue;
+        // Corners that agree, or contrast only within their light-sampling noise (which
+        // resample_noisy_corners has brought down to kNoiseRelative): the corners' mean.
+        const bool geometry = m.marked || near_thin_feature[i];
+        if (!geometry && corner_contrast_[i] != kCornersContrast) continue;
         RefinePixel pixel{};
         pixel.px = px, pixel.py = py;
-        pixel.noise_only = corner_contrast_[i] == kCornersWithinNoise && !m.marked && !near_thin_feature[i];
         // Colour changing more along x than along y: a vertical discontinuity. Equal
         // (e.g. a thin wire all corners miss): the visibility map's votes decide.
         pixel.vertical = gradient_x_[i] > gradient_y_[i] ||
                          (gradient_x_[i] == gradient_y_[i] && votes[i].votes_x > votes[i].votes_y);
         pixel.vis_zones = m.zones[pixel.vertical ? 1 : 0] | (near_thin_feature[i] ? kAllZones : 0u);
-        if (!pixel.noise_only && corners_change_both_ways(px, py)) pixel.vis_zones = kAllZones;  // every point traced
         for (int k = 0; k < 4; ++k) {
           const Point2 o = local_corner(pixel.vertical, k);
           const std::size_t ci =
               std::size_t(py + int(o.v)) * std::size_t(corner_width_) + std::size_t(px + int(o.u));
           for (int c = 0; c < 4; ++c) pixel.sample[k][c] = plane_[c][ci];
-          for (int c = 0; c < 3; ++c) pixel.variance[k][c] = variance_plane_[c][ci];
+          for (int c = 0; c < 3; ++c) pixel.variance[k][c] = variance_plane_[c][ci], pixel.albedo[k][c] = albedo_plane_[c][ci];
         }
+        pixel.texture_only = !geometry && !shading_contrasts(pixel, 4);
+        if (!pixel.texture_only && corners_change_both_ways(px, py)) pixel.vis_zones = kAllZones;  // every point traced
         refine_.push_back(pixel);
       }
   }
@@ -296,6 +359,8 @@ class AdaptiveTile {
         pixel.sample[kE + k][2] = level2.b[i], pixel.sample[kE + k][3] = level2.hit[i];
         pixel.variance[kE + k][0] = level2.var_r[i], pixel.variance[kE + k][1] = level2.var_g[i];
         pixel.variance[kE + k][2] = level2.var_b[i];
+        pixel.albedo[kE + k][0] = level2.alb_r[i], pixel.albedo[kE + k][1] = level2.alb_g[i];
+        pixel.albedo[kE + k][2] = level2.alb_b[i];
       }
     }
   }
@@ -327,10 +392,15 @@ class AdaptiveTile {
       }
       for (int l = 0; l < W && p0 + std::size_t(l) < refine_.size(); ++l) {
         RefinePixel& pixel = refine_[p0 + std::size_t(l)];
+        // A texture's contrast that the eight samples' shading confirms is no edge: the
+        // eight samples' box filter is the pixel (their lookups are filtered over a
+        // quarter pixel each).
+        if (pixel.texture_only && !shading_contrasts(pixel, kFixedSamples)) {
+          pixel.zones = 0;
+          continue;
+        }
         pixel.zones = zones[l] | pixel.vis_zones;
-        // No zone flagged: z4, unless the corners contrasted only within their noise
-        // (then the eight samples' box filter is the pixel).
-        if (pixel.zones == 0 && !pixel.noise_only) pixel.zones = 1u << 4;
+        if (pixel.zones == 0) pixel.zones = 1u << 4;  // no zone flagged: z4
       }
     }
   }
@@ -410,31 +480,6 @@ class AdaptiveTile {
       float* res = &result_[pixel_index(pixel.px, pixel.py) * 4];
       for (int c = 0; c < 4; ++c) res[c] = acc[c];
     }
-  }
-
-  // 4c. The pixels whose corners contrasted only within their noise: m more samples
-  // where their eight samples' mean is still too noisy (adaptive_aa.h,
-  // kMaxNoiseSamples).
-  void sample_noisy_pixels() {
-    std::vector<std::pair<std::size_t, int>> chosen;  // refined pixel, its m
-    for (std::size_t p = 0; p < refine_.size(); ++p) {
-      const RefinePixel& pixel = refine_[p];
-      if (!pixel.noise_only) continue;
-      const float* value = &result_[pixel_index(pixel.px, pixel.py) * 4];
-      float ratio = 0.0f;
-      for (int c = 0; c < 3; ++c) {
-        float var = 0.0f;
-        for (int k = 0; k < kFixedSamples; ++k) var += pixel.variance[k][c];
-        var /= float(kFixedSamples) * float(kFixedSamples);  // of the mean of the eight
-        const float target = kContrastRelative * std::fabs(value[c]) + kContrastAbsolute;
-        ratio = std::max(ratio, var / (target * target));
-      }
-      if (!(ratio > 1.0f)) continue;
-      const float wanted = std::ceil(float(kFixedSamples) * (ratio - 1.0f));
-      const int m = wanted < float(kMaxNoiseSamples) ? std::max(1, int(wanted)) : kMaxNoiseSamples;
-      chosen.emplace_back(p, m);
-    }
-    add_jittered_samples(chosen, 0x4e4f4953u, double(kFixedSamples));
   }
 
   // 5. Level 4: the refined pixels whose samples span more than kHdrContrastLevels
@@ -551,6 +596,25 @@ class AdaptiveTile {
   // channel, have an edge that cuts a corner or runs diagonally, across the columns:
   // those pixels trace every zigzag point (a 45-degree shadow edge read 1.75 times its
   // value, half of each pixel taken from the lit column).
+  // Whether the first `count` samples of the pixel contrast in their shading, the
+  // radiance over the first hit's reflectance (noise aware: its variance over the
+  // reflectance squared), in some channel; also true where a sample's reflectance is
+  // below kTextureMinAlbedo (a miss, a mirror, glass, a black surface: nothing to
+  // divide by). False: the samples' colour contrast is the texture's alone.
+  static bool shading_contrasts(const RefinePixel& pixel, int count) {
+    for (int c = 0; c < 3; ++c) {
+      float lo = 0.0f, hi = 0.0f, var_max = 0.0f;
+      for (int k = 0; k < count; ++k) {
+        const float a = pixel.albedo[k][c];
+        if (!(a >= kTextureMinAlbedo)) return true;
+        const float shading = pixel.sample[k][c] / a;
+        lo = k == 0 ? shading : std::min(lo, shading), hi = k == 0 ? shading : std::max(hi, shading);
+        var_max = std::max(var_max, pixel.variance[k][c] / (a * a));
+      }
+      if (contrast1(lo, hi, var_max + var_max)) return true;
+    }
+    return false;
+  }
   bool corners_change_both_ways(int px, int py) const {
     const std::size_t a = std::size_t(py) * std::size_t(corner_width_) + std::size_t(px), b = a + 1;
     const std::size_t c = a + std::size_t(corner_width_), d = c + 1;
@@ -638,6 +702,7 @@ class AdaptiveTile {
   ShadedPoints corners_;                       // level 1, (w + 1) x (h + 1) + W padding
   const float* plane_[4] = {};                 // corners_' r, g, b, hit
   const float* variance_plane_[3] = {};        // corners_' var_r, var_g, var_b
+  const float* albedo_plane_[3] = {};          // corners_' alb_r, alb_g, alb_b
   std::vector<float> result_;                  // each pixel's RGBA: level 1, then the box filter
   std::vector<uint8_t> corner_contrast_;       // level 1: a CornerContrast per pixel
   std::vector<float> gradient_x_, gradient_y_;  // level 1: colour change along x, y
@@ -654,6 +719,7 @@ inline void render_tile_adaptive(const TileJob& job, AdaptiveTileCounters& out) 
   adaptive_detail::AdaptiveTile<W> tile(job);
   out.visibility_rays += tile.map_discontinuities();
   tile.shade_corners();
+  tile.resample_noisy_corners();
   tile.average_corners();
   tile.select_pixels_to_refine();
   out.refined_pixels += tile.refined_pixels();
@@ -661,7 +727,6 @@ inline void render_tile_adaptive(const TileJob& job, AdaptiveTileCounters& out) 
   tile.flag_zones();
   tile.trace_zigzags();
   tile.box_filter_refined();
-  tile.sample_noisy_pixels();
   tile.supersample_hdr_pixels();
   tile.write_pixels();
   tile.write_aovs();

@@ -58,7 +58,7 @@ inline void illuminance_points(const RenderScene& rs, const float* points, const
       const AreaLightSampler<W> sampler(light, pos, active);
       for (uint32_t k = 0; k < light.samples; ++k) {
         V su, sv;
-        area_sample_points<W>(ray, uint32_t(li), k, light, params, su, sv);
+        area_sample_points<W>(ray, uint32_t(li), k, light.samples, params, su, sv);
         add(sampler.sample(su, sv), one);
       }
     }

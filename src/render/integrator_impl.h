@@ -270,16 +270,22 @@ inline vfloat<W> shadow_visibility(const IntegratorContext& ctx, const vmask<W>&
   return V::loadu(vis);
 }
 
-// Point k of light li's `samples` for every lane: stratified over the light's samples
-// and the pixel's samples together (index sample * samples + k of a correlated
-// multi-jittered pattern of samples * spp points), the pattern chosen per lane and
-// per light. The light's sampler (light/area_light_sampling.h) maps them onto it.
+// The samples a sampled light (or the environment) of `samples` takes at one shading
+// point: samples times the render's light_sample_scale.
+inline uint32_t light_samples_at_point(uint32_t samples, const RenderParams& params) {
+  return samples * uint32_t(params.light_sample_scale > 0 ? params.light_sample_scale : 1);
+}
+
+// Point k of the `count` samples light li takes at a shading point, for every lane:
+// stratified over those and the pixel's samples together (index sample * count + k of
+// a correlated multi-jittered pattern of count * spp points), the pattern chosen per
+// lane and per light. The light's sampler (light/area_light_sampling.h) maps them onto it.
 template <int W>
-inline void area_sample_points(const RayPacketW<W>& ray, uint32_t li, uint32_t k, const LightParams& light,
+inline void area_sample_points(const RayPacketW<W>& ray, uint32_t li, uint32_t k, uint32_t count,
                                const RenderParams& params, vfloat<W>& su, vfloat<W>& sv) {
   const uint32_t spp = params.samples_per_pixel > 0 ? uint32_t(params.samples_per_pixel) : 1u;
-  const uint32_t total = light.samples * spp;
-  const uint32_t index = ray.sample * light.samples + k;
+  const uint32_t total = count * spp;
+  const uint32_t index = ray.sample * count + k;
   // The lanes' patterns: hash_combine(pattern, li) lane-wise (math/sampling.h).
   const vint<W> seed = ray.pattern;
   const vint<W> mixed = seed ^ (vint<W>(int32_t(li + 0x9e3779b9u)) + (seed << 6) + srl(seed, 2));
@@ -522,16 +528,17 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
       add(sample_point_light(light, s.p, lit), Vec3P<W>::broadcast(light.color));
       continue;
     }
-    const AreaLightSampler<W> sampler(light, s.p, lit);
+    const uint32_t count = light_samples_at_point(light.samples, ctx.params);
+    const AreaLightSampler<W> sampler(light, s.p, lit, count);
     SampleSpread<W> spread;
-    for (uint32_t k = 0; k < light.samples; ++k) {
+    for (uint32_t k = 0; k < count; ++k) {
       V su, sv;
-      area_sample_points<W>(ray, uint32_t(li), k, light, ctx.params, su, sv);
+      area_sample_points<W>(ray, uint32_t(li), k, count, ctx.params, su, sv);
       const Vec3P<W> before = sum;
       add(sampler.sample(su, sv), Vec3P<W>::broadcast(light.color));
       if (variance) spread.add(sum - before);
     }
-    if (variance) *variance += spread.variance(light.samples);
+    if (variance) *variance += spread.variance(count);
   }
   if (has_feature<F>(ctx.rs, kFeatureEnvironment)) {
     // Environment MIS (docs/rendering.md): every lane takes `count` environment
@@ -539,7 +546,7 @@ inline Vec3P<W> direct_light(const IntegratorContext& ctx, const RayPacketW<W>& 
     // (glossy_mixture) besides, and weight both by the power heuristic (the others
     // weight their environment samples 1).
     const EnvironmentLight& env = *ctx.rs.environment;
-    const uint32_t count = env.params().samples;
+    const uint32_t count = light_samples_at_point(env.params().samples, ctx.params);
     const uint32_t brdf_count = ctx.params.environment_mis ? (count + 1) / 2 : 0;
     const vmask<W> mis = brdf_count > 0 ? environment_mis_lanes(mat, lit, specular, any_tabulated) : vmask<W>(false);
     GlossyMixture<W> mixture;

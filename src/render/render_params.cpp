@@ -91,6 +91,7 @@ std::string check_render_params(const RenderParams& params) {
   if (!(problem = check_render_int("width", params.width, 1, 65536)).empty()) return problem;
   if (!(problem = check_render_int("height", params.height, 1, 65536)).empty()) return problem;
   if (!(problem = check_render_int("samples_per_pixel", params.samples_per_pixel, 1, 65536)).empty()) return problem;
+  if (!(problem = check_render_int("light_sample_scale", params.light_sample_scale, 1, 65536)).empty()) return problem;
   if (!(problem = check_render_int("max_depth", params.max_depth, 0, 64)).empty()) return problem;
   if (!(problem = check_render_colour("background", params.background)).empty()) return problem;
   if (!(problem = check_render_colour("ambient", params.ambient)).empty()) return problem;

@@ -57,6 +57,11 @@ struct RenderParams {
   // environment importance sampling alone. Not in the C API (always true there): the
   // tests and benches compare the two estimators with it.
   bool environment_mis = true;
+  // Every sampled light (area lights, the sun's disk) and the environment take this many
+  // times their own `samples` at each shading point, stratified together. Not in the C
+  // API (1 there): the adaptive anti-aliasing re-shades the corner samples of noisy
+  // pixels with more light samples instead of tracing more pixel samples.
+  int light_sample_scale = 1;
 };
 
 // "uniform", "off", "adaptive", "adaptive_high"; null for a value outside the enum.

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 #include "render/adaptive_aa.h"
@@ -363,11 +364,14 @@ void test_highlights(void**) {
 
 // Light-sampling noise is not an edge: a Lambert plane under a rectangle light of 4
 // samples (neighbouring corners differ by tens of percent) has no discontinuity, so
-// no pixel may be split into zigzags for it; the pixels whose corners contrast within
-// their noise (kNoiseSigmas) get level 2 and the extra samples of kMaxNoiseSamples.
-// Measured against 256 spp: the colour rule alone spent 3.88 shaded rays a pixel for
-// RMSE 0.249; noise-aware 2.27 for 0.255 (uniform 1: 0.531, uniform 2: 0.222). Asserted:
-// fewer than 3 rays a pixel, and at most uniform 1's error.
+// no pixel may be split into zigzags for it; the corners of noisy pixels are re-shaded
+// with more light samples instead (kNoiseRelative), so the light samples a shaded ray
+// rise above the light's 4 while the shaded rays stay near one a pixel. Measured
+// against 256 spp: RMSE 0.085 at 2.05 shaded rays a pixel (uniform 4: 0.090; before
+// light samples, 24 more pixel samples at noisy pixels: 0.255 at 2.27 rays). Asserted:
+// at most uniform 4's RMSE, under 2.5 shaded rays a pixel, no pixel refined, more than
+// 4 light samples a shaded ray, and the image mean within 1 % of the reference's (a
+// sample replaced because it looked noisy must not bias the pixel).
 void test_noise_is_not_an_edge(void**) {
   const int n = 64;
   TestScene s;
@@ -386,18 +390,78 @@ void test_noise_is_not_an_edge(void**) {
   const Rendered ref = render(s, cam, n, n, AaMode::kUniform, 256, nullptr, 0, 2, 0.0f);
   const ImageError e4 = error_against(render(s, cam, n, n, AaMode::kUniform, 4, nullptr, 0, 2, 0.0f).fb, ref.fb);
   const ImageError e1 = error_against(render(s, cam, n, n, AaMode::kUniform, 1, nullptr, 0, 2, 0.0f).fb, ref.fb);
-  const ImageError e2 = error_against(render(s, cam, n, n, AaMode::kUniform, 2, nullptr, 0, 2, 0.0f).fb, ref.fb);
-  std::printf("noisy plane uniform 1: rmse %.4f; uniform 2: rmse %.4f\n", e1.rmse, e2.rmse);
+  std::printf("noisy plane uniform 1: rmse %.4f; uniform 4: rmse %.4f\n", e1.rmse, e4.rmse);
+  auto mean = [](const Framebuffer& fb) {
+    double m = 0;
+    for (int y = 0; y < fb.height(); ++y)
+      for (int x = 0; x < fb.width(); ++x) m += fb.pixel(x, y)[0];
+    return m / double(fb.width() * fb.height());
+  };
+  const double ref_mean = mean(ref.fb);
   for (const IsaWidth& k : all_kernels())
     for (AaMode mode : {AaMode::kAdaptive, AaMode::kAdaptiveHigh}) {
       const Rendered r = render(s, cam, n, n, mode, 1, k.isa, k.width, 2, 0.0f);
       const ImageError e = error_against(r.fb, ref.fb);
+      const double light_samples = double(r.stats.shadow_rays) / double(r.stats.primary_rays);
       std::printf("noisy plane %s W=%d %s: rmse %.4f max %.4f (uniform 4: rmse %.4f max %.4f), %.3f shaded rays/px, "
+                  "%.2f light samples a shaded ray, %.1f%% refined, mean / reference %.4f\n",
+                  k.isa, k.width, aa_mode_name(mode), e.rmse, e.max, e4.rmse, e4.max, rays_per_pixel(r), light_samples,
+                  100.0 * double(r.stats.refined_pixels) / double(n * n), mean(r.fb) / ref_mean);
+      assert_true(e.rmse <= e4.rmse);
+      assert_true(rays_per_pixel(r) < 2.5);
+      assert_int_equal(r.stats.refined_pixels, 0);
+      assert_true(light_samples > 4.0);
+      assert_true(std::fabs(mean(r.fb) / ref_mean - 1.0) < 0.01);
+    }
+}
+
+// Texture contrast is not an edge: a checkered plane (texels 0.1 and 0.9, squares of
+// 2 x 2 texels about 2.3 pixels wide, mip-mapped) under an omni light. Its corners
+// contrast in colour but not in shading, so its pixels stop at level 2, the box
+// filter of eight samples each filtered over a quarter pixel (kTextureMinAlbedo),
+// instead of zigzags. Measured against 1024 spp: RMSE 0.0087, largest error 0.030 at
+// 4.98 shaded rays a pixel (99 % of the pixels refined); zigzags, as before the rule:
+// 0.0047 and 0.030 at 28.7 rays; uniform 4: 0.0194 and 0.082. Asserted: the issue's
+// bar for texture edges, RMSE and largest pixel error at most uniform 4's, and no
+// zigzag (at most 1 + 4 shaded rays a refined pixel, with slack).
+void test_texture_contrast_is_not_an_edge(void**) {
+  const int n = 64;
+  TestScene s;
+  MaterialParams floor = lambert(1.0f);
+  floor.diffuse_texture = 0;
+  floor.uv_scale[0] = floor.uv_scale[1] = 6.0f;
+  s.rs.materials = {default_material(), floor};
+  std::vector<float> texels(64 * 64 * 4);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x)
+      for (int c = 0; c < 4; ++c) texels[(y * 64 + x) * 4 + c] = c == 3 ? 1.0f : (((x / 2 + y / 2) & 1) ? 0.9f : 0.1f);
+  auto tex = std::make_shared<TextureResource>();
+  tex->pyramid = std::make_shared<const MipPyramid>(MipPyramid::build_linear(64, 64, texels.data()));
+  s.rs.textures = {tex};
+  s.add(quad_z(5.0f), 1);
+  LightParams omni;
+  omni.position[0] = 0.3f, omni.position[1] = -0.2f, omni.position[2] = 2.0f;
+  omni.intensity = 10.0f;
+  s.rs.lights = {omni};
+  s.commit();
+  const CameraParams cam = camera_looking_down(2.0f, 40.0f);
+  const Rendered ref = render(s, cam, n, n, AaMode::kUniform, 1024, nullptr, 0, 2, 0.0f);
+  const ImageError e4 = error_against(render(s, cam, n, n, AaMode::kUniform, 4, nullptr, 0, 2, 0.0f).fb, ref.fb);
+  const ImageError e1 = error_against(render(s, cam, n, n, AaMode::kUniform, 1, nullptr, 0, 2, 0.0f).fb, ref.fb);
+  const ImageError e2 = error_against(render(s, cam, n, n, AaMode::kUniform, 2, nullptr, 0, 2, 0.0f).fb, ref.fb);
+  std::printf("checker uniform 1: rmse %.4f max %.4f; uniform 2: rmse %.4f max %.4f\n", e1.rmse, e1.max, e2.rmse, e2.max);
+  for (const IsaWidth& k : all_kernels())
+    for (AaMode mode : {AaMode::kAdaptive, AaMode::kAdaptiveHigh}) {
+      const Rendered r = render(s, cam, n, n, mode, 1, k.isa, k.width, 2, 0.0f);
+      const ImageError e = error_against(r.fb, ref.fb);
+      const double refined = double(r.stats.refined_pixels) / double(n * n);
+      std::printf("checker %s W=%d %s: rmse %.4f max %.4f (uniform 4: rmse %.4f max %.4f), %.3f shaded rays/px, "
                   "%.1f%% refined\n",
-                  k.isa, k.width, aa_mode_name(mode), e.rmse, e.max, e4.rmse, e4.max, rays_per_pixel(r),
-                  100.0 * double(r.stats.refined_pixels) / double(n * n));
-      assert_true(e.rmse <= e1.rmse);
-      assert_true(rays_per_pixel(r) < 3.0);
+                  k.isa, k.width, aa_mode_name(mode), e.rmse, e.max, e4.rmse, e4.max, rays_per_pixel(r), 100.0 * refined);
+      assert_true(e.rmse <= e4.rmse);
+      assert_true(e.max <= e4.max);
+      assert_true(refined > 0.2);  // the case this test is about: most pixels hold a texture edge
+      assert_true(rays_per_pixel(r) < 1.2 + 4.5 * refined);
     }
 }
 
@@ -526,6 +590,7 @@ int main() {
       cmocka_unit_test(test_hard_shadow_edges),
       cmocka_unit_test(test_highlights),
       cmocka_unit_test(test_noise_is_not_an_edge),
+      cmocka_unit_test(test_texture_contrast_is_not_an_edge),
       cmocka_unit_test(test_thin_wires_are_caught),
       cmocka_unit_test(test_rotation_symmetry),
       cmocka_unit_test(test_same_image_any_thread_count),
