@@ -1385,7 +1385,7 @@ CORAY_API CorayStatus coray_framebuffer_write_png(CorayFramebuffer framebuffer, 
 typedef enum CorayAaMode {
   CORAY_AA_UNIFORM = 0,       /* samples_per_pixel stratified jitter samples (1: the centre) */
   CORAY_AA_OFF = 1,           /* one sample at the pixel centre, whatever samples_per_pixel says */
-  CORAY_AA_ADAPTIVE = 2,      /* more rays only at discontinuities, 4x visibility map */
+  CORAY_AA_ADAPTIVE = 2,      /* more rays at discontinuities, more light samples at noise; 4x visibility map */
   CORAY_AA_ADAPTIVE_HIGH = 3, /* the same with a 6x visibility map */
   CORAY_AA_MODE_FORCE32 = 0x7FFFFFFF
 } CorayAaMode;

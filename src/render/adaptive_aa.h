@@ -87,8 +87,9 @@ inline constexpr float kDiagonalContrastRelative = 0.3f;
 // deviations of it, sqrt(var a + var b).
 inline constexpr float kNoiseSigmas = 5.0f;
 // Light samples where the noise is, not pixel samples: right after level 1, a pixel
-// whose corners' mean has a light-sampling variance above (kNoiseRelative value +
-// kContrastAbsolute)^2 in some channel, ratio times that, asks for L = min(
+// whose corners' mean has a light-sampling variance above (kNoiseRelative max(value,
+// kNoiseLevelShare level) + kContrastAbsolute)^2 in some channel (level: the tile's,
+// the mean of its corners over R, G, B), ratio times that, asks for L = min(
 // kMaxLightScale, ceil(ratio)) light sample sets at its corners. Each corner is
 // re-shaded once, at the same image position, with the largest L of its pixels (every
 // sampled light and the environment take L times their samples there, a pattern of
@@ -98,11 +99,14 @@ inline constexpr float kNoiseSigmas = 5.0f;
 // contrast only within their noise is not refined at all (no zigzag for an edge that
 // is not there): its corners' mean is the pixel. Penumbrae and glossy reflections of
 // area lights so get adaptive shadow sampling, and a shaded ray a pixel.
-// 0.03: on aa_bench's scenes 0.1 / 0.05 / 0.03 cost the same shaded rays within 11 %
-// for errors within 3 % (their error is edges and texture there); on a plane under a
-// rectangle light of 4 samples (render_adaptive_aa_test) the RMSE was 0.265 / 0.210 /
-// 0.085 at 1.03 / 1.70 / 2.05 shaded rays a pixel (uniform 4 spp: 0.090).
+// 0.03: on a plane under a rectangle light of 4 samples (render_adaptive_aa_test) 0.1 /
+// 0.05 / 0.03 gave RMSE 0.265 / 0.210 / 0.085 at 1.03 / 1.70 / 2.05 shaded rays a
+// pixel (uniform 4 spp: 0.090); on aa_bench's car, glass and room, whose error is
+// edges and texture, the same shaded rays within 11 % and errors within 3 %, the
+// light samples rising from 102 to 154 a pixel (glass). The level floor at 0.5 took
+// that to 140 (1.0: 128, but the plane's RMSE 0.095, above uniform 4's).
 inline constexpr float kNoiseRelative = 0.03f;
+inline constexpr float kNoiseLevelShare = 0.5f;
 inline constexpr int kMaxLightScale = 24;
 // Texture contrast: a pixel not marked by the visibility map whose corners contrast in
 // colour but not in shading (the radiance over the first hit's diffuse reflectance,

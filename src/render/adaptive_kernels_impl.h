@@ -200,6 +200,12 @@ class AdaptiveTile {
   void resample_noisy_corners() {
     const std::size_t corner_count = std::size_t(corner_width_) * std::size_t(tile_height_ + 1);
     std::vector<uint16_t> scale(corner_count, 0);
+    // The noise floor's level: kNoiseLevelShare of the tile's level (its corners' mean
+    // over R, G, B), so that dark pixels, whose relative noise is large but whose error
+    // is small against the image, do not take the most light samples.
+    double level_sum = 0;
+    for (std::size_t i = 0; i < corner_count; ++i) level_sum += double(plane_[0][i]) + plane_[1][i] + plane_[2][i];
+    const float level = kNoiseLevelShare * float(level_sum / (3.0 * double(corner_count)));
     for (int py = 0; py < tile_height_; ++py)
       for (int px = 0; px < tile_width_; ++px) {
         const std::size_t a = std::size_t(py) * std::size_t(corner_width_) + std::size_t(px);
@@ -209,7 +215,7 @@ class AdaptiveTile {
           float value = 0.0f, var = 0.0f;
           for (std::size_t i : idx) value += plane_[c][i], var += variance_plane_[c][i];
           value *= 0.25f, var *= 1.0f / 16.0f;  // the mean's variance
-          const float target = kNoiseRelative * std::fabs(value) + kContrastAbsolute;
+          const float target = kNoiseRelative * std::max(std::fabs(value), level) + kContrastAbsolute;
           ratio = std::max(ratio, var / (target * target));
         }
         if (!(ratio > 1.0f)) continue;
@@ -221,6 +227,9 @@ class AdaptiveTile {
     for (std::size_t i = 0; i < corner_count; ++i)
       if (scale[i] > 0) order.push_back(i);
     if (order.empty()) return;
+    // Grouped by L, in raster order within a group. (Packets of W corners in raster
+    // order at the largest L of their lanes took 11 % more light samples for no less
+    // time on aa_bench's room.)
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return scale[a] < scale[b]; });
     for (std::size_t g0 = 0; g0 < order.size();) {
       const uint16_t l = scale[order[g0]];
