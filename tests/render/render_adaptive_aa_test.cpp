@@ -143,6 +143,11 @@ ImageError error_against(const Framebuffer& a, const Framebuffer& ref) {
   return e;
 }
 
+// The error of uniform `spp` spp (no ambient) against ref, n x n.
+ImageError uniform_error(const TestScene& s, const CameraParams& cam, int n, int spp, const Framebuffer& ref) {
+  return error_against(render(s, cam, n, n, AaMode::kUniform, spp, nullptr, 0, 2, 0.0f).fb, ref);
+}
+
 double rays_per_pixel(const Rendered& r) { return double(r.stats.primary_rays) / (r.fb.width() * r.fb.height()); }
 
 // ---- The tables ---------------------------------------------------------------------
@@ -312,7 +317,7 @@ void test_hard_shadow_edges(void**) {
   for (float degrees : {135.0f, 120.0f, 150.0f}) {
     const TestScene s = shadow_edge_scene(degrees);
     const Rendered ref = render(s, cam, n, n, AaMode::kUniform, 1024, nullptr, 0, 2, 0.0f);
-    const ImageError e4 = error_against(render(s, cam, n, n, AaMode::kUniform, 4, nullptr, 0, 2, 0.0f).fb, ref.fb);
+    const ImageError e4 = uniform_error(s, cam, n, 4, ref.fb);
     for (const IsaWidth& k : all_kernels())
       for (AaMode mode : {AaMode::kAdaptive, AaMode::kAdaptiveHigh}) {
         const Rendered r = render(s, cam, n, n, mode, 1, k.isa, k.width, 2, 0.0f);
@@ -350,7 +355,7 @@ void test_highlights(void**) {
   mean /= double(n) * n;
   std::printf("highlight: brightest pixel %.1f, image mean %.3f\n", peak, mean);
   assert_true(peak > 1000.0 * mean);  // the case this test is about
-  const ImageError e25 = error_against(render(s, cam, n, n, AaMode::kUniform, 25, nullptr, 0, 2, 0.0f).fb, ref.fb);
+  const ImageError e25 = uniform_error(s, cam, n, 25, ref.fb);
   for (const IsaWidth& k : all_kernels())
     for (AaMode mode : {AaMode::kAdaptive, AaMode::kAdaptiveHigh}) {
       const Rendered r = render(s, cam, n, n, mode, 1, k.isa, k.width, 2, 0.0f);
@@ -388,8 +393,7 @@ void test_noise_is_not_an_edge(void**) {
   s.commit();
   const CameraParams cam = camera_looking_down(2.0f, 40.0f);
   const Rendered ref = render(s, cam, n, n, AaMode::kUniform, 256, nullptr, 0, 2, 0.0f);
-  const ImageError e4 = error_against(render(s, cam, n, n, AaMode::kUniform, 4, nullptr, 0, 2, 0.0f).fb, ref.fb);
-  const ImageError e1 = error_against(render(s, cam, n, n, AaMode::kUniform, 1, nullptr, 0, 2, 0.0f).fb, ref.fb);
+  const ImageError e4 = uniform_error(s, cam, n, 4, ref.fb), e1 = uniform_error(s, cam, n, 1, ref.fb);
   std::printf("noisy plane uniform 1: rmse %.4f; uniform 4: rmse %.4f\n", e1.rmse, e4.rmse);
   auto mean = [](const Framebuffer& fb) {
     double m = 0;
@@ -431,13 +435,7 @@ void test_texture_contrast_is_not_an_edge(void**) {
   floor.diffuse_texture = 0;
   floor.uv_scale[0] = floor.uv_scale[1] = 6.0f;
   s.rs.materials = {default_material(), floor};
-  std::vector<float> texels(64 * 64 * 4);
-  for (int y = 0; y < 64; ++y)
-    for (int x = 0; x < 64; ++x)
-      for (int c = 0; c < 4; ++c) texels[(y * 64 + x) * 4 + c] = c == 3 ? 1.0f : (((x / 2 + y / 2) & 1) ? 0.9f : 0.1f);
-  auto tex = std::make_shared<TextureResource>();
-  tex->pyramid = std::make_shared<const MipPyramid>(MipPyramid::build_linear(64, 64, texels.data()));
-  s.rs.textures = {tex};
+  s.rs.textures = {checker_texture(64, 2, 0.1f, 0.9f)};
   s.add(quad_z(5.0f), 1);
   LightParams omni;
   omni.position[0] = 0.3f, omni.position[1] = -0.2f, omni.position[2] = 2.0f;
@@ -446,9 +444,8 @@ void test_texture_contrast_is_not_an_edge(void**) {
   s.commit();
   const CameraParams cam = camera_looking_down(2.0f, 40.0f);
   const Rendered ref = render(s, cam, n, n, AaMode::kUniform, 1024, nullptr, 0, 2, 0.0f);
-  const ImageError e4 = error_against(render(s, cam, n, n, AaMode::kUniform, 4, nullptr, 0, 2, 0.0f).fb, ref.fb);
-  const ImageError e1 = error_against(render(s, cam, n, n, AaMode::kUniform, 1, nullptr, 0, 2, 0.0f).fb, ref.fb);
-  const ImageError e2 = error_against(render(s, cam, n, n, AaMode::kUniform, 2, nullptr, 0, 2, 0.0f).fb, ref.fb);
+  const ImageError e4 = uniform_error(s, cam, n, 4, ref.fb), e1 = uniform_error(s, cam, n, 1, ref.fb);
+  const ImageError e2 = uniform_error(s, cam, n, 2, ref.fb);
   std::printf("checker uniform 1: rmse %.4f max %.4f; uniform 2: rmse %.4f max %.4f\n", e1.rmse, e1.max, e2.rmse, e2.max);
   for (const IsaWidth& k : all_kernels())
     for (AaMode mode : {AaMode::kAdaptive, AaMode::kAdaptiveHigh}) {

@@ -40,14 +40,7 @@ TestScene feature_scene() {
   MaterialParams veil = lambert(0.6f);
   veil.opacity = 0.5f;
   s.rs.materials = {default_material(), floor, glass, mirror, shiny, veil};
-  // 8x8 checker texture.
-  std::vector<float> texels(8 * 8 * 4);
-  for (int y = 0; y < 8; ++y)
-    for (int x = 0; x < 8; ++x)
-      for (int c = 0; c < 4; ++c) texels[(y * 8 + x) * 4 + c] = c == 3 ? 1.0f : (((x + y) & 1) ? 0.9f : 0.1f);
-  auto tex = std::make_shared<TextureResource>();
-  tex->pyramid = std::make_shared<const MipPyramid>(MipPyramid::build_linear(8, 8, texels.data()));
-  s.rs.textures = {tex};
+  s.rs.textures = {checker_texture(8, 1, 0.1f, 0.9f)};  // 8x8 checker
   s.add(quad_z(20.0f, 0.0f, 1.0f), 1);
   const float a[3] = {-1.2f, 0.0f, 0.5f}, b[3] = {0.0f, 0.3f, 0.5f}, c[3] = {1.2f, 0.0f, 0.5f}, d[3] = {0, -1, 0.2f};
   s.add(sphere(0.5f, 32, 16), 2, a);
@@ -284,13 +277,7 @@ void test_texture_horizon_against_supersampled(void**) {
   floor.diffuse_texture = 0;
   floor.uv_scale[0] = floor.uv_scale[1] = 200.0f;
   s.rs.materials = {default_material(), floor};
-  std::vector<float> texels(64 * 64 * 4);
-  for (int y = 0; y < 64; ++y)
-    for (int x = 0; x < 64; ++x)
-      for (int c = 0; c < 4; ++c) texels[(y * 64 + x) * 4 + c] = c == 3 ? 1.0f : (((x / 8 + y / 8) & 1) ? 1.0f : 0.0f);
-  auto tex = std::make_shared<TextureResource>();
-  tex->pyramid = std::make_shared<const MipPyramid>(MipPyramid::build_linear(64, 64, texels.data()));
-  s.rs.textures = {tex};
+  s.rs.textures = {checker_texture(64, 8, 0.0f, 1.0f)};
   s.add(quad_z(1000.0f), 1);
   s.rs.lights.clear();
   s.commit();

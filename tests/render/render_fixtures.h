@@ -118,6 +118,20 @@ inline MaterialParams lambert(float rho) {
   return m;
 }
 
+// A size x size linear RGBA texture of squares `square` texels wide, alternating dark
+// and light (alpha 1), mip-mapped.
+inline std::shared_ptr<TextureResource> checker_texture(int size, int square, float dark, float light) {
+  std::vector<float> texels(std::size_t(size) * std::size_t(size) * 4);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x)
+      for (int c = 0; c < 4; ++c)
+        texels[(std::size_t(y) * std::size_t(size) + std::size_t(x)) * 4 + std::size_t(c)] =
+            c == 3 ? 1.0f : (((x / square + y / square) & 1) ? light : dark);
+  auto tex = std::make_shared<TextureResource>();
+  tex->pyramid = std::make_shared<const MipPyramid>(MipPyramid::build_linear(size, size, texels.data()));
+  return tex;
+}
+
 inline CameraParams camera_looking_down(float height, float fov = 40.0f) {
   CameraParams c;
   c.position[0] = 0, c.position[1] = 0, c.position[2] = height;
