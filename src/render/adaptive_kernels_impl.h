@@ -40,6 +40,7 @@
 CORAY_ISA_BEGIN
 
 namespace adaptive_detail {
+
 // Shaded samples at image positions (x, y): radiance, hit (0/1), the radiance's
 // light-sampling variance and the first hit's diffuse reflectance (textured) per
 // channel, SoA.
@@ -192,7 +193,8 @@ class AdaptiveTile {
   }
 
   // 2b. Light samples where the noise is (adaptive_aa.h, kNoiseRelative): a pixel
-  // whose corners' mean is noisier than kNoiseRelative of its value asks for L light
+  // whose corners' mean is noisier than kNoiseRelative of its value (or of
+  // kNoiseLevelShare of the tile's level, if more) asks for L light
   // sample sets at its corners; each corner is re-shaded once with the largest L of
   // its pixels (its lights take L times their samples, a pattern of their own), and
   // the new sample replaces the first: a value chosen for being noisy, kept with any
@@ -518,7 +520,7 @@ class AdaptiveTile {
       const int n = hdr_side(ratio);
       chosen.emplace_back(p, n * n);
     }
-    add_jittered_samples(chosen, 0x4d5a4452u, 0.0);
+    supersample(chosen, 0x4d5a4452u);
   }
 
   // Every pixel of the tile into the framebuffer (non-finite colour as 0).
@@ -654,9 +656,8 @@ class AdaptiveTile {
 
   // Traces `count` samples of a multi-jittered pattern (hashed from the seed, `salt`
   // and the pixel) in each (refined pixel, count) of `chosen`, and sets the pixel to
-  // (prior_weight * its value + their sum) / (prior_weight + count).
-  void add_jittered_samples(const std::vector<std::pair<std::size_t, int>>& chosen, uint32_t salt,
-                            double prior_weight) {
+  // their mean.
+  void supersample(const std::vector<std::pair<std::size_t, int>>& chosen, uint32_t salt) {
     if (chosen.empty()) return;
     ShadedPoints points;
     for (const auto& [p, count] : chosen) {
@@ -674,13 +675,12 @@ class AdaptiveTile {
     std::size_t i = 0;
     for (const auto& [p, count] : chosen) {
       float* res = &result_[pixel_index(refine_[p].px, refine_[p].py) * 4];
-      double acc[4];
-      for (int c = 0; c < 4; ++c) acc[c] = prior_weight * double(res[c]);
+      double acc[4] = {0, 0, 0, 0};
       for (int k = 0; k < count; ++k, ++i) {
         acc[0] += points.r[i], acc[1] += points.g[i];
         acc[2] += points.b[i], acc[3] += points.hit[i];
       }
-      for (int c = 0; c < 4; ++c) res[c] = float(acc[c] / (prior_weight + double(count)));
+      for (int c = 0; c < 4; ++c) res[c] = float(acc[c] / double(count));
     }
   }
 
