@@ -116,6 +116,19 @@ inline constexpr int kMaxLightScale = 24;
 // over about a quarter pixel, unless the eight samples' shading contrasts too (a
 // shadow or highlight edge inside it): then its zones are flagged as for any edge.
 inline constexpr float kTextureMinAlbedo = 0.02f;
+// Low contrast against the tile: a refined pixel whose eight samples (corners and
+// quadrant centres) span less than kLowContrastLevels times the tile's level in every
+// channel stops at level 2, the box filter of its eight samples, whatever its
+// discontinuity (an edge between two dim surfaces, a shadow edge in a dark corner),
+// unless it holds or adjoins a thin feature (those trace every zigzag point). Its error
+// is a share of its span, so under half the tile's level; what a frame's error is made
+// of is its bright edges (the top 0.1 % of the pixels held 83-89 % of the glass and
+// room scenes' squared error), which keep the zigzag or level 4. Measured on aa_bench
+// (seed scenes at 1024x768): 0.3 / 0.5 / 0.75 / 1.0 took the glass scene from 4.84 to
+// 4.34 / 4.15 / 4.06 / 3.88 shaded rays a pixel at RMSE 0.01404 -> 0.01408 / 0.01407 /
+// 0.01444 / 0.01470 (clamped at 10 levels: 0.01312 -> 0.01316 at 0.5), the room from
+// 3.88 to 3.54 at 0.5 (0.02105 -> 0.02114), the car from 2.02 to 1.79.
+inline constexpr float kLowContrastLevels = 0.5f;
 // Level 4, high-dynamic-range pixels: a refined pixel whose traced samples differ, in
 // some channel, by more than kHdrContrastLevels times the tile's level (the mean of
 // its level-1 corners over the three channels) is estimated afresh from n x n samples
@@ -125,8 +138,15 @@ inline constexpr float kTextureMinAlbedo = 0.02f;
 // error along an edge is a fixed share of the contrast (its points lie 1/20 pixel
 // apart, in two columns): against a highlight or an emitter thousands of times the
 // image's level (the car's chrome under its spots, the room's sky through the window
-// frame) that one pixel outweighs the rest of the image.
-inline constexpr float kHdrContrastLevels = 256.0f;
+// frame) that one pixel outweighs the rest of the image. 8 levels: measured on
+// aa_bench (the seed scenes at their 1024x768), 256 / 32 / 16 / 8 / 4 gave the glass
+// RMSE 0.01407 / 0.01320 / 0.01303 / 0.01286 / 0.01282 at 4.15 / 4.19 / 4.21 / 4.27 /
+// 4.57 shaded rays a pixel, the demo 0.0234 / 0.0222 / 0.0216 / 0.0205 / 0.0199, the
+// edge scene 0.00434 -> 0.00319 at 8 (1.75 -> 1.98 rays): the bright edges that carry
+// most of a frame's squared error (the window's sky against its frame: 23 levels)
+// integrate better from 64 jittered samples than from the zigzag's two columns. (With
+// at most 4 x 4 samples, 32 levels had raised the room's error by 5 %.)
+inline constexpr float kHdrContrastLevels = 8.0f;
 inline constexpr float kHdrSideRatio = 8.0f;
 inline constexpr int kHdrMinSide = 8;
 inline constexpr int kHdrMaxSide = 16;

@@ -135,6 +135,7 @@ struct RefinePixel {
   uint32_t vis_zones;
   float albedo[adaptive_aa::kFixedSamples][3];    // of the first hit (textured)
   bool texture_only;  // a colour contrast the reflectance explains (no shading one): level 2 only
+  bool thin;          // holds or adjoins a thin feature: never stops at level 2
 };
 
 // Zigzag slot of point k of zone z (slots of one pixel: 5 + 5 + 5 + 5 + 10).
@@ -205,9 +206,7 @@ class AdaptiveTile {
     // The noise floor's level: kNoiseLevelShare of the tile's level (its corners' mean
     // over R, G, B), so that dark pixels, whose relative noise is large but whose error
     // is small against the image, do not take the most light samples.
-    double level_sum = 0;
-    for (std::size_t i = 0; i < corner_count; ++i) level_sum += double(plane_[0][i]) + plane_[1][i] + plane_[2][i];
-    const float level = kNoiseLevelShare * float(level_sum / (3.0 * double(corner_count)));
+    const float level = kNoiseLevelShare * tile_level();
     for (int py = 0; py < tile_height_; ++py)
       for (int px = 0; px < tile_width_; ++px) {
         const std::size_t a = std::size_t(py) * std::size_t(corner_width_) + std::size_t(px);
@@ -346,12 +345,21 @@ class AdaptiveTile {
           for (int c = 0; c < 3; ++c) pixel.variance[k][c] = variance_plane_[c][ci], pixel.albedo[k][c] = albedo_plane_[c][ci];
         }
         pixel.texture_only = !geometry && !shading_contrasts(pixel, 4);
+        pixel.thin = near_thin_feature[i] || (m.inner && corner_contrast_[i] == kCornersAgree);
         if (!pixel.texture_only && corners_change_both_ways(px, py)) pixel.vis_zones = kAllZones;  // every point traced
         refine_.push_back(pixel);
       }
   }
 
   std::size_t refined_pixels() const { return refine_.size(); }
+
+  // The tile's level: the mean of its level-1 corners over R, G, B.
+  float tile_level() const {
+    const std::size_t corner_count = std::size_t(corner_width_) * std::size_t(tile_height_ + 1);
+    double sum = 0;
+    for (std::size_t i = 0; i < corner_count; ++i) sum += double(plane_[0][i]) + plane_[1][i] + plane_[2][i];
+    return float(sum / (3.0 * double(corner_count)));
+  }
 
   // 3a. Level 2: E, F, G, H of every pixel left.
   void shade_level2() {
@@ -379,6 +387,7 @@ class AdaptiveTile {
   // 3b. The zones to refine: three quads of comparisons (R, G, B) for W pixels at
   // once; each lane's 4-bit mask and column case index the discontinuity tables.
   void flag_zones() {
+    const float low_contrast = kLowContrastLevels * tile_level();
     for (std::size_t p0 = 0; p0 < refine_.size(); p0 += W) {
       uint32_t zones[W] = {};
       for (int c = 0; c < 3; ++c) {
@@ -403,10 +412,11 @@ class AdaptiveTile {
       }
       for (int l = 0; l < W && p0 + std::size_t(l) < refine_.size(); ++l) {
         RefinePixel& pixel = refine_[p0 + std::size_t(l)];
-        // A texture's contrast that the eight samples' shading confirms is no edge: the
-        // eight samples' box filter is the pixel (their lookups are filtered over a
-        // quarter pixel each).
-        if (pixel.texture_only && !shading_contrasts(pixel, kFixedSamples)) {
+        // The eight samples' box filter is the pixel where their contrast is a texture's
+        // that their shading does not confirm (their lookups are filtered over a
+        // quarter pixel each), or low against the tile's level (kLowContrastLevels).
+        if ((pixel.texture_only && !shading_contrasts(pixel, kFixedSamples)) ||
+            (!pixel.thin && span_of_fixed_samples(pixel) < low_contrast)) {
           pixel.zones = 0;
           continue;
         }
@@ -497,11 +507,7 @@ class AdaptiveTile {
   // times the tile's level are estimated afresh from n x n multi-jittered samples
   // (adaptive_aa.h, hdr_side).
   void supersample_hdr_pixels() {
-    double level = 0;
-    const std::size_t corner_count = std::size_t(corner_width_) * std::size_t(tile_height_ + 1);
-    for (std::size_t i = 0; i < corner_count; ++i) level += double(plane_[0][i]) + plane_[1][i] + plane_[2][i];
-    level /= 3.0 * double(corner_count);
-    const float floor_level = std::max(float(level), kContrastAbsolute);
+    const float floor_level = std::max(tile_level(), kContrastAbsolute);
     std::vector<std::pair<std::size_t, int>> chosen;  // refined pixel, its n x n
     for (std::size_t p = 0; p < refine_.size(); ++p) {
       const RefinePixel& pixel = refine_[p];
@@ -600,13 +606,17 @@ class AdaptiveTile {
     return params;
   }
 
-  // The zone tables and the zigzag's interpolation describe a discontinuity that runs
-  // along one axis of the local frame: an odd point, in the other column, is
-  // interpolated from its even neighbours in the first. Corners that contrast strongly
-  // (kDiagonalContrastRelative) along x (A-B or C-D) and along y (A-C or B-D), in some
-  // channel, have an edge that cuts a corner or runs diagonally, across the columns:
-  // those pixels trace every zigzag point (a 45-degree shadow edge read 1.75 times its
-  // value, half of each pixel taken from the lit column).
+  // The largest span (max - min) over the channels of a pixel's eight fixed samples.
+  static float span_of_fixed_samples(const RefinePixel& pixel) {
+    float span = 0.0f;
+    for (int c = 0; c < 3; ++c) {
+      float lo = pixel.sample[0][c], hi = lo;
+      for (int k = 1; k < kFixedSamples; ++k) lo = std::min(lo, pixel.sample[k][c]), hi = std::max(hi, pixel.sample[k][c]);
+      span = std::max(span, hi - lo);
+    }
+    return span;
+  }
+
   // Whether the first `count` samples of the pixel contrast in their shading, the
   // radiance over the first hit's reflectance (noise aware: its variance over the
   // reflectance squared), in some channel; also true where a sample's reflectance is
@@ -626,6 +636,14 @@ class AdaptiveTile {
     }
     return false;
   }
+
+  // The zone tables and the zigzag's interpolation describe a discontinuity that runs
+  // along one axis of the local frame: an odd point, in the other column, is
+  // interpolated from its even neighbours in the first. Corners that contrast strongly
+  // (kDiagonalContrastRelative) along x (A-B or C-D) and along y (A-C or B-D), in some
+  // channel, have an edge that cuts a corner or runs diagonally, across the columns:
+  // those pixels trace every zigzag point (a 45-degree shadow edge read 1.75 times its
+  // value, half of each pixel taken from the lit column).
   bool corners_change_both_ways(int px, int py) const {
     const std::size_t a = std::size_t(py) * std::size_t(corner_width_) + std::size_t(px), b = a + 1;
     const std::size_t c = a + std::size_t(corner_width_), d = c + 1;

@@ -4,7 +4,8 @@
 // edges (a black/white half-plane at an angle, a lit sphere with its shadow) come
 // within a stated error of a 256-spp reference, far closer than 1 spp; wires 0.1
 // pixel wide are caught where centre sampling misses them; a horizontal and a
-// vertical edge give the same image up to the 90-degree rotation; the image is the
+// vertical edge give the same image up to the 90-degree rotation; an edge of low
+// contrast against the tile stops at level 2 within uniform 4's error; the image is the
 // same at any thread count; the stats report the rays per pixel. No timing.
 #include <tbb/task_arena.h>
 
@@ -462,6 +463,52 @@ void test_texture_contrast_is_not_an_edge(void**) {
     }
 }
 
+// Low contrast against the tile is not worth a zigzag (kLowContrastLevels): two
+// half-planes of different materials meet along a line at 30 degrees, ambient-lit.
+// Reflectances 0.30 and 0.36 contrast by more than kContrastRelative but span far less
+// than half the tile's level, so the edge's pixels (marked by the visibility map) stop
+// at level 2, the box filter of their eight samples; 0.05 against 1.0 spans more and
+// keeps the zigzags. Asserted: the low-contrast edge at most uniform 4's RMSE and
+// largest error, against 1024 spp, with no zigzag point (at most 1 + 4 shaded rays a
+// refined pixel, with slack); the high-contrast one traces zigzags (more rays than
+// that) and stays within the half-plane test's bound.
+void test_low_contrast_edges_stop_at_level_2(void**) {
+  const int n = 64;
+  const CameraParams cam = camera_looking_down(2.0f, 40.0f);
+  struct Case {
+    float dim, bright;
+    bool zigzags;
+  };
+  for (const Case& c : {Case{0.30f, 0.36f, false}, Case{0.05f, 1.0f, true}}) {
+    TestScene s;
+    s.rs.materials = {default_material(), lambert(c.dim), lambert(c.bright)};
+    s.add(strip(0.013f, -0.007f, 30.0f, 20.0f), 1);
+    s.add(strip(0.013f, -0.007f, 210.0f, 20.0f), 2);
+    s.commit();
+    const Rendered ref = render(s, cam, n, n, AaMode::kUniform, 1024);
+    const ImageError e4 = error_against(render(s, cam, n, n, AaMode::kUniform, 4).fb, ref.fb);
+    for (const IsaWidth& k : all_kernels())
+      for (AaMode mode : {AaMode::kAdaptive, AaMode::kAdaptiveHigh}) {
+        const Rendered r = render(s, cam, n, n, mode, 1, k.isa, k.width);
+        const ImageError e = error_against(r.fb, ref.fb);
+        const double refined = double(r.stats.refined_pixels) / double(n * n);
+        std::printf("edge %.2f / %.2f %s W=%d %s: rmse %.5f max %.5f (uniform 4: rmse %.5f max %.5f), %.3f shaded "
+                    "rays/px, %.1f%% refined\n",
+                    c.dim, c.bright, k.isa, k.width, aa_mode_name(mode), e.rmse, e.max, e4.rmse, e4.max,
+                    rays_per_pixel(r), 100.0 * refined);
+        assert_true(refined > 0.01);  // the edge's pixels are refined
+        if (c.zigzags) {
+          assert_true(rays_per_pixel(r) > 1.2 + 4.5 * refined);
+          assert_true(e.max <= 0.25 * (c.bright - c.dim));
+        } else {
+          assert_true(rays_per_pixel(r) < 1.2 + 4.5 * refined);
+          assert_true(e.rmse <= e4.rmse);
+          assert_true(e.max <= e4.max);
+        }
+      }
+  }
+}
+
 // ---- Thin geometry --------------------------------------------------------------------
 
 // Wires 0.1 pixel wide, at several angles: the share of the pixels on a wire's centre
@@ -588,6 +635,7 @@ int main() {
       cmocka_unit_test(test_highlights),
       cmocka_unit_test(test_noise_is_not_an_edge),
       cmocka_unit_test(test_texture_contrast_is_not_an_edge),
+      cmocka_unit_test(test_low_contrast_edges_stop_at_level_2),
       cmocka_unit_test(test_thin_wires_are_caught),
       cmocka_unit_test(test_rotation_symmetry),
       cmocka_unit_test(test_same_image_any_thread_count),
