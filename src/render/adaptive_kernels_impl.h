@@ -20,8 +20,12 @@
 // Shaded rays of all pixels of a level are gathered into packets of W, in tile order,
 // so the image does not depend on the thread count or the tile order (a corner on a
 // tile border is traced by both tiles, with the same ray and the same sample seed).
-// Every shaded sample stands for about a quarter of a pixel (the four corners of a
-// flat pixel): its ray cone spreads by half the pixel's angle.
+// Every shaded sample's ray cone spreads by a quarter of the pixel's angle (uniform 16
+// spp's cone), so that its texture lookups blur no more than the box filter of the
+// pixel's samples does: half the angle (a sample standing for a quarter of a flat
+// pixel) prefiltered textures beyond the reference (aa_bench, demo at 512x384: RMSE
+// 0.0205 against 0.0158 at a quarter, uniform 25 spp 0.0159; glass and room at
+// 1024x768 1-3 % less error for 3-5 % more shaded rays, textures contrasting more).
 // AOV planes, when the framebuffer has any, come from one extra ray through each
 // pixel centre (counted as a primary ray).
 #pragma once
@@ -71,7 +75,7 @@ inline void shade_points(const IntegratorContext& ctx, const CameraFrame& cam, S
   pts.var_r.resize(n), pts.var_g.resize(n), pts.var_b.resize(n);
   pts.alb_r.resize(n), pts.alb_g.resize(n), pts.alb_b.resize(n);
   const PrimaryRays<W> camera_rays(cam);
-  const V cone_spread(0.5f * cam.pixel_spread_angle);
+  const V cone_spread(0.25f * cam.pixel_spread_angle);
   for (std::size_t i0 = 0; i0 < n; i0 += W) {
     alignas(64) float sx[W], sy[W], lx[W], ly[W];
     alignas(64) uint32_t pattern[W];
