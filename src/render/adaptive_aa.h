@@ -124,7 +124,8 @@ inline constexpr float kTextureMinAlbedo = 0.02f;
 // is a share of its span, so under half the tile's level; what a frame's error is made
 // of is its bright edges (the top 0.1 % of the pixels held 83-89 % of the glass and
 // room scenes' squared error), which keep the zigzag or level 4. Measured on aa_bench
-// (seed scenes at 1024x768): 0.3 / 0.5 / 0.75 / 1.0 took the glass scene from 4.84 to
+// (seed scenes at 1024x768, level 4 at 256 levels and the cones at half the pixel's
+// angle, as then): 0.3 / 0.5 / 0.75 / 1.0 took the glass scene from 4.84 to
 // 4.34 / 4.15 / 4.06 / 3.88 shaded rays a pixel at RMSE 0.01404 -> 0.01408 / 0.01407 /
 // 0.01444 / 0.01470 (clamped at 10 levels: 0.01312 -> 0.01316 at 0.5), the room from
 // 3.88 to 3.54 at 0.5 (0.02105 -> 0.02114), the car from 2.02 to 1.79.
@@ -139,7 +140,8 @@ inline constexpr float kLowContrastLevels = 0.5f;
 // apart, in two columns): against a highlight or an emitter thousands of times the
 // image's level (the car's chrome under its spots, the room's sky through the window
 // frame) that one pixel outweighs the rest of the image. 8 levels: measured on
-// aa_bench (the seed scenes at their 1024x768), 256 / 32 / 16 / 8 / 4 gave the glass
+// aa_bench (the seed scenes at their 1024x768, with kLowContrastLevels and the cones
+// then at half the pixel's angle), 256 / 32 / 16 / 8 / 4 gave the glass
 // RMSE 0.01407 / 0.01320 / 0.01303 / 0.01286 / 0.01282 at 4.15 / 4.19 / 4.21 / 4.27 /
 // 4.57 shaded rays a pixel, the demo 0.0234 / 0.0222 / 0.0216 / 0.0205 / 0.0199, the
 // edge scene 0.00434 -> 0.00319 at 8 (1.75 -> 1.98 rays): the bright edges that carry
