@@ -1,11 +1,13 @@
-// aa_bench [--quick] [--out DIR] [--scenes a,b,...] — anti-aliasing error against
+// aa_bench [--quick] [--out DIR] [--scenes a,b,...] [--seed-size WxH] [--reference-spp N]
+//          [--repeat N] [--modes uniform,adaptive,adaptive_high] [--reference-cache DIR]
+// — anti-aliasing error against
 // time: uniform 1, 4, 9, 16, 25 spp and the two adaptive modes, against a 256-spp
 // stratified reference, on a synthetic edge scene ("edges": white half-planes and thin
 // wires at several angles, and a lit sphere, on black), the demo scene
 // (scenes/demo.json) and the seed's three scenes (scenes/car.json, glass.json,
 // room.json). Writes DIR/aa_error.csv:
 //   scene,mode,spp,shaded_rays_per_pixel,id_rays_per_pixel,refined_share,seconds,rmse,max_error,
-//   shadow_rays_per_pixel
+//   shadow_rays_per_pixel,rmse_clamped
 // (shadow_rays_per_pixel: the light samples, counted apart from the shaded rays;
 // id_rays_per_pixel: the visibility map's samples per pixel, traced as id-only rays
 // or rasterized, whichever the renderer's default picks; visibility_bench compares
@@ -16,7 +18,10 @@
 // is rendered on every thread (the image does not depend on the thread count).
 // Sizes: edges and demo 512x384, the seed scenes 256x192 (each pixel of theirs costs
 // several times a demo pixel: area-light shadow rays); --quick: 192x144 and 128x96,
-// a 64-spp reference, one run each.
+// a 64-spp reference, one run each. --seed-size: the seed scenes at another size (their
+// own is 1024x768); --reference-cache: reference images kept in DIR and reused.
+// rmse_clamped (a last column): both images clamped at kClampLevels times the
+// reference's mean first.
 // bench/plot_aa.py makes DIR/aa_error.png from it.
 #include <algorithm>
 #include <chrono>
