@@ -19,7 +19,8 @@
 // Sizes: edges and demo 512x384, the seed scenes 256x192 (each pixel of theirs costs
 // several times a demo pixel: area-light shadow rays); --quick: 192x144 and 128x96,
 // a 64-spp reference, one run each. --seed-size: the seed scenes at another size (their
-// own is 1024x768); --reference-cache: reference images kept in DIR and reused.
+// own is 1024x768); --reference-cache: reference images kept in DIR and reused (named
+// by scene, size and samples only: empty DIR when the renderer or a scene changes).
 // rmse_clamped (a last column): both images clamped at kClampLevels times the
 // reference's mean first.
 // bench/plot_aa.py makes DIR/aa_error.png from it.
