@@ -829,6 +829,9 @@ CORAY_API CorayStatus coray_occluded_packets16(const int32_t* valid, CorayScene 
  * rays from all over a scene) are traced one by one instead, several at a time. With
  * the default (watertight) triangle test every hits[i] is bit for bit what
  * coray_intersect1 gives rays[i]. count may be 0 (rays and hits may then be NULL).
+ * Runs on the calling thread: the device's `threads` do not split a stream; to use
+ * several cores, call it from several threads on parts of the rays (the scene may be
+ * shared).
  */
 CORAY_API CorayStatus coray_intersect_stream(CorayScene scene, const CorayRay* rays,
                                              CorayHit* hits, size_t count);

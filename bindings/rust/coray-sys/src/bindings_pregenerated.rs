@@ -758,7 +758,7 @@ unsafe extern "C" {
     ) -> CorayStatus;
 }
 unsafe extern "C" {
-    #[doc = " coray_intersect_stream — METHOD: first hits of count arbitrary rays (AoS). The\n library sorts them into coherent packets of its native width internally; rays that\n share neither origin nor direction with their neighbours (bounce or ambient-occlusion\n rays from all over a scene) are traced one by one instead, several at a time. With\n the default (watertight) triangle test every hits[i] is bit for bit what\n coray_intersect1 gives rays[i]. count may be 0 (rays and hits may then be NULL)."]
+    #[doc = " coray_intersect_stream — METHOD: first hits of count arbitrary rays (AoS). The\n library sorts them into coherent packets of its native width internally; rays that\n share neither origin nor direction with their neighbours (bounce or ambient-occlusion\n rays from all over a scene) are traced one by one instead, several at a time. With\n the default (watertight) triangle test every hits[i] is bit for bit what\n coray_intersect1 gives rays[i]. count may be 0 (rays and hits may then be NULL).\n Runs on the calling thread: the device's `threads` do not split a stream; to use\n several cores, call it from several threads on parts of the rays (the scene may be\n shared)."]
     pub fn coray_intersect_stream(
         scene: CorayScene,
         rays: *const CorayRay,
