@@ -212,7 +212,6 @@ int main(int argc, char** argv) {
     for (const Config& c : configs) {
       if (modes.find(std::string(",") + c.mode + ",") == std::string::npos) continue;
       const Run r = render(l, c.aa, c.spp, repeat);
-      if (std::getenv("CORAY_EXP_DUMP")) std::ofstream(out + "/" + name + "_" + c.mode + ".f32", std::ios::binary).write(reinterpret_cast<const char*>(r.image.rgb.data()), std::streamsize(r.image.rgb.size() * 4));
       double sum = 0, sum_clamped = 0, worst = 0;
       const double top = kClampLevels * level;
       for (std::size_t i = 0; i < r.image.rgb.size(); ++i) {

@@ -120,8 +120,10 @@ inline constexpr float kTextureMinAlbedo = 0.02f;
 // quadrant centres) span less than kLowContrastLevels times the tile's level in every
 // channel stops at level 2, the box filter of its eight samples, whatever its
 // discontinuity (an edge between two dim surfaces, a shadow edge in a dark corner),
-// unless it holds or adjoins a thin feature (those trace every zigzag point). Its error
-// is a share of its span, so under half the tile's level; what a frame's error is made
+// unless it holds or adjoins a thin feature (those trace every zigzag point). Where the
+// eight samples see what the pixel holds, its error is a share of their span, under
+// half the tile's level (measured, not bounded: test_low_contrast_edges_stop_at_level_2
+// against uniform 4 spp); what a frame's error is made
 // of is its bright edges (the top 0.1 % of the pixels held 83-89 % of the glass and
 // room scenes' squared error), which keep the zigzag or level 4. Measured on aa_bench
 // (seed scenes at 1024x768, level 4 at 256 levels and the cones at half the pixel's

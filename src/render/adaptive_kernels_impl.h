@@ -310,12 +310,13 @@ class AdaptiveTile {
   // the map may have missed it too: those are refined with every zigzag point traced,
   // and take the pixel's direction votes.
   void select_pixels_to_refine() {
+    auto holds_thin_feature = [&](std::size_t i) { return marks_[i].inner && corner_contrast_[i] == kCornersAgree; };
     std::vector<uint8_t> near_thin_feature(pixel_count_, 0);
     std::vector<PixelMarks> votes = marks_;
     for (int py = 0; py < tile_height_; ++py)
       for (int px = 0; px < tile_width_; ++px) {
         const std::size_t i = pixel_index(px, py);
-        if (!marks_[i].inner || corner_contrast_[i] != kCornersAgree) continue;
+        if (!holds_thin_feature(i)) continue;
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             const int qx = px + dx, qy = py + dy;
@@ -349,7 +350,7 @@ class AdaptiveTile {
           for (int c = 0; c < 3; ++c) pixel.variance[k][c] = variance_plane_[c][ci], pixel.albedo[k][c] = albedo_plane_[c][ci];
         }
         pixel.texture_only = !geometry && !shading_contrasts(pixel, 4);
-        pixel.thin = near_thin_feature[i] || (m.inner && corner_contrast_[i] == kCornersAgree);
+        pixel.thin = near_thin_feature[i] || holds_thin_feature(i);
         if (!pixel.texture_only && corners_change_both_ways(px, py)) pixel.vis_zones = kAllZones;  // every point traced
         refine_.push_back(pixel);
       }
